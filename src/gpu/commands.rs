@@ -1,0 +1,333 @@
+//! Command recording with safe methods, one-shot submission and image readback.
+
+use super::context::{Context, Device};
+use super::descriptors::DescriptorSet;
+use super::error::{GpuError, VkContext};
+use super::memory::{aspect_of, Buffer, Image};
+use super::pipeline::Pipeline;
+use super::query::QueryPool;
+use super::Result;
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+/// How an image is about to be used; a transition between two uses is one barrier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageUse {
+    Undefined,
+    ColorAttachment,
+    DepthAttachment,
+    /// Sampled in fragment or compute shaders.
+    ShaderRead,
+    TransferSrc,
+    TransferDst,
+    Present,
+}
+
+impl ImageUse {
+    fn sync(self) -> (vk::ImageLayout, vk::PipelineStageFlags2, vk::AccessFlags2) {
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as S};
+        match self {
+            ImageUse::Undefined => (L::UNDEFINED, S::TOP_OF_PIPE, A::NONE),
+            ImageUse::ColorAttachment => (
+                L::COLOR_ATTACHMENT_OPTIMAL,
+                S::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
+            ),
+            ImageUse::DepthAttachment => (
+                L::DEPTH_ATTACHMENT_OPTIMAL,
+                S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
+                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+            ImageUse::ShaderRead => (
+                L::SHADER_READ_ONLY_OPTIMAL,
+                S::FRAGMENT_SHADER | S::COMPUTE_SHADER,
+                A::SHADER_SAMPLED_READ,
+            ),
+            ImageUse::TransferSrc => (L::TRANSFER_SRC_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_READ),
+            ImageUse::TransferDst => (L::TRANSFER_DST_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_WRITE),
+            ImageUse::Present => (L::PRESENT_SRC_KHR, S::BOTTOM_OF_PIPE, A::NONE),
+        }
+    }
+
+    pub fn layout(self) -> vk::ImageLayout {
+        self.sync().0
+    }
+}
+
+/// What to do with an attachment at the start of rendering.
+#[derive(Clone, Copy)]
+pub enum Load {
+    Clear(vk::ClearValue),
+    Keep,
+    DontCare,
+}
+
+/// One attachment of a dynamic-rendering pass; `resolve` receives the MSAA resolve.
+pub struct Attachment<'a> {
+    pub image: &'a Image,
+    pub load: Load,
+    pub store: bool,
+    pub resolve: Option<&'a Image>,
+}
+
+/// A command buffer being recorded. Methods borrow the resources they record, so those must
+/// outlive recording; owners keep them alive until the submission completes.
+pub struct Cmd<'a> {
+    pub(crate) dev: &'a Device,
+    pub(crate) raw: vk::CommandBuffer,
+}
+
+impl Cmd<'_> {
+    pub fn transition(&self, image: &Image, from: ImageUse, to: ImageUse) {
+        let (old_layout, src_stage, src_access) = from.sync();
+        let (new_layout, dst_stage, dst_access) = to.sync();
+        let barrier = [vk::ImageMemoryBarrier2::default()
+            .image(image.raw)
+            .old_layout(old_layout)
+            .new_layout(new_layout)
+            .src_stage_mask(src_stage)
+            .src_access_mask(src_access)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)
+            .subresource_range(vk::ImageSubresourceRange {
+                aspect_mask: aspect_of(image.desc.format),
+                base_mip_level: 0,
+                level_count: 1,
+                base_array_layer: 0,
+                layer_count: image.desc.layers.max(1),
+            })];
+        let dep = vk::DependencyInfo::default().image_memory_barriers(&barrier);
+        // SAFETY: recording state; the image is alive and the barrier describes it.
+        unsafe { self.dev.raw.cmd_pipeline_barrier2(self.raw, &dep) };
+    }
+
+    /// Makes transfer or shader writes to buffers visible to later vertex, shader and host reads.
+    pub fn buffer_writes_barrier(&self) {
+        let barrier = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+            .src_access_mask(vk::AccessFlags2::MEMORY_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+            .dst_access_mask(vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE)];
+        let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
+        // SAFETY: recording state.
+        unsafe { self.dev.raw.cmd_pipeline_barrier2(self.raw, &dep) };
+    }
+
+    /// Begins dynamic rendering over the full extent of the first attachment (all attachments
+    /// must share it). Viewport and scissor are set to that extent.
+    pub fn begin_rendering(&self, colors: &[Attachment], depth: Option<&Attachment>) {
+        let extent = colors.first().or(depth).map(|a| a.image.extent()).unwrap_or_default();
+        let info = |a: &Attachment| {
+            let (load_op, clear) = match a.load {
+                Load::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),
+                Load::Keep => (vk::AttachmentLoadOp::LOAD, vk::ClearValue::default()),
+                Load::DontCare => (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default()),
+            };
+            let depth = aspect_of(a.image.desc.format).contains(vk::ImageAspectFlags::DEPTH);
+            let layout = if depth { ImageUse::DepthAttachment } else { ImageUse::ColorAttachment }.layout();
+            let mut ai = vk::RenderingAttachmentInfo::default()
+                .image_view(a.image.view)
+                .image_layout(layout)
+                .load_op(load_op)
+                .store_op(if a.store { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::DONT_CARE })
+                .clear_value(clear);
+            if let Some(r) = a.resolve {
+                ai = ai
+                    .resolve_mode(if depth { vk::ResolveModeFlags::SAMPLE_ZERO } else { vk::ResolveModeFlags::AVERAGE })
+                    .resolve_image_view(r.view)
+                    .resolve_image_layout(layout);
+            }
+            ai
+        };
+        let color_infos: Vec<_> = colors.iter().map(info).collect();
+        let depth_info = depth.map(info);
+        let mut ri = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .color_attachments(&color_infos);
+        if let Some(d) = depth_info.as_ref() {
+            ri = ri.depth_attachment(d);
+        }
+        // SAFETY: recording state; the attachments are alive and in the layouts named above
+        // (callers transition them first).
+        unsafe { self.dev.raw.cmd_begin_rendering(self.raw, &ri) };
+        self.set_viewport(extent);
+    }
+
+    pub fn end_rendering(&self) {
+        // SAFETY: paired with begin_rendering.
+        unsafe { self.dev.raw.cmd_end_rendering(self.raw) };
+    }
+
+    pub fn set_viewport(&self, extent: vk::Extent2D) {
+        let viewport = [vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        }];
+        let scissor = [vk::Rect2D { offset: vk::Offset2D::default(), extent }];
+        // SAFETY: recording state; pipelines declare viewport and scissor dynamic.
+        unsafe {
+            self.dev.raw.cmd_set_viewport(self.raw, 0, &viewport);
+            self.dev.raw.cmd_set_scissor(self.raw, 0, &scissor);
+        }
+    }
+
+    pub fn bind_pipeline(&self, pipeline: &Pipeline) {
+        // SAFETY: recording state; the pipeline is alive.
+        unsafe { self.dev.raw.cmd_bind_pipeline(self.raw, pipeline.bind_point, pipeline.raw) };
+    }
+
+    pub fn bind_descriptor_set(&self, pipeline: &Pipeline, index: u32, set: &DescriptorSet) {
+        // SAFETY: the set's layout is the pipeline layout's set `index` (checked when the
+        // pipeline was made from the same DescriptorSet layouts).
+        unsafe {
+            self.dev.raw.cmd_bind_descriptor_sets(self.raw, pipeline.bind_point, pipeline.layout, index, &[set.raw], &[])
+        };
+    }
+
+    /// Pushes `data` at offset 0 for all stages of the pipeline's push-constant range.
+    pub fn push_constants(&self, pipeline: &Pipeline, data: &[u8]) {
+        assert!(data.len() as u32 <= pipeline.push_constant_size, "push constants larger than the pipeline's range");
+        // SAFETY: the range was declared in the pipeline layout with these stages.
+        unsafe { self.dev.raw.cmd_push_constants(self.raw, pipeline.layout, pipeline.push_stages, 0, data) };
+    }
+
+    pub fn bind_vertex_buffers(&self, first_binding: u32, buffers: &[&Buffer]) {
+        let raws: Vec<_> = buffers.iter().map(|b| b.raw).collect();
+        let offsets = vec![0u64; raws.len()];
+        // SAFETY: recording state; the buffers are alive and were made with VERTEX_BUFFER usage.
+        unsafe { self.dev.raw.cmd_bind_vertex_buffers(self.raw, first_binding, &raws, &offsets) };
+    }
+
+    pub fn bind_index_buffer(&self, buffer: &Buffer) {
+        // SAFETY: recording state; u32 indices.
+        unsafe { self.dev.raw.cmd_bind_index_buffer(self.raw, buffer.raw, 0, vk::IndexType::UINT32) };
+    }
+
+    pub fn draw(&self, vertex_count: u32, instance_count: u32, first_vertex: u32, first_instance: u32) {
+        // SAFETY: recording inside a rendering scope with a bound graphics pipeline.
+        unsafe { self.dev.raw.cmd_draw(self.raw, vertex_count, instance_count, first_vertex, first_instance) };
+    }
+
+    pub fn draw_indexed(&self, index_count: u32, first_index: u32, vertex_offset: i32) {
+        // SAFETY: recording inside a rendering scope with bound pipeline and index buffer.
+        unsafe { self.dev.raw.cmd_draw_indexed(self.raw, index_count, 1, first_index, vertex_offset, 0) };
+    }
+
+    pub fn dispatch(&self, x: u32, y: u32, z: u32) {
+        // SAFETY: recording outside rendering with a bound compute pipeline.
+        unsafe { self.dev.raw.cmd_dispatch(self.raw, x, y, z) };
+    }
+
+    pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
+        let region = [vk::BufferCopy { src_offset: 0, dst_offset: 0, size }];
+        // SAFETY: both buffers are alive, big enough, and have TRANSFER usage.
+        unsafe { self.dev.raw.cmd_copy_buffer(self.raw, src.raw, dst.raw, &region) };
+    }
+
+    /// Copies layer 0 of an image in `TransferSrc` use into a tightly packed buffer.
+    pub fn copy_image_to_buffer(&self, image: &Image, buffer: &Buffer) {
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: aspect_of(image.desc.format),
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 })];
+        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (caller transitions) and the buffer is
+        // large enough for a tightly packed copy.
+        unsafe {
+            self.dev.raw.cmd_copy_image_to_buffer(self.raw, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &region)
+        };
+    }
+
+    pub fn reset_queries(&self, pool: &QueryPool) {
+        // SAFETY: recording outside a rendering scope; the range is the whole pool.
+        unsafe { self.dev.raw.cmd_reset_query_pool(self.raw, pool.raw, 0, pool.count) };
+    }
+
+    /// Writes a timestamp after all previous commands complete.
+    pub fn timestamp(&self, pool: &QueryPool, index: u32) {
+        assert!(index < pool.count);
+        // SAFETY: index in range; the pool is a timestamp pool (checked by QueryPool).
+        unsafe {
+            self.dev.raw.cmd_write_timestamp2(self.raw, vk::PipelineStageFlags2::ALL_COMMANDS, pool.raw, index)
+        };
+    }
+
+    pub fn begin_query(&self, pool: &QueryPool, index: u32) {
+        assert!(index < pool.count);
+        // SAFETY: index in range, the query was reset, and is not active.
+        unsafe { self.dev.raw.cmd_begin_query(self.raw, pool.raw, index, vk::QueryControlFlags::empty()) };
+    }
+
+    pub fn end_query(&self, pool: &QueryPool, index: u32) {
+        // SAFETY: paired with begin_query.
+        unsafe { self.dev.raw.cmd_end_query(self.raw, pool.raw, index) };
+    }
+}
+
+impl Context {
+    /// Records commands with `record`, submits them and waits for completion.
+    pub fn submit_and_wait(&self, record: impl FnOnce(&Cmd) -> Result<()>) -> Result<()> {
+        let dev = &self.dev;
+        let ai = vk::CommandBufferAllocateInfo::default()
+            .command_pool(self.pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool belongs to this device and is only used from this thread.
+        let raw = unsafe { dev.raw.allocate_command_buffers(&ai) }.vk("vkAllocateCommandBuffers")?[0];
+        let result = (|| {
+            let bi = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            // SAFETY: freshly allocated command buffer.
+            unsafe { dev.raw.begin_command_buffer(raw, &bi) }.vk("vkBeginCommandBuffer")?;
+            record(&Cmd { dev, raw })?;
+            // SAFETY: recording state.
+            unsafe { dev.raw.end_command_buffer(raw) }.vk("vkEndCommandBuffer")?;
+            let fence_ci = vk::FenceCreateInfo::default();
+            // SAFETY: valid device.
+            let fence = unsafe { dev.raw.create_fence(&fence_ci, None) }.vk("vkCreateFence")?;
+            let cmds = [raw];
+            let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+            // SAFETY: the command buffer is executable; the fence is unsignalled. We wait for
+            // the fence before destroying it or freeing the command buffer.
+            let r = unsafe {
+                dev.raw
+                    .queue_submit(self.queue, &submit, fence)
+                    .vk("vkQueueSubmit")
+                    .and_then(|_| dev.raw.wait_for_fences(&[fence], true, u64::MAX).vk("vkWaitForFences"))
+            };
+            // SAFETY: the fence is signalled or the submit failed; either way it is unused.
+            unsafe { dev.raw.destroy_fence(fence, None) };
+            r
+        })();
+        // SAFETY: the command buffer is not pending (waited for, or never submitted).
+        unsafe { dev.raw.free_command_buffers(self.pool, &[raw]) };
+        result
+    }
+
+    /// Reads back an RGBA8 (UNORM or SRGB: the stored bytes as they are) color image currently
+    /// in `current` use; it is left in `TransferSrc` use.
+    pub fn read_rgba8(&self, image: &Image, current: ImageUse) -> Result<image::RgbaImage> {
+        let d = image.desc;
+        if !matches!(d.format, vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB) {
+            return Err(GpuError::Invalid(format!("cannot read back {:?} as RGBA8", d.format)));
+        }
+        let size = d.width as u64 * d.height as u64 * 4;
+        let buffer = Buffer::new(self, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+        self.submit_and_wait(|cmd| {
+            cmd.transition(image, current, ImageUse::TransferSrc);
+            cmd.copy_image_to_buffer(image, &buffer);
+            Ok(())
+        })?;
+        let mut bytes = buffer.read()?;
+        bytes.truncate(size as usize);
+        image::RgbaImage::from_raw(d.width, d.height, bytes)
+            .ok_or_else(|| GpuError::Invalid("readback size mismatch".into()))
+    }
+}

@@ -1,0 +1,118 @@
+//! A descriptor set that owns its layout and pool: made once per pass from the resources it
+//! binds, rebuilt when they change (e.g. on resize).
+
+use super::context::{Context, Device};
+use super::error::VkContext;
+use super::memory::{Buffer, Image, Sampler};
+use super::Result;
+use ash::vk;
+use std::sync::Arc;
+
+pub enum BindingResource<'a> {
+    UniformBuffer(&'a Buffer),
+    StorageBuffer(&'a Buffer),
+    /// A combined image sampler; the image must be in `ShaderRead` use when drawn.
+    SampledImage(&'a Image, &'a Sampler),
+}
+
+pub struct Binding<'a> {
+    pub binding: u32,
+    pub stages: vk::ShaderStageFlags,
+    pub resource: BindingResource<'a>,
+}
+
+pub struct DescriptorSet {
+    dev: Arc<Device>,
+    pub(crate) layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    pub(crate) raw: vk::DescriptorSet,
+}
+
+fn kind(r: &BindingResource) -> vk::DescriptorType {
+    match r {
+        BindingResource::UniformBuffer(_) => vk::DescriptorType::UNIFORM_BUFFER,
+        BindingResource::StorageBuffer(_) => vk::DescriptorType::STORAGE_BUFFER,
+        BindingResource::SampledImage(..) => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+    }
+}
+
+impl DescriptorSet {
+    pub fn new(ctx: &Context, bindings: &[Binding]) -> Result<DescriptorSet> {
+        let dev = &ctx.dev;
+        let layout_bindings: Vec<_> = bindings
+            .iter()
+            .map(|b| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(b.binding)
+                    .descriptor_type(kind(&b.resource))
+                    .descriptor_count(1)
+                    .stage_flags(b.stages)
+            })
+            .collect();
+        let layout_ci = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
+        // SAFETY: valid device and create info.
+        let layout = unsafe { dev.raw.create_descriptor_set_layout(&layout_ci, None) }
+            .vk("vkCreateDescriptorSetLayout")?;
+        let sizes: Vec<_> = bindings
+            .iter()
+            .map(|b| vk::DescriptorPoolSize { ty: kind(&b.resource), descriptor_count: 1 })
+            .collect();
+        let pool_ci = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+        // SAFETY: valid device; an empty `sizes` is allowed only with bindings, which is the
+        // case whenever a pass asks for a set.
+        let pool = unsafe { dev.raw.create_descriptor_pool(&pool_ci, None) }.vk("vkCreateDescriptorPool")?;
+        let layouts = [layout];
+        let ai = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+        // SAFETY: the pool has room for exactly this set.
+        let raw = unsafe { dev.raw.allocate_descriptor_sets(&ai) }.vk("vkAllocateDescriptorSets")?[0];
+
+        let buffer_infos: Vec<_> = bindings
+            .iter()
+            .map(|b| match b.resource {
+                BindingResource::UniformBuffer(buf) | BindingResource::StorageBuffer(buf) => {
+                    [vk::DescriptorBufferInfo { buffer: buf.raw, offset: 0, range: vk::WHOLE_SIZE }]
+                }
+                BindingResource::SampledImage(..) => [vk::DescriptorBufferInfo::default()],
+            })
+            .collect();
+        let image_infos: Vec<_> = bindings
+            .iter()
+            .map(|b| match b.resource {
+                BindingResource::SampledImage(img, sampler) => [vk::DescriptorImageInfo {
+                    sampler: sampler.raw,
+                    image_view: img.view,
+                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                }],
+                _ => [vk::DescriptorImageInfo::default()],
+            })
+            .collect();
+        let writes: Vec<_> = bindings
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let w = vk::WriteDescriptorSet::default()
+                    .dst_set(raw)
+                    .dst_binding(b.binding)
+                    .descriptor_type(kind(&b.resource));
+                match b.resource {
+                    BindingResource::SampledImage(..) => w.image_info(&image_infos[i]),
+                    _ => w.buffer_info(&buffer_infos[i]),
+                }
+            })
+            .collect();
+        // SAFETY: every write refers to live resources of the declared types.
+        unsafe { dev.raw.update_descriptor_sets(&writes, &[]) };
+        Ok(DescriptorSet { dev: dev.clone(), layout, pool, raw })
+    }
+}
+
+impl Drop for DescriptorSet {
+    fn drop(&mut self) {
+        // SAFETY: no pending GPU work uses the set when its owner drops it; destroying the pool
+        // frees the set.
+        unsafe {
+            self.dev.raw.destroy_descriptor_pool(self.pool, None);
+            self.dev.raw.destroy_descriptor_set_layout(self.layout, None);
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! RAII buffers, images and samplers backed by gpu-allocator.
+//!
+//! Every allocation is freed explicitly in `Drop` (gpu-allocator logs any it still holds at
+//! shutdown, so a forgotten free shows up as a leak report).
+
+use super::context::{Context, Device};
+use super::error::{GpuError, VkContext};
+use super::Result;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+
+fn allocate(
+    dev: &Device,
+    name: &str,
+    requirements: vk::MemoryRequirements,
+    location: MemoryLocation,
+    linear: bool,
+) -> Result<Allocation> {
+    dev.allocator
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })
+        .map_err(|source| GpuError::Alloc { name: name.to_string(), source })
+}
+
+fn free(dev: &Device, allocation: Option<Allocation>) {
+    if let Some(a) = allocation {
+        if let Err(e) = dev.allocator.lock().unwrap_or_else(|e| e.into_inner()).free(a) {
+            log::error!("freeing GPU memory failed: {e}");
+        }
+    }
+}
+
+/// A buffer and its memory.
+pub struct Buffer {
+    dev: Arc<Device>,
+    pub(crate) raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    size: u64,
+}
+
+impl Buffer {
+    /// An uninitialised buffer of `size` bytes (at least 4).
+    pub fn new(ctx: &Context, name: &str, size: u64, usage: vk::BufferUsageFlags, location: MemoryLocation) -> Result<Buffer> {
+        let dev = &ctx.dev;
+        let size = size.max(4);
+        let ci = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { dev.raw.create_buffer(&ci, None) }.vk("vkCreateBuffer")?;
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { dev.raw.get_buffer_memory_requirements(raw) };
+        let allocation = match allocate(dev, name, requirements, location, true) {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: the buffer is unused and unbound.
+                unsafe { dev.raw.destroy_buffer(raw, None) };
+                return Err(e);
+            }
+        };
+        // SAFETY: memory and offset come from an allocation sized by the buffer's requirements.
+        unsafe { dev.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
+            .vk("vkBindBufferMemory")?;
+        dev.stats.buffer_bytes.fetch_add(allocation.size(), Ordering::Relaxed);
+        Ok(Buffer { dev: dev.clone(), raw, allocation: Some(allocation), size })
+    }
+
+    /// A device-local buffer filled with `data` through a staging copy (the path a discrete GPU
+    /// needs; lavapipe has one memory type, so it would hide a missing copy).
+    pub fn with_data(ctx: &Context, name: &str, data: &[u8], usage: vk::BufferUsageFlags) -> Result<Buffer> {
+        let buffer = Buffer::new(ctx, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let staging = Buffer::new(ctx, &format!("{name} (staging)"), data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+        staging.write(0, data)?;
+        ctx.submit_and_wait(|cmd| {
+            cmd.copy_buffer(&staging, &buffer, data.len() as u64);
+            Ok(())
+        })?;
+        Ok(buffer)
+    }
+
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+
+    /// Copies `data` into a host-visible buffer at `offset`; counts as uploaded bytes.
+    pub fn write(&self, offset: u64, data: &[u8]) -> Result<()> {
+        let mapped = self.mapped()?;
+        let start = offset as usize;
+        let end = start.checked_add(data.len()).filter(|&e| e as u64 <= self.size).ok_or_else(|| {
+            GpuError::Invalid(format!("write of {} bytes at {offset} past a {}-byte buffer", data.len(), self.size))
+        })?;
+        // SAFETY: `mapped` points to at least `size` host-visible bytes that stay mapped while
+        // the allocation lives; the range was bounds-checked; the GPU is not using the range
+        // (callers write only between submissions or into per-frame copies).
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), mapped.add(start), end - start) };
+        self.dev.stats.uploaded_bytes.fetch_add(data.len() as u64, Ordering::Relaxed);
+        Ok(())
+    }
+
+    /// Reads a host-visible buffer (e.g. `GpuToCpu`) after the GPU has finished writing it.
+    pub fn read(&self) -> Result<Vec<u8>> {
+        let mapped = self.mapped()?;
+        let mut out = vec![0u8; self.size as usize];
+        // SAFETY: `mapped` covers `size` bytes; host-coherent memory is current once the
+        // submission that wrote it has been waited for.
+        unsafe { std::ptr::copy_nonoverlapping(mapped, out.as_mut_ptr(), out.len()) };
+        Ok(out)
+    }
+
+    fn mapped(&self) -> Result<*mut u8> {
+        self.allocation
+            .as_ref()
+            .and_then(|a| a.mapped_ptr())
+            .map(|p| p.as_ptr() as *mut u8)
+            .ok_or_else(|| GpuError::Invalid("buffer is not host-visible".into()))
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        if let Some(a) = &self.allocation {
+            self.dev.stats.buffer_bytes.fetch_sub(a.size(), Ordering::Relaxed);
+        }
+        // SAFETY: owners drop buffers only when no pending GPU work uses them (they wait for
+        // the queue or the frame's fence first).
+        unsafe { self.dev.raw.destroy_buffer(self.raw, None) };
+        free(&self.dev, self.allocation.take());
+    }
+}
+
+/// How an image is made.
+#[derive(Debug, Clone, Copy)]
+pub struct ImageDesc {
+    pub width: u32,
+    pub height: u32,
+    pub format: vk::Format,
+    pub usage: vk::ImageUsageFlags,
+    pub samples: vk::SampleCountFlags,
+    /// Array layers (a 2D-array view when > 1).
+    pub layers: u32,
+}
+
+impl ImageDesc {
+    pub fn new(width: u32, height: u32, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
+        ImageDesc { width, height, format, usage, samples: vk::SampleCountFlags::TYPE_1, layers: 1 }
+    }
+}
+
+/// A 2D image, its memory and a view of all its layers.
+pub struct Image {
+    dev: Arc<Device>,
+    pub(crate) raw: vk::Image,
+    pub(crate) view: vk::ImageView,
+    allocation: Option<Allocation>,
+    pub(crate) desc: ImageDesc,
+}
+
+pub(crate) fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT => {
+            vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+        }
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+impl Image {
+    pub fn new(ctx: &Context, name: &str, desc: ImageDesc) -> Result<Image> {
+        let dev = &ctx.dev;
+        let ci = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.width.max(1), height: desc.height.max(1), depth: 1 })
+            .mip_levels(1)
+            .array_layers(desc.layers.max(1))
+            .samples(desc.samples)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { dev.raw.create_image(&ci, None) }.vk("vkCreateImage")?;
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { dev.raw.get_image_memory_requirements(raw) };
+        let allocation = match allocate(dev, name, requirements, MemoryLocation::GpuOnly, false) {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: unused, unbound image.
+                unsafe { dev.raw.destroy_image(raw, None) };
+                return Err(e);
+            }
+        };
+        // SAFETY: allocation sized by the image's requirements.
+        unsafe { dev.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
+        let view_ci = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(if desc.layers > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D })
+            .format(desc.format)
+            .subresource_range(vk::ImageSubresourceRange {
+                aspect_mask: aspect_of(desc.format),
+                base_mip_level: 0,
+                level_count: 1,
+                base_array_layer: 0,
+                layer_count: desc.layers.max(1),
+            });
+        // SAFETY: the image is bound to memory; the view matches its format and layers.
+        let view = unsafe { dev.raw.create_image_view(&view_ci, None) }.vk("vkCreateImageView")?;
+        dev.stats.image_bytes.fetch_add(allocation.size(), Ordering::Relaxed);
+        Ok(Image { dev: dev.clone(), raw, view, allocation: Some(allocation), desc })
+    }
+
+    pub fn desc(&self) -> &ImageDesc {
+        &self.desc
+    }
+
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D { width: self.desc.width, height: self.desc.height }
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        if let Some(a) = &self.allocation {
+            self.dev.stats.image_bytes.fetch_sub(a.size(), Ordering::Relaxed);
+        }
+        // SAFETY: owners drop images only when no pending GPU work uses them.
+        unsafe {
+            self.dev.raw.destroy_image_view(self.view, None);
+            self.dev.raw.destroy_image(self.raw, None);
+        }
+        free(&self.dev, self.allocation.take());
+    }
+}
+
+/// A sampler: clamp to edge, nearest or linear filtering.
+pub struct Sampler {
+    dev: Arc<Device>,
+    pub(crate) raw: vk::Sampler,
+}
+
+impl Sampler {
+    pub fn new(ctx: &Context, linear: bool) -> Result<Sampler> {
+        let filter = if linear { vk::Filter::LINEAR } else { vk::Filter::NEAREST };
+        let ci = vk::SamplerCreateInfo::default()
+            .mag_filter(filter)
+            .min_filter(filter)
+            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { ctx.dev.raw.create_sampler(&ci, None) }.vk("vkCreateSampler")?;
+        Ok(Sampler { dev: ctx.dev.clone(), raw })
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        // SAFETY: no pending GPU work uses the sampler when its owner drops it.
+        unsafe { self.dev.raw.destroy_sampler(self.raw, None) };
+    }
+}

@@ -1,0 +1,117 @@
+//! Timestamp and pipeline-statistics query pools.
+
+use super::context::{Context, Device};
+use super::error::VkContext;
+use super::Result;
+use ash::vk;
+use std::sync::Arc;
+
+/// The pipeline statistics vkhair records, in the order Vulkan reports them.
+pub const STATISTICS: vk::QueryPipelineStatisticFlags = vk::QueryPipelineStatisticFlags::from_raw(
+    vk::QueryPipelineStatisticFlags::INPUT_ASSEMBLY_VERTICES.as_raw()
+        | vk::QueryPipelineStatisticFlags::INPUT_ASSEMBLY_PRIMITIVES.as_raw()
+        | vk::QueryPipelineStatisticFlags::VERTEX_SHADER_INVOCATIONS.as_raw()
+        | vk::QueryPipelineStatisticFlags::GEOMETRY_SHADER_INVOCATIONS.as_raw()
+        | vk::QueryPipelineStatisticFlags::GEOMETRY_SHADER_PRIMITIVES.as_raw()
+        | vk::QueryPipelineStatisticFlags::CLIPPING_INVOCATIONS.as_raw()
+        | vk::QueryPipelineStatisticFlags::CLIPPING_PRIMITIVES.as_raw()
+        | vk::QueryPipelineStatisticFlags::FRAGMENT_SHADER_INVOCATIONS.as_raw()
+        | vk::QueryPipelineStatisticFlags::TESSELLATION_CONTROL_SHADER_PATCHES.as_raw()
+        | vk::QueryPipelineStatisticFlags::TESSELLATION_EVALUATION_SHADER_INVOCATIONS.as_raw(),
+);
+
+/// One pipeline-statistics result.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PipelineStatistics {
+    pub input_vertices: u64,
+    pub input_primitives: u64,
+    pub vertex_invocations: u64,
+    pub geometry_invocations: u64,
+    pub geometry_primitives: u64,
+    pub clipping_invocations: u64,
+    pub clipping_primitives: u64,
+    pub fragment_invocations: u64,
+    pub tess_control_patches: u64,
+    pub tess_evaluation_invocations: u64,
+}
+
+
+pub struct QueryPool {
+    dev: Arc<Device>,
+    pub(crate) raw: vk::QueryPool,
+    pub(crate) count: u32,
+    kind: vk::QueryType,
+}
+
+impl QueryPool {
+    pub fn timestamps(ctx: &Context, count: u32) -> Result<QueryPool> {
+        Self::new(ctx, vk::QueryType::TIMESTAMP, count, vk::QueryPipelineStatisticFlags::empty())
+    }
+
+    /// A pipeline-statistics pool; `None` when the device lacks `pipelineStatisticsQuery`.
+    pub fn statistics(ctx: &Context, count: u32) -> Result<Option<QueryPool>> {
+        if !ctx.info().pipeline_statistics {
+            return Ok(None);
+        }
+        Self::new(ctx, vk::QueryType::PIPELINE_STATISTICS, count, STATISTICS).map(Some)
+    }
+
+    fn new(ctx: &Context, kind: vk::QueryType, count: u32, stats: vk::QueryPipelineStatisticFlags) -> Result<QueryPool> {
+        let ci = vk::QueryPoolCreateInfo::default()
+            .query_type(kind)
+            .query_count(count)
+            .pipeline_statistics(stats);
+        // SAFETY: valid device; statistics pools are made only when the feature is enabled.
+        let raw = unsafe { ctx.dev.raw.create_query_pool(&ci, None) }.vk("vkCreateQueryPool")?;
+        Ok(QueryPool { dev: ctx.dev.clone(), raw, count, kind })
+    }
+
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// Raw timestamps in ticks (multiply by `DeviceInfo::timestamp_period_ns`), waiting for
+    /// them to be available.
+    pub fn timestamp_ticks(&self) -> Result<Vec<u64>> {
+        assert_eq!(self.kind, vk::QueryType::TIMESTAMP);
+        let mut out = vec![0u64; self.count as usize];
+        // SAFETY: all queries were written by a submission the caller waited for.
+        unsafe {
+            self.dev.raw.get_query_pool_results(self.raw, 0, &mut out, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
+        }
+        .vk("vkGetQueryPoolResults")?;
+        Ok(out)
+    }
+
+    pub fn statistics_results(&self) -> Result<Vec<PipelineStatistics>> {
+        assert_eq!(self.kind, vk::QueryType::PIPELINE_STATISTICS);
+        let mut raw = vec![[0u64; 10]; self.count as usize];
+        // SAFETY: as above; each result is 10 u64 values in the flag bit order.
+        unsafe {
+            self.dev.raw.get_query_pool_results(self.raw, 0, &mut raw, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
+        }
+        .vk("vkGetQueryPoolResults")?;
+        Ok(raw
+            .into_iter()
+            .map(|r| PipelineStatistics {
+                input_vertices: r[0],
+                input_primitives: r[1],
+                vertex_invocations: r[2],
+                geometry_invocations: r[3],
+                geometry_primitives: r[4],
+                clipping_invocations: r[5],
+                clipping_primitives: r[6],
+                fragment_invocations: r[7],
+                tess_control_patches: r[8],
+                tess_evaluation_invocations: r[9],
+            })
+            .collect())
+    }
+}
+
+impl Drop for QueryPool {
+    fn drop(&mut self) {
+        // SAFETY: no pending GPU work uses the pool when its owner drops it.
+        unsafe { self.dev.raw.destroy_query_pool(self.raw, None) };
+    }
+}

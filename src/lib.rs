@@ -1,0 +1,11 @@
+//! vkhair: real-time strand hair rendering on Vulkan.
+//!
+//! Layers, one direction: [`gpu`] (the only module with `unsafe`) owns Vulkan objects;
+//! [`hair`] and [`scene`] are CPU data with no Vulkan; [`render`] builds passes from safe `gpu`
+//! types.
+#![deny(unsafe_code)]
+
+pub mod gpu;
+pub mod hair;
+pub mod render;
+pub mod scene;

@@ -1,0 +1,139 @@
+//! Brute-force hair (thesis chapter 3): every strand point uploaded and drawn as line strips,
+//! either one draw per strand or all strands in one indexed draw with primitive restart.
+
+use super::renderer::Frame;
+use super::targets::TargetFormats;
+use super::Technique;
+use crate::gpu::{shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result, ShaderStage, VertexLayout};
+use crate::hair::Groom;
+use bytemuck::{Pod, Zeroable};
+
+/// One strand point as the vertex shader reads it (16 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct StrandVertex {
+    pub position: [f32; 3],
+    /// Linear RGB and opacity (1 - transparency), 8-bit unorm.
+    pub color: [u8; 4],
+}
+
+/// The restart index that separates strands in the single-draw index buffer.
+const RESTART: u32 = u32::MAX;
+
+pub struct BrutePass {
+    pipeline: Pipeline,
+    vertices: Buffer,
+    /// Index buffer for the single draw (`None` in per-strand mode).
+    indices: Option<(Buffer, u32)>,
+    /// `(first point, point count)` per strand, for the per-strand draws.
+    strands: Vec<(u32, u32)>,
+}
+
+fn unorm8(x: f32) -> u8 {
+    (x.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Vertices of every strand point, in groom order.
+pub fn strand_vertices(groom: &Groom) -> Vec<StrandVertex> {
+    (0..groom.point_count())
+        .map(|i| {
+            let (p, c) = (groom.points[i], groom.colors[i]);
+            StrandVertex {
+                position: p.to_array(),
+                color: [unorm8(c.x), unorm8(c.y), unorm8(c.z), unorm8(1.0 - groom.transparency[i])],
+            }
+        })
+        .collect()
+}
+
+/// Line-strip indices for all strands, separated by the restart index.
+pub fn strip_indices(groom: &Groom) -> Vec<u32> {
+    let mut out = Vec::with_capacity(groom.point_count() + groom.strand_count());
+    for s in 0..groom.strand_count() {
+        out.extend(groom.strand_range(s).map(|i| i as u32));
+        out.push(RESTART);
+    }
+    out
+}
+
+impl BrutePass {
+    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, groom: &Groom, technique: Technique) -> Result<BrutePass> {
+        let vertices = Buffer::with_data(ctx, "strand vertices", bytemuck::cast_slice(&strand_vertices(groom)), vk::BufferUsageFlags::VERTEX_BUFFER)?;
+        let indices = match technique {
+            Technique::BrutePerStrand => None,
+            _ => {
+                let idx = strip_indices(groom);
+                let buffer = Buffer::with_data(ctx, "strand indices", bytemuck::cast_slice(&idx), vk::BufferUsageFlags::INDEX_BUFFER)?;
+                Some((buffer, idx.len() as u32))
+            }
+        };
+        let strands = (0..groom.strand_count())
+            .map(|s| {
+                let r = groom.strand_range(s);
+                (r.start as u32, r.len() as u32)
+            })
+            .collect();
+        let stages = [(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT), (ShaderStage::Fragment, shaders::HAIR_BRUTE_FRAG)];
+        let mut desc = GraphicsPipelineDesc::new("brute hair", &stages);
+        desc.vertex = VertexLayout {
+            bindings: vec![std::mem::size_of::<StrandVertex>() as u32],
+            attributes: vec![(0, 0, vk::Format::R32G32B32_SFLOAT, 0), (1, 0, vk::Format::R8G8B8A8_UNORM, 12)],
+        };
+        desc.topology = vk::PrimitiveTopology::LINE_STRIP;
+        desc.primitive_restart = indices.is_some();
+        desc.blend = BlendMode::Alpha;
+        desc.color_formats = std::slice::from_ref(&formats.color);
+        desc.depth_format = Some(formats.depth);
+        desc.samples = formats.samples;
+        desc.sets = std::slice::from_ref(&frame_set);
+        let pipeline = Pipeline::graphics(ctx, &desc)?;
+        Ok(BrutePass { pipeline, vertices, indices, strands })
+    }
+
+    pub fn record(&self, cmd: &Cmd, frame: &Frame) {
+        cmd.bind_pipeline(&self.pipeline);
+        cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
+        cmd.bind_vertex_buffers(0, &[&self.vertices]);
+        match &self.indices {
+            Some((indices, count)) => {
+                cmd.bind_index_buffer(indices);
+                cmd.draw_indexed(*count, 0, 0);
+            }
+            None => {
+                for &(first, count) in &self.strands {
+                    cmd.draw(count, 1, first, 0);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn two_strands() -> Groom {
+        Groom {
+            points: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE],
+            strand_offsets: vec![0, 2, 5],
+            thickness: vec![1.0; 5],
+            transparency: vec![0.0, 0.0, 0.5, 0.5, 1.0],
+            colors: vec![Vec3::new(1.0, 0.5, 0.0); 5],
+        }
+    }
+
+    #[test]
+    fn strip_indices_separate_strands_with_restart() {
+        assert_eq!(strip_indices(&two_strands()), vec![0, 1, RESTART, 2, 3, 4, RESTART]);
+    }
+
+    #[test]
+    fn vertices_carry_color_and_opacity() {
+        let v = strand_vertices(&two_strands());
+        assert_eq!(std::mem::size_of::<StrandVertex>(), 16);
+        assert_eq!(v[0].color, [255, 128, 0, 255]);
+        assert_eq!(v[2].color[3], 128);
+        assert_eq!(v[4].color[3], 0);
+    }
+}

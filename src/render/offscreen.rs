@@ -1,0 +1,46 @@
+//! One frame rendered offscreen and read back: the path of `vkhair render` and of the tests.
+
+use super::frame::FrameState;
+use super::renderer::Renderer;
+use super::targets::{RenderTargets, TargetFormats};
+use super::{RenderSettings, Result};
+use crate::gpu::{Context, ImageUse};
+use crate::scene::camera::Camera;
+use crate::scene::light::OrbitLight;
+use crate::scene::Scene;
+
+pub struct OffscreenFrame {
+    pub image: image::RgbaImage,
+    pub state: FrameState,
+}
+
+/// The frame state at `settings.time` with the camera framed on the scene and the light
+/// orbiting it.
+pub fn default_frame_state(scene: &Scene, settings: &RenderSettings) -> FrameState {
+    let (min, max) = scene.bounds();
+    let aspect = settings.width as f32 / settings.height.max(1) as f32;
+    let center = (min + max) * 0.5;
+    FrameState {
+        camera: Camera::frame_bounds(min, max, aspect),
+        light: OrbitLight::around(center, (max - min).length() * 0.5),
+        time: settings.time,
+        width: settings.width,
+        height: settings.height,
+    }
+}
+
+pub fn render_offscreen(ctx: &Context, scene: &Scene, settings: &RenderSettings) -> Result<OffscreenFrame> {
+    settings.validate()?;
+    let samples = if settings.samples >= 4 && ctx.info().msaa4 { 4 } else { 1 };
+    let formats = TargetFormats::new(samples);
+    let renderer = Renderer::new(ctx, formats, scene, settings)?;
+    let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
+    let state = default_frame_state(scene, settings);
+    renderer.update(&state)?;
+    ctx.submit_and_wait(|cmd| {
+        renderer.render_frame(cmd, &targets, &state);
+        Ok(())
+    })?;
+    let image = ctx.read_rgba8(targets.output(), ImageUse::ColorAttachment)?;
+    Ok(OffscreenFrame { image, state })
+}

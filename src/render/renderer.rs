@@ -1,0 +1,91 @@
+//! The renderer: owns the passes and records one frame.
+
+use super::brute_pass::BrutePass;
+use super::frame::{FrameState, FrameUniforms};
+use super::head_pass::HeadPass;
+use super::targets::{RenderTargets, TargetFormats};
+use super::{RenderSettings, Result};
+use crate::gpu::{vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation};
+use crate::scene::Scene;
+
+/// Per-frame bindings every pass reads.
+pub struct Frame<'a> {
+    pub set: &'a DescriptorSet,
+    pub state: &'a FrameState,
+}
+
+/// Background: a dark blue-grey, linear RGB.
+const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
+
+pub struct Renderer {
+    formats: TargetFormats,
+    // Passes first: they are dropped before the uniform buffer their pipelines' set refers to.
+    head: Option<HeadPass>,
+    hair: BrutePass,
+    frame_set: DescriptorSet,
+    frame_uniforms: Buffer,
+}
+
+impl Renderer {
+    pub fn new(ctx: &Context, formats: TargetFormats, scene: &Scene, settings: &RenderSettings) -> Result<Renderer> {
+        let frame_uniforms = Buffer::new(
+            ctx,
+            "frame uniforms",
+            std::mem::size_of::<FrameUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        let frame_set = DescriptorSet::new(
+            ctx,
+            &[Binding {
+                binding: 0,
+                stages: vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                resource: BindingResource::UniformBuffer(&frame_uniforms),
+            }],
+        )?;
+        let head = scene.head.as_ref().map(|m| HeadPass::new(ctx, &formats, &frame_set, m)).transpose()?;
+        let hair = BrutePass::new(ctx, &formats, &frame_set, &scene.groom, settings.technique)?;
+        Ok(Renderer { formats, head, hair, frame_set, frame_uniforms })
+    }
+
+    pub fn formats(&self) -> &TargetFormats {
+        &self.formats
+    }
+
+    /// Uploads this frame's uniforms. The GPU must not be reading the previous frame's copy
+    /// (callers wait for the frame's fence first).
+    pub fn update(&self, state: &FrameState) -> Result<()> {
+        self.frame_uniforms.write(0, bytemuck::bytes_of(&state.uniforms()))?;
+        Ok(())
+    }
+
+    /// Records one frame into `targets`, leaving the output image in `ColorAttachment` use.
+    pub fn render_frame(&self, cmd: &Cmd, targets: &RenderTargets, state: &FrameState) {
+        let frame = Frame { set: &self.frame_set, state };
+        self.begin_main_pass(cmd, targets);
+        if let Some(head) = &self.head {
+            head.record(cmd, &frame);
+        }
+        self.hair.record(cmd, &frame);
+        cmd.end_rendering();
+    }
+
+    fn begin_main_pass(&self, cmd: &Cmd, targets: &RenderTargets) {
+        cmd.transition(&targets.color, ImageUse::Undefined, ImageUse::ColorAttachment);
+        if let Some(resolve) = &targets.resolve {
+            cmd.transition(resolve, ImageUse::Undefined, ImageUse::ColorAttachment);
+        }
+        cmd.transition(&targets.depth, ImageUse::Undefined, ImageUse::DepthAttachment);
+        let clear_color = vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR } };
+        let clear_depth = vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } };
+        cmd.begin_rendering(
+            &[Attachment {
+                image: &targets.color,
+                load: Load::Clear(clear_color),
+                store: targets.resolve.is_none(),
+                resolve: targets.resolve.as_ref(),
+            }],
+            Some(&Attachment { image: &targets.depth, load: Load::Clear(clear_depth), store: false, resolve: None }),
+        );
+    }
+}

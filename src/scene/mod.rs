@@ -1,0 +1,79 @@
+//! CPU scene data: meshes, the procedural head, camera and light. No Vulkan here.
+
+pub mod camera;
+pub mod head;
+pub mod light;
+pub mod mesh;
+
+use crate::hair::Groom;
+use glam::Vec3;
+use mesh::Mesh;
+
+/// What one frame shows: an optional head mesh and a groom.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub head: Option<Mesh>,
+    pub groom: Groom,
+}
+
+impl Scene {
+    /// Bounds of the head and the groom together; a unit box around the origin when empty.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let hair = self.groom.bounds();
+        let head = self.head.as_ref().filter(|m| !m.positions.is_empty()).map(|m| m.bounds());
+        match (hair, head) {
+            (Some((a, b)), Some((c, d))) => (a.min(c), b.max(d)),
+            (Some(x), None) | (None, Some(x)) => x,
+            (None, None) => (Vec3::splat(-1.0), Vec3::splat(1.0)),
+        }
+    }
+}
+
+/// Where the committed default scene lives (made by `vkhair generate`).
+pub fn default_asset_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+}
+
+/// File names of the default scene inside [`default_asset_dir`].
+pub const DEFAULT_HAIR: &str = "default.hair";
+pub const DEFAULT_HEAD: &str = "head.obj";
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error(transparent)]
+    Hair(#[from] crate::hair::HairError),
+    #[error(transparent)]
+    Mesh(#[from] mesh::MeshError),
+}
+
+/// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or
+/// generates it in memory when the assets are not there (an installed binary).
+pub fn load_scene(hair: Option<&std::path::Path>, head: Option<&std::path::Path>) -> Result<Scene, SceneError> {
+    let head = head.map(mesh::Mesh::load_obj).transpose()?;
+    if let Some(hair) = hair {
+        return Ok(Scene { head, groom: crate::hair::read_hair_file(hair)? });
+    }
+    let dir = default_asset_dir();
+    let (hair_path, head_path) = (dir.join(DEFAULT_HAIR), dir.join(DEFAULT_HEAD));
+    if hair_path.exists() {
+        let head = match head {
+            Some(h) => Some(h),
+            None if head_path.exists() => Some(mesh::Mesh::load_obj(&head_path)?),
+            None => None,
+        };
+        return Ok(Scene { head, groom: crate::hair::read_hair_file(&hair_path)? });
+    }
+    log::warn!("{} not found: generating the default scene in memory", hair_path.display());
+    let (shape, groom) = default_scene_data(&crate::hair::generate::GroomParams::default());
+    Ok(Scene { head: Some(head.unwrap_or_else(|| shape.mesh(HEAD_RESOLUTION))), groom })
+}
+
+/// Mesh resolution of the committed head (see `HeadShape::mesh`).
+pub const HEAD_RESOLUTION: usize = 32;
+
+/// The default head shape and a groom generated on it.
+pub fn default_scene_data(params: &crate::hair::generate::GroomParams) -> (head::HeadShape, Groom) {
+    let shape = head::HeadShape::default();
+    let groom = crate::hair::generate::generate_groom(&shape, params);
+    (shape, groom)
+}

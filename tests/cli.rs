@@ -1,0 +1,83 @@
+//! The `vkhair` binary: exit codes and one-line errors.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn vkhair(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkhair")).args(args).output().expect("running vkhair")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = common::manifest_dir().join("target/cli-tests");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// A failing command prints exactly one line on stderr, exits 1 and never panics.
+fn assert_one_line_error(out: &Output, expect: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "expected one line, got: {stderr}");
+    assert!(stderr.starts_with("error: "), "{stderr}");
+    assert!(stderr.contains(expect), "`{stderr}` does not mention `{expect}`");
+    assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"), "{stderr}");
+}
+
+#[test]
+fn truncated_hair_file_is_a_one_line_error() {
+    let path = scratch("truncated.hair");
+    let mut bytes = b"HAIR".to_vec();
+    bytes.extend_from_slice(&100u32.to_le_bytes());
+    bytes.extend_from_slice(&1600u32.to_le_bytes());
+    bytes.resize(200, 0); // header says 1600 points; the file ends long before
+    bytes[12] = 2; // points array present
+    std::fs::write(&path, &bytes).unwrap();
+    for cmd in [vec!["info", path.to_str().unwrap()], vec!["render", "--hair", path.to_str().unwrap(), "--out", "/dev/null"]] {
+        assert_one_line_error(&vkhair(&cmd), "truncated.hair");
+    }
+}
+
+#[test]
+fn garbage_and_missing_files_are_one_line_errors() {
+    let garbage = scratch("garbage.hair");
+    std::fs::write(&garbage, b"this is not a hair file at all, just some text that is long enough to fill a header of 128 bytes............................").unwrap();
+    assert_one_line_error(&vkhair(&["info", garbage.to_str().unwrap()]), "garbage.hair");
+    assert_one_line_error(&vkhair(&["info", "/nonexistent/x.hair"]), "/nonexistent/x.hair");
+    let empty = scratch("empty.hair");
+    std::fs::write(&empty, b"").unwrap();
+    assert_one_line_error(&vkhair(&["info", empty.to_str().unwrap()]), "empty.hair");
+}
+
+#[test]
+fn generate_info_and_render_round_trip() {
+    let dir = scratch("generated");
+    let out = vkhair(&["generate", "--style", "wavy", "--strands", "300", "--points", "6", "--out-dir", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let hair = dir.join("default.hair");
+    let info = vkhair(&["info", hair.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(info.status.success());
+    assert!(text.contains("strands:      300"), "{text}");
+    assert!(text.contains("points:       1800"), "{text}");
+    assert!(text.contains("min 5 / mean 5.00 / max 5"), "{text}");
+
+    let png = dir.join("frame.png");
+    let head = dir.join("head.obj");
+    let out = vkhair(&[
+        "render", "--hair", hair.to_str().unwrap(), "--head", head.to_str().unwrap(), "--width", "96", "--height", "64",
+        "--technique", "brute-per-strand", "--validation", "--out", png.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (96, 64));
+}
+
+#[test]
+fn bad_arguments_are_rejected() {
+    assert_one_line_error(&vkhair(&["render", "--technique", "raytraced"]), "unknown technique");
+    assert_one_line_error(&vkhair(&["render", "--msaa", "3"]), "not 1 or 4");
+    assert_one_line_error(&vkhair(&["render", "--width", "0", "--out", "/dev/null"]), "out of range");
+    assert!(vkhair(&["--help"]).status.success());
+}

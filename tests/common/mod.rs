@@ -1,0 +1,126 @@
+//! Shared test helpers: a validated Vulkan context, small scenes and golden-image comparison.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
+use vkhair::hair::generate::{GroomParams, HairStyle};
+use vkhair::scene::{self, Scene};
+
+/// A context with the validation layer required, on the device `VKHAIR_DEVICE` names (tests run
+/// on lavapipe in CI).
+pub fn context() -> Context {
+    let options = ContextOptions {
+        validation: Validation::Required,
+        device: DeviceSelector::from_arg_or_env(None),
+        instance_extensions: Vec::new(),
+        swapchain: false,
+    };
+    Context::new(&options).unwrap_or_else(|e| panic!("creating the Vulkan context failed: {e}"))
+}
+
+/// Panics with every message if the validation layer reported anything.
+pub fn assert_validation_clean(ctx: &Context) {
+    let messages = ctx.validation().messages();
+    assert!(messages.is_empty(), "{} validation message(s):\n{}", messages.len(), messages.join("\n"));
+}
+
+/// The default head with a small generated groom (fast on lavapipe).
+pub fn small_scene(style: HairStyle, strands: usize, points: usize) -> Scene {
+    let params = GroomParams { style, strands, points_per_strand: points, ..GroomParams::default() };
+    let (shape, groom) = scene::default_scene_data(&params);
+    Scene { head: Some(shape.mesh(scene::HEAD_RESOLUTION)), groom }
+}
+
+pub fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `../shared/data/tressfx/<name>` when present; prints why a test skips otherwise.
+pub fn tressfx(name: &str) -> Option<PathBuf> {
+    let p = manifest_dir().join("../shared/data/tressfx").join(name);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!("skipping: {} not found (../shared is absent)", p.display());
+        None
+    }
+}
+
+/// Per-pixel difference statistics: mean and a high percentile of the largest channel
+/// difference (0..255).
+#[derive(Debug)]
+pub struct ImageDiff {
+    pub mean: f64,
+    pub p99: u8,
+    pub max: u8,
+}
+
+pub fn diff_images(a: &image::RgbaImage, b: &image::RgbaImage) -> (ImageDiff, image::RgbaImage) {
+    assert_eq!(a.dimensions(), b.dimensions(), "image sizes differ");
+    let mut per_pixel: Vec<u8> = Vec::with_capacity((a.width() * a.height()) as usize);
+    let mut diff = image::RgbaImage::new(a.width(), a.height());
+    for (x, y, pa) in a.enumerate_pixels() {
+        let pb = b.get_pixel(x, y);
+        let d = (0..4).map(|c| pa[c].abs_diff(pb[c])).max().unwrap();
+        per_pixel.push(d);
+        // Amplified difference on black, for looking at.
+        let v = d.saturating_mul(4);
+        diff.put_pixel(x, y, image::Rgba([v, v, v, 255]));
+    }
+    let mean = per_pixel.iter().map(|&d| d as f64).sum::<f64>() / per_pixel.len() as f64;
+    let mut sorted = per_pixel.clone();
+    sorted.sort_unstable();
+    let p99 = sorted[(sorted.len() - 1) * 99 / 100];
+    let max = *sorted.last().unwrap();
+    (ImageDiff { mean, p99, max }, diff)
+}
+
+/// Tolerances of a golden comparison: mean per-pixel difference and 99th percentile (0..255).
+pub struct Tolerance {
+    pub mean: f64,
+    pub p99: u8,
+}
+
+/// Lavapipe renders deterministically; these absorb driver and LLVM version differences only.
+pub const GOLDEN_TOLERANCE: Tolerance = Tolerance { mean: 1.0, p99: 24 };
+
+/// Compares `actual` with `tests/golden/<name>.png`. A missing golden fails unless
+/// `VKHAIR_UPDATE_GOLDEN=1`, which (re)writes it. Actual and diff images go to
+/// `target/golden/`.
+pub fn check_golden(name: &str, actual: &image::RgbaImage, tol: &Tolerance) {
+    let golden_path = manifest_dir().join("tests/golden").join(format!("{name}.png"));
+    let out_dir = manifest_dir().join("target/golden");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let actual_path = out_dir.join(format!("{name}.actual.png"));
+    actual.save(&actual_path).unwrap();
+    if std::env::var("VKHAIR_UPDATE_GOLDEN").as_deref() == Ok("1") {
+        actual.save(&golden_path).unwrap();
+        eprintln!("updated {}", golden_path.display());
+        return;
+    }
+    let golden = load_png(&golden_path).unwrap_or_else(|| {
+        panic!(
+            "golden image {} is missing; actual is at {}. Regenerate with VKHAIR_UPDATE_GOLDEN=1",
+            golden_path.display(),
+            actual_path.display()
+        )
+    });
+    let (d, diff) = diff_images(actual, &golden);
+    let diff_path = out_dir.join(format!("{name}.diff.png"));
+    diff.save(&diff_path).unwrap();
+    eprintln!("{name}: mean {:.3}, p99 {}, max {}", d.mean, d.p99, d.max);
+    assert!(
+        d.mean <= tol.mean && d.p99 <= tol.p99,
+        "{name} differs from its golden: mean {:.3} (max {}), p99 {} (max {}); see {} and {}",
+        d.mean,
+        tol.mean,
+        d.p99,
+        tol.p99,
+        actual_path.display(),
+        diff_path.display()
+    );
+}
+
+fn load_png(path: &Path) -> Option<image::RgbaImage> {
+    Some(image::open(path).ok()?.to_rgba8())
+}
