@@ -6,6 +6,7 @@ use super::error::{GpuError, VkContext};
 use super::memory::{aspect_of, Buffer, Image};
 use super::pipeline::Pipeline;
 use super::query::QueryPool;
+use super::swapchain::SwapchainImage;
 use super::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -227,6 +228,39 @@ impl Cmd<'_> {
         let region = [vk::BufferCopy { src_offset: 0, dst_offset: 0, size }];
         // SAFETY: both buffers are alive, big enough, and have TRANSFER usage.
         unsafe { self.dev.raw.cmd_copy_buffer(self.raw, src.raw, dst.raw, &region) };
+    }
+
+    /// Blits layer 0 of a color image onto the whole swapchain image (which
+    /// `Swapchain::frame` has put in `TransferDst` use); `src` goes from `src_use` to
+    /// `TransferSrc`. Equal sizes copy pixel for pixel (nearest filter; sRGB to sRGB and
+    /// RGBA to BGRA are exact), other sizes are scaled with linear filtering.
+    pub fn blit_to_swapchain(&self, src: &Image, src_use: ImageUse, dst: &SwapchainImage) {
+        if src_use != ImageUse::TransferSrc {
+            self.transition(src, src_use, ImageUse::TransferSrc);
+        }
+        let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
+        let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
+        let region = [vk::ImageBlit {
+            src_subresource: layers,
+            src_offsets: [vk::Offset3D::default(), corner(src.extent())],
+            dst_subresource: layers,
+            dst_offsets: [vk::Offset3D::default(), corner(dst.extent)],
+        }];
+        let filter = if src.extent() == dst.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+        // SAFETY: recording outside rendering; `src` was made with TRANSFER_SRC usage and is
+        // now in TRANSFER_SRC_OPTIMAL, `dst` is a live swapchain image in TRANSFER_DST_OPTIMAL
+        // whose format supports BLIT_DST (checked when the swapchain chose it).
+        unsafe {
+            self.dev.raw.cmd_blit_image(
+                self.raw,
+                src.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                dst.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &region,
+                filter,
+            )
+        };
     }
 
     /// Copies layer 0 of an image in `TransferSrc` use into a tightly packed buffer.

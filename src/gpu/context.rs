@@ -305,6 +305,7 @@ impl Context {
         unsafe { instance.get_physical_device_features2(physical, &mut f2) };
         let f = f2.features;
         let (dynamic_rendering, synchronization2) = (f13.dynamic_rendering, f13.synchronization2);
+        let f13 = vk::PhysicalDeviceVulkan13Features { p_next: std::ptr::null_mut(), ..f13 };
         for (have, feature) in [
             (f.tessellation_shader, "tessellationShader"),
             (f.geometry_shader, "geometryShader"),
@@ -330,9 +331,12 @@ impl Context {
             .pipeline_statistics_query(f.pipeline_statistics_query == vk::TRUE)
             .vertex_pipeline_stores_and_atomics(f.vertex_pipeline_stores_and_atomics == vk::TRUE)
             .fragment_stores_and_atomics(f.fragment_stores_and_atomics == vk::TRUE);
+        // maintenance4 (core in 1.3, optional) relaxes stage interface matching, so a shading
+        // mode that ignores some geometry-shader outputs is not a validation warning.
         let mut enabled13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
-            .synchronization2(true);
+            .synchronization2(true)
+            .maintenance4(f13.maintenance4 == vk::TRUE);
         let priorities = [1.0];
         let queue_ci = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
@@ -405,6 +409,11 @@ impl Context {
 
     pub(crate) fn physical(&self) -> vk::PhysicalDevice {
         self.dev.physical
+    }
+
+    /// The loader entry, for window-system calls (surface creation).
+    pub(crate) fn entry(&self) -> &ash::Entry {
+        &self.dev._entry
     }
 }
 

@@ -76,6 +76,10 @@ impl Buffer {
     /// A device-local buffer filled with `data` through a staging copy (the path a discrete GPU
     /// needs; lavapipe has one memory type, so it would hide a missing copy).
     pub fn with_data(ctx: &Context, name: &str, data: &[u8], usage: vk::BufferUsageFlags) -> Result<Buffer> {
+        if data.is_empty() {
+            // Nothing to copy (a zero-size copy is invalid); the buffer keeps its minimum size.
+            return Buffer::new(ctx, name, 0, usage, MemoryLocation::GpuOnly);
+        }
         let buffer = Buffer::new(ctx, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
         let staging = Buffer::new(ctx, &format!("{name} (staging)"), data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
         staging.write(0, data)?;

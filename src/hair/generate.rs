@@ -128,7 +128,7 @@ impl Default for GroomParams {
             points_per_strand: 16,
             length_cm: 25.0,
             seed: DEFAULT_SEED,
-            color: Vec3::new(0.26, 0.14, 0.07),
+            color: Vec3::new(0.11, 0.055, 0.025),
             root_thickness: 0.025,
             tip_thickness: 0.008,
         }

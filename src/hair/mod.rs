@@ -3,9 +3,13 @@
 //! No Vulkan here: everything in this module is plain data and pure functions, so it can be
 //! tested without a GPU and reused by every render technique.
 
+pub mod bspline;
+pub mod follow;
 pub mod format;
 pub mod generate;
+pub mod import;
 mod groom;
+pub mod prep;
 pub mod rng;
 
 pub use format::{read_hair_file, write_hair_file, HairError, HairFile};

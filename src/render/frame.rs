@@ -31,6 +31,22 @@ pub struct FrameState {
     pub height: u32,
 }
 
+impl FrameUniforms {
+    /// Identity matrices and a unit viewport: for passes whose image is not looked at.
+    pub fn zeroed_identity() -> FrameUniforms {
+        FrameUniforms {
+            view: Mat4::IDENTITY,
+            proj: Mat4::IDENTITY,
+            view_proj: Mat4::IDENTITY,
+            camera_pos: Vec4::W,
+            light_pos: Vec4::W,
+            light_color: Vec4::ONE,
+            viewport: Vec4::ONE,
+            time: Vec4::ZERO,
+        }
+    }
+}
+
 impl FrameState {
     pub fn uniforms(&self) -> FrameUniforms {
         let aspect = self.width as f32 / self.height.max(1) as f32;

@@ -2,15 +2,22 @@
 
 mod brute_pass;
 mod frame;
+mod guides_pass;
+mod hair_data;
 mod head_pass;
 mod offscreen;
 mod renderer;
 mod targets;
+pub mod tess_capture;
+pub mod tess_layout;
+pub mod tess_pass;
 
 pub use frame::{FrameState, FrameUniforms};
 pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::Renderer;
+pub use hair_data::{HairUniforms, RibbonParams};
 pub use targets::{RenderTargets, TargetFormats};
+pub use tess_pass::{Interpolation, TessParams};
 
 use crate::gpu::GpuError;
 use std::fmt;
@@ -20,6 +27,8 @@ use std::str::FromStr;
 pub enum RenderError {
     #[error(transparent)]
     Gpu(#[from] GpuError),
+    #[error(transparent)]
+    Prep(#[from] crate::hair::prep::PrepError),
     #[error("{0}")]
     Invalid(String),
 }
@@ -33,15 +42,27 @@ pub enum Technique {
     Brute,
     /// Every strand as a line strip, one draw call per strand (the thesis's chapter 3 loop).
     BrutePerStrand,
+    /// Only the guide strands, as camera-facing ribbons from the geometry shader (chapter 5).
+    Guides,
+    /// Guides as tessellated B-spline isolines generating follow strands, drawn as ribbons
+    /// (chapter 6).
+    Tess,
 }
 
 impl Technique {
-    pub const ALL: [Technique; 2] = [Technique::Brute, Technique::BrutePerStrand];
+    /// Whether the technique draws guide strands (and so needs `Scene::guides`).
+    pub fn uses_guides(self) -> bool {
+        matches!(self, Technique::Guides | Technique::Tess)
+    }
+
+    pub const ALL: [Technique; 4] = [Technique::Brute, Technique::BrutePerStrand, Technique::Guides, Technique::Tess];
 
     pub fn name(self) -> &'static str {
         match self {
             Technique::Brute => "brute",
             Technique::BrutePerStrand => "brute-per-strand",
+            Technique::Guides => "guides",
+            Technique::Tess => "tess",
         }
     }
 }
@@ -75,6 +96,10 @@ pub struct RenderSettings {
     pub technique: Technique,
     /// MSAA samples: 1 or 4.
     pub samples: u32,
+    /// Guide strands picked from the groom (guides and tess techniques).
+    pub guides: usize,
+    /// Follow-strand generation (tess technique).
+    pub tess: TessParams,
 }
 
 impl RenderSettings {
@@ -96,6 +121,14 @@ impl RenderSettings {
 
 impl Default for RenderSettings {
     fn default() -> Self {
-        RenderSettings { width: 1280, height: 720, time: 0.0, technique: Technique::Brute, samples: 4 }
+        RenderSettings {
+            width: 1280,
+            height: 720,
+            time: 0.0,
+            technique: Technique::Brute,
+            samples: 4,
+            guides: 418,
+            tess: TessParams::default(),
+        }
     }
 }

@@ -4,7 +4,7 @@ use super::frame::FrameState;
 use super::renderer::Renderer;
 use super::targets::{RenderTargets, TargetFormats};
 use super::{RenderSettings, Result};
-use crate::gpu::{Context, ImageUse};
+use crate::gpu::{Context, ImageUse, PipelineStatistics, QueryPool};
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
@@ -12,6 +12,8 @@ use crate::scene::Scene;
 pub struct OffscreenFrame {
     pub image: image::RgbaImage,
     pub state: FrameState,
+    /// Pipeline statistics of the whole frame (`None` without `pipelineStatisticsQuery`).
+    pub statistics: Option<PipelineStatistics>,
 }
 
 /// The frame state at `settings.time` with the camera framed on the scene and the light
@@ -33,14 +35,27 @@ pub fn render_offscreen(ctx: &Context, scene: &Scene, settings: &RenderSettings)
     settings.validate()?;
     let samples = if settings.samples >= 4 && ctx.info().msaa4 { 4 } else { 1 };
     let formats = TargetFormats::new(samples);
-    let renderer = Renderer::new(ctx, formats, scene, settings)?;
+    let guides = if settings.technique.uses_guides() { Some(scene.guides(settings.guides)?) } else { None };
+    let renderer = Renderer::new(ctx, formats, scene, guides.as_ref(), settings)?;
     let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
     let state = default_frame_state(scene, settings);
     renderer.update(&state)?;
+    let queries = QueryPool::statistics(ctx, 1)?;
     ctx.submit_and_wait(|cmd| {
+        if let Some(q) = &queries {
+            cmd.reset_queries(q);
+            cmd.begin_query(q, 0);
+        }
         renderer.render_frame(cmd, &targets, &state);
+        if let Some(q) = &queries {
+            cmd.end_query(q, 0);
+        }
         Ok(())
     })?;
+    let statistics = match &queries {
+        Some(q) => q.statistics_results()?.first().copied(),
+        None => None,
+    };
     let image = ctx.read_rgba8(targets.output(), ImageUse::ColorAttachment)?;
-    Ok(OffscreenFrame { image, state })
+    Ok(OffscreenFrame { image, state, statistics })
 }

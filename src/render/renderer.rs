@@ -2,9 +2,12 @@
 
 use super::brute_pass::BrutePass;
 use super::frame::{FrameState, FrameUniforms};
+use super::guides_pass::GuidesPass;
 use super::head_pass::HeadPass;
 use super::targets::{RenderTargets, TargetFormats};
-use super::{RenderSettings, Result};
+use super::tess_pass::TessPass;
+use super::{RenderSettings, Result, Technique};
+use crate::hair::follow::GuideSet;
 use crate::gpu::{vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation};
 use crate::scene::Scene;
 
@@ -17,17 +20,35 @@ pub struct Frame<'a> {
 /// Background: a dark blue-grey, linear RGB.
 const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
+/// The hair pass of the chosen technique.
+pub enum HairPass {
+    Brute(BrutePass),
+    Guides(GuidesPass),
+    Tess(TessPass),
+}
+
+impl HairPass {
+    fn record(&self, cmd: &Cmd, frame: &Frame) {
+        match self {
+            HairPass::Brute(p) => p.record(cmd, frame),
+            HairPass::Guides(p) => p.record(cmd, frame),
+            HairPass::Tess(p) => p.record(cmd, frame),
+        }
+    }
+}
+
 pub struct Renderer {
     formats: TargetFormats,
     // Passes first: they are dropped before the uniform buffer their pipelines' set refers to.
     head: Option<HeadPass>,
-    hair: BrutePass,
+    hair: HairPass,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
 }
 
 impl Renderer {
-    pub fn new(ctx: &Context, formats: TargetFormats, scene: &Scene, settings: &RenderSettings) -> Result<Renderer> {
+    /// `guides` is required by the guides and tess techniques (see `Scene::guides`).
+    pub fn new(ctx: &Context, formats: TargetFormats, scene: &Scene, guides: Option<&GuideSet>, settings: &RenderSettings) -> Result<Renderer> {
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -44,8 +65,19 @@ impl Renderer {
             }],
         )?;
         let head = scene.head.as_ref().map(|m| HeadPass::new(ctx, &formats, &frame_set, m)).transpose()?;
-        let hair = BrutePass::new(ctx, &formats, &frame_set, &scene.groom, settings.technique)?;
+        let need_guides = || {
+            guides.ok_or_else(|| super::RenderError::Invalid(format!("the {} technique needs guide strands", settings.technique)))
+        };
+        let hair = match settings.technique {
+            Technique::Brute | Technique::BrutePerStrand => HairPass::Brute(BrutePass::new(ctx, &formats, &frame_set, &scene.groom, settings.technique)?),
+            Technique::Guides => HairPass::Guides(GuidesPass::new(ctx, &formats, &frame_set, need_guides()?, &settings.tess.ribbon)?),
+            Technique::Tess => HairPass::Tess(TessPass::new(ctx, &formats, &frame_set, need_guides()?, &settings.tess)?),
+        };
         Ok(Renderer { formats, head, hair, frame_set, frame_uniforms })
+    }
+
+    pub fn hair_pass(&self) -> &HairPass {
+        &self.hair
     }
 
     pub fn formats(&self) -> &TargetFormats {

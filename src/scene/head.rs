@@ -77,7 +77,7 @@ pub struct HeadShape {
     neck_radius: f32,
     neck_y: (f32, f32),
     neck_rounding: f32,
-    /// Interior point from which every surface point is visible along a ray (star centre).
+    /// Interior point from which the head is star-shaped; the mesh's rays start here.
     centre: Vec3,
 }
 
@@ -145,7 +145,8 @@ impl HeadShape {
         self.gradient(p).try_normalize().unwrap_or(Vec3::Y)
     }
 
-    /// The interior star centre used to cast the mesh's rays (cm).
+    /// An interior point (cm) that sees the whole head: the origin of the mesh's rays (lowered
+    /// down the neck for steep ones). Outward normals satisfy `dot(n, p - centre) > 0`.
     pub fn centre(&self) -> Vec3 {
         self.centre
     }
@@ -207,7 +208,8 @@ impl HeadShape {
     }
 
     /// A closed triangle mesh of the surface: a cube-sphere with `resolution` quads per cube-face
-    /// edge (`12 * resolution^2` triangles), its vertices cast onto the surface from the centre.
+    /// edge (`12 * resolution^2` triangles), its vertices cast onto the surface along rays from
+    /// the interior (see `ray_origin`).
     /// Normals are the analytic SDF normals; triangles are CCW seen from outside.
     pub fn mesh(&self, resolution: usize) -> Mesh {
         let n = resolution.max(1);

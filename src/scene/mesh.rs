@@ -234,9 +234,12 @@ mod tests {
         let path = dir.join("tet.obj");
         m.write_obj(&path).unwrap();
         let back = Mesh::load_obj(&path).unwrap();
-        assert_eq!(back.indices, m.indices);
-        for (a, b) in back.positions.iter().zip(&m.positions) {
-            assert!(a.distance(*b) < 1e-5);
+        // tobj renumbers vertices in order of first use, so compare triangle corners.
+        assert_eq!(back.indices.len(), m.indices.len());
+        for (&i, &j) in back.indices.iter().zip(&m.indices) {
+            let (i, j) = (i as usize, j as usize);
+            assert!(back.positions[i].distance(m.positions[j]) < 1e-5);
+            assert!(back.normals[i].distance(m.normals[j]) < 1e-5);
         }
         assert_eq!(m.bounds(), (Vec3::splat(-1.0), Vec3::splat(1.0)));
 

@@ -17,6 +17,13 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// `count` guide strands picked from the groom, with their growth mesh (see `hair::prep`).
+    pub fn guides(&self, count: usize) -> Result<crate::hair::follow::GuideSet, crate::hair::prep::PrepError> {
+        let params = crate::hair::prep::PrepParams { guides: count, ..Default::default() };
+        let prepared = crate::hair::prep::prep(&self.groom, &params, None)?;
+        Ok(crate::hair::follow::GuideSet::from_prepared(&prepared))
+    }
+
     /// Bounds of the head and the groom together; a unit box around the origin when empty.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let hair = self.groom.bounds();
@@ -69,7 +76,7 @@ pub fn load_scene(hair: Option<&std::path::Path>, head: Option<&std::path::Path>
 }
 
 /// Mesh resolution of the committed head (see `HeadShape::mesh`).
-pub const HEAD_RESOLUTION: usize = 32;
+pub const HEAD_RESOLUTION: usize = head::DEFAULT_MESH_RESOLUTION;
 
 /// The default head shape and a groom generated on it.
 pub fn default_scene_data(params: &crate::hair::generate::GroomParams) -> (head::HeadShape, Groom) {

@@ -1,0 +1,97 @@
+// Shared body of strands.tese and the capture variant in glsl/tests: evaluates one follow-strand
+// vertex. 4 control points: single-strand (offset in a disc around the guide); 12: multi-strand
+// (barycentric blend of 3 guides).
+#include "hair.glsl"
+#include "strand.glsl"
+
+layout(isolines, equal_spacing) in;
+
+layout(location = 0) in vec4 control[];
+layout(location = 1) patch in uint patch_index;
+
+vec3 guide_root(uint g) {
+    return control_points[g * (hair.counts.x + 2u) + 1u].xyz;
+}
+
+// `point + λ·normal` on triangle t, as `project_on_triangle` in src/hair/follow.rs.
+bool project_on_triangle(vec3 point, vec3 normal, uint t, out vec3 q) {
+    uvec4 tri = triangles[t];
+    vec3 a = guide_root(tri.x), b = guide_root(tri.y), c = guide_root(tri.z);
+    vec3 n = cross(b - a, c - a);
+    float denom = dot(n, normal);
+    if (abs(denom) < 1e-12) {
+        return false;
+    }
+    q = point + normal * (dot(a - point, n) / denom);
+    float eps = -1e-5 * dot(n, n);
+    return dot(cross(b - a, q - a), n) >= eps && dot(cross(c - b, q - b), n) >= eps && dot(cross(a - c, q - c), n) >= eps;
+}
+
+// The disc offset projected onto the guide's fan of growth-mesh triangles (halved while it
+// falls off the mesh), as `offset_on_mesh` in src/hair/follow.rs.
+vec3 offset_on_mesh(uint g, vec3 normal, vec3 offset) {
+    uvec4 f0 = fans[2u * g], f1 = fans[2u * g + 1u];
+    uint count = f1.w;
+    if (count == 0u) {
+        return offset;
+    }
+    uint fan[7] = uint[7](f0.x, f0.y, f0.z, f0.w, f1.x, f1.y, f1.z);
+    vec3 root = guide_root(g);
+    vec3 o = offset;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+        for (uint k = 0u; k < count; ++k) {
+            vec3 q;
+            if (project_on_triangle(root + o, normal, fan[k], q)) {
+                return q - root;
+            }
+        }
+        o *= 0.5;
+    }
+    return vec3(0.0);
+}
+
+struct StrandVertex {
+    vec3 position;
+    float thickness;
+    float s;        // 0 at the root, 1 at the full guide length
+    float keep;     // the strand ends at s = keep (length jitter)
+    vec3 color;
+    uint seed;
+    uint line;
+};
+
+StrandVertex evaluate_strand_vertex() {
+    uvec4 p = patches[patch_index];
+    uint line = p.z + uint(round(gl_TessCoord.y * float(p.w)));
+    float t = gl_TessCoord.x;
+    StrandVertex v;
+    v.s = (float(p.y) + t) / float(hair.counts.x - 1u);
+    v.line = line;
+    if (gl_PatchVerticesIn == 4) {
+        uint g = p.x;
+        v.seed = strand_seed(g, line);
+        vec3 normal = guide_data[2u * g].xyz;
+        vec3 offset = offset_on_mesh(g, normal, disc_offset(v.seed, normal, hair.follow.x));
+        float spread = 1.0 + (hair.follow.y - 1.0) * v.s;
+        v.position = bspline(control[0].xyz, control[1].xyz, control[2].xyz, control[3].xyz, t) + offset * spread;
+        v.thickness = mix(control[1].w, control[2].w, t);
+        v.color = guide_data[2u * g + 1u].rgb;
+    } else {
+        uvec4 tri = triangles[p.x];
+        v.seed = strand_seed(p.x | MULTI_SALT, line);
+        vec3 w = barycentric(v.seed);
+        v.position = vec3(0.0);
+        v.thickness = 0.0;
+        v.color = vec3(0.0);
+        for (int k = 0; k < 3; ++k) {
+            int c = 4 * k;
+            v.position += w[k] * bspline(control[c].xyz, control[c + 1].xyz, control[c + 2].xyz, control[c + 3].xyz, t);
+            v.thickness += w[k] * mix(control[c + 1].w, control[c + 2].w, t);
+            v.color += w[k] * guide_data[2u * tri[k] + 1u].rgb;
+        }
+    }
+    v.keep = length_fraction(v.seed, hair.follow.z);
+    // Per-strand brightness variation so neighbouring strands read as separate fibers.
+    v.color *= 1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5);
+    return v;
+}

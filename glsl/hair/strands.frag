@@ -1,0 +1,14 @@
+#version 450
+// Hair ribbons: the strand color with the ribbon's coverage as alpha.
+
+layout(location = 0) in vec3 world_pos;
+layout(location = 1) in vec3 tangent;
+layout(location = 2) in vec2 uv;
+layout(location = 3) in vec4 color;
+layout(location = 4) flat in uint seed;
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    out_color = color;
+}

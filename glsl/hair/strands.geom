@@ -1,0 +1,75 @@
+#version 450
+// Camera-facing ribbons (thesis chapter 5): each strand segment becomes a 4-vertex triangle
+// strip whose width is the fiber diameter, at least `hair.ribbon.x` pixels wide. Ribbons
+// narrower than that are widened and made proportionally transparent, keeping the covered area.
+#include "frame.glsl"
+#include "hair.glsl"
+
+layout(lines) in;
+layout(triangle_strip, max_vertices = 4) out;
+
+layout(location = 0) in vec3 world_pos[];
+layout(location = 1) in float thickness[];
+layout(location = 2) in float strand_s[];
+layout(location = 3) in float keep[];
+layout(location = 4) in vec3 color[];
+layout(location = 5) flat in uint seed[];
+
+layout(location = 0) out vec3 out_world_pos;
+layout(location = 1) out vec3 out_tangent;
+layout(location = 2) out vec2 out_uv;       // x: across the ribbon (0..1), y: along the strand (s)
+layout(location = 3) out vec4 out_color;
+layout(location = 4) flat out uint out_seed;
+
+void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
+    vec3 to_eye = frame.camera_pos.xyz - p;
+    vec3 side = cross(tangent, to_eye);
+    float len = length(side);
+    // Viewing straight along the strand: any side vector perpendicular to it will do.
+    side = len > 1e-8 ? side / len : normalize(cross(tangent, abs(tangent.y) < 0.9 ? vec3(0, 1, 0) : vec3(1, 0, 0)));
+    float w = max((frame.view_proj * vec4(p, 1.0)).w, 1e-6);
+    // World size of one pixel at this depth (vertical field of view).
+    float pixel = 2.0 * w / (frame.proj[1][1] * frame.viewport.y);
+    float width = diameter * hair.follow.w;
+    float min_width = hair.ribbon.x * pixel;
+    float alpha = hair.ribbon.z * min(width / max(min_width, 1e-12), 1.0);
+    width = max(width, min_width);
+    for (int k = 0; k < 2; ++k) {
+        vec3 q = p + side * (k == 0 ? -0.5 : 0.5) * width;
+        out_world_pos = q;
+        out_tangent = tangent;
+        out_uv = vec2(float(k), s);
+        out_color = vec4(rgb, alpha);
+        out_seed = seed[0];
+        gl_Position = frame.view_proj * vec4(q, 1.0);
+        EmitVertex();
+    }
+}
+
+void main() {
+    float s0 = strand_s[0];
+    float s1 = strand_s[1];
+    float end = keep[0];
+    if (s0 >= end) {
+        return;  // past this strand's (jittered) length
+    }
+    vec3 p0 = world_pos[0];
+    vec3 p1 = world_pos[1];
+    float d0 = thickness[0];
+    float d1 = thickness[1];
+    if (s1 > end) {
+        float f = (end - s0) / max(s1 - s0, 1e-12);
+        p1 = mix(p0, p1, f);
+        d1 = mix(d0, d1, f);
+        s1 = end;
+    }
+    vec3 seg = p1 - p0;
+    float len = length(seg);
+    if (len < 1e-12) {
+        return;
+    }
+    vec3 tangent = seg / len;
+    emit_pair(p0, d0, s0, tangent, color[0]);
+    emit_pair(p1, d1, s1, tangent, color[1]);
+    EndPrimitive();
+}

@@ -1,0 +1,392 @@
+//! Groom import from formats other than `.hair`, and writers for them.
+//!
+//! | format | module | what is read |
+//! |---|---|---|
+//! | Yuksel `.hair` | [`crate::hair::format`] | everything |
+//! | TressFX 3 / 4 `.tfx` | `tfx` | guide strand positions |
+//! | USC-HairSalon `.data` | `usc_data` | strand positions; strands of < 2 vertices are skipped |
+//! | USD `.usda` | `usda` | `BasisCurves`: points, widths, displayColor, displayOpacity |
+//!
+//! Every reader is strict in the way [`crate::hair::format`] is: counts are checked against the
+//! bytes that are really there before anything is allocated (no header can make us allocate more
+//! than the file could hold), every float must be finite, arithmetic on file values is checked,
+//! and errors name the file, what is wrong and the strand (or, for `.usda`, the line).
+//!
+//! Attributes a file does not carry get the defaults of the generated groom
+//! ([`DEFAULT_THICKNESS`], [`DEFAULT_COLOR`], opaque). [`ImportOptions`] (scale, up axis) apply
+//! after reading; the default thickness is given in the *output* units, so it is not scaled.
+
+mod curves;
+mod tfx;
+mod usc_data;
+mod usda;
+mod usda_lex;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use glam::Vec3;
+
+use super::format::{HairError, HairFile};
+use super::groom::Groom;
+
+/// Fiber diameter given to points of files without thickness, output (scene) units: the root
+/// thickness of the generated default groom (cm).
+pub const DEFAULT_THICKNESS: f32 = 0.025;
+/// Linear RGB given to points of files without colors: the generated default groom's brown.
+pub const DEFAULT_COLOR: Vec3 = Vec3::new(0.26, 0.14, 0.07);
+
+/// The groom file formats `read_groom` understands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum GroomFormat {
+    /// Cem Yuksel's `.hair`.
+    Hair,
+    /// AMD TressFX 3 `.tfx`: float3 positions at the offset stored at header byte 144.
+    Tfx3,
+    /// AMD TressFX 4 `.tfx`: float4 positions at the offset stored at header byte 12.
+    Tfx4,
+    /// USC-HairSalon / Hair Photobooth `.data`.
+    UscData,
+    /// USD text layer with `BasisCurves` prims.
+    Usda,
+}
+
+impl GroomFormat {
+    pub const ALL: [GroomFormat; 5] = [
+        GroomFormat::Hair,
+        GroomFormat::Tfx3,
+        GroomFormat::Tfx4,
+        GroomFormat::UscData,
+        GroomFormat::Usda,
+    ];
+
+    /// The usual file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            GroomFormat::Hair => "hair",
+            GroomFormat::Tfx3 | GroomFormat::Tfx4 => "tfx",
+            GroomFormat::UscData => "data",
+            GroomFormat::Usda => "usda",
+        }
+    }
+}
+
+impl fmt::Display for GroomFormat {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            GroomFormat::Hair => "Yuksel .hair",
+            GroomFormat::Tfx3 => "TressFX 3 .tfx",
+            GroomFormat::Tfx4 => "TressFX 4 .tfx",
+            GroomFormat::UscData => "USC-HairSalon .data",
+            GroomFormat::Usda => "USD BasisCurves .usda",
+        })
+    }
+}
+
+/// Which axis of the file points up. The renderer is y-up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UpAxis {
+    #[default]
+    Y,
+    /// Converted to y-up by a rotation about x: `(x, y, z) -> (x, z, -y)`.
+    Z,
+}
+
+impl fmt::Display for UpAxis {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(match self {
+            UpAxis::Y => "y",
+            UpAxis::Z => "z",
+        })
+    }
+}
+
+impl FromStr for UpAxis {
+    type Err = String;
+    /// `y` or `z`, case-insensitive.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "y" => Ok(UpAxis::Y),
+            "z" => Ok(UpAxis::Z),
+            _ => Err(format!("unknown up axis `{s}` (expected y or z)")),
+        }
+    }
+}
+
+/// What is applied to a groom after reading it, in this order: the up-axis rotation, then the
+/// scale (points and thickness, both lengths).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImportOptions {
+    /// Multiplies every point and thickness: file units -> scene units (e.g. 100 for metres to
+    /// the default scene's centimetres). Must be finite and > 0.
+    pub scale: f32,
+    pub up: UpAxis,
+}
+
+impl Default for ImportOptions {
+    fn default() -> Self {
+        ImportOptions {
+            scale: 1.0,
+            up: UpAxis::Y,
+        }
+    }
+}
+
+/// Everything that can go wrong importing or exporting a groom. Every message starts with the
+/// file path; `strand` is a 0-based strand index in the file, `line` a 1-based line number.
+#[derive(thiserror::Error, Debug)]
+pub enum ImportError {
+    #[error(transparent)]
+    Hair(#[from] HairError),
+    #[error("{}: cannot {op} file: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        op: &'static str,
+        source: std::io::Error,
+    },
+    #[error("{}: unknown groom format: {reason}", .path.display())]
+    UnknownFormat { path: PathBuf, reason: String },
+    #[error("{}: TressFX .tfx: {}{problem}", .path.display(), at_strand(*.strand))]
+    Tfx {
+        path: PathBuf,
+        strand: Option<u64>,
+        problem: String,
+    },
+    #[error("{}: USC-HairSalon .data: {}{problem}", .path.display(), at_strand(*.strand))]
+    UscData {
+        path: PathBuf,
+        strand: Option<u64>,
+        problem: String,
+    },
+    #[error("{}:{line}: USD .usda: {problem}", .path.display())]
+    Usda {
+        path: PathBuf,
+        line: usize,
+        problem: String,
+    },
+    #[error("{}: bad import option: {problem}", .path.display())]
+    BadOption { path: PathBuf, problem: String },
+    #[error("{}: invalid groom after import: {reason}", .path.display())]
+    InvalidGroom { path: PathBuf, reason: String },
+    #[error("{}: cannot write the groom as {format}: {reason}", .path.display())]
+    Unencodable {
+        path: PathBuf,
+        format: GroomFormat,
+        reason: String,
+    },
+}
+
+fn at_strand(strand: Option<u64>) -> String {
+    strand.map(|s| format!("strand {s}: ")).unwrap_or_default()
+}
+
+/// What a reader hands over, in file units, before [`ImportOptions`] and defaults.
+///
+/// Invariants as [`Groom`], with `thickness[i] == None` meaning "the file has no thickness for
+/// this point" (filled with [`DEFAULT_THICKNESS`] after scaling).
+#[derive(Debug, Default)]
+struct Imported {
+    points: Vec<Vec3>,
+    strand_offsets: Vec<u32>,
+    thickness: Vec<Option<f32>>,
+    transparency: Vec<f32>,
+    colors: Vec<Vec3>,
+}
+
+impl Imported {
+    /// Positions only, the other attributes defaulted; `strand_offsets` as in [`Groom`].
+    fn positions(points: Vec<Vec3>, strand_offsets: Vec<u32>) -> Imported {
+        let n = points.len();
+        Imported {
+            points,
+            strand_offsets,
+            thickness: vec![None; n],
+            transparency: vec![0.0; n],
+            colors: vec![DEFAULT_COLOR; n],
+        }
+    }
+
+    fn from_groom(g: Groom) -> Imported {
+        Imported {
+            points: g.points,
+            strand_offsets: g.strand_offsets,
+            thickness: g.thickness.into_iter().map(Some).collect(),
+            transparency: g.transparency,
+            colors: g.colors,
+        }
+    }
+
+    /// Applies `options`, fills defaults and checks the result.
+    fn finish(self, path: &Path, options: &ImportOptions) -> Result<Groom, ImportError> {
+        let s = options.scale;
+        if !(s.is_finite() && s > 0.0) {
+            let problem = format!("scale {s} must be finite and > 0");
+            return Err(ImportError::BadOption {
+                path: path.into(),
+                problem,
+            });
+        }
+        let up = |p: Vec3| match options.up {
+            UpAxis::Y => p,
+            UpAxis::Z => Vec3::new(p.x, p.z, -p.y),
+        };
+        // Multiplying by 1.0 is exact, so an import without options is bit-exact.
+        let points = self.points.into_iter().map(|p| up(p) * s).collect();
+        let thickness = self.thickness.into_iter();
+        let thickness = thickness
+            .map(|t| t.map_or(DEFAULT_THICKNESS, |t| t * s))
+            .collect();
+        let groom = Groom {
+            points,
+            strand_offsets: self.strand_offsets,
+            thickness,
+            transparency: self.transparency,
+            colors: self.colors,
+        };
+        // Readers uphold the invariants; what can still break them is a scale that overflows.
+        groom
+            .validate()
+            .map_err(|reason| ImportError::InvalidGroom {
+                path: path.into(),
+                reason: format!("{reason} (scale {s})"),
+            })?;
+        if let Some(i) = groom.thickness.iter().position(|t| !t.is_finite()) {
+            let reason = format!("thickness of point {i} is not finite (scale {s})");
+            return Err(ImportError::InvalidGroom {
+                path: path.into(),
+                reason,
+            });
+        }
+        Ok(groom)
+    }
+}
+
+/// Strand offsets of `strands` strands of `per_strand` points each, if the total fits a u32.
+fn uniform_offsets(strands: u64, per_strand: u64) -> Option<Vec<u32>> {
+    let total = strands.checked_mul(per_strand)?;
+    u32::try_from(total).ok()?;
+    // Every entry is <= total, which fits.
+    Some((0..=strands).map(|i| (i * per_strand) as u32).collect())
+}
+
+/// Lowercase extension of `path`, or "".
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// The format of `bytes` (the content of `path`): by content first (the `HAIR` signature, a
+/// `#usda` header, a plausible TressFX header, a USC `.data` strand walk that ends exactly at the
+/// end of the file), then by extension. Binary USD (`.usdc`, `.usdz`) is recognised only to say
+/// that it is not supported.
+pub fn detect_format(path: &Path, bytes: &[u8]) -> Result<GroomFormat, ImportError> {
+    if bytes.starts_with(&crate::hair::format::SIGNATURE) {
+        return Ok(GroomFormat::Hair);
+    }
+    if usda::has_header(bytes) {
+        return Ok(GroomFormat::Usda);
+    }
+    if let Some(format) = tfx::sniff(bytes) {
+        return Ok(format);
+    }
+    if usc_data::sniff(bytes) {
+        return Ok(GroomFormat::UscData);
+    }
+    let unknown = |reason: String| ImportError::UnknownFormat {
+        path: path.into(),
+        reason,
+    };
+    let ext = extension(path);
+    if bytes.starts_with(b"PXR-USDC") || ext == "usdc" || ext == "usdz" {
+        let reason =
+            "binary USD is not supported; save it as text, e.g. `usdcat in.usd -o out.usda`";
+        return Err(unknown(reason.into()));
+    }
+    match ext.as_str() {
+        "hair" => Ok(GroomFormat::Hair),
+        "tfx" => tfx::layout_of(path, bytes),
+        "data" => Ok(GroomFormat::UscData),
+        "usda" | "usd" => Ok(GroomFormat::Usda),
+        _ => Err(unknown(format!(
+            "no known signature and extension `{ext}` is not one of hair, tfx, data, usda"
+        ))),
+    }
+}
+
+/// Decodes `bytes` as `format`; `path` only labels errors.
+pub fn decode(
+    bytes: &[u8],
+    path: &Path,
+    format: GroomFormat,
+    options: &ImportOptions,
+) -> Result<Groom, ImportError> {
+    let imported = match format {
+        GroomFormat::Hair => Imported::from_groom(HairFile::parse(bytes, path)?.to_groom()),
+        GroomFormat::Tfx3 | GroomFormat::Tfx4 => tfx::parse(bytes, path, format)?,
+        GroomFormat::UscData => usc_data::parse(bytes, path)?,
+        GroomFormat::Usda => usda::parse(bytes, path)?,
+    };
+    imported.finish(path, options)
+}
+
+/// Reads a groom in any supported format with the default options.
+pub fn read_groom(path: &Path) -> Result<(Groom, GroomFormat), ImportError> {
+    read_groom_with(path, &ImportOptions::default())
+}
+
+/// Reads a groom in any supported format (see [`detect_format`]) and applies `options`.
+pub fn read_groom_with(
+    path: &Path,
+    options: &ImportOptions,
+) -> Result<(Groom, GroomFormat), ImportError> {
+    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
+        path: path.into(),
+        op: "read",
+        source,
+    })?;
+    let format = detect_format(path, &bytes)?;
+    Ok((decode(&bytes, path, format, options)?, format))
+}
+
+/// Serializes `groom` as `format`. `.tfx` needs every strand to have the same point count;
+/// `.hair` stores `info` in its header, the others ignore it. `path` only labels errors.
+pub fn encode(
+    groom: &Groom,
+    format: GroomFormat,
+    info: &str,
+    path: &Path,
+) -> Result<Vec<u8>, ImportError> {
+    let invalid = groom.validate().err();
+    let invalid = invalid.or_else(|| (groom.strand_count() == 0).then(|| "no strands".into()));
+    if let Some(reason) = invalid {
+        return Err(ImportError::Unencodable {
+            path: path.into(),
+            format,
+            reason,
+        });
+    }
+    match format {
+        GroomFormat::Hair => Ok(HairFile::from_groom(groom, info)?.to_bytes()),
+        GroomFormat::Tfx3 | GroomFormat::Tfx4 => tfx::encode(groom, format, path),
+        GroomFormat::UscData => usc_data::encode(groom, path),
+        GroomFormat::Usda => Ok(usda::encode(groom).into_bytes()),
+    }
+}
+
+/// Writes `groom` to `path` as `format` (see [`encode`]).
+pub fn write_groom(
+    path: &Path,
+    groom: &Groom,
+    format: GroomFormat,
+    info: &str,
+) -> Result<(), ImportError> {
+    let bytes = encode(groom, format, info, path)?;
+    std::fs::write(path, bytes).map_err(|source| ImportError::Io {
+        path: path.into(),
+        op: "write",
+        source,
+    })
+}

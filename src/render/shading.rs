@@ -1,0 +1,279 @@
+//! Hair fiber shading models and their CPU reference.
+//!
+//! [`HairShadingParams`] mirrors the GLSL struct of `glsl/common/hair_shading.glsl`, and
+//! [`kajiya_kay`] and [`marschner`] are the same math as the GLSL functions of those names, in
+//! f64: `tests/shading.rs` runs the GLSL on the GPU and compares. The GLSL header documents the
+//! parameters, the call and the choices (normalizations, absorption); the comments here only say
+//! where the Rust differs (nowhere on purpose).
+//!
+//! References: Kajiya & Kay 1989, "Rendering fur with three dimensional textures"; Marschner et
+//! al. 2003, "Light scattering from human hair fibers"; Scheuermann 2004, "Practical real-time
+//! hair rendering and shading"; Karis 2016, "Physically Based Hair Shading in Unreal".
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec2, DVec3, Vec4};
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+/// Mirrors `HairShadingParams` in `glsl/common/hair_shading.glsl`: five vec4, identical in
+/// std140 and std430 (80 bytes). Angles in radians.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct HairShadingParams {
+    /// rgb: linear fiber color; a: unused.
+    pub base_color: Vec4,
+    /// x: alpha_R (R lobe shift), y: beta_R (R lobe width), z: unused (0), w: eta.
+    pub lobes: Vec4,
+    /// x: R (Kajiya-Kay primary), y: TT, z: TRT (Kajiya-Kay secondary), w: diffuse.
+    pub weights: Vec4,
+    /// x: primary tangent shift, y: secondary shift, z: primary exponent, w: secondary.
+    pub kajiya: Vec4,
+    /// x: ambient fraction (`hair_ambient`); yzw: unused (0).
+    pub extra: Vec4,
+}
+
+impl Default for HairShadingParams {
+    /// Medium brown hair; Marschner 2003's table 1 lobe shifts and widths (alpha_R = -7 deg,
+    /// beta_R = 7.5 deg), eta = 1.55, a small diffuse weight so that the white-fiber albedo stays
+    /// below 1, and Scheuermann-style highlights (the secondary shifted the other way, wider).
+    fn default() -> Self {
+        HairShadingParams {
+            base_color: Vec4::new(0.42, 0.26, 0.14, 1.0),
+            lobes: Vec4::new(-7f32.to_radians(), 7.5f32.to_radians(), 0.0, 1.55),
+            weights: Vec4::new(1.0, 1.0, 1.0, 0.05),
+            kajiya: Vec4::new(0.1, -0.15, 80.0, 20.0),
+            extra: Vec4::new(0.1, 0.0, 0.0, 0.0),
+        }
+    }
+}
+
+/// How hair fragments are lit; `index()` is the GLSL `HAIR_SHADING_*` value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShadingModel {
+    /// The fiber color, unlit.
+    Flat,
+    #[default]
+    KajiyaKay,
+    Marschner,
+}
+
+impl ShadingModel {
+    pub const ALL: [ShadingModel; 3] = [ShadingModel::Flat, ShadingModel::KajiyaKay, ShadingModel::Marschner];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadingModel::Flat => "flat",
+            ShadingModel::KajiyaKay => "kajiya-kay",
+            ShadingModel::Marschner => "marschner",
+        }
+    }
+
+    /// `HAIR_SHADING_FLAT` (0), `HAIR_SHADING_KAJIYA_KAY` (1), `HAIR_SHADING_MARSCHNER` (2).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+impl fmt::Display for ShadingModel {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ShadingModel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        ShadingModel::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<_> = ShadingModel::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown shading model `{s}` (expected one of: {})", names.join(", "))
+        })
+    }
+}
+
+/// Squared length below which a vector counts as zero (GLSL `HAIR_MIN_LEN2`).
+const MIN_LEN2: f64 = 1e-12;
+/// Floor of cos(theta_d) (GLSL `HAIR_MIN_COS`).
+const MIN_COS: f64 = 1e-2;
+
+/// `v` normalized, or `fallback` (returned as is) when `|v| < 1e-6`.
+pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
+    let len2 = v.dot(v);
+    if len2 > MIN_LEN2 {
+        v / len2.sqrt()
+    } else {
+        fallback
+    }
+}
+
+/// A unit vector perpendicular to unit `n` (Duff et al. 2017).
+fn perpendicular(n: DVec3) -> DVec3 {
+    let s = if n.z >= 0.0 { 1.0 } else { -1.0 };
+    let a = -1.0 / (s + n.z);
+    DVec3::new(1.0 + s * n.x * n.x * a, s * n.x * n.y * a, -s * n.x)
+}
+
+fn frame(t: DVec3, l: DVec3, v: DVec3) -> (DVec3, DVec3, DVec3) {
+    let v = safe_normalize(v, DVec3::Z);
+    let l = safe_normalize(l, v);
+    let t = safe_normalize(t, perpendicular(v));
+    (t, l, v)
+}
+
+/// sin of the angle between unit `w` and `t` (= cos(theta) of `w`), by projection.
+fn sin_to(w: DVec3, t: DVec3) -> f64 {
+    (w - w.dot(t) * t).length()
+}
+
+fn rgb(v: Vec4) -> DVec3 {
+    v.truncate().as_dvec3()
+}
+
+/// The ambient term the caller adds once per fragment (GLSL `hair_ambient`).
+pub fn hair_ambient(p: &HairShadingParams, color: DVec3) -> DVec3 {
+    p.extra.x as f64 * color
+}
+
+/// Kajiya & Kay 1989 diffuse plus Scheuermann 2004's two shifted highlights (GLSL `kajiya_kay`).
+pub fn kajiya_kay(
+    p: &HairShadingParams,
+    t: DVec3,
+    n_or_b: DVec3,
+    l: DVec3,
+    v: DVec3,
+    color: DVec3,
+    strand_shift: f64,
+) -> DVec3 {
+    let (t, l, v) = frame(t, l, v);
+    let k = p.kajiya.as_dvec4();
+    let w = p.weights.as_dvec4();
+    let n = safe_normalize(n_or_b, perpendicular(t));
+    let h = safe_normalize(l + v, t);
+    let t1 = safe_normalize(t + (k.x + strand_shift) * n, t);
+    let t2 = safe_normalize(t + (k.y + strand_shift) * n, t);
+    let spec1 = sin_to(h, t1).max(1e-20).powf(k.z);
+    let spec2 = sin_to(h, t2).max(1e-20).powf(k.w);
+    let diffuse = sin_to(l, t);
+    w.w * diffuse * color + DVec3::splat(w.x * spec1) + w.z * spec2 * color
+}
+
+fn fresnel(f0: f64, cos_theta: f64) -> f64 {
+    let m = (1.0 - cos_theta).clamp(0.0, 1.0);
+    f0 + (1.0 - f0) * m.powi(5)
+}
+
+/// Unit-area-over-theta_o Gaussian in theta_h - alpha; `h` = (cos, sin)(theta_h).
+fn longitudinal(h: DVec2, alpha: f64, beta: f64) -> f64 {
+    let (sa, ca) = alpha.sin_cos();
+    let x = (h.y * ca - h.x * sa).atan2(h.x * ca + h.y * sa);
+    (-0.5 * x * x / (beta * beta)).exp() / (2.0 * (2.0 * PI).sqrt() * beta)
+}
+
+/// Marschner et al. 2003 with Karis 2016's azimuthal terms: the BCSDF times cos(theta_i)
+/// (GLSL `marschner`; see its comment for the exact model).
+pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVec3) -> DVec3 {
+    let (t, l, v) = frame(t, l, v);
+    let lobes = p.lobes.as_dvec4();
+    let w = p.weights.as_dvec4();
+    let sin_i = l.dot(t).clamp(-1.0, 1.0);
+    let sin_o = v.dot(t).clamp(-1.0, 1.0);
+    let lp = l - sin_i * t;
+    let vp = v - sin_o * t;
+    let (cos_i, cos_o) = (lp.length(), vp.length());
+    let hsum = DVec2::new(cos_i + cos_o, sin_i + sin_o);
+    let hlen = hsum.length();
+    let cos_d = (0.5 * hlen).min(1.0);
+    let h = if hlen > 1e-6 { hsum / hlen } else { DVec2::X };
+
+    let perp = perpendicular(t);
+    let lpn = safe_normalize(lp, perp);
+    let vpn = safe_normalize(vp, perp);
+    let cos_phi = lpn.dot(vpn).clamp(-1.0, 1.0);
+    let cos_half_phi = (0.5 * (lpn + vpn).length()).min(1.0);
+    let cos_half_lv = (0.5 * (l + v).length()).min(1.0);
+
+    let eta = lobes.w.max(1.0);
+    let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
+    let (alpha, beta) = (lobes.x, lobes.y.max(1e-3));
+    let ln_color = color.clamp(DVec3::splat(1e-4), DVec3::ONE).map(f64::ln);
+    let inv_cos_d = 1.0 / cos_d.max(MIN_COS);
+
+    let m_r = longitudinal(h, alpha, beta);
+    let s_r = m_r * 0.25 * cos_half_phi * fresnel(f0, cos_half_lv);
+
+    let m_tt = longitudinal(h, -0.5 * alpha, 0.5 * beta);
+    let a = cos_d / (eta * eta - 1.0 + cos_d * cos_d).sqrt();
+    let hh = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
+    let f_tt = fresnel(f0, cos_d * (1.0 - hh * hh).max(0.0).sqrt());
+    let t_tt = (ln_color * (0.5 * (1.0 - hh * hh * a * a).max(0.0).sqrt() * inv_cos_d)).exp();
+    let s_tt = m_tt * (-3.65 * cos_phi - 3.98).exp() * (1.0 - f_tt).powi(2) * t_tt;
+
+    let m_trt = longitudinal(h, -1.5 * alpha, 2.0 * beta);
+    let f_trt = fresnel(f0, 0.5 * cos_d);
+    let t_trt = (ln_color * (0.8 * inv_cos_d)).exp();
+    let s_trt = m_trt * (17.0 * cos_phi - 16.78).exp() * (1.0 - f_trt).powi(2) * f_trt * t_trt;
+
+    let norm = (cos_d * cos_d).max(MIN_COS * MIN_COS).max(cos_i * cos_i).max(cos_o * cos_o);
+    let f = (DVec3::splat(w.x * s_r) + w.y * s_tt + w.z * s_trt) / norm + w.w * color / (PI * PI);
+    f * cos_i
+}
+
+/// The GLSL `hair_shade` switch: flat returns `color`.
+#[allow(clippy::too_many_arguments)]
+pub fn shade(
+    model: ShadingModel,
+    p: &HairShadingParams,
+    t: DVec3,
+    n_or_b: DVec3,
+    l: DVec3,
+    v: DVec3,
+    color: DVec3,
+    strand_shift: f64,
+) -> DVec3 {
+    match model {
+        ShadingModel::Flat => color,
+        ShadingModel::KajiyaKay => kajiya_kay(p, t, n_or_b, l, v, color, strand_shift),
+        ShadingModel::Marschner => marschner(p, t, l, v, color),
+    }
+}
+
+impl HairShadingParams {
+    /// The default color as f64 rgb (what the test harness and CPU callers pass as `color`).
+    pub fn color(&self) -> DVec3 {
+        rgb(self.base_color)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_are_five_vec4_like_the_glsl_struct() {
+        assert_eq!(std::mem::size_of::<HairShadingParams>(), 80);
+        assert_eq!(bytemuck::bytes_of(&HairShadingParams::default()).len(), 80);
+        assert_eq!(std::mem::offset_of!(HairShadingParams, kajiya), 48);
+    }
+
+    #[test]
+    fn model_names_round_trip() {
+        for m in ShadingModel::ALL {
+            assert_eq!(m.to_string().parse::<ShadingModel>(), Ok(m));
+        }
+        assert_eq!("kajiya-kay".parse(), Ok(ShadingModel::KajiyaKay));
+        assert_eq!(ShadingModel::Marschner.index(), 2);
+        assert!("phong".parse::<ShadingModel>().unwrap_err().contains("flat, kajiya-kay, marschner"));
+    }
+
+    #[test]
+    fn degenerate_inputs_stay_finite() {
+        let p = HairShadingParams::default();
+        let z = DVec3::ZERO;
+        let (x, y) = (DVec3::X, DVec3::Y);
+        for (t, l, v) in [(z, x, y), (x, x, y), (x, y, x), (x, x, -x), (x, y, -y), (z, z, z), (x, x, x)] {
+            let m = marschner(&p, t, l, v, p.color());
+            let k = kajiya_kay(&p, t, z, l, v, p.color(), 0.0);
+            assert!(m.is_finite() && k.is_finite(), "{t} {l} {v}: {m} {k}");
+        }
+    }
+}

@@ -1,0 +1,106 @@
+//! Reads back what the tessellation stages generate, for checking against the CPU reference:
+//! the same vertex, control and evaluation stages as the tess technique, with an evaluation
+//! shader that also stores every vertex in a buffer.
+
+use super::frame::FrameUniforms;
+use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
+use super::tess_pass::{max_tes_vertices, tess_tables};
+use super::{RenderError, Result, TessParams};
+use crate::gpu::{shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage};
+use crate::hair::follow::GuideSet;
+use crate::render::tess_layout::MAX_LINES_PER_PATCH;
+use glam::Vec3;
+
+/// One generated follow-strand vertex.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapturedVertex {
+    /// `true` for multi-strand patches (owner is a triangle), else single-strand (a guide).
+    pub multi: bool,
+    pub owner: u32,
+    pub line: u32,
+    /// Vertex index along the patch, 0..=segments per patch.
+    pub segment: u32,
+    pub vertex: u32,
+    pub position: Vec3,
+    pub s: f32,
+    pub keep: f32,
+    pub thickness: f32,
+}
+
+/// Runs the tessellation of `guides` once and returns every evaluated vertex.
+pub fn capture_tess_vertices(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<Vec<CapturedVertex>> {
+    if !ctx.info().vertex_stores {
+        return Err(RenderError::Invalid("capturing needs vertexPipelineStoresAndAtomics".into()));
+    }
+    let buffers = GuideBuffers::new(ctx, guides)?;
+    let spp = params.segments_per_patch(guides.points_per_guide);
+    let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
+    let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
+    let frame_ubo = Buffer::new(ctx, "capture frame", std::mem::size_of::<FrameUniforms>() as u64, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+    frame_ubo.write(0, bytemuck::bytes_of(&FrameUniforms::zeroed_identity()))?;
+    let frame_set = DescriptorSet::new(ctx, &[Binding { binding: 0, stages: vk::ShaderStageFlags::ALL_GRAPHICS, resource: BindingResource::UniformBuffer(&frame_ubo) }])?;
+    let target = Image::new(ctx, "capture target", ImageDesc::new(4, 4, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::COLOR_ATTACHMENT))?;
+    let mut out = Vec::new();
+    for (table, tesc, patch_vertices, multi) in [(single, shaders::HAIR_STRANDS_TESC, 4u32, false), (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12, true)] {
+        if table.patches.is_empty() {
+            continue;
+        }
+        let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
+        let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * (spp as u64 + 1);
+        let capture = Buffer::new(ctx, "tess capture", slots * 32, vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+        let capture_set = DescriptorSet::new(ctx, &[Binding { binding: 0, stages: vk::ShaderStageFlags::TESSELLATION_EVALUATION, resource: BindingResource::StorageBuffer(&capture) }])?;
+        let stages = [
+            (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
+            (ShaderStage::TessControl, tesc),
+            (ShaderStage::TessEvaluation, shaders::TESTS_STRANDS_CAPTURE_TESE),
+            (ShaderStage::Fragment, shaders::TESTS_CAPTURE_FRAG),
+        ];
+        let mut desc = GraphicsPipelineDesc::new("tess capture", &stages);
+        desc.topology = vk::PrimitiveTopology::PATCH_LIST;
+        desc.patch_control_points = patch_vertices;
+        desc.color_formats = &[vk::Format::R8G8B8A8_UNORM];
+        desc.depth_test = false;
+        desc.depth_write = false;
+        desc.push_constant_size = 4;
+        let sets = [&frame_set, &bindings.set, &capture_set];
+        desc.sets = &sets;
+        let pipeline = Pipeline::graphics(ctx, &desc)?;
+        ctx.submit_and_wait(|cmd| {
+            cmd.transition(&target, ImageUse::Undefined, ImageUse::ColorAttachment);
+            cmd.begin_rendering(&[Attachment { image: &target, load: Load::DontCare, store: false, resolve: None }], None);
+            cmd.bind_pipeline(&pipeline);
+            for (i, set) in sets.iter().enumerate() {
+                cmd.bind_descriptor_set(&pipeline, i as u32, set);
+            }
+            cmd.push_constants(&pipeline, bytemuck::bytes_of(&patch_vertices));
+            for &(first, count) in &table.draws {
+                cmd.draw(count * patch_vertices, 1, first * patch_vertices, 0);
+            }
+            cmd.end_rendering();
+            cmd.buffer_writes_barrier();
+            Ok(())
+        })?;
+        let bytes = capture.read()?;
+        let data: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..(slots * 32) as usize]);
+        for (pi, p) in table.patches.iter().enumerate() {
+            for l in 0..p[3] {
+                for k in 0..=spp {
+                    let slot = ((pi as u64 * MAX_LINES_PER_PATCH as u64 + l as u64) * (spp as u64 + 1) + k as u64) as usize;
+                    let (a, b) = (data[2 * slot], data[2 * slot + 1]);
+                    out.push(CapturedVertex {
+                        multi,
+                        owner: p[0],
+                        line: b[0].to_bits(),
+                        segment: p[1],
+                        vertex: k,
+                        position: Vec3::new(a[0], a[1], a[2]),
+                        s: a[3],
+                        keep: b[1],
+                        thickness: b[2],
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}

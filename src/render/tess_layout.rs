@@ -1,0 +1,130 @@
+//! How follow strands are laid out in tessellation patches and split into draws.
+//!
+//! A patch covers one segment of one owner (a guide, or a growth-mesh triangle for multi-strand)
+//! and generates up to 64 isolines (the minimum `maxTessellationGenerationLevel`); owners with
+//! more strands get several *layers* of patches whose line ids continue where the previous layer
+//! stopped. Pure CPU code.
+
+/// Isolines per patch at most (Vulkan's guaranteed tessellation level).
+pub const MAX_LINES_PER_PATCH: u32 = 64;
+
+/// Lavapipe (Mesa 22.3–25) silently corrupts tessellated draws above ~65.5k evaluation vertices
+/// per draw; draws there are split to stay at or below this many.
+pub const LAVAPIPE_MAX_TES_VERTICES: u64 = 65_280;
+
+/// Patch entries (mirrors `Patches` in `glsl/common/hair.glsl`) and the draws that cover them.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct PatchTable {
+    /// `[owner, segment, first line id, line count]` per patch.
+    pub patches: Vec<[u32; 4]>,
+    /// `(first patch, patch count)` per draw.
+    pub draws: Vec<(u32, u32)>,
+    /// Follow strands generated (sum of lines over all layers).
+    pub strands: u64,
+}
+
+impl PatchTable {
+    /// Evaluation-shader invocations of one draw at `segments_per_patch`.
+    pub fn tes_vertices(&self, draw: usize, segments_per_patch: u32) -> u64 {
+        let (first, count) = self.draws[draw];
+        self.patches[first as usize..(first + count) as usize]
+            .iter()
+            .map(|p| p[3] as u64 * (segments_per_patch as u64 + 1))
+            .sum()
+    }
+}
+
+/// Splits `total` into integer shares proportional to `weights` (largest remainder), so the
+/// shares add up to `total` exactly. Non-positive or non-finite weights get nothing.
+pub fn distribute(total: u64, weights: &[f32]) -> Vec<u32> {
+    let clean: Vec<f64> = weights.iter().map(|&w| if w.is_finite() && w > 0.0 { w as f64 } else { 0.0 }).collect();
+    let sum: f64 = clean.iter().sum();
+    if sum <= 0.0 || total == 0 {
+        return vec![0; weights.len()];
+    }
+    let exact: Vec<f64> = clean.iter().map(|w| w / sum * total as f64).collect();
+    let mut shares: Vec<u32> = exact.iter().map(|x| x.floor() as u32).collect();
+    let assigned: u64 = shares.iter().map(|&s| s as u64).sum();
+    let mut order: Vec<usize> = (0..weights.len()).filter(|&i| clean[i] > 0.0).collect();
+    // Largest fractional part first; ties by index for determinism.
+    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())).then(a.cmp(&b)));
+    for &i in order.iter().cycle().take((total - assigned) as usize) {
+        shares[i] += 1;
+    }
+    shares
+}
+
+/// Builds the patch table: `owner_lines[o]` follow strands for owner `o`, each owner's curve
+/// split into `segments_per_owner` patches. Draws hold at most `max_tes_vertices` evaluation
+/// vertices at `segments_per_patch` (a single patch larger than that still gets its own draw).
+pub fn patch_table(owner_lines: &[u32], segments_per_owner: u32, segments_per_patch: u32, max_tes_vertices: u64) -> PatchTable {
+    let mut table = PatchTable::default();
+    for (owner, &lines) in owner_lines.iter().enumerate() {
+        let mut first = 0;
+        while first < lines {
+            let count = (lines - first).min(MAX_LINES_PER_PATCH);
+            for segment in 0..segments_per_owner {
+                table.patches.push([owner as u32, segment, first, count]);
+            }
+            first += count;
+        }
+        table.strands += lines as u64;
+    }
+    let (mut start, mut vertices) = (0u32, 0u64);
+    for (i, p) in table.patches.iter().enumerate() {
+        let v = p[3] as u64 * (segments_per_patch as u64 + 1);
+        if vertices + v > max_tes_vertices && i as u32 > start {
+            table.draws.push((start, i as u32 - start));
+            start = i as u32;
+            vertices = 0;
+        }
+        vertices += v;
+    }
+    if (table.patches.len() as u32) > start {
+        table.draws.push((start, table.patches.len() as u32 - start));
+    }
+    table
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distribute_is_exact_and_proportional() {
+        let s = distribute(100, &[1.0, 2.0, 1.0, 0.0, f32::NAN]);
+        assert_eq!(s.iter().sum::<u32>(), 100);
+        assert_eq!(s, vec![25, 50, 25, 0, 0]);
+        let s = distribute(7, &[1.0; 3]);
+        assert_eq!(s.iter().sum::<u32>(), 7);
+        assert!(s.iter().all(|&x| x == 2 || x == 3));
+        assert_eq!(distribute(5, &[0.0, 0.0]), vec![0, 0]);
+    }
+
+    #[test]
+    fn owners_above_64_lines_get_layers_with_continuing_ids() {
+        let t = patch_table(&[150, 10], 3, 2, u64::MAX);
+        assert_eq!(t.strands, 160);
+        // 150 = 64 + 64 + 22 lines in 3 layers of 3 patches, then 10 lines in one layer.
+        assert_eq!(t.patches.len(), 4 * 3);
+        assert_eq!(t.patches[0], [0, 0, 0, 64]);
+        assert_eq!(t.patches[3], [0, 0, 64, 64]);
+        assert_eq!(t.patches[8], [0, 2, 128, 22]);
+        assert_eq!(t.patches[9], [1, 0, 0, 10]);
+        assert_eq!(t.draws, vec![(0, 12)]);
+    }
+
+    #[test]
+    fn draws_stay_under_the_vertex_limit() {
+        let lines = vec![64u32; 418];
+        let t = patch_table(&lines, 15, 16, LAVAPIPE_MAX_TES_VERTICES);
+        let covered: u32 = t.draws.iter().map(|d| d.1).sum();
+        assert_eq!(covered as usize, t.patches.len());
+        for d in 0..t.draws.len() {
+            assert!(t.tes_vertices(d, 16) <= LAVAPIPE_MAX_TES_VERTICES);
+        }
+        // 64 lines x 17 vertices = 1088 per patch: 60 patches per draw, as the lavapipe note says.
+        assert_eq!(t.draws[0].1, 60);
+        assert_eq!(patch_table(&lines, 15, 16, u64::MAX).draws.len(), 1);
+    }
+}

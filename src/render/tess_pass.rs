@@ -1,0 +1,203 @@
+//! Tessellated hair (thesis chapter 6): guide control points as 4-point (single-strand) or
+//! 12-point (multi-strand) patches, isolines that evaluate a uniform cubic B-spline and generate
+//! follow strands, and camera-facing ribbons from the geometry shader.
+
+use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
+use super::renderer::Frame;
+use super::targets::TargetFormats;
+use super::tess_layout::{distribute, patch_table, PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
+use crate::gpu::{shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result, ShaderStage};
+use crate::hair::follow::{FollowParams, GuideSet};
+use std::fmt;
+use std::str::FromStr;
+
+/// How follow strands are interpolated from guides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Around one guide, offset in a disc at its root.
+    Single,
+    /// Barycentric blend of a growth-mesh triangle's three guides (Tariq & Bavoil 2008).
+    Multi,
+    /// A fraction multi-strand, the rest single-strand (`TessParams::mix_fraction`).
+    Mix,
+}
+
+impl Interpolation {
+    pub const ALL: [Interpolation; 3] = [Interpolation::Single, Interpolation::Multi, Interpolation::Mix];
+    pub fn name(self) -> &'static str {
+        match self {
+            Interpolation::Single => "single",
+            Interpolation::Multi => "multi",
+            Interpolation::Mix => "mix",
+        }
+    }
+}
+
+impl fmt::Display for Interpolation {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Interpolation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Interpolation::ALL.into_iter().find(|i| i.name() == s).ok_or_else(|| format!("unknown interpolation `{s}` (expected single, multi or mix)"))
+    }
+}
+
+/// Everything that shapes the generated hair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TessParams {
+    /// Follow strands in total.
+    pub strands: u32,
+    /// Segments per follow strand (rounded to a whole number per patch).
+    pub segments: u32,
+    pub interpolation: Interpolation,
+    /// Fraction of strands that are multi-strand in `Mix`.
+    pub mix_fraction: f32,
+    pub follow: FollowParams,
+    pub ribbon: RibbonParams,
+}
+
+impl Default for TessParams {
+    fn default() -> Self {
+        // The thesis scene: ~12.5k generated strands of 30 segments.
+        TessParams { strands: 12_500, segments: 30, interpolation: Interpolation::Single, mix_fraction: 0.5, follow: FollowParams::default(), ribbon: RibbonParams::default() }
+    }
+}
+
+impl TessParams {
+    /// Segments each patch is tessellated into, for guides of `points` points.
+    pub fn segments_per_patch(&self, points: usize) -> u32 {
+        let patches = points.saturating_sub(1).max(1) as f32;
+        ((self.segments as f32 / patches).round() as u32).clamp(1, MAX_LINES_PER_PATCH)
+    }
+
+    /// Strands drawn single-strand and multi-strand.
+    pub fn split(&self, has_triangles: bool) -> (u64, u64) {
+        let total = self.strands as u64;
+        let multi = match (self.interpolation, has_triangles) {
+            (_, false) | (Interpolation::Single, _) => 0,
+            (Interpolation::Multi, true) => total,
+            (Interpolation::Mix, true) => (total as f64 * self.mix_fraction.clamp(0.0, 1.0) as f64).round() as u64,
+        };
+        (total - multi, multi)
+    }
+}
+
+/// The patch tables of both interpolation modes (pure CPU; also used by tests and benchmarks).
+pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64) -> (PatchTable, PatchTable) {
+    let (single, multi) = params.split(!guides.triangles.is_empty());
+    let segments_per_owner = guides.points_per_guide.saturating_sub(1) as u32;
+    let spp = params.segments_per_patch(guides.points_per_guide);
+    // Strands per guide in proportion to the scalp area around it (a third of each adjacent
+    // triangle), so density is even. Guides outside every triangle are isolated (their
+    // neighbourhood was cut as bald): they grow no follow strands, unless there is no growth
+    // mesh at all, when every guide gets the same share.
+    let mut weights = vec![0.0f32; guides.guide_count()];
+    for (t, tri) in guides.triangles.iter().enumerate() {
+        let a = guides.triangle_area(t) / 3.0;
+        for &g in tri {
+            weights[g as usize] += a;
+        }
+    }
+    if guides.triangles.is_empty() {
+        weights.iter_mut().for_each(|w| *w = 1.0);
+    }
+    let single_lines = distribute(single, &weights);
+    let areas: Vec<f32> = (0..guides.triangles.len()).map(|t| guides.triangle_area(t)).collect();
+    let multi_lines = distribute(multi, &areas);
+    (
+        patch_table(&single_lines, segments_per_owner, spp, max_tes_vertices),
+        patch_table(&multi_lines, segments_per_owner, spp, max_tes_vertices),
+    )
+}
+
+/// The largest tessellated draw the device renders correctly.
+pub fn max_tes_vertices(ctx: &Context) -> u64 {
+    let info = ctx.info();
+    let lavapipe = [&info.name, &info.driver_name].iter().any(|s| s.to_lowercase().contains("llvmpipe"));
+    if lavapipe {
+        LAVAPIPE_MAX_TES_VERTICES
+    } else {
+        u64::MAX
+    }
+}
+
+struct TessDraws {
+    pipeline: Pipeline,
+    bindings: HairBindings,
+    table: PatchTable,
+    patch_vertices: u32,
+}
+
+pub struct TessPass {
+    draws: Vec<TessDraws>,
+    _guides: GuideBuffers,
+    segments_per_patch: u32,
+}
+
+/// The ribbon pipeline shared by the guide and tessellated techniques.
+pub(super) fn ribbon_pipeline(ctx: &Context, formats: &TargetFormats, name: &str, stages: &[(ShaderStage, &[u32])], sets: &[&DescriptorSet], configure: impl FnOnce(&mut GraphicsPipelineDesc)) -> Result<Pipeline> {
+    let mut desc = GraphicsPipelineDesc::new(name, stages);
+    desc.blend = BlendMode::Alpha;
+    desc.color_formats = std::slice::from_ref(&formats.color);
+    desc.depth_format = Some(formats.depth);
+    desc.samples = formats.samples;
+    desc.sets = sets;
+    configure(&mut desc);
+    Pipeline::graphics(ctx, &desc)
+}
+
+impl TessPass {
+    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, guides: &GuideSet, params: &TessParams) -> Result<TessPass> {
+        let buffers = GuideBuffers::new(ctx, guides)?;
+        let spp = params.segments_per_patch(guides.points_per_guide);
+        let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
+        let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
+        let mut draws = Vec::new();
+        for (table, tesc, patch_vertices) in [(single, shaders::HAIR_STRANDS_TESC, 4u32), (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12)] {
+            if table.patches.is_empty() {
+                continue;
+            }
+            let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
+            let stages = [
+                (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
+                (ShaderStage::TessControl, tesc),
+                (ShaderStage::TessEvaluation, shaders::HAIR_STRANDS_TESE),
+                (ShaderStage::Geometry, shaders::HAIR_STRANDS_GEOM),
+                (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
+            ];
+            let pipeline = ribbon_pipeline(ctx, formats, "tessellated hair", &stages, &[frame_set, &bindings.set], |d| {
+                d.topology = vk::PrimitiveTopology::PATCH_LIST;
+                d.patch_control_points = patch_vertices;
+                d.push_constant_size = 4;
+            })?;
+            draws.push(TessDraws { pipeline, bindings, table, patch_vertices });
+        }
+        Ok(TessPass { draws, _guides: buffers, segments_per_patch: spp })
+    }
+
+    pub fn segments_per_patch(&self) -> u32 {
+        self.segments_per_patch
+    }
+
+    /// Follow strands generated, and draw calls per frame.
+    pub fn counts(&self) -> (u64, usize) {
+        (self.draws.iter().map(|d| d.table.strands).sum(), self.draws.iter().map(|d| d.table.draws.len()).sum())
+    }
+
+    pub fn record(&self, cmd: &Cmd, frame: &Frame) {
+        for d in &self.draws {
+            cmd.bind_pipeline(&d.pipeline);
+            cmd.bind_descriptor_set(&d.pipeline, 0, frame.set);
+            cmd.bind_descriptor_set(&d.pipeline, 1, &d.bindings.set);
+            // Push constants again after every bind (Mesa 25 loses them for tessellation stages).
+            cmd.push_constants(&d.pipeline, bytemuck::bytes_of(&d.patch_vertices));
+            for &(first, count) in &d.table.draws {
+                cmd.draw(count * d.patch_vertices, 1, first * d.patch_vertices, 0);
+            }
+        }
+    }
+}
