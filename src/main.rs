@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::follow::FollowParams;
+use vkhair::hair::import::{GroomFormat, ImportOptions, UpAxis};
 use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique};
 use vkhair::scene;
 
@@ -21,17 +22,25 @@ struct Cli {
 enum Command {
     /// Render one frame offscreen to a PNG.
     Render(RenderArgs),
-    /// Print counts, bounds, arrays and segment statistics of a groom.
+    /// Print the detected format, counts, bounds, arrays and segment statistics of a groom.
     Info { file: PathBuf },
+    /// Convert a groom (.hair, .tfx, .data, .usda) to .hair.
+    Convert(ConvertArgs),
     /// Write the procedural default scene (head mesh + groom).
     Generate(GenerateArgs),
+    /// Measure frame time: per-pass GPU timestamps, pipeline statistics, sweeps, CSV/JSON/SVG.
+    Bench(BenchArgs),
+    /// Open a window: fly camera, every mode live by key (F1 lists the keys).
+    View(vkhair::viewer::ViewArgs),
 }
 
 #[derive(Args)]
 struct SceneArgs {
-    /// Groom file (.hair). Default: the built-in scene.
+    /// Groom file (.hair, .tfx, .data, .usda). Default: the built-in scene.
     #[arg(long)]
     hair: Option<PathBuf>,
+    #[command(flatten)]
+    import: ImportArgs,
     /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
     #[arg(long)]
     head: Option<PathBuf>,
@@ -107,6 +116,34 @@ impl HairArgs {
     }
 }
 
+/// How a groom file's units and axes map to the scene's (applied to --hair / the input only).
+#[derive(Args)]
+struct ImportArgs {
+    /// Multiply the groom's points and thickness by this (file units to scene units, e.g. 100
+    /// for metres to the default scene's centimetres).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+    /// Up axis of the groom file: y, or z (converted to y-up: (x, y, z) -> (x, z, -y)).
+    #[arg(long, default_value_t = UpAxis::Y)]
+    up: UpAxis,
+}
+
+impl ImportArgs {
+    fn options(&self) -> ImportOptions {
+        ImportOptions { scale: self.scale, up: self.up }
+    }
+}
+
+#[derive(Args)]
+struct ConvertArgs {
+    /// Groom to read; the format is detected from the content, then the extension.
+    input: PathBuf,
+    /// .hair file to write.
+    output: PathBuf,
+    #[command(flatten)]
+    import: ImportArgs,
+}
+
 #[derive(Args)]
 struct GenerateArgs {
     /// straight | wavy | curly
@@ -161,13 +198,29 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Render(args)) => render(&args),
         Some(Command::Info { file }) => info(&file),
+        Some(Command::Convert(args)) => convert(&args),
         Some(Command::Generate(args)) => generate(&args),
+        Some(Command::Bench(args)) => bench(&args),
+        Some(Command::View(args)) => view(&args),
         None => {
-            // The README's main command: the default scene, to a PNG.
-            let args = RenderArgs::parse_default();
-            render(&args)
+            // The README's main command: the viewer where a window can open, else the default
+            // scene to a PNG.
+            match vkhair::viewer::run(&vkhair::viewer::ViewArgs::default()) {
+                Ok(summary) => Ok(println!("{summary}")),
+                Err(vkhair::viewer::ViewerError::NoDisplay(why)) => {
+                    log::info!("{why}");
+                    render(&RenderArgs::parse_default())
+                }
+                Err(e) => Err(e.into()),
+            }
         }
     }
+}
+
+fn view(args: &vkhair::viewer::ViewArgs) -> Result<()> {
+    let summary = vkhair::viewer::run(args)?;
+    println!("{summary}");
+    Ok(())
 }
 
 impl RenderArgs {
@@ -201,7 +254,8 @@ fn render(args: &RenderArgs) -> Result<()> {
     };
     args.hair.apply(&mut settings)?;
     settings.validate()?;
-    let scene = scene::load_scene(args.scene.hair.as_deref(), args.scene.head.as_deref())?;
+    let options = args.scene.import.options();
+    let scene = scene::load_scene_with(args.scene.hair.as_deref(), args.scene.head.as_deref(), &options)?;
     let ctx = context(&args.scene)?;
     let frame = render_offscreen(&ctx, &scene, &settings)?;
     frame.image.save(&args.out).with_context(|| format!("{}: writing the PNG failed", args.out.display()))?;
@@ -223,23 +277,48 @@ fn render(args: &RenderArgs) -> Result<()> {
 }
 
 fn info(file: &Path) -> Result<()> {
-    let raw = vkhair::hair::format::read_hair_file_raw(file)?;
-    let groom = raw.to_groom();
+    let (groom, format) = vkhair::hair::import::read_groom(file)?;
+    // The stored arrays and the info text exist only in .hair files.
+    let raw = match format {
+        GroomFormat::Hair => Some(vkhair::hair::format::read_hair_file_raw(file)?),
+        _ => None,
+    };
     let s = groom.stats();
     println!("file:         {}", file.display());
-    println!("format:       Yuksel .hair");
+    println!("format:       {format}");
     println!("strands:      {}", s.strand_count);
     println!("points:       {}", s.point_count);
-    let names = ["segments", "points", "thickness", "transparency", "colors"];
-    let present: Vec<_> = names.iter().enumerate().filter(|(i, _)| raw.arrays() & (1 << i) != 0).map(|(_, n)| *n).collect();
-    println!("arrays:       {}", present.join(", "));
+    if let Some(raw) = &raw {
+        let names = ["segments", "points", "thickness", "transparency", "colors"];
+        let present: Vec<_> = names.iter().enumerate().filter(|(i, _)| raw.arrays() & (1 << i) != 0).map(|(_, n)| *n).collect();
+        println!("arrays:       {}", present.join(", "));
+    }
     println!("segments:     min {} / mean {:.2} / max {}", s.min_segments, s.mean_segments, s.max_segments);
     println!("mean length:  {:.4}", s.mean_length);
     println!("bounds:       {:.4} .. {:.4}", s.bounds_min, s.bounds_max);
     println!("size:         {:.4}", s.bounds_max - s.bounds_min);
-    if !raw.info.is_empty() {
-        println!("info:         {}", raw.info);
+    if let Some(info) = raw.as_ref().map(|r| &r.info).filter(|i| !i.is_empty()) {
+        println!("info:         {info}");
     }
+    Ok(())
+}
+
+fn convert(args: &ConvertArgs) -> Result<()> {
+    let ext = args.output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if ["tfx", "data", "usda", "usd"].contains(&ext.as_str()) {
+        bail!("{}: convert writes .hair only (the output would be a .hair file named .{ext})", args.output.display());
+    }
+    let (groom, format) = vkhair::hair::import::read_groom_with(&args.input, &args.import.options())?;
+    let name = args.input.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+    let info = format!("vkhair convert from {format}: {name}");
+    vkhair::hair::write_hair_file(&args.output, &groom, &info)?;
+    println!(
+        "wrote {} ({} strands, {} points) from {} ({format})",
+        args.output.display(),
+        groom.strand_count(),
+        groom.point_count(),
+        args.input.display()
+    );
     Ok(())
 }
 
@@ -262,5 +341,102 @@ fn generate(args: &GenerateArgs) -> Result<()> {
     let info = format!("vkhair generate --style {} --strands {} --points {} --seed {}", args.style, args.strands, args.points, args.seed);
     vkhair::hair::write_hair_file(&hair_path, &groom, &info)?;
     println!("wrote {} and {} ({} strands x {} points)", head_path.display(), hair_path.display(), groom.strand_count(), args.points);
+    Ok(())
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[command(flatten)]
+    hair: HairArgs,
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Light time of every frame, seconds.
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
+    msaa: u32,
+    /// Techniques to measure, comma separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    techniques: Vec<Technique>,
+    /// Measured frames per configuration.
+    #[arg(long, default_value_t = 30)]
+    frames: usize,
+    /// Unmeasured frames first.
+    #[arg(long, default_value_t = 3)]
+    warmup: usize,
+    /// strands=1000,5000 | segments=8,16,32 | technique=brute,tess | resolution=640x360,1280x720
+    #[arg(long)]
+    sweep: Option<String>,
+    /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments, 1366x768.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Every technique in one run, frames interleaved, with ratios to brute force.
+    #[arg(long)]
+    compare: bool,
+    #[arg(long, default_value = "bench-out")]
+    out: PathBuf,
+}
+
+fn bench(args: &BenchArgs) -> Result<()> {
+    use vkhair::bench::{self, BenchOptions, Sweep};
+    let mut base = RenderSettings { width: args.width, height: args.height, time: args.time, samples: args.msaa, ..RenderSettings::default() };
+    args.hair.apply(&mut base)?;
+    match args.preset.as_deref() {
+        None => {}
+        Some("thesis") => {
+            // Thesis chapter 6-8 setup; shading and shadows are added here as they land.
+            base.width = 1366;
+            base.height = 768;
+            base.guides = 418;
+            base.tess.strands = 12_500;
+            base.tess.segments = 30;
+        }
+        Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),
+    }
+    base.validate()?;
+    let sweep = args.sweep.as_deref().map(Sweep::parse).transpose().map_err(anyhow::Error::msg)?;
+    let techniques = if args.techniques.is_empty() || args.compare { Technique::ALL.to_vec() } else { args.techniques.clone() };
+    let base_scene = scene::load_scene(args.scene.hair.as_deref(), args.scene.head.as_deref())?;
+    let builtin = args.scene.hair.is_none();
+    let mut scenes = vec![base_scene];
+    let configs = bench::plan(&base, &techniques, sweep.as_ref(), &mut |strands| {
+        if !builtin {
+            return 0;
+        }
+        let params = GroomParams { strands: strands as usize, ..GroomParams::default() };
+        let (_, groom) = scene::default_scene_data(&params);
+        scenes.push(scene::Scene { head: scenes[0].head.clone(), groom });
+        scenes.len() - 1
+    });
+    let ctx = context(&args.scene)?;
+    let options = BenchOptions { frames: args.frames.max(1), warmup: args.warmup, interleave: args.compare };
+    let mut last = std::time::Instant::now();
+    let results = bench::run(&ctx, &scenes, &configs, &options, &mut |done, total| {
+        if last.elapsed().as_secs_f32() > 2.0 || done == total {
+            eprint!("\rbench: {done}/{total} frames");
+            last = std::time::Instant::now();
+        }
+    })?;
+    eprintln!();
+    let report = bench::Report {
+        device: ctx.info(),
+        results: &results,
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        frames: options.frames,
+        warmup: options.warmup,
+        interleaved: options.interleave,
+    };
+    print!("{}", report.table());
+    for p in bench::write_reports(&report, &args.out).with_context(|| format!("{}: writing the reports failed", args.out.display()))? {
+        println!("wrote {}", p.display());
+    }
+    let warnings = ctx.validation().count();
+    if warnings > 0 {
+        bail!("{warnings} validation message(s) (see the log above)");
+    }
     Ok(())
 }

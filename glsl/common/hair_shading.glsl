@@ -27,11 +27,12 @@
 //               y: beta_R, longitudinal width of R (5..10 deg; TT beta_R/2, TRT 2 beta_R)
 //               z: unused (Karis's azimuthal fits have a fixed width), keep 0
 //               w: eta, index of refraction of the fiber (1.55)
-//   weights     x: R, y: TT, z: TRT, w: diffuse / multiple-scattering weight. Kajiya-Kay reuses
-//                  x for its primary highlight, z for its (tinted) secondary and w for diffuse.
+//   weights     Marschner only. x: R, y: TT, z: TRT, w: diffuse / multiple-scattering albedo
+//                  (normalized: white fibers scatter at most about 0.95 + w in all)
 //   kajiya      x: primary tangent shift, y: secondary shift (Scheuermann 2004; along N),
 //               z: primary exponent, w: secondary exponent
-//   extra       x: ambient fraction for hair_ambient() (the thesis's 0.1); yzw: unused, keep 0
+//   extra       x: ambient fraction for hair_ambient() (the thesis's 0.1), y: Kajiya-Kay diffuse
+//                  weight, z: Kajiya-Kay primary highlight weight, w: secondary highlight weight
 #ifndef HAIR_SHADING_GLSL
 #define HAIR_SHADING_GLSL
 
@@ -101,7 +102,7 @@ vec3 kajiya_kay(HairShadingParams p, vec3 T, vec3 N_or_B, vec3 L, vec3 V, vec3 c
     float spec1 = pow(max(hair_sin_to(H, t1), 1e-20), p.kajiya.z);
     float spec2 = pow(max(hair_sin_to(H, t2), 1e-20), p.kajiya.w);
     float diffuse = hair_sin_to(L, T);
-    return p.weights.w * diffuse * color + p.weights.x * spec1 + p.weights.z * spec2 * color;
+    return p.extra.y * diffuse * color + p.extra.z * spec1 + p.extra.w * spec2 * color;
 }
 
 // Schlick's Fresnel with F0 from eta.
@@ -148,8 +149,11 @@ vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
     float sin_o = clamp(dot(V, T), -1.0, 1.0);
     vec3 lp = L - sin_i * T;
     vec3 vp = V - sin_o * T;
-    float cos_i = length(lp);
-    float cos_o = length(vp);
+    // Directions within 1e-6 of the fiber axis count as along it (the threshold of
+    // safe_normalize): f32 cannot resolve them, and at L = T, V = -T the result would otherwise
+    // be rounding noise times 1 / HAIR_MIN_COS^2.
+    float cos_i = dot(lp, lp) > HAIR_MIN_LEN2 ? length(lp) : 0.0;
+    float cos_o = dot(vp, vp) > HAIR_MIN_LEN2 ? length(vp) : 0.0;
     // (cos, sin)(theta_i) + (cos, sin)(theta_o) = 2 cos(theta_d) (cos, sin)(theta_h): no inverse
     // trigonometry and no cancellation, even at theta_d = 90 deg.
     vec2 hsum = vec2(cos_i + cos_o, sin_i + sin_o);

@@ -89,7 +89,8 @@ pub fn surface_instance_extensions(display: &impl HasDisplayHandle) -> Result<Ve
 /// A `VkSurfaceKHR` for a window. It keeps the window alive, since the surface must not
 /// outlive the native window and display connection it was made from.
 pub struct Surface {
-    dev: Arc<Device>,
+    /// Keeps the instance alive until the surface is destroyed.
+    _dev: Arc<Device>,
     loader: khr::surface::Instance,
     raw: vk::SurfaceKHR,
     _window: Arc<dyn Any + Send + Sync>,
@@ -108,7 +109,7 @@ impl Surface {
         let raw = unsafe { ash_window::create_surface(ctx.entry(), ctx.instance(), display, handle, None) }
             .vk("vkCreate*SurfaceKHR")?;
         let loader = khr::surface::Instance::new(ctx.entry(), ctx.instance());
-        let surface = Surface { dev: ctx.dev.clone(), loader, raw, _window: window };
+        let surface = Surface { _dev: ctx.dev.clone(), loader, raw, _window: window };
         // SAFETY: the queue family index and the surface belong to this physical device/instance.
         let can_present = unsafe { surface.loader.get_physical_device_surface_support(ctx.physical(), ctx.queue_family, raw) }
             .vk("vkGetPhysicalDeviceSurfaceSupportKHR")?;

@@ -8,13 +8,31 @@ use super::targets::{RenderTargets, TargetFormats};
 use super::tess_pass::TessPass;
 use super::{RenderSettings, Result, Technique};
 use crate::hair::follow::GuideSet;
-use crate::gpu::{vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation};
+use crate::gpu::{vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool};
 use crate::scene::Scene;
 
 /// Per-frame bindings every pass reads.
 pub struct Frame<'a> {
     pub set: &'a DescriptorSet,
     pub state: &'a FrameState,
+}
+
+/// GPU timestamps of one frame, in order; the time between two marks is the pass that ends at
+/// the second (e.g. `Head - Shadow` is the head pass).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    Start,
+    Shadow,
+    Head,
+    Hair,
+    /// After rendering ends, including the MSAA resolve.
+    End,
+}
+
+impl Mark {
+    pub const COUNT: u32 = 5;
+    /// Pass names between consecutive marks.
+    pub const PASSES: [&'static str; 4] = ["shadow", "head", "hair", "resolve"];
 }
 
 /// Background: a dark blue-grey, linear RGB.
@@ -93,13 +111,29 @@ impl Renderer {
 
     /// Records one frame into `targets`, leaving the output image in `ColorAttachment` use.
     pub fn render_frame(&self, cmd: &Cmd, targets: &RenderTargets, state: &FrameState) {
+        self.render_frame_timed(cmd, targets, state, None);
+    }
+
+    /// [`Renderer::render_frame`], writing a GPU timestamp at each [`Mark`] when `timer` is given.
+    pub fn render_frame_timed(&self, cmd: &Cmd, targets: &RenderTargets, state: &FrameState, timer: Option<&QueryPool>) {
+        let mark = |m: Mark| {
+            if let Some(t) = timer {
+                cmd.timestamp(t, m as u32);
+            }
+        };
         let frame = Frame { set: &self.frame_set, state };
+        mark(Mark::Start);
+        // (The shadow passes of the shadow issue go here.)
+        mark(Mark::Shadow);
         self.begin_main_pass(cmd, targets);
         if let Some(head) = &self.head {
             head.record(cmd, &frame);
         }
+        mark(Mark::Head);
         self.hair.record(cmd, &frame);
-        cmd.end_rendering();
+        mark(Mark::Hair);
+        cmd.end_rendering(); // the MSAA resolve happens here
+        mark(Mark::End);
     }
 
     fn begin_main_pass(&self, cmd: &Cmd, targets: &RenderTargets) {

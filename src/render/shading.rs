@@ -25,11 +25,12 @@ pub struct HairShadingParams {
     pub base_color: Vec4,
     /// x: alpha_R (R lobe shift), y: beta_R (R lobe width), z: unused (0), w: eta.
     pub lobes: Vec4,
-    /// x: R (Kajiya-Kay primary), y: TT, z: TRT (Kajiya-Kay secondary), w: diffuse.
+    /// Marschner only. x: R, y: TT, z: TRT, w: diffuse / multiple scattering (albedo).
     pub weights: Vec4,
     /// x: primary tangent shift, y: secondary shift, z: primary exponent, w: secondary.
     pub kajiya: Vec4,
-    /// x: ambient fraction (`hair_ambient`); yzw: unused (0).
+    /// x: ambient fraction (`hair_ambient`), y: Kajiya-Kay diffuse weight, z: Kajiya-Kay
+    /// primary highlight weight, w: Kajiya-Kay secondary (tinted) highlight weight.
     pub extra: Vec4,
 }
 
@@ -43,7 +44,7 @@ impl Default for HairShadingParams {
             lobes: Vec4::new(-7f32.to_radians(), 7.5f32.to_radians(), 0.0, 1.55),
             weights: Vec4::new(1.0, 1.0, 1.0, 0.05),
             kajiya: Vec4::new(0.1, -0.15, 80.0, 20.0),
-            extra: Vec4::new(0.1, 0.0, 0.0, 0.0),
+            extra: Vec4::new(0.1, 1.0, 0.4, 0.4),
         }
     }
 }
@@ -59,7 +60,11 @@ pub enum ShadingModel {
 }
 
 impl ShadingModel {
-    pub const ALL: [ShadingModel; 3] = [ShadingModel::Flat, ShadingModel::KajiyaKay, ShadingModel::Marschner];
+    pub const ALL: [ShadingModel; 3] = [
+        ShadingModel::Flat,
+        ShadingModel::KajiyaKay,
+        ShadingModel::Marschner,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -84,10 +89,16 @@ impl fmt::Display for ShadingModel {
 impl FromStr for ShadingModel {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        ShadingModel::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
-            let names: Vec<_> = ShadingModel::ALL.iter().map(|m| m.name()).collect();
-            format!("unknown shading model `{s}` (expected one of: {})", names.join(", "))
-        })
+        ShadingModel::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = ShadingModel::ALL.iter().map(|m| m.name()).collect();
+                format!(
+                    "unknown shading model `{s}` (expected one of: {})",
+                    names.join(", ")
+                )
+            })
     }
 }
 
@@ -146,7 +157,7 @@ pub fn kajiya_kay(
 ) -> DVec3 {
     let (t, l, v) = frame(t, l, v);
     let k = p.kajiya.as_dvec4();
-    let w = p.weights.as_dvec4();
+    let w = p.extra.as_dvec4();
     let n = safe_normalize(n_or_b, perpendicular(t));
     let h = safe_normalize(l + v, t);
     let t1 = safe_normalize(t + (k.x + strand_shift) * n, t);
@@ -154,7 +165,7 @@ pub fn kajiya_kay(
     let spec1 = sin_to(h, t1).max(1e-20).powf(k.z);
     let spec2 = sin_to(h, t2).max(1e-20).powf(k.w);
     let diffuse = sin_to(l, t);
-    w.w * diffuse * color + DVec3::splat(w.x * spec1) + w.z * spec2 * color
+    w.y * diffuse * color + DVec3::splat(w.z * spec1) + w.w * spec2 * color
 }
 
 fn fresnel(f0: f64, cos_theta: f64) -> f64 {
@@ -179,7 +190,8 @@ pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVe
     let sin_o = v.dot(t).clamp(-1.0, 1.0);
     let lp = l - sin_i * t;
     let vp = v - sin_o * t;
-    let (cos_i, cos_o) = (lp.length(), vp.length());
+    let axis_snap = |w: DVec3| if w.dot(w) > MIN_LEN2 { w.length() } else { 0.0 };
+    let (cos_i, cos_o) = (axis_snap(lp), axis_snap(vp));
     let hsum = DVec2::new(cos_i + cos_o, sin_i + sin_o);
     let hlen = hsum.length();
     let cos_d = (0.5 * hlen).min(1.0);
@@ -213,7 +225,10 @@ pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVe
     let t_trt = (ln_color * (0.8 * inv_cos_d)).exp();
     let s_trt = m_trt * (17.0 * cos_phi - 16.78).exp() * (1.0 - f_trt).powi(2) * f_trt * t_trt;
 
-    let norm = (cos_d * cos_d).max(MIN_COS * MIN_COS).max(cos_i * cos_i).max(cos_o * cos_o);
+    let norm = (cos_d * cos_d)
+        .max(MIN_COS * MIN_COS)
+        .max(cos_i * cos_i)
+        .max(cos_o * cos_o);
     let f = (DVec3::splat(w.x * s_r) + w.y * s_tt + w.z * s_trt) / norm + w.w * color / (PI * PI);
     f * cos_i
 }
@@ -262,7 +277,10 @@ mod tests {
         }
         assert_eq!("kajiya-kay".parse(), Ok(ShadingModel::KajiyaKay));
         assert_eq!(ShadingModel::Marschner.index(), 2);
-        assert!("phong".parse::<ShadingModel>().unwrap_err().contains("flat, kajiya-kay, marschner"));
+        assert!("phong"
+            .parse::<ShadingModel>()
+            .unwrap_err()
+            .contains("flat, kajiya-kay, marschner"));
     }
 
     #[test]
@@ -270,7 +288,15 @@ mod tests {
         let p = HairShadingParams::default();
         let z = DVec3::ZERO;
         let (x, y) = (DVec3::X, DVec3::Y);
-        for (t, l, v) in [(z, x, y), (x, x, y), (x, y, x), (x, x, -x), (x, y, -y), (z, z, z), (x, x, x)] {
+        for (t, l, v) in [
+            (z, x, y),
+            (x, x, y),
+            (x, y, x),
+            (x, x, -x),
+            (x, y, -y),
+            (z, z, z),
+            (x, x, x),
+        ] {
             let m = marschner(&p, t, l, v, p.color());
             let k = kajiya_kay(&p, t, z, l, v, p.color(), 0.0);
             assert!(m.is_finite() && k.is_finite(), "{t} {l} {v}: {m} {k}");

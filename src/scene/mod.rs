@@ -50,15 +50,27 @@ pub enum SceneError {
     #[error(transparent)]
     Hair(#[from] crate::hair::HairError),
     #[error(transparent)]
+    Import(#[from] crate::hair::import::ImportError),
+    #[error(transparent)]
     Mesh(#[from] mesh::MeshError),
 }
 
 /// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or
 /// generates it in memory when the assets are not there (an installed binary).
 pub fn load_scene(hair: Option<&std::path::Path>, head: Option<&std::path::Path>) -> Result<Scene, SceneError> {
+    load_scene_with(hair, head, &crate::hair::import::ImportOptions::default())
+}
+
+/// [`load_scene`], reading `hair` in any format `hair::import::read_groom` knows, with `options`
+/// (scale, up axis) applied to it; the default scene ignores `options`.
+pub fn load_scene_with(
+    hair: Option<&std::path::Path>,
+    head: Option<&std::path::Path>,
+    options: &crate::hair::import::ImportOptions,
+) -> Result<Scene, SceneError> {
     let head = head.map(mesh::Mesh::load_obj).transpose()?;
     if let Some(hair) = hair {
-        return Ok(Scene { head, groom: crate::hair::read_hair_file(hair)? });
+        return Ok(Scene { head, groom: crate::hair::import::read_groom_with(hair, options)?.0 });
     }
     let dir = default_asset_dir();
     let (hair_path, head_path) = (dir.join(DEFAULT_HAIR), dir.join(DEFAULT_HEAD));
@@ -68,7 +80,7 @@ pub fn load_scene(hair: Option<&std::path::Path>, head: Option<&std::path::Path>
             None if head_path.exists() => Some(mesh::Mesh::load_obj(&head_path)?),
             None => None,
         };
-        return Ok(Scene { head, groom: crate::hair::read_hair_file(&hair_path)? });
+        return Ok(Scene { head, groom: crate::hair::import::read_groom(&hair_path)?.0 });
     }
     log::warn!("{} not found: generating the default scene in memory", hair_path.display());
     let (shape, groom) = default_scene_data(&crate::hair::generate::GroomParams::default());

@@ -21,14 +21,27 @@ pub fn context() -> Context {
 /// Panics with every message if the validation layer reported anything.
 pub fn assert_validation_clean(ctx: &Context) {
     let messages = ctx.validation().messages();
-    assert!(messages.is_empty(), "{} validation message(s):\n{}", messages.len(), messages.join("\n"));
+    assert!(
+        messages.is_empty(),
+        "{} validation message(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
 }
 
 /// The default head with a small generated groom (fast on lavapipe).
 pub fn small_scene(style: HairStyle, strands: usize, points: usize) -> Scene {
-    let params = GroomParams { style, strands, points_per_strand: points, ..GroomParams::default() };
+    let params = GroomParams {
+        style,
+        strands,
+        points_per_strand: points,
+        ..GroomParams::default()
+    };
     let (shape, groom) = scene::default_scene_data(&params);
-    Scene { head: Some(shape.mesh(scene::HEAD_RESOLUTION)), groom }
+    Scene {
+        head: Some(shape.mesh(scene::HEAD_RESOLUTION)),
+        groom,
+    }
 }
 
 pub fn manifest_dir() -> PathBuf {
@@ -88,7 +101,9 @@ pub const GOLDEN_TOLERANCE: Tolerance = Tolerance { mean: 1.0, p99: 24 };
 /// `VKHAIR_UPDATE_GOLDEN=1`, which (re)writes it. Actual and diff images go to
 /// `target/golden/`.
 pub fn check_golden(name: &str, actual: &image::RgbaImage, tol: &Tolerance) {
-    let golden_path = manifest_dir().join("tests/golden").join(format!("{name}.png"));
+    let golden_path = manifest_dir()
+        .join("tests/golden")
+        .join(format!("{name}.png"));
     let out_dir = manifest_dir().join("target/golden");
     std::fs::create_dir_all(&out_dir).unwrap();
     let actual_path = out_dir.join(format!("{name}.actual.png"));

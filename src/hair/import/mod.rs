@@ -16,11 +16,9 @@
 //! ([`DEFAULT_THICKNESS`], [`DEFAULT_COLOR`], opaque). [`ImportOptions`] (scale, up axis) apply
 //! after reading; the default thickness is given in the *output* units, so it is not scaled.
 
-mod curves;
 mod tfx;
 mod usc_data;
 mod usda;
-mod usda_lex;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -251,8 +249,20 @@ impl Imported {
                 path: path.into(),
                 reason: format!("{reason} (scale {s})"),
             })?;
-        if let Some(i) = groom.thickness.iter().position(|t| !t.is_finite()) {
-            let reason = format!("thickness of point {i} is not finite (scale {s})");
+        // Cubic evaluation of values near f32::MAX can overflow too.
+        let attributes = [
+            (
+                "thickness",
+                groom.thickness.iter().position(|t| !t.is_finite()),
+            ),
+            (
+                "transparency",
+                groom.transparency.iter().position(|t| !t.is_finite()),
+            ),
+            ("color", groom.colors.iter().position(|c| !c.is_finite())),
+        ];
+        if let Some((name, Some(i))) = attributes.into_iter().find(|(_, i)| i.is_some()) {
+            let reason = format!("{name} of point {i} is not finite (scale {s})");
             return Err(ImportError::InvalidGroom {
                 path: path.into(),
                 reason,

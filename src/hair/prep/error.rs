@@ -23,7 +23,7 @@ pub enum PrepError {
     CollinearRoots { spread: f32 },
 
     /// Triangulation ran but every candidate triangle was rejected.
-    #[error("no growth-mesh triangle survived ({candidates} candidate(s) rejected as too long, folded or over bald regions)")]
+    #[error("no growth-mesh triangle survived ({candidates} candidate(s) rejected as too long, folded or over bald skin)")]
     NoTriangles { candidates: usize },
 
     /// `PrepParams::guides` is 0 (or below 3 for automatic growth meshes).
@@ -32,7 +32,9 @@ pub enum PrepError {
 
     /// A user-made growth mesh has more (distinct) vertices than the groom has strands, so some
     /// vertex would not get a strand of its own.
-    #[error("the growth mesh has {vertices} distinct vertices but the groom has only {strands} strands")]
+    #[error(
+        "the growth mesh has {vertices} distinct vertices but the groom has only {strands} strands"
+    )]
     MoreVerticesThanStrands { vertices: usize, strands: usize },
 
     /// A user-made growth mesh has no vertices, or a triangle index is out of range.

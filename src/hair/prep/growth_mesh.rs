@@ -7,22 +7,26 @@
 //!    (the direction of least spread). No global 2D parameterisation is used: a sphere or
 //!    centroid projection folds on anything that is not a scalp cap (the TressFX bear is fur
 //!    over a whole body, the Ratboy mohawk a curved strip) and wraps around at its seam.
-//! 2. **Outward orientation.** Hair grows out of the skin, so where a guide clearly leaves the
-//!    surface (`|n · growth| ≥ 0.25`, growth = mean strand point − root) its own strand decides
-//!    the sign. The other normals are oriented by propagation over the k-nearest graph, most
-//!    parallel neighbour first (multi-source Prim, as in Hoppe et al. 1992). Components without
-//!    a confident guide fall back to "away from the roots' centroid".
+//! 2. **Outward orientation.** Normals are made consistent by propagation over the k-nearest
+//!    graph, most parallel neighbour first (Hoppe et al. 1992), but only between neighbours
+//!    within 60° of each other: each connected "sheet" (the two sides of an ear, a leg) is
+//!    oriented on its own. Hair grows out of the skin, so each sheet then takes the sign that
+//!    most of its guides' first segments agree with; a sheet whose strands all lie tangent
+//!    falls back to "away from the roots' centroid". (The first segment, not the mean strand
+//!    point: hair combed along a convex scalp lies *below* the tangent plane at its root.)
 //! 3. **Umbrellas.** Each root's neighbours on the same sheet (normals within 60°) are projected
 //!    onto its tangent plane and triangulated (2D Delaunay, `delaunator`); the triangles around
 //!    the root are votes for 3D triangles. A triangle voted by 2 or 3 of its corners is locally
 //!    Delaunay for them.
-//! 4. **Filtering.** Candidates are rejected when an edge is longer than `max_edge_factor` × the
-//!    local guide spacing (spans a bald region or the hull of the neighbourhood), when the face
-//!    normal is more than `max_fold_deg` from a corner's normal (folds, crossings between close
-//!    sheets), or — when the groom is dense enough to tell — when no input root lies near the
-//!    centroid (bald forehead inside the triangle). The survivors are added best first (most
-//!    votes, shortest edges) while every edge stays manifold and consistently oriented; a
-//!    triangle voted once is added only when it closes a hole (two of its edges already on the
+//! 4. **Filtering.** Candidates are rejected when the face normal is more than `max_fold_deg`
+//!    from a corner's normal (folds, crossings between close sheets), when an edge is longer
+//!    than `max_edge_factor` × the local covering radius of the guide sampling (it spans a bald
+//!    region, a concavity or the hull of the neighbourhood: inside a sampled region Delaunay
+//!    edges are at most twice that radius), and, when the groom has at least 16 roots per
+//!    guide, when no input root lies within 0.6 × the covering radius of the centroid (bald
+//!    skin inside the triangle). The survivors are added best first (most votes, shortest
+//!    relative edges) while every edge stays manifold and consistently oriented; a triangle
+//!    voted once is added only when it closes a hole (two of its edges already on the
 //!    boundary). The boundary therefore follows the hairline.
 //! 5. **Vertex normals** are area-weighted sums of the (outward) face normals, falling back to
 //!    the oriented PCA normal for roots that ended up in no triangle.
@@ -42,14 +46,16 @@ pub(crate) struct Triangulated {
     pub candidates: usize,
 }
 
-/// Triangulates `roots` (the guide roots). `growth[i]` is guide `i`'s mean point minus its
-/// root (the outward hint); `all_roots` indexes every input root, `roots_per_guide` is
-/// strands / guides (enables the bald-centroid test when large).
+/// Triangulates `roots` (the guide roots). `growth[i]` is guide `i`'s outward hint (its first
+/// segment). `cover[i]`, when known, is the radius within which guide `i` covers every input
+/// root (from the farthest-point sampling); without it (every root is a guide) triangles are
+/// judged by edge length against the nearest-neighbour spacing instead. `all_roots` is the
+/// kd-tree of every input root with the number of roots per guide (for the bald-skin test).
 pub(crate) fn triangulate(
     roots: &[Vec3],
     growth: &[Vec3],
-    all_roots: &KdTree,
-    roots_per_guide: f32,
+    cover: Option<&[f32]>,
+    all_roots: Option<(&KdTree, f32)>,
     params: &PrepParams,
 ) -> Triangulated {
     let n = roots.len();
@@ -90,27 +96,23 @@ pub(crate) fn triangulate(
         .collect();
     orient(&mut normals, &neighbours, growth, roots, centroid);
 
-    let votes = umbrella_votes(roots, &normals, &neighbours, &spacing, params);
+    // Local length scale of each guide: its covering radius when known, else the
+    // nearest-neighbour spacing. Delaunay edges inside a sampled region are at most twice the
+    // covering radius (the circumcircle is empty, so its radius is <= the covering radius
+    // wherever the circumcentre lies among the roots).
+    let scale: Vec<f32> = match cover {
+        Some(c) => c.to_vec(),
+        None => spacing,
+    };
+    let votes = umbrella_votes(roots, &normals, &neighbours, &scale, params);
     let candidates = votes.len();
 
-    // Filter and rank the candidates.
+    // Filter and rank the candidates; `badness` (≤ 1 passes) also orders the acceptance.
     let cos_fold = params.max_fold_deg.to_radians().cos();
-    let bald_test = roots_per_guide >= 16.0;
     let mut ranked: Vec<([u32; 3], u8, f32)> = Vec::new();
     for (tri, v) in votes {
         let [a, b, c] = tri.map(|x| x as usize);
         let (pa, pb, pc) = (roots[a], roots[b], roots[c]);
-        let mut worst = 0.0f32;
-        let mut mean_edge = 0.0;
-        for (x, y) in [(a, b), (b, c), (c, a)] {
-            let len = roots[x].distance(roots[y]);
-            mean_edge += len / 3.0;
-            let local = 0.5 * (spacing[x] + spacing[y]);
-            worst = worst.max(len / local.max(f32::MIN_POSITIVE));
-        }
-        if worst > params.max_edge_factor {
-            continue;
-        }
         let mut face = (pb - pa).cross(pc - pa);
         let mut tri = tri;
         if face.dot(normals[a] + normals[b] + normals[c]) < 0.0 {
@@ -123,18 +125,32 @@ pub(crate) fn triangulate(
         if [a, b, c].iter().any(|&x| unit.dot(normals[x]) < cos_fold) {
             continue;
         }
-        if bald_test {
-            // Expected root spacing inside a haired triangle ≈ mean edge / √(roots per guide);
-            // a root-free disc of twice that radius around the centroid is practically
-            // impossible unless the triangle covers bald skin.
-            let tau = 2.0 * mean_edge / roots_per_guide.sqrt();
-            let centre = (pa + pb + pc) / 3.0;
-            match all_roots.nearest(centre) {
-                Some((_, d2)) if d2 <= tau * tau => {}
-                _ => continue,
+        let lens = [pa.distance(pb), pb.distance(pc), pc.distance(pa)];
+        let badness = [(a, b), (b, c), (c, a)]
+            .iter()
+            .zip(lens)
+            .map(|(&(x, y), len)| {
+                let local = 0.5 * (scale[x] + scale[y]);
+                len / (params.max_edge_factor * local).max(f32::MIN_POSITIVE)
+            })
+            .fold(0.0, f32::max);
+        if let (Some(_), Some((tree, per_guide))) = (cover, all_roots) {
+            // Bald-skin test, only where roots are dense enough to tell (>= 16 per guide):
+            // inside a haired triangle the nearest root to the centroid is ~0.2 × the covering
+            // radius away; a root-free disc of 0.6 × it occurs by chance < 0.1 % of the time
+            // for Poisson-distributed roots.
+            if per_guide >= 16.0 {
+                let tau = 0.6 * (scale[a] + scale[b] + scale[c]) / 3.0;
+                match tree.nearest((pa + pb + pc) / 3.0) {
+                    Some((_, d2)) if d2 <= tau * tau => {}
+                    _ => continue,
+                }
             }
         }
-        ranked.push((tri, v, worst));
+        if badness > 1.0 {
+            continue;
+        }
+        ranked.push((tri, v, badness));
     }
     ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.2.total_cmp(&y.2)).then(x.0.cmp(&y.0)));
 
@@ -180,9 +196,9 @@ pub(crate) fn triangulate(
             deferred.push(t);
         }
     }
-    // Hole filling with singly-voted triangles; repeat while it makes progress (bounded: each
-    // pass either adds a triangle or stops, and each triangle is added at most once).
-    loop {
+    // Hole filling with singly-voted triangles; repeat while it makes progress (a filled
+    // triangle can open the next one), at most 8 passes.
+    for _ in 0..8 {
         let before = triangles.len();
         deferred.retain(|&t| !try_add(t, true, &mut edges, &mut triangles));
         if triangles.len() == before {
@@ -244,6 +260,7 @@ fn pca_normal(roots: &[Vec3], i: usize, nb: &[u32], hint: Vec3, radial: Vec3) ->
 
 /// Eigen-decomposition of a symmetric 3×3 matrix by cyclic Jacobi rotations; eigenvalues
 /// ascending with their unit eigenvectors. Converges in a handful of sweeps; capped at 50.
+#[allow(clippy::needless_range_loop)] // rows p and q are updated together
 pub(crate) fn sym_eigen(m: [[f64; 3]; 3]) -> ([f64; 3], [DVec3; 3]) {
     let mut a = m;
     let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
@@ -262,10 +279,10 @@ pub(crate) fn sym_eigen(m: [[f64; 3]; 3]) -> ([f64; 3], [DVec3; 3]) {
             let t = if theta == 0.0 { 1.0 } else { t };
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for row in a.iter_mut() {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
             for k in 0..3 {
                 let (apk, aqk) = (a[p][k], a[q][k]);
@@ -366,7 +383,7 @@ fn umbrella_votes(
     roots: &[Vec3],
     normals: &[Vec3],
     neighbours: &[Vec<u32>],
-    spacing: &[f32],
+    scale: &[f32],
     params: &PrepParams,
 ) -> HashMap<[u32; 3], u8> {
     let mut votes: HashMap<[u32; 3], u8> = HashMap::new();
@@ -380,7 +397,7 @@ fn umbrella_votes(
         pts2.clear();
         local.push(i as u32);
         pts2.push(delaunator::Point { x: 0.0, y: 0.0 });
-        let reach = params.max_edge_factor * spacing[i] * 1.5;
+        let reach = params.max_edge_factor * scale[i] * 1.5;
         for &j in &neighbours[i] {
             let d = roots[j as usize] - roots[i];
             // Other sheets (normals more than 60° apart) and far roots cannot form a valid

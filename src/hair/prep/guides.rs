@@ -71,63 +71,91 @@ pub(crate) fn variation_weights(
         .collect()
 }
 
+/// Result of [`farthest_point_sample`].
+pub(crate) struct Sampling {
+    /// Picked root indices, in pick order.
+    pub picks: Vec<usize>,
+    /// Final covering score: every root `j` has `distance to the nearest pick × weight_j <=
+    /// radius` (with unit weights, the covering radius). 0 when every distinct root was picked.
+    pub radius: f32,
+}
+
 /// Farthest-point sampling of up to `n` roots: each pick is the root maximising
 /// `distance to the nearest pick × weight`. Starts at the root nearest the centroid.
 ///
 /// With unit weights every root ends up within the final covering radius of a guide and no two
 /// guides are closer than it: guides are spread evenly over the scalp. Stops early when every
 /// remaining root coincides with a pick (duplicate roots), so the result may be shorter than `n`.
-/// Cost: `n × roots` distance updates (418 × 100k ≈ 42M, a few tens of ms).
+///
+/// Each root's distance to its nearest pick lives in a lazy max-heap of scores; a new pick can
+/// only lower the distances of roots closer to it than the current best score / min weight, so
+/// only those (found with the kd-tree) are updated. The first pick touches every root, later
+/// ones shrinking neighbourhoods: about `roots × π ln n` updates in all, so even `n` = every
+/// root stays fast (the naive loop would be `n × roots`).
 pub(crate) fn farthest_point_sample(
     roots: &[Vec3],
+    tree: &KdTree,
     weights: &[f32],
     n: usize,
     progress: &mut dyn FnMut(f32),
-) -> Vec<usize> {
+) -> Sampling {
+    use std::collections::BinaryHeap;
     if roots.is_empty() || n == 0 {
-        return Vec::new();
+        return Sampling {
+            picks: Vec::new(),
+            radius: 0.0,
+        };
     }
     let centroid = roots.iter().copied().sum::<Vec3>() / roots.len() as f32;
-    let first = roots
+    let first = tree.nearest(centroid).map_or(0, |(i, _)| i as usize);
+    let w_min = weights
         .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            a.1.distance_squared(centroid)
-                .total_cmp(&b.1.distance_squared(centroid))
-        })
-        .map(|(i, _)| i)
-        .unwrap_or(0);
+        .copied()
+        .fold(f32::INFINITY, f32::min)
+        .max(1e-6);
+    // Scores are squared distance × squared weight (ranks like distance × weight); non-negative
+    // f32 bit patterns order like the values, so the heap holds (bits, root).
     let mut dist2 = vec![f32::INFINITY; roots.len()];
+    let mut score = vec![f32::INFINITY; roots.len()];
+    let mut heap: BinaryHeap<(u32, u32)> = BinaryHeap::with_capacity(roots.len());
     let mut picks = Vec::with_capacity(n.min(roots.len()));
     let mut next = first;
-    loop {
+    let mut reach2 = f32::INFINITY;
+    let radius = loop {
         picks.push(next);
-        if picks.len() == n {
-            break;
-        }
         let p = roots[next];
-        let (mut best, mut best_score) = (usize::MAX, 0.0f32);
-        for (j, (d, &r)) in dist2.iter_mut().zip(roots).enumerate() {
-            let dj = r.distance_squared(p);
-            if dj < *d {
-                *d = dj;
+        tree.for_each_within(p, reach2, &mut |j, d| {
+            let j = j as usize;
+            if d < dist2[j] {
+                dist2[j] = d;
+                score[j] = d * weights[j] * weights[j];
+                heap.push((score[j].to_bits(), j as u32));
             }
-            // Squared distance × squared weight ranks the same as distance × weight.
-            let score = *d * weights[j] * weights[j];
-            if score > best_score {
-                best_score = score;
-                best = j;
+        });
+        // Drop stale entries (a root's score only ever decreases).
+        let top = loop {
+            match heap.peek() {
+                Some(&(bits, j)) if bits != score[j as usize].to_bits() => {
+                    heap.pop();
+                }
+                other => break other.copied(),
             }
+        };
+        let Some((bits, best)) = top.filter(|&(bits, _)| f32::from_bits(bits) > 0.0) else {
+            break 0.0; // every root coincides with a pick
+        };
+        let best_score = f32::from_bits(bits);
+        if picks.len() == n {
+            break best_score.sqrt();
         }
-        if best == usize::MAX {
-            break; // every root coincides with a pick
-        }
-        next = best;
+        next = best as usize;
+        // Roots whose distance the next pick can lower lie within its score / min weight.
+        reach2 = best_score / (w_min * w_min) * 1.0001;
         if picks.len() % 32 == 0 {
             progress(picks.len() as f32 / n as f32);
         }
-    }
-    picks
+    };
+    Sampling { picks, radius }
 }
 
 /// Builds the guide for `strand`, translated so that its root sits at `root_at`.
@@ -246,10 +274,12 @@ pub(crate) fn weld(
     } else {
         let mut seen: HashMap<[u32; 3], u32> = HashMap::new();
         for &p in positions {
-            let i = *seen.entry(p.to_array().map(f32::to_bits)).or_insert_with(|| {
-                out.push(p);
-                (out.len() - 1) as u32
-            });
+            let i = *seen
+                .entry(p.to_array().map(f32::to_bits))
+                .or_insert_with(|| {
+                    out.push(p);
+                    (out.len() - 1) as u32
+                });
             remap.push(i);
         }
     }
@@ -276,4 +306,61 @@ pub(crate) fn match_unused(tree: &KdTree, vertices: &[Vec3]) -> Vec<(usize, f32)
             (s as usize, d2.sqrt())
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hair::rng::Rng;
+
+    /// The textbook O(n × roots) loop, for comparison.
+    fn naive_fps(roots: &[Vec3], first: usize, n: usize) -> Vec<usize> {
+        let mut d = vec![f32::INFINITY; roots.len()];
+        let mut picks = vec![first];
+        while picks.len() < n {
+            let p = roots[*picks.last().unwrap()];
+            for (dj, r) in d.iter_mut().zip(roots) {
+                *dj = dj.min(r.distance_squared(p));
+            }
+            let best = (0..roots.len())
+                .max_by(|&a, &b| d[a].total_cmp(&d[b]))
+                .unwrap();
+            picks.push(best);
+        }
+        picks
+    }
+
+    #[test]
+    fn heap_fps_matches_naive_fps() {
+        let mut rng = Rng::new(3);
+        let roots: Vec<Vec3> = (0..3000)
+            .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), 0.2 * rng.next_f32()))
+            .collect();
+        let tree = KdTree::new(&roots);
+        let s = farthest_point_sample(&roots, &tree, &vec![1.0; roots.len()], 200, &mut |_| {});
+        assert_eq!(s.picks, naive_fps(&roots, s.picks[0], 200));
+        // Covering radius: every root within it of a pick, no two picks closer than it.
+        for r in &roots {
+            let d = s
+                .picks
+                .iter()
+                .map(|&p| roots[p].distance(*r))
+                .fold(f32::MAX, f32::min);
+            assert!(d <= s.radius * 1.0001);
+        }
+        // Asking for every root picks each once and reports radius 0.
+        let all = farthest_point_sample(&roots, &tree, &vec![1.0; roots.len()], 5000, &mut |_| {});
+        assert_eq!(all.picks.len(), roots.len());
+        assert_eq!(all.radius, 0.0);
+    }
+
+    #[test]
+    fn weld_merges_close_vertices() {
+        let pos = [Vec3::ZERO, Vec3::X, Vec3::new(1e-7, 0.0, 0.0), Vec3::Y];
+        let (p, t) = weld(&pos, &[[0, 1, 3], [2, 1, 3], [0, 2, 1]], 1e-5);
+        assert_eq!(p.len(), 3);
+        assert_eq!(t, vec![[0, 1, 2], [0, 1, 2]]);
+        let (p, _) = weld(&pos, &[], 0.0);
+        assert_eq!(p.len(), 4);
+    }
 }

@@ -97,6 +97,37 @@ impl KdTree {
         }
     }
 
+    /// Calls `f(index, squared distance)` for every point with squared distance `< r2`.
+    pub fn for_each_within(&self, q: Vec3, r2: f32, f: &mut impl FnMut(u32, f32)) {
+        self.within_rec(0, self.pts.len(), q, r2, f);
+    }
+
+    fn within_rec(&self, lo: usize, hi: usize, q: Vec3, r2: f32, f: &mut impl FnMut(u32, f32)) {
+        if hi - lo <= LEAF {
+            for k in lo..hi {
+                let d = self.pts[k].distance_squared(q);
+                if d < r2 {
+                    f(self.idx[k], d);
+                }
+            }
+            return;
+        }
+        let mid = (lo + hi) / 2;
+        let a = self.axis[mid] as usize;
+        let diff = q[a] - self.pts[mid][a];
+        let d = self.pts[mid].distance_squared(q);
+        if d < r2 {
+            f(self.idx[mid], d);
+        }
+        // Left holds coordinates <= the split, right >= it.
+        if diff < 0.0 || diff * diff < r2 {
+            self.within_rec(lo, mid, q, r2, f);
+        }
+        if diff >= 0.0 || diff * diff < r2 {
+            self.within_rec(mid + 1, hi, q, r2, f);
+        }
+    }
+
     /// The `k` nearest points as `(index, squared distance)`, nearest first, written into `out`
     /// (cleared first; fewer than `k` when the tree is smaller).
     pub fn k_nearest(&self, q: Vec3, k: usize, out: &mut Vec<(u32, f32)>) {
@@ -202,6 +233,13 @@ mod tests {
             let d: Vec<f32> = out.iter().map(|e| e.1).collect();
             let bd: Vec<f32> = brute[..7].iter().map(|e| e.1).collect();
             assert_eq!(d, bd);
+            let r2 = brute[20].1;
+            let mut within = Vec::new();
+            tree.for_each_within(q, r2, &mut |i, _| within.push(i));
+            within.sort();
+            let mut bw: Vec<u32> = brute.iter().filter(|e| e.1 < r2).map(|e| e.0).collect();
+            bw.sort();
+            assert_eq!(within, bw);
             // Filtered: only odd indices.
             let odd = tree.nearest_filtered(q, |i| i % 2 == 1).unwrap();
             let bodd = brute.iter().find(|e| e.0 % 2 == 1).unwrap();

@@ -23,6 +23,7 @@ mod growth_mesh;
 mod guides;
 mod kdtree;
 mod quality;
+mod user_mesh;
 
 use std::fmt;
 use std::path::Path;
@@ -31,10 +32,13 @@ use std::time::Instant;
 use glam::Vec3;
 
 pub use error::PrepError;
+pub use quality::PrepSummary;
+pub use user_mesh::{guides_from_growth_mesh, guides_from_mesh};
 
 use crate::hair::Groom;
 use crate::scene::mesh::Mesh;
 use kdtree::KdTree;
+use quality::summarize;
 
 /// Tuning of the preprocessing. `Default` gives the thesis' 418 guides.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,8 +51,10 @@ pub struct PrepParams {
     /// A root's sampling priority is `distance × (1 + variation_weight × min(g / median g, 3))`,
     /// `g` being the local strand-shape gradient.
     pub variation_weight: f32,
-    /// A growth-mesh edge longer than this × the local guide spacing (nearest-guide distance
-    /// averaged over the 6 nearest guides) spans a bald region or a concavity and is rejected.
+    /// A growth-mesh edge longer than this × the local length scale spans a bald region or a
+    /// concavity and is rejected. The scale is the covering radius of the guide sampling
+    /// (inside a sampled region Delaunay edges are at most 2 ×); when every root is a guide it
+    /// is the nearest-guide distance averaged over the 6 nearest guides.
     pub max_edge_factor: f32,
     /// Guide roots used for each tangent plane and local triangulation (clamped to 4..=64).
     pub neighbours: usize,
@@ -78,7 +84,7 @@ impl Default for PrepParams {
         PrepParams {
             guides: 418,
             variation_weight: 0.0,
-            max_edge_factor: 2.5,
+            max_edge_factor: 3.0,
             neighbours: 12,
             max_fold_deg: 60.0,
             taper_start: 0.5,
@@ -128,61 +134,6 @@ impl GrowthMesh {
             normals: self.normals.clone(),
             indices: self.triangles.iter().flatten().copied().collect(),
         }
-    }
-}
-
-/// Quality figures of a preprocessing run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PrepSummary {
-    /// Strands in the input groom.
-    pub strands: usize,
-    /// Guides asked for (`PrepParams::guides`, or the user mesh's vertex count).
-    pub requested_guides: usize,
-    /// Guides made (= growth-mesh vertices).
-    pub guides: usize,
-    pub triangles: usize,
-    /// Median distance between neighbouring guide roots, scene units.
-    pub median_spacing: f32,
-    /// Fraction of input roots near a growth-mesh triangle (see `PrepParams::coverage_factor`).
-    pub coverage: f32,
-    /// Mean single-strand reconstruction error / bounding-box diagonal.
-    pub error_single: f32,
-    /// Mean multi-strand reconstruction error / bounding-box diagonal.
-    pub error_multi: f32,
-    /// Fraction of strands whose root lies under no triangle (multi fell back to single).
-    pub multi_fallback: f32,
-    /// Wall-clock time of the whole run, quality evaluation included.
-    pub seconds: f64,
-    /// Fallbacks taken (fewer strands than guides, far user-mesh vertices, ...).
-    pub warnings: Vec<String>,
-}
-
-impl fmt::Display for PrepSummary {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
-            f,
-            "guides: {} (requested {}) of {} strands",
-            self.guides, self.requested_guides, self.strands
-        )?;
-        writeln!(
-            f,
-            "growth mesh: {} triangles, median guide spacing {:.4}",
-            self.triangles, self.median_spacing
-        )?;
-        writeln!(f, "coverage: {:.1} % of roots", 100.0 * self.coverage)?;
-        writeln!(
-            f,
-            "reconstruction error (of the bounding-box diagonal): single {:.3} %, multi {:.3} % \
-             ({:.1} % of strands under no triangle)",
-            100.0 * self.error_single,
-            100.0 * self.error_multi,
-            100.0 * self.multi_fallback
-        )?;
-        writeln!(f, "time: {:.3} s", self.seconds)?;
-        for w in &self.warnings {
-            writeln!(f, "warning: {w}")?;
-        }
-        Ok(())
     }
 }
 
@@ -249,7 +200,9 @@ pub fn prep(
     };
     report(0.15);
     let mut fps_progress = |x: f32| report(0.15 + 0.4 * x);
-    let picks = guides::farthest_point_sample(&roots, &weights, params.guides, &mut fps_progress);
+    let sampling =
+        guides::farthest_point_sample(&roots, &tree, &weights, params.guides, &mut fps_progress);
+    let picks = sampling.picks;
     let mut warnings = Vec::new();
     if picks.len() < 3 {
         return Err(PrepError::TooFewRoots {
@@ -277,12 +230,24 @@ pub fn prep(
         .map(|&s| guides::make_guide(groom, s, roots[s], params))
         .collect();
     report(0.6);
-    let growth: Vec<Vec3> = picks.iter().map(|&s| growth_hint(groom.strand(s))).collect();
+    let growth: Vec<Vec3> = picks
+        .iter()
+        .map(|&s| growth_hint(groom.strand(s)))
+        .collect();
+    // Local covering radius of each guide: every root j satisfies distance × weight_j <=
+    // sampling.radius, so around guide i roots are within radius / weight_i of a guide.
+    let cover: Option<Vec<f32>> = (sampling.radius > 0.0).then(|| {
+        picks
+            .iter()
+            .map(|&s| sampling.radius / weights[s])
+            .collect()
+    });
+    let per_guide = roots.len() as f32 / picks.len() as f32;
     let tri = growth_mesh::triangulate(
         &pick_roots,
         &growth,
-        &tree,
-        roots.len() as f32 / picks.len() as f32,
+        cover.as_deref(),
+        Some((&tree, per_guide)),
         params,
     );
     if tri.triangles.is_empty() {
@@ -315,164 +280,6 @@ pub fn prep(
         growth_mesh,
         summary,
     })
-}
-
-/// The thesis workflow: guides for a user-made growth mesh (e.g. an OBJ edited in Blender).
-///
-/// Vertices closer than `params.weld_epsilon` × the mesh diagonal are merged (OBJ loaders repeat
-/// vertices), triangles are remapped and collapsed ones dropped. Each distinct vertex, in order,
-/// takes its nearest strand not taken by an earlier vertex (kd-tree search that skips taken
-/// strands), translated so its root sits on the vertex. Strands may have any segment count.
-/// Normals are area-weighted from the triangles; if they mostly point against the hair growth
-/// the whole mesh's winding is flipped (it stays consistent). A vertex in no triangle gets its
-/// guide's growth direction.
-pub fn guides_from_growth_mesh(
-    groom: &Groom,
-    mesh_positions: &[Vec3],
-    mesh_triangles: &[[u32; 3]],
-    params: &PrepParams,
-    progress: Option<&dyn Fn(f32)>,
-) -> Result<Prepared, PrepError> {
-    let start = Instant::now();
-    let report = |x: f32| {
-        if let Some(p) = progress {
-            p(x)
-        }
-    };
-    check_groom(groom)?;
-    if mesh_positions.is_empty() {
-        return Err(PrepError::InvalidMesh("no vertices".into()));
-    }
-    if let Some(i) = mesh_positions.iter().position(|p| !p.is_finite()) {
-        return Err(PrepError::InvalidMesh(format!("vertex {i} is not finite")));
-    }
-    if let Some(t) = mesh_triangles
-        .iter()
-        .find(|t| t.iter().any(|&i| i as usize >= mesh_positions.len()))
-    {
-        return Err(PrepError::InvalidMesh(format!(
-            "triangle {t:?} indexes past the {} vertices",
-            mesh_positions.len()
-        )));
-    }
-    let mesh_diag = bounds_diagonal(mesh_positions);
-    let (positions, triangles) =
-        guides::weld(mesh_positions, mesh_triangles, params.weld_epsilon * mesh_diag);
-    let roots = guides::roots(groom);
-    if positions.len() > roots.len() {
-        return Err(PrepError::MoreVerticesThanStrands {
-            vertices: positions.len(),
-            strands: roots.len(),
-        });
-    }
-    let tree = KdTree::new(&roots);
-    report(0.1);
-    let mut near: Vec<f32> = positions
-        .iter()
-        .map(|&v| tree.nearest(v).map_or(f32::INFINITY, |(_, d2)| d2.sqrt()))
-        .collect();
-    let groom_diag = bounds_diagonal(&groom.points);
-    let tolerance = params.max_root_distance * groom_diag;
-    let mid = near.len() / 2;
-    let median = *near.select_nth_unstable_by(mid, f32::total_cmp).1;
-    if median > tolerance {
-        return Err(PrepError::MeshFarFromRoots {
-            median_distance: median,
-            tolerance,
-        });
-    }
-    let matches = guides::match_unused(&tree, &positions);
-    let mut warnings = Vec::new();
-    let far = matches.iter().filter(|m| m.1 > tolerance).count();
-    if far > 0 {
-        let w = format!(
-            "{far} growth-mesh vertices got a strand rooted more than {tolerance:.4} away"
-        );
-        log::warn!("{w}");
-        warnings.push(w);
-    }
-    if triangles.is_empty() {
-        let w = "the growth mesh has no triangles: only single-strand interpolation is possible";
-        log::warn!("{w}");
-        warnings.push(w.to_string());
-    }
-    report(0.4);
-    let mut guide_list: Vec<Guide> = matches
-        .iter()
-        .zip(&positions)
-        .map(|(&(s, _), &v)| guides::make_guide(groom, s, v, params))
-        .collect();
-    let growth: Vec<Vec3> = matches
-        .iter()
-        .map(|&(s, _)| growth_hint(groom.strand(s)))
-        .collect();
-    let mut growth_mesh = GrowthMesh {
-        positions,
-        normals: Vec::new(),
-        triangles,
-    };
-    let mut acc = area_weighted_normals(&growth_mesh);
-    let vote: f32 = acc.iter().zip(&growth).map(|(n, g)| n.dot(*g)).sum();
-    if vote < 0.0 {
-        for t in &mut growth_mesh.triangles {
-            t.swap(1, 2);
-        }
-        acc.iter_mut().for_each(|n| *n = -*n);
-    }
-    let centroid = growth_mesh.positions.iter().copied().sum::<Vec3>()
-        / growth_mesh.positions.len() as f32;
-    growth_mesh.normals = acc
-        .iter()
-        .zip(&growth)
-        .zip(&growth_mesh.positions)
-        .map(|((n, g), p)| {
-            n.try_normalize()
-                .or_else(|| g.try_normalize())
-                .or_else(|| (*p - centroid).try_normalize())
-                .unwrap_or(Vec3::Y)
-        })
-        .collect();
-    for (g, &n) in guide_list.iter_mut().zip(&growth_mesh.normals) {
-        g.normal = n;
-    }
-    report(0.6);
-    let summary = summarize(
-        groom,
-        &roots,
-        &guide_list,
-        &growth_mesh,
-        params,
-        mesh_positions.len(),
-        warnings,
-        start,
-    );
-    report(1.0);
-    Ok(Prepared {
-        guides: guide_list,
-        growth_mesh,
-        summary,
-    })
-}
-
-/// [`guides_from_growth_mesh`] for a loaded [`Mesh`] (e.g. from [`Mesh::load_obj`]).
-pub fn guides_from_mesh(
-    groom: &Groom,
-    mesh: &Mesh,
-    params: &PrepParams,
-    progress: Option<&dyn Fn(f32)>,
-) -> Result<Prepared, PrepError> {
-    if mesh.indices.len() % 3 != 0 {
-        return Err(PrepError::InvalidMesh(format!(
-            "{} indices is not a triangle list",
-            mesh.indices.len()
-        )));
-    }
-    let tris: Vec<[u32; 3]> = mesh
-        .indices
-        .chunks_exact(3)
-        .map(|t| [t[0], t[1], t[2]])
-        .collect();
-    guides_from_growth_mesh(groom, &mesh.positions, &tris, params, progress)
 }
 
 /// Mean single-strand reconstruction error of `prepared` for `groom`, relative to the groom's
@@ -522,7 +329,7 @@ pub fn write_outputs(prepared: &Prepared, dir: &Path) -> Result<(), PrepError> {
     Ok(())
 }
 
-fn check_groom(groom: &Groom) -> Result<(), PrepError> {
+pub(super) fn check_groom(groom: &Groom) -> Result<(), PrepError> {
     if groom.strand_offsets.len() <= 1 && groom.points.is_empty() {
         return Err(PrepError::NoStrands);
     }
@@ -535,11 +342,11 @@ fn check_groom(groom: &Groom) -> Result<(), PrepError> {
 
 /// Outward hint of a strand: its first segment (hair leaves the skin). Not the mean point: a
 /// strand combed along a convex scalp lies *below* the tangent plane at its root.
-fn growth_hint(strand: &[Vec3]) -> Vec3 {
+pub(super) fn growth_hint(strand: &[Vec3]) -> Vec3 {
     strand[1] - strand[0]
 }
 
-fn bounds_diagonal(points: &[Vec3]) -> f32 {
+pub(super) fn bounds_diagonal(points: &[Vec3]) -> f32 {
     let Some(&first) = points.first() else {
         return 0.0;
     };
@@ -567,45 +374,4 @@ fn line_spread(points: &[Vec3]) -> f32 {
         return 0.0;
     }
     (vals[1].max(0.0) / vals[2]).sqrt() as f32
-}
-
-fn area_weighted_normals(mesh: &GrowthMesh) -> Vec<Vec3> {
-    let mut acc = vec![Vec3::ZERO; mesh.positions.len()];
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-        let f = (b - a).cross(c - a);
-        for &i in t {
-            acc[i as usize] += f;
-        }
-    }
-    acc
-}
-
-#[allow(clippy::too_many_arguments)]
-fn summarize(
-    groom: &Groom,
-    roots: &[Vec3],
-    guides: &[Guide],
-    mesh: &GrowthMesh,
-    params: &PrepParams,
-    requested: usize,
-    warnings: Vec<String>,
-    start: Instant,
-) -> PrepSummary {
-    let spacing = quality::median_spacing(&mesh.positions);
-    let radius = params.coverage_factor * spacing;
-    let errors = quality::reconstruction_errors(groom, guides, mesh, radius);
-    PrepSummary {
-        strands: groom.strand_count(),
-        requested_guides: requested,
-        guides: guides.len(),
-        triangles: mesh.triangles.len(),
-        median_spacing: spacing,
-        coverage: quality::coverage(roots, mesh, radius),
-        error_single: errors.single,
-        error_multi: errors.multi,
-        multi_fallback: errors.multi_fallback,
-        seconds: start.elapsed().as_secs_f64(),
-        warnings,
-    }
 }

@@ -15,11 +15,14 @@
 //! strand's normalised arc-length parameters. All lookups go through kd-trees (guide roots,
 //! triangle centroids), so 100k strands × 32 points take a few tens of milliseconds.
 
+use std::fmt;
+use std::time::Instant;
+
 use glam::Vec3;
 
 use super::guides::{arc_length_params, arc_length_params_into};
 use super::kdtree::KdTree;
-use super::{Guide, GrowthMesh};
+use super::{GrowthMesh, Guide, PrepParams};
 use crate::hair::Groom;
 
 /// Triangle candidates examined per root (nearest centroids).
@@ -38,7 +41,10 @@ impl Shapes {
                 .iter()
                 .map(|g| g.points.iter().map(|&p| p - g.points[0]).collect())
                 .collect(),
-            params: guides.iter().map(|g| arc_length_params(&g.points)).collect(),
+            params: guides
+                .iter()
+                .map(|g| arc_length_params(&g.points))
+                .collect(),
         }
     }
 
@@ -262,6 +268,90 @@ pub(crate) fn coverage(roots: &[Vec3], mesh: &GrowthMesh, radius: f32) -> f32 {
     covered as f32 / roots.len() as f32
 }
 
+/// Quality figures of a preprocessing run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrepSummary {
+    /// Strands in the input groom.
+    pub strands: usize,
+    /// Guides asked for (`PrepParams::guides`, or the user mesh's vertex count).
+    pub requested_guides: usize,
+    /// Guides made (= growth-mesh vertices).
+    pub guides: usize,
+    pub triangles: usize,
+    /// Median distance between neighbouring guide roots, scene units.
+    pub median_spacing: f32,
+    /// Fraction of input roots near a growth-mesh triangle (see `PrepParams::coverage_factor`).
+    pub coverage: f32,
+    /// Mean single-strand reconstruction error / bounding-box diagonal.
+    pub error_single: f32,
+    /// Mean multi-strand reconstruction error / bounding-box diagonal.
+    pub error_multi: f32,
+    /// Fraction of strands whose root lies under no triangle (multi fell back to single).
+    pub multi_fallback: f32,
+    /// Wall-clock time of the whole run, quality evaluation included.
+    pub seconds: f64,
+    /// Fallbacks taken (fewer strands than guides, far user-mesh vertices, ...).
+    pub warnings: Vec<String>,
+}
+
+impl fmt::Display for PrepSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "guides: {} (requested {}) of {} strands",
+            self.guides, self.requested_guides, self.strands
+        )?;
+        writeln!(
+            f,
+            "growth mesh: {} triangles, median guide spacing {:.4}",
+            self.triangles, self.median_spacing
+        )?;
+        writeln!(f, "coverage: {:.1} % of roots", 100.0 * self.coverage)?;
+        writeln!(
+            f,
+            "reconstruction error (of the bounding-box diagonal): single {:.3} %, multi {:.3} % \
+             ({:.1} % of strands under no triangle)",
+            100.0 * self.error_single,
+            100.0 * self.error_multi,
+            100.0 * self.multi_fallback
+        )?;
+        writeln!(f, "time: {:.3} s", self.seconds)?;
+        for w in &self.warnings {
+            writeln!(f, "warning: {w}")?;
+        }
+        Ok(())
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn summarize(
+    groom: &Groom,
+    roots: &[Vec3],
+    guides: &[Guide],
+    mesh: &GrowthMesh,
+    params: &PrepParams,
+    requested: usize,
+    warnings: Vec<String>,
+    start: Instant,
+) -> PrepSummary {
+    let spacing = median_spacing(&mesh.positions);
+    let radius = params.coverage_factor * spacing;
+    let errors = reconstruction_errors(groom, guides, mesh, radius);
+    PrepSummary {
+        strands: groom.strand_count(),
+        requested_guides: requested,
+        guides: guides.len(),
+        triangles: mesh.triangles.len(),
+        median_spacing: spacing,
+        coverage: coverage(roots, mesh, radius),
+        error_single: errors.single,
+        error_multi: errors.multi,
+        multi_fallback: errors.multi_fallback,
+        seconds: start.elapsed().as_secs_f64(),
+        warnings,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,9 +360,15 @@ mod tests {
     fn point_triangle_distance_regions() {
         let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
         assert!((point_triangle_distance(Vec3::new(0.2, 0.2, 1.0), a, b, c) - 1.0).abs() < 1e-6);
-        assert!((point_triangle_distance(Vec3::new(-1.0, -1.0, 0.0), a, b, c) - 2f32.sqrt()).abs() < 1e-6);
+        assert!(
+            (point_triangle_distance(Vec3::new(-1.0, -1.0, 0.0), a, b, c) - 2f32.sqrt()).abs()
+                < 1e-6
+        );
         assert!((point_triangle_distance(Vec3::new(0.5, -2.0, 0.0), a, b, c) - 2.0).abs() < 1e-6);
-        assert!((point_triangle_distance(Vec3::new(1.0, 1.0, 0.0), a, b, c) - 0.5f32.sqrt()).abs() < 1e-6);
+        assert!(
+            (point_triangle_distance(Vec3::new(1.0, 1.0, 0.0), a, b, c) - 0.5f32.sqrt()).abs()
+                < 1e-6
+        );
     }
 
     #[test]

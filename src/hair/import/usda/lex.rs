@@ -5,7 +5,8 @@
 //! multi-line forms, backslash escapes), asset paths (`@…@`, `@@@…@@@`), prim/property paths
 //! (`<…>`), numbers (`-1`, `2.5e-3`, also `inf`, `-inf`, `nan` as numbers), identifiers
 //! (namespaced and dotted: `primvars:displayColor`, `points.timeSamples`) and `#` comments to the
-//! end of the line (the `#usda 1.0` header line is one). Anything else is an error with its line.
+//! end of the line (the `#usda 1.0` header line is one; `//` and `/* */` comments too). Anything
+//! else is an error with its line.
 
 use std::borrow::Cow;
 
@@ -121,6 +122,16 @@ impl<'a> Lexer<'a> {
                 None => return Ok(None),
                 Some(b'#') => {
                     self.take_while(|b| b != b'\n');
+                }
+                Some(b'/') if self.bytes()[self.pos..].starts_with(b"//") => {
+                    self.take_while(|b| b != b'\n');
+                }
+                Some(b'/') if self.bytes()[self.pos..].starts_with(b"/*") => {
+                    let line = self.line;
+                    let Some(len) = self.text[self.pos + 2..].find("*/") else {
+                        return Err((line, "unterminated /* comment starting here".into()));
+                    };
+                    self.bump(len + 4);
                 }
                 Some(_) => break,
             }
@@ -268,14 +279,14 @@ mod tests {
 
     #[test]
     fn tokens_and_lines() {
-        let text = "#usda 1.0\n( doc = \"\"\"a\nb\"\"\" )\ndef X \"n\" { # c\n float[] w = [-1, 2.5e-3, -inf] }\n";
+        let text = "#usda 1.0\n/* a\n */ // b\n( doc = \"\"\"a\nb\"\"\" )\ndef X \"n\" { # c\n float[] w = [-1, 2.5e-3, -inf] }\n";
         let toks = all(text).unwrap();
         let words: Vec<_> = toks.iter().map(|(t, l)| (t.describe(), *l)).collect();
-        assert_eq!(words[0], ("`(`".into(), 2));
-        assert_eq!(words[3], ("string \"a\\nb\"".into(), 2));
-        assert_eq!(words[5], ("`def`".into(), 4));
-        assert!(words.contains(&("number `2.5e-3`".into(), 5)));
-        assert!(words.contains(&("number `-inf`".into(), 5)));
+        assert_eq!(words[0], ("`(`".into(), 3));
+        assert_eq!(words[3], ("string \"a\\nb\"".into(), 3));
+        assert_eq!(words[5], ("`def`".into(), 5));
+        assert!(words.contains(&("number `2.5e-3`".into(), 6)));
+        assert!(words.contains(&("number `-inf`".into(), 6)));
         assert_eq!(
             all("rel r = </a/b> @x.usd@ 'q\\'s'").unwrap()[3].0,
             Tok::Path("/a/b")
@@ -292,5 +303,6 @@ mod tests {
         assert_eq!(all("x\n\"open").unwrap_err().0, 2);
         assert_eq!(all("@unterminated").unwrap_err().0, 1);
         assert!(all("\"a\\").is_err());
+        assert_eq!(all("a\n/* never closed").unwrap_err().0, 2);
     }
 }

@@ -1,0 +1,31 @@
+#version 450
+// Test probe for hair_shading.glsl (tests/shading.rs): evaluates one shading model per case and
+// writes the rgb result, so the GPU's f32 math can be compared with the f64 CPU reference.
+#include "hair_shading.glsl"
+
+layout(local_size_x = 64) in;
+
+struct ProbeCase {
+    vec4 t;      // xyz: tangent, w: strand shift
+    vec4 n;      // xyz: Kajiya-Kay shift direction
+    vec4 l;      // xyz: to the light
+    vec4 v;      // xyz: to the eye
+    vec4 color;  // rgb: fiber color
+    uvec4 info;  // x: HAIR_SHADING_* model, y: index into params
+};
+
+layout(set = 0, binding = 0, std430) readonly buffer Cases { ProbeCase cases[]; };
+layout(set = 0, binding = 1, std430) readonly buffer Params { HairShadingParams params[]; };
+layout(set = 0, binding = 2, std430) writeonly buffer Results { vec4 results[]; };
+layout(push_constant) uniform Push { uint count; } push;
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= push.count) {
+        return;
+    }
+    ProbeCase c = cases[i];
+    vec3 r = hair_shade(int(c.info.x), params[c.info.y], c.t.xyz, c.n.xyz, c.l.xyz, c.v.xyz,
+                        c.color.rgb, c.t.w);
+    results[i] = vec4(r, 0.0);
+}

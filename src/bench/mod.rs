@@ -1,0 +1,230 @@
+//! The frame-time benchmark: per-pass GPU timestamps, CPU frame time and pipeline statistics
+//! over a fixed camera path, for one or many configurations (sweeps, technique comparisons).
+//!
+//! Runs are reproducible: frame `i` of a configuration always has the same camera and light.
+//! Speed is only ever measured here, never asserted by tests.
+
+mod plan;
+mod report;
+
+pub use plan::{plan, Sweep};
+pub use report::{write_reports, Report};
+
+use crate::gpu::{Context, PipelineStatistics, QueryPool};
+use crate::hair::follow::GuideSet;
+use crate::render::{default_frame_state, Mark, RenderError, RenderSettings, RenderTargets, Renderer, TargetFormats};
+use crate::scene::Scene;
+use glam::{Quat, Vec3};
+use std::time::Instant;
+
+/// One configuration to measure.
+#[derive(Debug, Clone)]
+pub struct BenchConfig {
+    /// e.g. `tess strands=5000`.
+    pub label: String,
+    /// The swept variable and its value (`("technique", "tess")` for a comparison).
+    pub variable: String,
+    pub value: String,
+    pub settings: RenderSettings,
+    /// Index into the scene list passed to [`run`].
+    pub scene: usize,
+}
+
+/// One measured frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FrameSample {
+    /// Wall time of record + submit + wait, milliseconds.
+    pub cpu_ms: f64,
+    /// GPU time from the first to the last timestamp, milliseconds.
+    pub gpu_ms: f64,
+    /// GPU time per pass (`Mark::PASSES`), milliseconds.
+    pub passes_ms: [f64; 4],
+    pub statistics: Option<PipelineStatistics>,
+}
+
+/// Everything measured for one configuration.
+#[derive(Debug, Clone)]
+pub struct ConfigResult {
+    pub config: BenchConfig,
+    pub frames: Vec<FrameSample>,
+    /// GPU memory the configuration's renderer and targets allocated: buffers, images (bytes).
+    pub buffer_bytes: u64,
+    pub image_bytes: u64,
+    /// Host-to-GPU bytes written per measured frame (uniforms; geometry is uploaded once).
+    pub uploaded_per_frame: f64,
+    /// Bytes uploaded when the renderer was created (geometry, guides, tables).
+    pub uploaded_at_setup: u64,
+    /// Follow strands and draw calls (tess only), strands and points of the groom.
+    pub strands_drawn: u64,
+    pub groom_strands: usize,
+}
+
+/// Order statistics of a sample set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    pub median: f64,
+    pub p95: f64,
+    pub p99: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Summary {
+    /// Nearest-rank percentiles; `None` for an empty set.
+    pub fn of(values: &[f64]) -> Option<Summary> {
+        if values.is_empty() {
+            return None;
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let rank = |p: f64| v[(((p / 100.0) * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+        Some(Summary { median: rank(50.0), p95: rank(95.0), p99: rank(99.0), min: v[0], max: v[v.len() - 1] })
+    }
+}
+
+/// Frames per configuration and how they are scheduled.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchOptions {
+    pub frames: usize,
+    pub warmup: usize,
+    /// Round-robin over configurations frame by frame (so drift and heat affect all alike)
+    /// instead of one configuration after another.
+    pub interleave: bool,
+}
+
+/// The camera of frame `i` of `n`: the framed camera orbited a quarter turn around the head
+/// over the run.
+fn frame_state(scene: &Scene, settings: &RenderSettings, i: usize, n: usize) -> crate::render::FrameState {
+    let mut state = default_frame_state(scene, settings);
+    let angle = std::f32::consts::FRAC_PI_2 * i as f32 / n.max(1) as f32;
+    let c = &mut state.camera;
+    c.eye = c.target + Quat::from_axis_angle(Vec3::Y, angle) * (c.eye - c.target);
+    state
+}
+
+struct Live {
+    renderer: Renderer,
+    targets: RenderTargets,
+    timer: QueryPool,
+    statistics: Option<QueryPool>,
+    result: ConfigResult,
+}
+
+fn setup(ctx: &Context, scenes: &[Scene], guides: &mut [Option<GuideSet>], config: &BenchConfig) -> Result<Live, RenderError> {
+    let s = &config.settings;
+    let scene = &scenes[config.scene];
+    if s.technique.uses_guides() && guides[config.scene].as_ref().is_none_or(|g| g.guide_count() != s.guides.min(scene.groom.strand_count())) {
+        guides[config.scene] = Some(scene.guides(s.guides)?);
+    }
+    let (b0, i0, u0) = ctx.memory_stats();
+    let formats = TargetFormats::new(if ctx.info().msaa4 { s.samples } else { 1 });
+    let renderer = Renderer::new(ctx, formats, scene, guides[config.scene].as_ref(), s)?;
+    let targets = RenderTargets::new(ctx, s.width, s.height, formats)?;
+    let (b1, i1, u1) = ctx.memory_stats();
+    let strands_drawn = match renderer.hair_pass() {
+        crate::render::HairPass::Tess(t) => t.counts().0,
+        crate::render::HairPass::Guides(_) => guides[config.scene].as_ref().map_or(0, |g| g.guide_count() as u64),
+        crate::render::HairPass::Brute(_) => scene.groom.strand_count() as u64,
+    };
+    Ok(Live {
+        renderer,
+        targets,
+        timer: QueryPool::timestamps(ctx, Mark::COUNT)?,
+        statistics: QueryPool::statistics(ctx, 1)?,
+        result: ConfigResult {
+            config: config.clone(),
+            frames: Vec::new(),
+            buffer_bytes: b1.saturating_sub(b0),
+            image_bytes: i1.saturating_sub(i0),
+            uploaded_per_frame: 0.0,
+            uploaded_at_setup: u1.saturating_sub(u0),
+            strands_drawn,
+            groom_strands: scene.groom.strand_count(),
+        },
+    })
+}
+
+fn measure(ctx: &Context, scene: &Scene, live: &mut Live, i: usize, n: usize, keep: bool) -> Result<(), RenderError> {
+    let state = frame_state(scene, &live.result.config.settings, i, n);
+    let (_, _, up0) = ctx.memory_stats();
+    live.renderer.update(&state)?;
+    let t0 = Instant::now();
+    ctx.submit_and_wait(|cmd| {
+        cmd.reset_queries(&live.timer);
+        if let Some(q) = &live.statistics {
+            cmd.reset_queries(q);
+            cmd.begin_query(q, 0);
+        }
+        live.renderer.render_frame_timed(cmd, &live.targets, &state, Some(&live.timer));
+        if let Some(q) = &live.statistics {
+            cmd.end_query(q, 0);
+        }
+        Ok(())
+    })?;
+    let cpu_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let (_, _, up1) = ctx.memory_stats();
+    if !keep {
+        return Ok(());
+    }
+    let ticks = live.timer.timestamp_ticks()?;
+    let ns = ctx.info().timestamp_period_ns as f64;
+    let ms = |a: usize, b: usize| ticks[b].wrapping_sub(ticks[a]) as f64 * ns * 1e-6;
+    let statistics = match &live.statistics {
+        Some(q) => q.statistics_results()?.first().copied(),
+        None => None,
+    };
+    let frames = live.result.frames.len() as f64;
+    live.result.uploaded_per_frame = (live.result.uploaded_per_frame * frames + (up1 - up0) as f64) / (frames + 1.0);
+    live.result.frames.push(FrameSample {
+        cpu_ms,
+        gpu_ms: ms(0, Mark::COUNT as usize - 1),
+        passes_ms: [ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4)],
+        statistics,
+    });
+    Ok(())
+}
+
+/// Measures every configuration. `progress` is told `(done, total)` frames.
+pub fn run(ctx: &Context, scenes: &[Scene], configs: &[BenchConfig], options: &BenchOptions, progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<ConfigResult>, RenderError> {
+    let mut guides: Vec<Option<GuideSet>> = vec![None; scenes.len()];
+    let total = configs.len() * (options.frames + options.warmup);
+    let mut done = 0;
+    let n = options.frames + options.warmup;
+    if options.interleave {
+        let mut live: Vec<Live> = configs.iter().map(|c| setup(ctx, scenes, &mut guides, c)).collect::<Result<_, _>>()?;
+        for i in 0..n {
+            for l in live.iter_mut() {
+                measure(ctx, &scenes[l.result.config.scene], l, i, n, i >= options.warmup)?;
+                done += 1;
+                progress(done, total);
+            }
+        }
+        Ok(live.into_iter().map(|l| l.result).collect())
+    } else {
+        let mut out = Vec::new();
+        for c in configs {
+            let mut l = setup(ctx, scenes, &mut guides, c)?;
+            for i in 0..n {
+                measure(ctx, &scenes[c.scene], &mut l, i, n, i >= options.warmup)?;
+                done += 1;
+                progress(done, total);
+            }
+            out.push(l.result);
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_use_nearest_rank() {
+        let v: Vec<f64> = (1..=100).map(|x| x as f64).collect();
+        let s = Summary::of(&v).unwrap();
+        assert_eq!((s.median, s.p95, s.p99, s.min, s.max), (50.0, 95.0, 99.0, 1.0, 100.0));
+        assert_eq!(Summary::of(&[3.0]).unwrap().p99, 3.0);
+        assert!(Summary::of(&[]).is_none());
+    }
+}

@@ -1,0 +1,224 @@
+//! Benchmark output: a table on stdout, CSV and JSON files, and an SVG plot of median GPU frame
+//! time against the swept variable, one line per technique.
+
+use super::{ConfigResult, Summary};
+use crate::gpu::DeviceInfo;
+use crate::render::Mark;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A finished run, ready to print and write.
+pub struct Report<'a> {
+    pub device: &'a DeviceInfo,
+    pub results: &'a [ConfigResult],
+    /// The command line, recorded in the JSON.
+    pub command: String,
+    pub frames: usize,
+    pub warmup: usize,
+    pub interleaved: bool,
+}
+
+fn gpu(r: &ConfigResult) -> Summary {
+    Summary::of(&r.frames.iter().map(|f| f.gpu_ms).collect::<Vec<_>>()).unwrap_or(Summary { median: 0.0, p95: 0.0, p99: 0.0, min: 0.0, max: 0.0 })
+}
+
+fn cpu(r: &ConfigResult) -> Summary {
+    Summary::of(&r.frames.iter().map(|f| f.cpu_ms).collect::<Vec<_>>()).unwrap_or(Summary { median: 0.0, p95: 0.0, p99: 0.0, min: 0.0, max: 0.0 })
+}
+
+fn pass_medians(r: &ConfigResult) -> Vec<f64> {
+    (0..Mark::PASSES.len()).map(|p| Summary::of(&r.frames.iter().map(|f| f.passes_ms[p]).collect::<Vec<_>>()).map_or(0.0, |s| s.median)).collect()
+}
+
+impl Report<'_> {
+    /// The stdout table: one row per configuration, with the ratio to the brute-force
+    /// single-draw configuration when there is one.
+    pub fn table(&self) -> String {
+        let brute = self.results.iter().find(|r| r.config.settings.technique == crate::render::Technique::Brute).map(|r| gpu(r).median);
+        let mut out = String::new();
+        writeln!(out, "device: {} ({}), Vulkan {}", self.device.name, self.device.driver_info, self.device.api_version).unwrap();
+        writeln!(out, "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}", "configuration", "gpu med", "p95", "p99", "min", "max", "cpu med", "hair", "MiB", "x brute").unwrap();
+        for r in self.results {
+            let (g, c) = (gpu(r), cpu(r));
+            let ratio = brute.filter(|b| *b > 0.0).map_or("-".to_string(), |b| format!("{:.2}", g.median / b));
+            let mib = (r.buffer_bytes + r.image_bytes) as f64 / (1024.0 * 1024.0);
+            writeln!(
+                out,
+                "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7}",
+                r.config.label, g.median, g.p95, g.p99, g.min, g.max, c.median, pass_medians(r)[2], mib, ratio
+            )
+            .unwrap();
+        }
+        out.push_str("(milliseconds; gpu = timestamps from the first to the last pass; hair = hair pass median)\n");
+        out
+    }
+
+    pub fn csv(&self) -> String {
+        let mut out = String::from("label,technique,variable,value,width,height,groom_strands,strands_drawn,segments,gpu_median_ms,gpu_p95_ms,gpu_p99_ms,gpu_min_ms,gpu_max_ms,cpu_median_ms");
+        for p in Mark::PASSES {
+            write!(out, ",{p}_median_ms").unwrap();
+        }
+        out.push_str(",input_vertices,tess_control_patches,tess_evaluation_invocations,geometry_invocations,geometry_primitives,clipping_invocations,clipping_primitives,fragment_invocations,buffer_bytes,image_bytes,uploaded_bytes_per_frame,uploaded_bytes_at_setup\n");
+        for r in self.results {
+            let s = &r.config.settings;
+            let (g, c) = (gpu(r), cpu(r));
+            write!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
+                csv_field(&r.config.label), s.technique, csv_field(&r.config.variable), csv_field(&r.config.value), s.width, s.height, r.groom_strands, r.strands_drawn, s.tess.segments, g.median, g.p95, g.p99, g.min, g.max, c.median
+            )
+            .unwrap();
+            for m in pass_medians(r) {
+                write!(out, ",{m:.4}").unwrap();
+            }
+            let st = r.frames.last().and_then(|f| f.statistics).unwrap_or_default();
+            writeln!(
+                out,
+                ",{},{},{},{},{},{},{},{},{},{},{:.1},{}",
+                st.input_vertices, st.tess_control_patches, st.tess_evaluation_invocations, st.geometry_invocations, st.geometry_primitives, st.clipping_invocations, st.clipping_primitives, st.fragment_invocations, r.buffer_bytes, r.image_bytes, r.uploaded_per_frame, r.uploaded_at_setup
+            )
+            .unwrap();
+        }
+        out
+    }
+
+    pub fn json(&self) -> Value {
+        let results: Vec<Value> = self
+            .results
+            .iter()
+            .map(|r| {
+                let s = &r.config.settings;
+                let summary = |x: Summary| json!({"median": x.median, "p95": x.p95, "p99": x.p99, "min": x.min, "max": x.max});
+                let frames: Vec<Value> = r
+                    .frames
+                    .iter()
+                    .map(|f| {
+                        let st = f.statistics.map(|st| {
+                            json!({
+                                "input_vertices": st.input_vertices, "input_primitives": st.input_primitives,
+                                "vertex_invocations": st.vertex_invocations,
+                                "tess_control_patches": st.tess_control_patches,
+                                "tess_evaluation_invocations": st.tess_evaluation_invocations,
+                                "geometry_invocations": st.geometry_invocations, "geometry_primitives": st.geometry_primitives,
+                                "clipping_invocations": st.clipping_invocations, "clipping_primitives": st.clipping_primitives,
+                                "fragment_invocations": st.fragment_invocations,
+                            })
+                        });
+                        let passes: serde_json::Map<String, Value> = Mark::PASSES.iter().zip(f.passes_ms).map(|(n, v)| (n.to_string(), json!(v))).collect();
+                        json!({"cpu_ms": f.cpu_ms, "gpu_ms": f.gpu_ms, "passes_ms": passes, "statistics": st})
+                    })
+                    .collect();
+                json!({
+                    "label": r.config.label, "variable": r.config.variable, "value": r.config.value,
+                    "settings": {
+                        "technique": s.technique.to_string(), "width": s.width, "height": s.height, "time": s.time,
+                        "samples": s.samples, "guides": s.guides, "strands": s.tess.strands, "segments": s.tess.segments,
+                        "interpolation": s.tess.interpolation.to_string(), "mix_fraction": s.tess.mix_fraction,
+                        "follow_radius": s.tess.follow.radius, "tip_spread": s.tess.follow.tip_spread,
+                        "length_jitter": s.tess.follow.length_jitter,
+                    },
+                    "groom_strands": r.groom_strands, "strands_drawn": r.strands_drawn,
+                    "gpu_ms": summary(gpu(r)), "cpu_ms": summary(cpu(r)),
+                    "memory": {"buffer_bytes": r.buffer_bytes, "image_bytes": r.image_bytes},
+                    "uploaded_bytes_per_frame": r.uploaded_per_frame, "uploaded_bytes_at_setup": r.uploaded_at_setup,
+                    "frames": frames,
+                })
+            })
+            .collect();
+        json!({
+            "vkhair_version": env!("CARGO_PKG_VERSION"),
+            "command": self.command,
+            "device": {
+                "name": self.device.name, "type": self.device.device_type, "vulkan": self.device.api_version,
+                "driver": self.device.driver_name, "driver_info": self.device.driver_info,
+                "timestamp_period_ns": self.device.timestamp_period_ns,
+            },
+            "frames": self.frames, "warmup": self.warmup, "interleaved": self.interleaved,
+            "results": results,
+        })
+    }
+
+    /// An SVG line plot of median GPU time (ms) over the swept values, one line per technique.
+    pub fn svg(&self) -> String {
+        let (w, h, margin) = (720.0, 420.0, 60.0);
+        let values: Vec<String> = self.results.iter().fold(Vec::new(), |mut acc, r| {
+            if !acc.contains(&r.config.value) {
+                acc.push(r.config.value.clone());
+            }
+            acc
+        });
+        let numeric: Option<Vec<f64>> = values.iter().map(|v| v.split('x').next().and_then(|x| x.parse().ok())).collect();
+        let xs: Vec<f64> = numeric.clone().unwrap_or_else(|| (0..values.len()).map(|i| i as f64).collect());
+        let (x0, x1) = xs.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let y1 = self.results.iter().map(|r| gpu(r).median).fold(0.0, f64::max).max(1e-3) * 1.1;
+        let px = |x: f64| margin + if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.5 } * (w - 2.0 * margin);
+        let py = |y: f64| h - margin - y / y1 * (h - 2.0 * margin);
+        let mut svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+        let variable = self.results.first().map_or("", |r| r.config.variable.as_str());
+        writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", w / 2.0, h - 15.0, xml(variable)).unwrap();
+        writeln!(svg, "<text x=\"15\" y=\"{}\" transform=\"rotate(-90 15 {})\" text-anchor=\"middle\">median GPU frame time (ms), {}</text>", h / 2.0, h / 2.0, xml(&self.device.name)).unwrap();
+        writeln!(svg, "<line x1=\"{margin}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{margin}\" y1=\"{margin}\" x2=\"{margin}\" y2=\"{}\" stroke=\"black\"/>", h - margin, w - margin, h - margin, h - margin).unwrap();
+        for k in 0..=4 {
+            let y = y1 * k as f64 / 4.0;
+            writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{y:.1}</text>", margin - 5.0, py(y) + 4.0).unwrap();
+        }
+        for (v, &x) in values.iter().zip(&xs) {
+            writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", px(x), h - margin + 16.0, xml(v)).unwrap();
+        }
+        let colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
+        let techniques: Vec<String> = self.results.iter().fold(Vec::new(), |mut acc, r| {
+            let t = r.config.settings.technique.to_string();
+            if !acc.contains(&t) {
+                acc.push(t);
+            }
+            acc
+        });
+        for (ti, t) in techniques.iter().enumerate() {
+            let color = colors[ti % colors.len()];
+            let points: Vec<String> = self
+                .results
+                .iter()
+                .filter(|r| &r.config.settings.technique.to_string() == t)
+                .filter_map(|r| values.iter().position(|v| v == &r.config.value).map(|i| format!("{:.1},{:.1}", px(xs[i]), py(gpu(r).median))))
+                .collect();
+            writeln!(svg, "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"2\" points=\"{}\"/>", points.join(" ")).unwrap();
+            for p in &points {
+                let (x, y) = p.split_once(',').unwrap();
+                writeln!(svg, "<circle cx=\"{x}\" cy=\"{y}\" r=\"3\" fill=\"{color}\"/>").unwrap();
+            }
+            writeln!(svg, "<text x=\"{}\" y=\"{}\" fill=\"{color}\">{}</text>", w - margin - 110.0, margin + 16.0 * ti as f64, xml(t)).unwrap();
+        }
+        svg.push_str("</svg>\n");
+        svg
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// Writes `bench.csv`, `bench.json` and `bench.svg` into `dir`; returns their paths.
+pub fn write_reports(report: &Report, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let files = [
+        ("bench.csv", report.csv()),
+        ("bench.json", serde_json::to_string_pretty(&report.json()).unwrap_or_default() + "\n"),
+        ("bench.svg", report.svg()),
+    ];
+    let mut out = Vec::new();
+    for (name, content) in files {
+        let p = dir.join(name);
+        std::fs::write(&p, content)?;
+        out.push(p);
+    }
+    Ok(out)
+}

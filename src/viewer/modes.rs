@@ -1,0 +1,151 @@
+//! Live mode switching: each key edits `RenderSettings`, and the viewer rebuilds the renderer.
+//!
+//! Cycling goes through each mode's `ALL` list, so new techniques or interpolations appear
+//! without changes here. Settings that `RenderSettings` does not have yet report "not
+//! available yet" instead of being faked: to hook one up, replace its `Unavailable` arm with
+//! a `cycle` over the new enum's `ALL`.
+
+use super::keys::Action;
+use crate::render::{Interpolation, RenderSettings, Technique};
+
+/// What a mode key did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Change {
+    /// The settings changed (the renderer must be rebuilt); a message for the overlay.
+    Applied(String),
+    /// Nothing to change; the message says why.
+    Unavailable(String),
+}
+
+/// The element after (`step` > 0) or before `current` in `all`, wrapping around. A value not
+/// in the list goes to the first element.
+pub fn cycle<T: Copy + PartialEq>(all: &[T], current: T, step: isize) -> T {
+    let n = all.len() as isize;
+    match all.iter().position(|&x| x == current) {
+        Some(i) => all[(i as isize + step).rem_euclid(n) as usize],
+        None => all[0],
+    }
+}
+
+/// Follow-strand count limits (as `vkhair render --strands` accepts) and the factor per key.
+const STRANDS: (u32, u32) = (1, 64 * 1024 * 1024);
+const SEGMENTS: (u32, u32) = (1, 4096);
+const STEP: f64 = 1.25;
+
+/// `value` scaled by `STEP` up or down, moving by at least 1, within `limits`.
+fn scale(value: u32, up: bool, limits: (u32, u32)) -> u32 {
+    let v = value as f64;
+    let next = if up { (v * STEP).round().max(v + 1.0) } else { (v / STEP).round().min(v - 1.0) };
+    (next.max(limits.0 as f64).min(limits.1 as f64)) as u32
+}
+
+fn unavailable(what: &str) -> Change {
+    Change::Unavailable(format!("{what}: not available yet"))
+}
+
+/// Applies a mode key to `s`. `reverse` (Shift) cycles backwards. Non-mode actions do nothing.
+pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
+    let step = if reverse { -1 } else { 1 };
+    let uses_tess = |s: &RenderSettings| if s.technique == Technique::Tess { "" } else { " (used by tess)" };
+    match action {
+        Action::Technique => {
+            s.technique = cycle(&Technique::ALL, s.technique, step);
+            Change::Applied(format!("technique: {}", s.technique))
+        }
+        Action::Interpolation => {
+            s.tess.interpolation = cycle(&Interpolation::ALL, s.tess.interpolation, step);
+            Change::Applied(format!("interpolation: {}{}", s.tess.interpolation, uses_tess(s)))
+        }
+        Action::MoreStrands | Action::FewerStrands => {
+            let next = scale(s.tess.strands, action == Action::MoreStrands, STRANDS);
+            if next == s.tess.strands {
+                return Change::Unavailable(format!("strands: already {next}"));
+            }
+            s.tess.strands = next;
+            Change::Applied(format!("strands: {next}{}", uses_tess(s)))
+        }
+        Action::MoreSegments | Action::FewerSegments => {
+            let next = scale(s.tess.segments, action == Action::MoreSegments, SEGMENTS);
+            if next == s.tess.segments {
+                return Change::Unavailable(format!("segments: already {next}"));
+            }
+            s.tess.segments = next;
+            Change::Applied(format!("segments: {next}{}", uses_tess(s)))
+        }
+        Action::Shading => unavailable("shading model"),
+        Action::Shadows => unavailable("shadow mode"),
+        Action::Wireframe => unavailable("wireframe"),
+        _ => Change::Unavailable(String::new()),
+    }
+}
+
+/// One-line summary of the modes, for the overlay.
+pub fn describe(s: &RenderSettings) -> String {
+    let mut line = format!("{}  {}x MSAA", s.technique, s.samples);
+    if s.technique.uses_guides() {
+        line += &format!("  {} guides", s.guides);
+    }
+    if s.technique == Technique::Tess {
+        line += &format!("  {} strands x {} seg  {}", s.tess.strands, s.tess.segments, s.tess.interpolation);
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cycling_wraps_both_ways_through_every_technique() {
+        let mut t = Technique::ALL[0];
+        let mut seen = vec![t];
+        for _ in 1..Technique::ALL.len() {
+            t = cycle(&Technique::ALL, t, 1);
+            seen.push(t);
+        }
+        assert_eq!(seen, Technique::ALL.to_vec());
+        assert_eq!(cycle(&Technique::ALL, t, 1), Technique::ALL[0]);
+        assert_eq!(cycle(&Technique::ALL, Technique::ALL[0], -1), t);
+        assert_eq!(cycle(&[1, 2, 3], 7, 1), 1);
+    }
+
+    #[test]
+    fn keys_edit_the_settings() {
+        let mut s = RenderSettings::default();
+        let before = s.clone();
+        assert!(matches!(apply(Action::Technique, &mut s, false), Change::Applied(_)));
+        assert_eq!(s.technique, cycle(&Technique::ALL, before.technique, 1));
+        assert!(matches!(apply(Action::Technique, &mut s, true), Change::Applied(_)));
+        assert_eq!(s, before);
+        apply(Action::MoreStrands, &mut s, false);
+        assert!(s.tess.strands > before.tess.strands);
+        apply(Action::FewerSegments, &mut s, false);
+        assert!(s.tess.segments < before.tess.segments);
+        apply(Action::Interpolation, &mut s, false);
+        assert_ne!(s.tess.interpolation, before.tess.interpolation);
+    }
+
+    #[test]
+    fn absent_modes_say_so_and_change_nothing() {
+        let mut s = RenderSettings::default();
+        for a in [Action::Shading, Action::Shadows, Action::Wireframe] {
+            match apply(a, &mut s, false) {
+                Change::Unavailable(m) => assert!(m.ends_with("not available yet"), "{m}"),
+                c => panic!("{a:?}: {c:?}"),
+            }
+        }
+        assert_eq!(s, RenderSettings::default());
+    }
+
+    #[test]
+    fn scaling_moves_at_least_one_and_stops_at_the_limits() {
+        assert_eq!(scale(1, true, SEGMENTS), 2);
+        assert_eq!(scale(2, false, SEGMENTS), 1);
+        assert_eq!(scale(1, false, SEGMENTS), 1);
+        assert_eq!(scale(100, true, SEGMENTS), 125);
+        assert_eq!(scale(4000, true, SEGMENTS), 4096);
+        let mut s = RenderSettings::default();
+        s.tess.segments = 1;
+        assert!(matches!(apply(Action::FewerSegments, &mut s, false), Change::Unavailable(_)));
+    }
+}

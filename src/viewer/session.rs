@@ -1,0 +1,338 @@
+//! One open viewer window: its GPU objects, camera, modes and the per-frame work.
+
+use super::cli::ViewArgs;
+use super::fly_camera::FlyCamera;
+use super::hud::{self, Hud, Status};
+use super::input::Input;
+use super::keys::Action;
+use super::modes::{self, Change};
+use super::{Summary, ViewerError};
+use crate::gpu::{surface_instance_extensions, Context, ContextOptions, FrameOutcome, ImageUse, Surface, Swapchain};
+use crate::hair::follow::GuideSet;
+use crate::render::overlay_pass::OverlayPass;
+use crate::render::{default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats};
+use crate::scene::light::OrbitLight;
+use crate::scene::Scene;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::dpi::PhysicalSize;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+/// Longest frame step the camera integrates, seconds: a stall must not teleport it.
+const MAX_STEP: f32 = 0.25;
+/// How often the window title shows a new frame time.
+const TITLE_PERIOD: Duration = Duration::from_millis(250);
+
+/// The GPU objects of a frame. `Session` waits for the device to go idle before they drop, in
+/// field order: the users of the swapchain image first, then the swapchain and its surface.
+struct Gpu {
+    renderer: Renderer,
+    overlay: OverlayPass,
+    targets: RenderTargets,
+    swapchain: Swapchain,
+}
+
+pub(super) struct Session {
+    /// `None` only after `finish`.
+    gpu: Option<Gpu>,
+    /// Dropped after the GPU objects (the device itself lives until the last of them is gone).
+    ctx: Context,
+    /// Dropped after the context: the surface (inside the swapchain) is gone by then, and it
+    /// holds its own reference to the window anyway.
+    pub window: Arc<Window>,
+    pub input: Input,
+    args: ViewArgs,
+    scene: Scene,
+    /// Guide strands picked for `RenderSettings::guides`, made on first use.
+    guides: Option<(usize, GuideSet)>,
+    formats: TargetFormats,
+    settings: RenderSettings,
+    camera: FlyCamera,
+    light: OrbitLight,
+    hud: Hud,
+    overlay_on: bool,
+    light_paused: bool,
+    /// Scene time of the last frame, seconds.
+    time: f32,
+    /// Frames presented so far.
+    frames: u32,
+    resize_requested: bool,
+    last_frame: Option<Instant>,
+    last_present: Option<Instant>,
+    last_title: Option<Instant>,
+    /// A K-key screenshot waiting for the next presented frame.
+    screenshot: Option<PathBuf>,
+    saved: Option<PathBuf>,
+}
+
+/// What a key press asks of the event loop.
+#[derive(Debug, PartialEq, Eq)]
+pub(super) enum Flow {
+    Continue,
+    Exit,
+}
+
+fn build_renderer(
+    ctx: &Context,
+    formats: TargetFormats,
+    scene: &Scene,
+    guides: &mut Option<(usize, GuideSet)>,
+    settings: &RenderSettings,
+) -> Result<Renderer, ViewerError> {
+    if settings.technique.uses_guides() && guides.as_ref().map(|g| g.0) != Some(settings.guides) {
+        *guides = Some((settings.guides, scene.guides(settings.guides).map_err(crate::render::RenderError::from)?));
+    }
+    let g = guides.as_ref().filter(|_| settings.technique.uses_guides()).map(|g| &g.1);
+    Ok(Renderer::new(ctx, formats, scene, g, settings)?)
+}
+
+impl Session {
+    pub fn new(event_loop: &ActiveEventLoop, args: &ViewArgs, scene: Scene) -> Result<Session, ViewerError> {
+        let attributes = Window::default_attributes().with_title("vkhair").with_inner_size(PhysicalSize::new(args.width, args.height));
+        let window = Arc::new(event_loop.create_window(attributes).map_err(|e| super::no_display(&format!("cannot open a window: {e}")))?);
+        let options = ContextOptions {
+            validation: args.validation(),
+            device: args.device(),
+            instance_extensions: surface_instance_extensions(&*window)?,
+            swapchain: true,
+        };
+        let ctx = Context::new(&options)?;
+        let surface = Surface::new(&ctx, window.clone())?;
+        let size = window.inner_size();
+        let swapchain = Swapchain::new(&ctx, surface, size.width, size.height, args.present_mode)?;
+        let mut hud = Hud::default();
+        if swapchain.present_mode() != args.present_mode {
+            hud.message(format!("present mode {} is not supported: using {}", args.present_mode, swapchain.present_mode()));
+        }
+        let mut settings = args.settings();
+        // As `render_offscreen` does: 4x MSAA where the device has it.
+        settings.samples = if settings.samples >= 4 && ctx.info().msaa4 { 4 } else { 1 };
+        let formats = TargetFormats::new(settings.samples);
+        let extent = swapchain.extent();
+        (settings.width, settings.height) = (extent.width.max(1), extent.height.max(1));
+        let framed = default_frame_state(&scene, &settings);
+        let (min, max) = scene.bounds();
+        let mut guides = None;
+        let renderer = build_renderer(&ctx, formats, &scene, &mut guides, &settings)?;
+        let overlay = OverlayPass::new(&ctx, formats.color)?;
+        let targets = RenderTargets::new(&ctx, settings.width, settings.height, formats)?;
+        Ok(Session {
+            gpu: Some(Gpu { renderer, overlay, targets, swapchain }),
+            ctx,
+            window,
+            input: Input::default(),
+            args: args.clone(),
+            scene,
+            guides,
+            formats,
+            camera: FlyCamera::new(framed.camera, (max - min).length() * 0.5),
+            light: framed.light,
+            settings,
+            hud,
+            overlay_on: !args.no_overlay,
+            light_paused: false,
+            time: args.time,
+            frames: 0,
+            resize_requested: false,
+            last_frame: None,
+            last_present: None,
+            last_title: None,
+            screenshot: None,
+            saved: None,
+        })
+    }
+
+    /// The window's inner size changed (zero while minimized).
+    pub fn resized(&mut self, width: u32, height: u32) {
+        if let Some(gpu) = &mut self.gpu {
+            gpu.swapchain.resize(width, height);
+        }
+    }
+
+    /// A non-movement key was pressed; `shift` reverses mode cycling.
+    pub fn trigger(&mut self, action: Action, shift: bool) -> Flow {
+        match action {
+            Action::Quit => return Flow::Exit,
+            Action::ResetCamera => {
+                self.camera.reset();
+                self.hud.message("camera reset");
+            }
+            Action::PauseLight => {
+                self.light_paused = !self.light_paused;
+                self.hud.message(if self.light_paused { "light paused" } else { "light orbiting" });
+            }
+            Action::Help => self.hud.show_help = !self.hud.show_help,
+            Action::Overlay => self.overlay_on = !self.overlay_on,
+            Action::Screenshot => self.screenshot = Some(PathBuf::from(hud::screenshot_name())),
+            _ => self.switch_mode(action, shift),
+        }
+        Flow::Continue
+    }
+
+    /// Applies a mode key and rebuilds the renderer; on failure keeps the old one.
+    fn switch_mode(&mut self, action: Action, shift: bool) {
+        let mut next = self.settings.clone();
+        let message = match modes::apply(action, &mut next, shift) {
+            Change::Unavailable(m) if m.is_empty() => return,
+            Change::Unavailable(m) => m,
+            Change::Applied(m) => {
+                let Some(gpu) = &mut self.gpu else { return };
+                let started = Instant::now();
+                // The renderer being replaced may still be in use by the last frame.
+                if let Err(e) = self.ctx.wait_idle() {
+                    self.hud.message(format!("{m}: {e}"));
+                    return;
+                }
+                match build_renderer(&self.ctx, self.formats, &self.scene, &mut self.guides, &next) {
+                    Ok(r) => {
+                        gpu.renderer = r;
+                        self.settings = next;
+                        format!("{m} ({:.0} ms to rebuild)", started.elapsed().as_secs_f64() * 1e3)
+                    }
+                    Err(e) => format!("{m}: failed, keeping {}: {e}", self.settings.technique),
+                }
+            }
+        };
+        self.hud.message(message);
+    }
+
+    /// Renders and presents one frame. `Ok(false)`: a scripted run is complete.
+    pub fn redraw(&mut self) -> Result<bool, ViewerError> {
+        let Some(gpu) = self.gpu.as_mut() else { return Ok(false) };
+        let now = Instant::now();
+        let dt = self.last_frame.map_or(0.0, |t| (now - t).as_secs_f32()).min(MAX_STEP);
+        self.last_frame = Some(now);
+        let (dx, dy) = self.input.take_look();
+        self.camera.look(dx, dy);
+        self.camera.scroll(self.input.take_scroll());
+        self.camera.fly(self.input.movement(), dt);
+        if self.args.frames.is_some() {
+            self.time = self.args.script_time(self.frames);
+        } else if !self.light_paused {
+            self.time += dt;
+        }
+        if let Some(r) = self.args.script_resize.filter(|r| r.at_frame == self.frames && !self.resize_requested) {
+            self.resize_requested = true;
+            if let Some(size) = self.window.request_inner_size(PhysicalSize::new(r.width, r.height)) {
+                gpu.swapchain.resize(size.width, size.height); // applied at once: no Resized event
+            }
+        }
+        let last_scripted = self.args.frames.is_some_and(|n| self.frames + 1 >= n);
+        let capture = if last_scripted { self.args.screenshot.clone() } else { self.screenshot.take() };
+        let modes_line = modes::describe(&self.settings);
+        let extent = gpu.swapchain.extent();
+        let present_mode = gpu.swapchain.present_mode().to_string();
+        let panels = if self.overlay_on {
+            self.hud.panels(&Status {
+                modes: &modes_line,
+                width: extent.width,
+                height: extent.height,
+                present_mode: &present_mode,
+                time: self.time,
+                light_paused: self.light_paused,
+                speed: self.camera.speed(),
+            })
+        } else {
+            Vec::new()
+        };
+
+        let Gpu { renderer, overlay, targets, swapchain } = gpu;
+        let (ctx, scene, formats, light, time) = (&self.ctx, &self.scene, self.formats, self.light, self.time);
+        let (camera, settings) = (&mut self.camera, &mut self.settings);
+        let outcome = swapchain.frame(ctx, capture.is_some(), |cmd, image| -> Result<(), ViewerError> {
+            let e = image.extent;
+            if targets.output().extent() != e {
+                // The previous frame has completed (see `Swapchain::frame`): the old targets
+                // may go. The framed camera follows the new aspect ratio.
+                *targets = RenderTargets::new(ctx, e.width, e.height, formats)?;
+                (settings.width, settings.height) = (e.width, e.height);
+                camera.set_home(default_frame_state(scene, settings).camera);
+            }
+            let state = FrameState { camera: camera.camera(), light, time, width: e.width, height: e.height };
+            renderer.update(&state)?;
+            renderer.render_frame(cmd, targets, &state);
+            if !panels.is_empty() {
+                overlay.set_panels(&panels)?;
+                overlay.record(cmd, targets.output());
+            }
+            cmd.blit_to_swapchain(targets.output(), ImageUse::ColorAttachment, image);
+            Ok(())
+        })?;
+        let captured = match outcome {
+            FrameOutcome::Skipped => {
+                if !last_scripted {
+                    self.screenshot = self.screenshot.take().or(capture);
+                }
+                if swapchain.extent().width == 0 {
+                    std::thread::sleep(Duration::from_millis(20)); // minimized: do not spin
+                }
+                return Ok(true);
+            }
+            FrameOutcome::Presented { captured } => captured,
+        };
+        if let Some(t) = self.last_present {
+            self.hud.timer.push((now - t).as_secs_f32());
+        }
+        self.last_present = Some(now);
+        self.frames += 1;
+        if let Some(path) = capture {
+            // Without TRANSFER_SRC swapchain images, read the blit's source instead (the same
+            // pixels); the blit left it in TransferSrc use.
+            let image = match captured {
+                Some(i) => i,
+                None => ctx.read_rgba8(targets.output(), ImageUse::TransferSrc)?,
+            };
+            image.save(&path).map_err(|e| ViewerError::Other(format!("{}: writing the screenshot failed: {e}", path.display())))?;
+            self.hud.message(format!("saved {}", path.display()));
+            self.saved = Some(path);
+        }
+        if self.last_title.map_or(true, |t| t.elapsed() >= TITLE_PERIOD) {
+            self.window.set_title(&self.hud.title(&modes_line));
+            self.last_title = Some(now);
+        }
+        match self.args.frames {
+            Some(n) if self.frames >= n => {
+                if let Some(r) = self.args.script_resize {
+                    let e = swapchain.extent();
+                    if (e.width, e.height) != (r.width, r.height) {
+                        return Err(ViewerError::Other(format!(
+                            "the scripted resize to {}x{} did not happen by frame {n} (the window is {}x{})",
+                            r.width, r.height, e.width, e.height
+                        )));
+                    }
+                }
+                Ok(false)
+            }
+            _ => Ok(true),
+        }
+    }
+
+    /// Destroys every GPU object (device idle first), then counts the validation messages
+    /// of the whole run; the context and window go when `self` drops.
+    pub fn finish(mut self) -> Summary {
+        let _ = self.ctx.wait_idle();
+        let extent = self.gpu.as_ref().map(|g| g.swapchain.extent()).unwrap_or_default();
+        let present_mode = self.gpu.as_ref().map(|g| g.swapchain.present_mode().to_string()).unwrap_or_default();
+        self.gpu = None;
+        Summary {
+            frames: self.frames,
+            width: extent.width,
+            height: extent.height,
+            modes: modes::describe(&self.settings),
+            present_mode,
+            device: self.ctx.info().name.clone(),
+            mean_ms: self.hud.timer.ms(),
+            screenshot: self.saved.take(),
+            validation: self.ctx.validation().count(),
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        // The GPU objects drop after this body; none may still be in use by the device.
+        let _ = self.ctx.wait_idle();
+    }
+}

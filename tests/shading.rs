@@ -1,0 +1,510 @@
+//! Hair shading: `glsl/common/hair_shading.glsl` run on the Vulkan device through
+//! `glsl/tests/shading_probe.comp`, compared with the f64 CPU reference in
+//! `vkhair::render::shading`, plus the models' own properties (lobe peaks, finiteness, energy,
+//! Kajiya-Kay geometry).
+//!
+//! GPU vs CPU: per channel |gpu - cpu| <= 1e-3 * max(|cpu|, 1e-3), i.e. 0.1% relative with an
+//! absolute floor of 1e-6 where the value is ~0. Both sides evaluate the same f32 inputs.
+
+mod common;
+
+use bytemuck::{Pod, Zeroable};
+use common::{assert_validation_clean, context};
+use glam::{DVec3, Vec4};
+use std::f64::consts::{FRAC_PI_2, PI};
+use vkhair::gpu::{
+    shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Pipeline,
+};
+use vkhair::render::shading::{self, HairShadingParams, ShadingModel};
+use ShadingModel::{KajiyaKay, Marschner};
+
+const REL_TOL: f64 = 1e-3;
+const FLOOR: f64 = 1e-3;
+
+/// Mirrors `ProbeCase` in the probe shader (std430, 96 bytes).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ProbeCase {
+    t: Vec4,
+    n: Vec4,
+    l: Vec4,
+    v: Vec4,
+    color: Vec4,
+    info: [u32; 4],
+}
+
+/// One evaluation of `model` with `params[params]` on T, N, L, V, color and a strand shift.
+fn case(model: ShadingModel, params: u32, [t, n, l, v, c]: [DVec3; 5], shift: f64) -> ProbeCase {
+    let f = |d: DVec3| d.as_vec3().extend(0.0);
+    let t = t.as_vec3().extend(shift as f32);
+    ProbeCase {
+        t,
+        n: f(n),
+        l: f(l),
+        v: f(v),
+        color: f(c),
+        info: [model.index(), params, 0, 0],
+    }
+}
+
+impl ProbeCase {
+    /// The CPU reference on exactly the f32 values the GPU gets.
+    fn cpu(&self, params: &[HairShadingParams]) -> DVec3 {
+        let d = |v: Vec4| v.truncate().as_dvec3();
+        let model = ShadingModel::ALL[self.info[0] as usize];
+        let p = &params[self.info[1] as usize];
+        let (t, n, l, v, c) = (d(self.t), d(self.n), d(self.l), d(self.v), d(self.color));
+        shading::shade(model, p, t, n, l, v, c, self.t.w as f64)
+    }
+}
+
+/// Runs the probe shader over `cases`.
+fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> Vec<DVec3> {
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+    let input = Buffer::with_data(ctx, "probe cases", bytemuck::cast_slice(cases), usage).unwrap();
+    let p = Buffer::with_data(ctx, "probe params", bytemuck::cast_slice(params), usage).unwrap();
+    let size = cases.len() as u64 * 16;
+    let out = Buffer::new(ctx, "probe results", size, usage, MemoryLocation::GpuToCpu).unwrap();
+    let stages = vk::ShaderStageFlags::COMPUTE;
+    let bind = |binding, buf| Binding {
+        binding,
+        stages,
+        resource: BindingResource::StorageBuffer(buf),
+    };
+    let set = DescriptorSet::new(ctx, &[bind(0, &input), bind(1, &p), bind(2, &out)]).unwrap();
+    let pipeline = Pipeline::compute(ctx, shaders::TESTS_SHADING_PROBE_COMP, &[&set], 4).unwrap();
+    let count = cases.len() as u32;
+    ctx.submit_and_wait(|cmd| {
+        cmd.bind_pipeline(&pipeline);
+        cmd.bind_descriptor_set(&pipeline, 0, &set);
+        cmd.push_constants(&pipeline, bytemuck::bytes_of(&count));
+        cmd.dispatch(count.div_ceil(64), 1, 1);
+        cmd.buffer_writes_barrier();
+        Ok(())
+    })
+    .unwrap();
+    let bytes = out.read().unwrap();
+    let vec4 = |c: &[u8]| {
+        bytemuck::pod_read_unaligned::<Vec4>(c)
+            .truncate()
+            .as_dvec3()
+    };
+    bytes[..size as usize].chunks_exact(16).map(vec4).collect()
+}
+
+fn rel_err(g: DVec3, c: DVec3) -> f64 {
+    ((g - c).abs() / c.abs().max(DVec3::splat(FLOOR))).max_element()
+}
+
+/// Checks GPU against CPU (and both finite) on every case; returns the largest relative error.
+fn assert_gpu_matches_cpu(
+    what: &str,
+    params: &[HairShadingParams],
+    cases: &[ProbeCase],
+    gpu: &[DVec3],
+) -> f64 {
+    let mut worst = (0.0, 0);
+    for (i, (c, g)) in cases.iter().zip(gpu).enumerate() {
+        let cpu = c.cpu(params);
+        assert!(
+            g.is_finite() && cpu.is_finite(),
+            "{what}: {c:?} gives gpu {g}, cpu {cpu}"
+        );
+        let e = rel_err(*g, cpu);
+        if e > worst.0 {
+            worst = (e, i);
+        }
+    }
+    let (e, i) = worst;
+    eprintln!("{what}: {} cases, max relative error {e:.3e}", cases.len());
+    let (c, g) = (&cases[i], gpu[i]);
+    assert!(
+        e <= REL_TOL,
+        "{what}: gpu {g} vs cpu {} (error {e:.3e}) for {c:?}",
+        c.cpu(params)
+    );
+    e
+}
+
+fn argmax(values: impl Iterator<Item = f64>) -> usize {
+    values
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+        .0
+}
+
+type Frame = (DVec3, DVec3, DVec3);
+
+/// A fiber frame (T, U, W) tilted away from the axes, so no component is trivially 0.
+fn fiber_frame(k: usize) -> Frame {
+    let t = [
+        DVec3::new(0.3, 0.8, -0.52),
+        DVec3::new(-0.9, 0.1, 0.42),
+        DVec3::Y,
+    ][k]
+        .normalize();
+    let u = t.any_orthonormal_vector();
+    (t, u, t.cross(u))
+}
+
+/// The direction at longitudinal angle `theta` (sin theta = w.T) and azimuth `phi`, radians.
+fn dir((t, u, w): Frame, theta: f64, phi: f64) -> DVec3 {
+    theta.sin() * t + theta.cos() * (phi.cos() * u + phi.sin() * w)
+}
+
+/// cos(theta) of `w`: the sine of its angle to the fiber.
+fn cos_theta((t, _, _): Frame, w: DVec3) -> f64 {
+    (w - w.dot(t) * t).length()
+}
+
+fn params_with(alpha_deg: f64, beta_deg: f64, weights: Vec4) -> HairShadingParams {
+    let mut p = HairShadingParams::default();
+    p.lobes.x = alpha_deg.to_radians() as f32;
+    p.lobes.y = beta_deg.to_radians() as f32;
+    p.weights = weights;
+    p
+}
+
+const WHITE: DVec3 = DVec3::ONE;
+const COLORS: [DVec3; 3] = [
+    WHITE,
+    DVec3::new(0.42, 0.26, 0.14),
+    DVec3::new(0.02, 0.012, 0.008),
+];
+
+#[test]
+fn gpu_matches_cpu_on_the_angle_and_roughness_grid() {
+    // theta_i, theta_o in -85..85 deg (17 deg steps), phi in 0..180 deg (22.5 deg steps),
+    // beta_R 3, 7.5 and 15 deg, three colors, two fiber frames, both lit models.
+    let betas = [3.0, 7.5, 15.0];
+    let weights = Vec4::new(1.0, 1.0, 1.0, 0.05);
+    let params: Vec<_> = betas
+        .iter()
+        .map(|&b| params_with(-7.0, b, weights))
+        .collect();
+    let thetas: Vec<f64> = (-5..=5).map(|k| (17.0 * k as f64).to_radians()).collect();
+    let mut cases = Vec::new();
+    for frame in [fiber_frame(0), fiber_frame(1)] {
+        for pi in 0..betas.len() {
+            for (&ti, &to) in thetas
+                .iter()
+                .flat_map(|a| thetas.iter().map(move |b| (a, b)))
+            {
+                for j in 0..=8 {
+                    let (l, v) = (
+                        dir(frame, ti, 0.3),
+                        dir(frame, to, 0.3 + PI * j as f64 / 8.0),
+                    );
+                    let geometry = [frame.0, frame.1, l, v, COLORS[(j + pi) % 3]];
+                    let shift = 0.05 * (j as f64 - 4.0) / 4.0;
+                    cases.push(case(KajiyaKay, pi as u32, geometry, shift));
+                    cases.push(case(Marschner, pi as u32, geometry, shift));
+                }
+            }
+        }
+    }
+    let ctx = context();
+    let results = gpu(&ctx, &params, &cases);
+    assert_gpu_matches_cpu("grid", &params, &cases, &results);
+    assert_validation_clean(&ctx);
+}
+
+/// Every combination of T in {T, 0, 1000 T}, L and V in {+-T, +-U, 0, 50 W, grazing at 89.9 and
+/// -89.9 deg, +-A} (so T || L, T || V, L = V, L = -V, zero and unnormalized vectors) and N in
+/// {U, 0, T}, for every model, with the default parameters on a brown and a white fiber.
+/// Finite only (ill-conditioned in f32, so not compared): the same with extreme parameters (beta
+/// = 0, clamped to 1e-3 rad; exponents 0; eta = 1; opposite unit shifts) on a black fiber, and
+/// with L and V also 0.01 and 0.001 deg from the axis, where f32 unit vectors resolve
+/// cos(theta) only to ~1e-7 / 2e-4 and the TRT azimuthal lobe amplifies that 17 times.
+#[test]
+fn degenerate_cases_are_finite_and_match_on_the_gpu() {
+    let mut extreme = HairShadingParams::default();
+    extreme.lobes = Vec4::new(0.0, 0.0, 0.0, 1.0);
+    extreme.kajiya = Vec4::new(-1.0, 1.0, 0.0, 0.0);
+    let params = [HairShadingParams::default(), extreme];
+    let frame = fiber_frame(0);
+    let (t, u, w) = frame;
+    let z = DVec3::ZERO;
+    let (a, graze) = (dir(frame, 0.5, 0.7), |deg: f64, phi| {
+        dir(frame, deg.to_radians(), phi)
+    });
+    let dirs = [
+        t,
+        -t,
+        u,
+        -u,
+        z,
+        50.0 * w,
+        graze(89.9, 0.0),
+        graze(-89.9, 1.0),
+        a,
+        -a,
+    ];
+    let near_axis = [graze(89.99, 0.0), graze(-89.999, 1.0), u, t, -t];
+    let mut cases = Vec::new();
+    let add = |cases: &mut Vec<ProbeCase>, pi: u32, color: DVec3, dirs: &[DVec3]| {
+        for (tt, &l, &v) in [t, z, 1e3 * t].iter().flat_map(|&tt| {
+            dirs.iter()
+                .flat_map(move |l| dirs.iter().map(move |v| (tt, l, v)))
+        }) {
+            for (n, model) in [u, z, t]
+                .into_iter()
+                .flat_map(|n| ShadingModel::ALL.map(|m| (n, m)))
+            {
+                cases.push(case(model, pi, [tt, n, l, v, color], 0.0));
+            }
+        }
+    };
+    add(&mut cases, 0, COLORS[1], &dirs);
+    add(&mut cases, 0, WHITE, &dirs);
+    let compared = cases.len();
+    add(&mut cases, 1, DVec3::ZERO, &dirs);
+    add(&mut cases, 0, COLORS[1], &near_axis);
+    let ctx = context();
+    let results = gpu(&ctx, &params, &cases);
+    assert_gpu_matches_cpu(
+        "degenerate",
+        &params,
+        &cases[..compared],
+        &results[..compared],
+    );
+    for (c, g) in cases.iter().zip(&results) {
+        assert!(
+            g.is_finite() && c.cpu(&params).is_finite(),
+            "{c:?} gives gpu {g}"
+        );
+    }
+    assert_validation_clean(&ctx);
+}
+
+/// Each lobe alone, scanned over theta_h in 0.25 deg steps at theta_d = 0 with phi fixed (0 for
+/// R and TRT, pi for TT), where every other factor of the lobe is constant: after dividing out
+/// the foreshortening cos(theta_i), the maximum must sit at alpha_R, -alpha_R / 2 and
+/// -3 alpha_R / 2 (on the CPU and on the GPU).
+#[test]
+fn lobe_peaks_sit_at_their_shifted_half_angles() {
+    let step = 0.25f64;
+    let frame = fiber_frame(1);
+    let scan: Vec<f64> = (0..=240).map(|k| -30.0 + step * k as f64).collect();
+    let (mut params, mut cases, mut expected) = (Vec::new(), Vec::new(), Vec::new());
+    for (alpha, beta) in [(-5.0, 5.0), (-5.0, 10.0), (-10.0, 5.0), (-10.0, 10.0)] {
+        for (lobe, shift, phi) in [(0, 1.0, 0.0), (1, -0.5, PI), (2, -1.5, 0.0)] {
+            let mut weights = Vec4::ZERO;
+            weights[lobe] = 1.0;
+            params.push(params_with(alpha, beta, weights));
+            expected.push((lobe, alpha, alpha * shift, cases.len()));
+            for th in scan.iter().map(|th| th.to_radians()) {
+                let (l, v) = (dir(frame, th, 0.0), dir(frame, th, phi));
+                cases.push(case(
+                    Marschner,
+                    params.len() as u32 - 1,
+                    [frame.0, frame.1, l, v, WHITE],
+                    0.0,
+                ));
+            }
+        }
+    }
+    let ctx = context();
+    let results = gpu(&ctx, &params, &cases);
+    assert_gpu_matches_cpu("lobe scans", &params, &cases, &results);
+    for (lobe, alpha, want, start) in expected {
+        let value = |k: usize, g: bool| {
+            let f = if g {
+                results[start + k]
+            } else {
+                cases[start + k].cpu(&params)
+            };
+            f.x / scan[k].to_radians().cos()
+        };
+        for on_gpu in [false, true] {
+            let got = scan[argmax((0..scan.len()).map(|k| value(k, on_gpu)))];
+            let msg = format!(
+                "lobe {lobe}, alpha_R {alpha} (gpu: {on_gpu}): peak at {got} deg, not {want}"
+            );
+            assert!((got - want).abs() <= step, "{msg}");
+        }
+    }
+    assert_validation_clean(&ctx);
+}
+
+/// Midpoints of a (theta_o, phi) grid over the sphere, with their solid angle cos(theta) dtheta
+/// dphi.
+fn sphere_samples(frame: Frame, n_theta: usize, n_phi: usize) -> Vec<(DVec3, f64)> {
+    let (dt, dp) = (PI / n_theta as f64, 2.0 * PI / n_phi as f64);
+    let theta = |i: usize| -FRAC_PI_2 + (i as f64 + 0.5) * dt;
+    let sample = |i, j: usize| {
+        (
+            dir(frame, theta(i), (j as f64 + 0.5) * dp),
+            theta(i).cos() * dt * dp,
+        )
+    };
+    (0..n_theta)
+        .flat_map(|i| (0..n_phi).map(move |j| sample(i, j)))
+        .collect()
+}
+
+/// The albedo of incident `l`: the integral over outgoing V of f(L, V) cos(theta_o) dV, where
+/// f = marschner() / cos(theta_i) is the BCSDF; `values[k]` is marschner() for `samples[k]`.
+fn albedo(frame: Frame, l: DVec3, samples: &[(DVec3, f64)], values: impl Fn(usize) -> f64) -> f64 {
+    let cos_i = cos_theta(frame, l);
+    samples
+        .iter()
+        .enumerate()
+        .map(|(k, (v, dw))| values(k) / cos_i * cos_theta(frame, *v) * dw)
+        .sum()
+}
+
+/// White (non-absorbing) fibers scatter at most what they intercept: the albedo is <= 1.05 for
+/// incident angles from -89 to 89 deg, with the default parameters (diffuse weight included) and
+/// with the three lobes alone over alpha_R and beta_R. The GPU agrees on all 64800 samples of
+/// three incident directions, and on their integrals.
+#[test]
+fn white_fibers_do_not_create_energy() {
+    let frame = fiber_frame(0);
+    let samples = sphere_samples(frame, 360, 180);
+    let mut configs = vec![("default".to_string(), HairShadingParams::default())];
+    for (alpha, beta) in [
+        (-5.0, 3.0),
+        (-5.0, 7.5),
+        (-5.0, 15.0),
+        (-10.0, 3.0),
+        (-10.0, 7.5),
+        (-10.0, 15.0),
+    ] {
+        let p = params_with(alpha, beta, Vec4::new(1.0, 1.0, 1.0, 0.0));
+        configs.push((format!("lobes only, alpha {alpha} beta {beta}"), p));
+    }
+    for (name, p) in &configs {
+        let mut line = format!("albedo, {name}:");
+        for th in [-89.0f64, -80.0, -60.0, -30.0, 0.0, 30.0, 60.0, 80.0, 89.0] {
+            let l = dir(frame, th.to_radians(), 0.4);
+            let e = albedo(frame, l, &samples, |k| {
+                shading::marschner(p, frame.0, l, samples[k].0, WHITE).x
+            });
+            line += &format!(" {th}: {e:.3}");
+            assert!(e <= 1.05, "{name}: albedo {e:.4} at theta_i = {th} deg");
+            // Sanity: the model is not (nearly) black.
+            assert!(
+                th.abs() > 60.0 || e >= 0.3,
+                "{name}: albedo {e:.4} at theta_i = {th} deg"
+            );
+        }
+        eprintln!("{line}");
+    }
+
+    let ctx = context();
+    let params = [HairShadingParams::default()];
+    for th in [-60.0f64, 30.0, 80.0] {
+        let l = dir(frame, th.to_radians(), 0.4);
+        let cases: Vec<_> = samples
+            .iter()
+            .map(|(v, _)| case(Marschner, 0, [frame.0, frame.1, l, *v, WHITE], 0.0))
+            .collect();
+        let results = gpu(&ctx, &params, &cases);
+        assert_gpu_matches_cpu(
+            &format!("energy samples, theta_i {th}"),
+            &params,
+            &cases,
+            &results,
+        );
+        let on_gpu = albedo(frame, l, &samples, |k| results[k].x);
+        let on_cpu = albedo(frame, l, &samples, |k| cases[k].cpu(&params).x);
+        eprintln!("theta_i {th}: albedo gpu {on_gpu:.5}, cpu {on_cpu:.5}");
+        assert!(
+            (on_gpu - on_cpu).abs() <= 1e-4 * on_cpu,
+            "albedo gpu {on_gpu} vs cpu {on_cpu}"
+        );
+    }
+    assert_validation_clean(&ctx);
+}
+
+/// f(L, V) = f(V, L) for the BCSDF f = marschner() / cos(theta_i).
+#[test]
+fn marschner_is_reciprocal() {
+    let p = HairShadingParams::default();
+    let frame = fiber_frame(2);
+    for (ti, to, phi) in [
+        (-40.0f64, 25.0f64, 2.5),
+        (10.0, 12.0, 0.3),
+        (70.0, -65.0, 3.1),
+        (-5.0, 80.0, 1.2),
+    ] {
+        let (l, v) = (
+            dir(frame, ti.to_radians(), 0.2),
+            dir(frame, to.to_radians(), 0.2 + phi),
+        );
+        let f_lv = shading::marschner(&p, frame.0, l, v, p.color()) / cos_theta(frame, l);
+        let f_vl = shading::marschner(&p, frame.0, v, l, p.color()) / cos_theta(frame, v);
+        assert!(
+            rel_err(f_lv, f_vl) < 1e-9,
+            "f(L, V) = {f_lv} but f(V, L) = {f_vl}"
+        );
+    }
+}
+
+/// Scans the light over theta_i from -90 to 90 deg: the diffuse term alone is sin(T, L), 0 with
+/// T || L and 1 (its maximum) with T perpendicular to L; the highlight alone peaks, at 1, where
+/// T' is perpendicular to H, for T' = T and for a tangent shifted by a strand shift.
+#[test]
+fn kajiya_kay_diffuse_and_highlight_follow_the_tangent() {
+    let frame = fiber_frame(1);
+    let (t, n, _) = frame;
+    let mut diffuse = HairShadingParams::default();
+    diffuse.extra = Vec4::new(0.0, 1.0, 0.0, 0.0);
+    let mut spec = HairShadingParams::default();
+    spec.extra = Vec4::new(0.0, 0.0, 1.0, 0.0);
+    spec.kajiya.x = 0.0;
+    let params = [diffuse, spec];
+    let v = dir(frame, 20f64.to_radians(), 1.0);
+    let light = |k: usize| dir(frame, (k as f64 - 90.0).to_radians(), 0.5);
+    let shifts = [0.0, 0.3];
+    let scan = |p: u32, shift| {
+        (0..=180).map(move |k| case(KajiyaKay, p, [t, n, light(k), v, WHITE], shift))
+    };
+    let cases: Vec<_> = scan(0, 0.0)
+        .chain(scan(1, shifts[0]))
+        .chain(scan(1, shifts[1]))
+        .collect();
+    let ctx = context();
+    let results = gpu(&ctx, &params, &cases);
+    assert_gpu_matches_cpu("kajiya-kay scans", &params, &cases, &results);
+    let d: Vec<f64> = results[..181].iter().map(|r| r.x).collect();
+    assert!(
+        d[0].abs() < 1e-6 && d[180].abs() < 1e-6,
+        "diffuse at T || L: {} {}",
+        d[0],
+        d[180]
+    );
+    assert!(
+        (d[90] - 1.0).abs() < 1e-6 && argmax(d.iter().copied()) == 90,
+        "diffuse peak {}",
+        d[90]
+    );
+    let mut peaks = Vec::new();
+    for (i, shift) in shifts.into_iter().enumerate() {
+        let s: Vec<f64> = results[181 * (i + 1)..181 * (i + 2)]
+            .iter()
+            .map(|r| r.x)
+            .collect();
+        let tp = (t + shift * n).normalize();
+        let tdoth = |k: usize| tp.dot((light(k) + v).normalize()).abs();
+        let peak = argmax(s.iter().copied());
+        let closest = argmax((0..=180).map(|k| -tdoth(k)));
+        assert_eq!(
+            peak, closest,
+            "shift {shift}: highlight peak at sample {peak}, T' perpendicular to H at {closest}"
+        );
+        assert!(
+            s[peak] <= 1.0 + 1e-6 && s[peak] > 0.99,
+            "shift {shift}: highlight peak {}",
+            s[peak]
+        );
+        peaks.push(peak);
+    }
+    assert_ne!(
+        peaks[0], peaks[1],
+        "the strand shift must move the highlight"
+    );
+    assert_validation_clean(&ctx);
+}
