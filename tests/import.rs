@@ -716,3 +716,48 @@ fn cli_convert_and_info_on_tfx() {
         &["writes .hair only"],
     );
 }
+
+#[test]
+fn corrupted_bytes_never_panic() {
+    let ragged = groom(&[2, 4, 3]);
+    let uniform = groom(&[3, 3]);
+    let files = [
+        (enc(&uniform, GroomFormat::Tfx3), "c.tfx"),
+        (enc(&uniform, GroomFormat::Tfx4), "c.tfx"),
+        (enc(&ragged, GroomFormat::UscData), "c.data"),
+        (enc(&ragged, GroomFormat::Usda), "c.usda"),
+    ];
+    // Bytes that matter to the readers: counts, float specials, usda syntax.
+    let values = [
+        0x00, 0x01, 0x7F, 0x80, 0xFF, b'(', b')', b'[', b']', b'"', b'#', b'\n', b'-',
+    ];
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    for (bytes, name) in &files {
+        for _ in 0..3000 {
+            // xorshift: a deterministic spread of positions and values.
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let mut b = bytes.clone();
+            let at = (state % b.len() as u64) as usize;
+            b[at] = values[(state >> 32) as usize % values.len()];
+            let _ = dec(&b, name);
+        }
+    }
+}
+
+#[test]
+fn zz_timing() {
+    let Some(p) = common::tressfx("original/bear.tfx") else { return };
+    let (g, _) = read_groom(&p).unwrap();
+    let t = std::time::Instant::now();
+    let text = enc(&g, GroomFormat::Usda);
+    eprintln!("encode {} bytes {:?}", text.len(), t.elapsed());
+    let t = std::time::Instant::now();
+    let h = dec(&text, "bear.usda").unwrap();
+    eprintln!("decode {:?}", t.elapsed());
+    assert_eq!(h.points, g.points);
+    let t = std::time::Instant::now();
+    let _ = read_groom(&p).unwrap();
+    eprintln!("tfx {:?}", t.elapsed());
+}

@@ -35,15 +35,18 @@ struct ProbeCase {
 
 /// One evaluation of `model` with `params[params]` on T, N, L, V, color and a strand shift.
 fn case(model: ShadingModel, params: u32, [t, n, l, v, c]: [DVec3; 5], shift: f64) -> ProbeCase {
-    let f = |d: DVec3| d.as_vec3().extend(0.0);
-    let t = t.as_vec3().extend(shift as f32);
+    let [n, l, v, color] = [n, l, v, c].map(|d| d.as_vec3().extend(0.0));
+    let (t, info) = (
+        t.as_vec3().extend(shift as f32),
+        [model.index(), params, 0, 0],
+    );
     ProbeCase {
         t,
-        n: f(n),
-        l: f(l),
-        v: f(v),
-        color: f(c),
-        info: [model.index(), params, 0, 0],
+        n,
+        l,
+        v,
+        color,
+        info,
     }
 }
 
@@ -84,12 +87,11 @@ fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> Vec<
     })
     .unwrap();
     let bytes = out.read().unwrap();
-    let vec4 = |c: &[u8]| {
-        bytemuck::pod_read_unaligned::<Vec4>(c)
-            .truncate()
-            .as_dvec3()
-    };
-    bytes[..size as usize].chunks_exact(16).map(vec4).collect()
+    let rgb = |c: &[u8]| bytemuck::pod_read_unaligned::<Vec4>(c).truncate();
+    bytes[..size as usize]
+        .chunks_exact(16)
+        .map(|c| rgb(c).as_dvec3())
+        .collect()
 }
 
 fn rel_err(g: DVec3, c: DVec3) -> f64 {
@@ -108,7 +110,7 @@ fn assert_gpu_matches_cpu(
         let cpu = c.cpu(params);
         assert!(
             g.is_finite() && cpu.is_finite(),
-            "{what}: {c:?} gives gpu {g}, cpu {cpu}"
+            "{what}: {c:?}: gpu {g}, cpu {cpu}"
         );
         let e = rel_err(*g, cpu);
         if e > worst.0 {
@@ -118,32 +120,29 @@ fn assert_gpu_matches_cpu(
     let (e, i) = worst;
     eprintln!("{what}: {} cases, max relative error {e:.3e}", cases.len());
     let (c, g) = (&cases[i], gpu[i]);
+    let cpu = c.cpu(params);
     assert!(
         e <= REL_TOL,
-        "{what}: gpu {g} vs cpu {} (error {e:.3e}) for {c:?}",
-        c.cpu(params)
+        "{what}: gpu {g} vs cpu {cpu} (error {e:.3e}) for {c:?}"
     );
     e
 }
 
 fn argmax(values: impl Iterator<Item = f64>) -> usize {
-    values
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap()
-        .0
+    let best = values.enumerate().max_by(|a, b| a.1.total_cmp(&b.1));
+    best.unwrap().0
 }
 
 type Frame = (DVec3, DVec3, DVec3);
 
 /// A fiber frame (T, U, W) tilted away from the axes, so no component is trivially 0.
 fn fiber_frame(k: usize) -> Frame {
-    let t = [
+    const TANGENTS: [DVec3; 3] = [
         DVec3::new(0.3, 0.8, -0.52),
         DVec3::new(-0.9, 0.1, 0.42),
         DVec3::Y,
-    ][k]
-        .normalize();
+    ];
+    let t = TANGENTS[k].normalize();
     let u = t.any_orthonormal_vector();
     (t, u, t.cross(u))
 }
@@ -167,11 +166,14 @@ fn params_with(alpha_deg: f64, beta_deg: f64, weights: Vec4) -> HairShadingParam
 }
 
 const WHITE: DVec3 = DVec3::ONE;
-const COLORS: [DVec3; 3] = [
-    WHITE,
-    DVec3::new(0.42, 0.26, 0.14),
-    DVec3::new(0.02, 0.012, 0.008),
-];
+const BROWN: DVec3 = DVec3::new(0.42, 0.26, 0.14);
+const COLORS: [DVec3; 3] = [WHITE, BROWN, DVec3::new(0.02, 0.012, 0.008)];
+
+/// Every ordered pair of `xs`.
+fn pairs<T: Copy>(xs: &[T]) -> impl Iterator<Item = (T, T)> + '_ {
+    xs.iter()
+        .flat_map(move |&a| xs.iter().map(move |&b| (a, b)))
+}
 
 #[test]
 fn gpu_matches_cpu_on_the_angle_and_roughness_grid() {
@@ -179,23 +181,15 @@ fn gpu_matches_cpu_on_the_angle_and_roughness_grid() {
     // beta_R 3, 7.5 and 15 deg, three colors, two fiber frames, both lit models.
     let betas = [3.0, 7.5, 15.0];
     let weights = Vec4::new(1.0, 1.0, 1.0, 0.05);
-    let params: Vec<_> = betas
-        .iter()
-        .map(|&b| params_with(-7.0, b, weights))
-        .collect();
+    let params: Vec<_> = betas.map(|b| params_with(-7.0, b, weights)).into();
     let thetas: Vec<f64> = (-5..=5).map(|k| (17.0 * k as f64).to_radians()).collect();
     let mut cases = Vec::new();
     for frame in [fiber_frame(0), fiber_frame(1)] {
         for pi in 0..betas.len() {
-            for (&ti, &to) in thetas
-                .iter()
-                .flat_map(|a| thetas.iter().map(move |b| (a, b)))
-            {
+            for (ti, to) in pairs(&thetas) {
                 for j in 0..=8 {
-                    let (l, v) = (
-                        dir(frame, ti, 0.3),
-                        dir(frame, to, 0.3 + PI * j as f64 / 8.0),
-                    );
+                    let l = dir(frame, ti, 0.3);
+                    let v = dir(frame, to, 0.3 + PI * j as f64 / 8.0);
                     let geometry = [frame.0, frame.1, l, v, COLORS[(j + pi) % 3]];
                     let shift = 0.05 * (j as f64 - 4.0) / 4.0;
                     cases.push(case(KajiyaKay, pi as u32, geometry, shift));
@@ -229,50 +223,33 @@ fn degenerate_cases_are_finite_and_match_on_the_gpu() {
     let (a, graze) = (dir(frame, 0.5, 0.7), |deg: f64, phi| {
         dir(frame, deg.to_radians(), phi)
     });
-    let dirs = [
-        t,
-        -t,
-        u,
-        -u,
-        z,
-        50.0 * w,
-        graze(89.9, 0.0),
-        graze(-89.9, 1.0),
-        a,
-        -a,
-    ];
+    let mut dirs = vec![t, -t, u, -u, z, a, -a, 50.0 * w];
+    dirs.extend([graze(89.9, 0.0), graze(-89.9, 1.0)]);
     let near_axis = [graze(89.99, 0.0), graze(-89.999, 1.0), u, t, -t];
     let mut cases = Vec::new();
-    let add = |cases: &mut Vec<ProbeCase>, pi: u32, color: DVec3, dirs: &[DVec3]| {
-        for (tt, &l, &v) in [t, z, 1e3 * t].iter().flat_map(|&tt| {
-            dirs.iter()
-                .flat_map(move |l| dirs.iter().map(move |v| (tt, l, v)))
-        }) {
-            for (n, model) in [u, z, t]
-                .into_iter()
-                .flat_map(|n| ShadingModel::ALL.map(|m| (n, m)))
-            {
+    let mut add = |pi: u32, color: DVec3, dirs: &[DVec3]| {
+        for ((l, v), tt, n) in pairs(dirs)
+            .flat_map(|lv| [t, z, 1e3 * t].map(|tt| (lv, tt)))
+            .flat_map(|(lv, tt)| [u, z, t].map(|n| (lv, tt, n)))
+        {
+            for model in ShadingModel::ALL {
                 cases.push(case(model, pi, [tt, n, l, v, color], 0.0));
             }
         }
+        cases.len()
     };
-    add(&mut cases, 0, COLORS[1], &dirs);
-    add(&mut cases, 0, WHITE, &dirs);
-    let compared = cases.len();
-    add(&mut cases, 1, DVec3::ZERO, &dirs);
-    add(&mut cases, 0, COLORS[1], &near_axis);
+    add(0, BROWN, &dirs);
+    let compared = add(0, WHITE, &dirs);
+    add(1, DVec3::ZERO, &dirs);
+    add(0, BROWN, &near_axis);
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
-    assert_gpu_matches_cpu(
-        "degenerate",
-        &params,
-        &cases[..compared],
-        &results[..compared],
-    );
-    for (c, g) in cases.iter().zip(&results) {
+    let (checked, rest) = (cases.split_at(compared), results.split_at(compared));
+    assert_gpu_matches_cpu("degenerate", &params, checked.0, rest.0);
+    for (c, g) in checked.1.iter().zip(rest.1) {
         assert!(
             g.is_finite() && c.cpu(&params).is_finite(),
-            "{c:?} gives gpu {g}"
+            "{c:?}: gpu {g}"
         );
     }
     assert_validation_clean(&ctx);
@@ -296,12 +273,8 @@ fn lobe_peaks_sit_at_their_shifted_half_angles() {
             expected.push((lobe, alpha, alpha * shift, cases.len()));
             for th in scan.iter().map(|th| th.to_radians()) {
                 let (l, v) = (dir(frame, th, 0.0), dir(frame, th, phi));
-                cases.push(case(
-                    Marschner,
-                    params.len() as u32 - 1,
-                    [frame.0, frame.1, l, v, WHITE],
-                    0.0,
-                ));
+                let pi = params.len() as u32 - 1;
+                cases.push(case(Marschner, pi, [frame.0, frame.1, l, v, WHITE], 0.0));
             }
         }
     }
@@ -309,19 +282,16 @@ fn lobe_peaks_sit_at_their_shifted_half_angles() {
     let results = gpu(&ctx, &params, &cases);
     assert_gpu_matches_cpu("lobe scans", &params, &cases, &results);
     for (lobe, alpha, want, start) in expected {
-        let value = |k: usize, g: bool| {
-            let f = if g {
-                results[start + k]
-            } else {
-                cases[start + k].cpu(&params)
-            };
-            f.x / scan[k].to_radians().cos()
-        };
-        for on_gpu in [false, true] {
-            let got = scan[argmax((0..scan.len()).map(|k| value(k, on_gpu)))];
-            let msg = format!(
-                "lobe {lobe}, alpha_R {alpha} (gpu: {on_gpu}): peak at {got} deg, not {want}"
-            );
+        let cpu: Vec<_> = (start..start + scan.len())
+            .map(|k| cases[k].cpu(&params))
+            .collect();
+        for (on, values) in [
+            ("cpu", &cpu[..]),
+            ("gpu", &results[start..start + scan.len()]),
+        ] {
+            let got =
+                scan[argmax((0..scan.len()).map(|k| values[k].x / scan[k].to_radians().cos()))];
+            let msg = format!("{on}: lobe {lobe}, alpha_R {alpha}: peak at {got} deg, not {want}");
             assert!((got - want).abs() <= step, "{msg}");
         }
     }
@@ -348,11 +318,9 @@ fn sphere_samples(frame: Frame, n_theta: usize, n_phi: usize) -> Vec<(DVec3, f64
 /// f = marschner() / cos(theta_i) is the BCSDF; `values[k]` is marschner() for `samples[k]`.
 fn albedo(frame: Frame, l: DVec3, samples: &[(DVec3, f64)], values: impl Fn(usize) -> f64) -> f64 {
     let cos_i = cos_theta(frame, l);
-    samples
-        .iter()
-        .enumerate()
-        .map(|(k, (v, dw))| values(k) / cos_i * cos_theta(frame, *v) * dw)
-        .sum()
+    let sample =
+        |(k, (v, dw)): (usize, &(DVec3, f64))| values(k) / cos_i * cos_theta(frame, *v) * dw;
+    samples.iter().enumerate().map(sample).sum()
 }
 
 /// White (non-absorbing) fibers scatter at most what they intercept: the albedo is <= 1.05 for
@@ -364,14 +332,8 @@ fn white_fibers_do_not_create_energy() {
     let frame = fiber_frame(0);
     let samples = sphere_samples(frame, 360, 180);
     let mut configs = vec![("default".to_string(), HairShadingParams::default())];
-    for (alpha, beta) in [
-        (-5.0, 3.0),
-        (-5.0, 7.5),
-        (-5.0, 15.0),
-        (-10.0, 3.0),
-        (-10.0, 7.5),
-        (-10.0, 15.0),
-    ] {
+    for (alpha, beta) in pairs(&[-5.0, -10.0, 3.0, 7.5, 15.0]).filter(|(a, b)| *a < 0.0 && *b > 0.0)
+    {
         let p = params_with(alpha, beta, Vec4::new(1.0, 1.0, 1.0, 0.0));
         configs.push((format!("lobes only, alpha {alpha} beta {beta}"), p));
     }
@@ -379,16 +341,12 @@ fn white_fibers_do_not_create_energy() {
         let mut line = format!("albedo, {name}:");
         for th in [-89.0f64, -80.0, -60.0, -30.0, 0.0, 30.0, 60.0, 80.0, 89.0] {
             let l = dir(frame, th.to_radians(), 0.4);
-            let e = albedo(frame, l, &samples, |k| {
-                shading::marschner(p, frame.0, l, samples[k].0, WHITE).x
-            });
+            let f = |k: usize| shading::marschner(p, frame.0, l, samples[k].0, WHITE).x;
+            let e = albedo(frame, l, &samples, f);
             line += &format!(" {th}: {e:.3}");
-            assert!(e <= 1.05, "{name}: albedo {e:.4} at theta_i = {th} deg");
-            // Sanity: the model is not (nearly) black.
-            assert!(
-                th.abs() > 60.0 || e >= 0.3,
-                "{name}: albedo {e:.4} at theta_i = {th} deg"
-            );
+            // <= 1.05, and (a sanity check) not nearly black.
+            let sane = e <= 1.05 && (th.abs() > 60.0 || e >= 0.3);
+            assert!(sane, "{name}: albedo {e:.4} at theta_i = {th} deg");
         }
         eprintln!("{line}");
     }
@@ -397,10 +355,9 @@ fn white_fibers_do_not_create_energy() {
     let params = [HairShadingParams::default()];
     for th in [-60.0f64, 30.0, 80.0] {
         let l = dir(frame, th.to_radians(), 0.4);
-        let cases: Vec<_> = samples
-            .iter()
-            .map(|(v, _)| case(Marschner, 0, [frame.0, frame.1, l, *v, WHITE], 0.0))
-            .collect();
+        let probe =
+            |(v, _): &(DVec3, f64)| case(Marschner, 0, [frame.0, frame.1, l, *v, WHITE], 0.0);
+        let cases: Vec<_> = samples.iter().map(probe).collect();
         let results = gpu(&ctx, &params, &cases);
         assert_gpu_matches_cpu(
             &format!("energy samples, theta_i {th}"),
@@ -413,7 +370,7 @@ fn white_fibers_do_not_create_energy() {
         eprintln!("theta_i {th}: albedo gpu {on_gpu:.5}, cpu {on_cpu:.5}");
         assert!(
             (on_gpu - on_cpu).abs() <= 1e-4 * on_cpu,
-            "albedo gpu {on_gpu} vs cpu {on_cpu}"
+            "albedo {on_gpu} vs {on_cpu}"
         );
     }
     assert_validation_clean(&ctx);
@@ -424,16 +381,10 @@ fn white_fibers_do_not_create_energy() {
 fn marschner_is_reciprocal() {
     let p = HairShadingParams::default();
     let frame = fiber_frame(2);
-    for (ti, to, phi) in [
-        (-40.0f64, 25.0f64, 2.5),
-        (10.0, 12.0, 0.3),
-        (70.0, -65.0, 3.1),
-        (-5.0, 80.0, 1.2),
-    ] {
-        let (l, v) = (
-            dir(frame, ti.to_radians(), 0.2),
-            dir(frame, to.to_radians(), 0.2 + phi),
-        );
+    let angles = [-40.0f64, 25.0, 10.0, 12.0, 70.0, -65.0, -5.0, 80.0];
+    for (k, (ti, to)) in pairs(&angles).enumerate() {
+        let l = dir(frame, ti.to_radians(), 0.2);
+        let v = dir(frame, to.to_radians(), 0.2 + 0.1 * k as f64);
         let f_lv = shading::marschner(&p, frame.0, l, v, p.color()) / cos_theta(frame, l);
         let f_vl = shading::marschner(&p, frame.0, v, l, p.color()) / cos_theta(frame, v);
         assert!(
@@ -459,31 +410,28 @@ fn kajiya_kay_diffuse_and_highlight_follow_the_tangent() {
     let v = dir(frame, 20f64.to_radians(), 1.0);
     let light = |k: usize| dir(frame, (k as f64 - 90.0).to_radians(), 0.5);
     let shifts = [0.0, 0.3];
-    let scan = |p: u32, shift| {
-        (0..=180).map(move |k| case(KajiyaKay, p, [t, n, light(k), v, WHITE], shift))
-    };
-    let cases: Vec<_> = scan(0, 0.0)
-        .chain(scan(1, shifts[0]))
-        .chain(scan(1, shifts[1]))
+    let scan =
+        |(p, shift)| (0..=180).map(move |k| case(KajiyaKay, p, [t, n, light(k), v, WHITE], shift));
+    let cases: Vec<_> = [(0, 0.0), (1, shifts[0]), (1, shifts[1])]
+        .into_iter()
+        .flat_map(scan)
         .collect();
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
     assert_gpu_matches_cpu("kajiya-kay scans", &params, &cases, &results);
     let d: Vec<f64> = results[..181].iter().map(|r| r.x).collect();
+    let (along, across) = ((d[0], d[180]), d[90]);
     assert!(
-        d[0].abs() < 1e-6 && d[180].abs() < 1e-6,
-        "diffuse at T || L: {} {}",
-        d[0],
-        d[180]
+        along.0.abs() < 1e-6 && along.1.abs() < 1e-6,
+        "diffuse at T || L: {along:?}"
     );
     assert!(
-        (d[90] - 1.0).abs() < 1e-6 && argmax(d.iter().copied()) == 90,
-        "diffuse peak {}",
-        d[90]
+        (across - 1.0).abs() < 1e-6 && argmax(d.iter().copied()) == 90,
+        "diffuse {across}"
     );
     let mut peaks = Vec::new();
     for (i, shift) in shifts.into_iter().enumerate() {
-        let s: Vec<f64> = results[181 * (i + 1)..181 * (i + 2)]
+        let s: Vec<f64> = results[181 * (i + 1)..][..181]
             .iter()
             .map(|r| r.x)
             .collect();
@@ -493,11 +441,11 @@ fn kajiya_kay_diffuse_and_highlight_follow_the_tangent() {
         let closest = argmax((0..=180).map(|k| -tdoth(k)));
         assert_eq!(
             peak, closest,
-            "shift {shift}: highlight peak at sample {peak}, T' perpendicular to H at {closest}"
+            "shift {shift}: highlight peak vs T' perpendicular to H"
         );
         assert!(
             s[peak] <= 1.0 + 1e-6 && s[peak] > 0.99,
-            "shift {shift}: highlight peak {}",
+            "shift {shift}: peak {}",
             s[peak]
         );
         peaks.push(peak);

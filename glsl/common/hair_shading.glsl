@@ -2,22 +2,26 @@
 // R / TT / TRT model with Karis's real-time azimuthal fits. Pure functions, no bindings.
 // Mirrored in f64 by `src/render/shading.rs`; `tests/shading.rs` checks the two agree.
 //
-// Drop-in use (fragment shader; the caller owns the uniform block and the light):
+// Drop-in use (fragment shader; the caller owns the uniform block, the light and the shadow):
 //
 //     #include "hair_shading.glsl"
 //     layout(set = 0, binding = N, std140) uniform HairShading { HairShadingParams shading; };
+//     vec3 kk = kajiya_kay(shading, T, N, L, V, color, strand_shift);
+//     vec3 m = marschner(shading, T, L, V, color);
+//     // or, with a runtime switch (model = render::shading::ShadingModel::index()):
 //     vec3 f = hair_shade(model, shading, T, N, L, V, color, strand_shift);
 //     out_rgb = f * light_color * shadow + hair_ambient(shading, color);
 //
-// or call `kajiya_kay(...)` / `marschner(...)` directly. Arguments, all world space:
+// Arguments, all world space; none needs to be normalized:
 //   T  hair tangent, root -> tip (sign matters for the Marschner shifts: sin(theta) = dot(w, T))
-//   N  Kajiya-Kay shift direction: the ribbon normal or the strand bitangent (any length)
-//   L  surface -> light, V  surface -> eye, color  linear fiber albedo (rgb in 0..1)
+//   N  Kajiya-Kay shift direction: the ribbon normal or the strand bitangent
+//   L  surface -> light, V  surface -> eye, color  linear fiber color (rgb in 0..1)
 //   strand_shift  per-strand extra tangent shift (e.g. noise in -0.1..0.1), 0 if none
-// None of the vectors needs to be normalized; zero-length ones get safe fallbacks, so the result
-// is finite for T || L, T || V, L = -V, T = 0 and grazing angles. The result is a radiance
-// factor: multiply by the light's color (radiance or intensity / distance^2) and shadowing.
-// `model` is HAIR_SHADING_FLAT / _KAJIYA_KAY / _MARSCHNER (render::shading::ShadingModel::index).
+// Zero-length vectors get safe fallbacks, so the result is finite for T || L, T || V, L = -V,
+// T = 0 and grazing angles. The result is a radiance factor: multiply by the light's color
+// (radiance, or intensity / distance^2) and the shadowing. HAIR_SHADING_FLAT returns `color`
+// unlit (skip the light for it). Marschner is a physical single-fiber albedo, much darker than
+// Kajiya-Kay's unit diffuse away from its highlights: expect a brighter light or weights.w.
 //
 // Parameters (`render::shading::HairShadingParams`, std140/std430: five vec4, 80 bytes). Angles
 // are in radians.
@@ -28,7 +32,7 @@
 //               z: unused (Karis's azimuthal fits have a fixed width), keep 0
 //               w: eta, index of refraction of the fiber (1.55)
 //   weights     Marschner only. x: R, y: TT, z: TRT, w: diffuse / multiple-scattering albedo
-//                  (normalized: white fibers scatter at most about 0.95 + w in all)
+//                  (the lobes alone scatter <= ~1.0 of the light a white fiber intercepts)
 //   kajiya      x: primary tangent shift, y: secondary shift (Scheuermann 2004; along N),
 //               z: primary exponent, w: secondary exponent
 //   extra       x: ambient fraction for hair_ambient() (the thesis's 0.1), y: Kajiya-Kay diffuse
@@ -124,25 +128,29 @@ float hair_longitudinal(vec2 h, float alpha, float beta) {
 }
 
 // Marschner et al. 2003 with Karis 2016 ("Physically Based Hair Shading in Unreal") azimuthal
-// terms. Returns f * cos(theta_i), the BCSDF times the fiber's foreshortening, with
-//   f = sum_p M_p(theta_h) N_p(phi) A_p / max(cos^2 theta_d, cos^2 theta_i, cos^2 theta_o)
-//       + weights.w * color / pi^2
-// theta_i, theta_o from sin(theta) = dot(w, T), theta_h = (theta_i + theta_o) / 2, theta_d =
-// (theta_o - theta_i) / 2, phi the azimuth between L and V around T. Marschner divides by
-// cos^2 theta_d, which cancels cos theta_i cos theta_o on the unshifted specular cone but gains
-// up to 60% energy at grazing angles once the lobes are shifted; dividing by the largest of the
-// three squared cosines is the same on that cone and keeps f cos^2 theta_o <= M N A, so with
-// unit-area M_p and N_p the albedo is <= A_R + A_TT + A_TRT + weights.w (tests/shading.rs
-// integrates it). f is symmetric in L and V (reciprocal).
+// terms. Returns f * cos(theta_i): the BCSDF f times the fiber's foreshortening, where
+//   f = sum_p w_p M_p(theta_h) N_p(phi) A_p / max(cos^2 theta_d, cos^2 theta_i, cos^2 theta_o,
+//       HAIR_MIN_COS^2) + weights.w * color / pi^2
+// with sin(theta) = dot(w, T) for w = L (i) and V (o), theta_h = (theta_i + theta_o) / 2,
+// theta_d = (theta_o - theta_i) / 2 and phi the azimuth between L and V around T.
+// Normalization: M_p is a Gaussian in theta_h - alpha_p of width beta_p, halved to unit area
+// over theta_o. Marschner divides by cos^2 theta_d, which cancels cos theta_i cos theta_o on the
+// unshifted specular cone but creates up to 60% energy at grazing angles once the lobes are
+// shifted. Dividing by the largest squared cosine is the same on that cone and keeps
+// f cos^2 theta_o <= w M N A, so the albedo (integral of f cos(theta_o) over all V) is at most
+// A_R + A_TT + A_TRT + weights.w (Karis's N_p integrate to <= ~1). f stays symmetric in L and V
+// (reciprocal), which costs energy instead at negative theta_i (albedo ~0.3..1.0 by angle).
 //   N_R = cos(phi/2) / 4, A_R = F(cos of half the angle between L and V)
 //   N_TT = exp(-3.65 cos phi - 3.98), A_TT = (1 - F(cos theta_d sqrt(1 - h^2)))^2 T_TT, with
 //       Karis's h = cos(phi/2) (1 + a (0.6 - 0.8 cos phi)), a = 1 / eta' (Bravais index)
 //   N_TRT = exp(17 cos phi - 16.78), A_TRT = (1 - f)^2 f T_TRT, f = F(cos theta_d / 2)
+//   F = Schlick with F0 = ((eta - 1) / (eta + 1))^2
 // Absorption follows Karis: sigma_a = -ln(color) / 4 per fiber radius, the TT path is
 // 2 cos(gamma_t) / cos(theta_d) radii and the TRT path 3.2 / cos(theta_d), so T_TT =
-// color^(cos(gamma_t) / (2 cos theta_d)) and T_TRT = color^(0.8 / cos theta_d).
-// The diffuse term stands for light scattered between fibers (a normalized Kajiya diffuse:
-// weights.w * color * cos(theta_i) / pi^2 has albedo weights.w * color).
+// color^(cos(gamma_t) / (2 cos theta_d)) and T_TRT = color^(0.8 / cos theta_d); colors are
+// clamped to >= 1e-4 and cos(theta_d) to >= HAIR_MIN_COS first.
+// The diffuse term stands for light scattered between fibers: a normalized Kajiya diffuse,
+// weights.w * color * cos(theta_i) / pi^2 returned, of albedo weights.w * color.
 vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
     hair_frame(T, L, V);
     float sin_i = clamp(dot(L, T), -1.0, 1.0);
@@ -200,7 +208,7 @@ vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
     return f * cos_i;
 }
 
-// One entry point for a runtime model switch; flat ignores the light (unlit color).
+// One entry point for a runtime model switch; flat is the unlit color.
 vec3 hair_shade(int model, HairShadingParams p, vec3 T, vec3 N_or_B, vec3 L, vec3 V, vec3 color,
                 float strand_shift) {
     if (model == HAIR_SHADING_KAJIYA_KAY) {

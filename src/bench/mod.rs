@@ -113,7 +113,7 @@ struct Live {
 fn setup(ctx: &Context, scenes: &[Scene], guides: &mut [Option<GuideSet>], config: &BenchConfig) -> Result<Live, RenderError> {
     let s = &config.settings;
     let scene = &scenes[config.scene];
-    if s.technique.uses_guides() && guides[config.scene].as_ref().is_none_or(|g| g.guide_count() != s.guides.min(scene.groom.strand_count())) {
+    if s.technique.uses_guides() && guides[config.scene].as_ref().map_or(true, |g| g.guide_count() != s.guides.min(scene.groom.strand_count())) {
         guides[config.scene] = Some(scene.guides(s.guides)?);
     }
     let (b0, i0, u0) = ctx.memory_stats();

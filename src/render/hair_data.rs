@@ -73,8 +73,9 @@ impl GuideBuffers {
 /// A uniform buffer with the hair uniforms and the set binding it with a patch table.
 pub struct HairBindings {
     pub set: DescriptorSet,
-    pub uniforms: Buffer,
-    pub patches: Buffer,
+    /// Kept alive for the set, which refers to them.
+    _uniforms: Buffer,
+    _patches: Buffer,
 }
 
 impl HairBindings {
@@ -94,7 +95,7 @@ impl HairBindings {
                 Binding { binding: 5, stages, resource: BindingResource::StorageBuffer(&guides.fans) },
             ],
         )?;
-        Ok(HairBindings { set, uniforms: ubo, patches })
+        Ok(HairBindings { set, _uniforms: ubo, _patches: patches })
     }
 }
 

@@ -39,6 +39,8 @@ impl Mark {
 const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 /// The hair pass of the chosen technique.
+// One per renderer, never in a collection: the size difference between variants is harmless.
+#[allow(clippy::large_enum_variant)]
 pub enum HairPass {
     Brute(BrutePass),
     Guides(GuidesPass),

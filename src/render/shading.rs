@@ -35,9 +35,11 @@ pub struct HairShadingParams {
 }
 
 impl Default for HairShadingParams {
-    /// Medium brown hair; Marschner 2003's table 1 lobe shifts and widths (alpha_R = -7 deg,
-    /// beta_R = 7.5 deg), eta = 1.55, a small diffuse weight so that the white-fiber albedo stays
-    /// below 1, and Scheuermann-style highlights (the secondary shifted the other way, wider).
+    /// Medium brown hair. Marschner: table 1 of Marschner 2003 (alpha_R = -7 deg, beta_R = 7.5
+    /// deg), eta = 1.55, all three lobes, and a diffuse albedo of 0.05 so that a white fiber
+    /// scatters at most ~1.02 of what it intercepts (raise it for a brighter body color at the
+    /// cost of energy). Kajiya-Kay: Scheuermann-style highlights, the secondary shifted the other
+    /// way and wider (exponents 80 and 20), full diffuse, highlights at 0.4; ambient 0.1.
     fn default() -> Self {
         HairShadingParams {
             base_color: Vec4::new(0.42, 0.26, 0.14, 1.0),

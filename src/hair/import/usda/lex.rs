@@ -282,11 +282,11 @@ mod tests {
         let text = "#usda 1.0\n/* a\n */ // b\n( doc = \"\"\"a\nb\"\"\" )\ndef X \"n\" { # c\n float[] w = [-1, 2.5e-3, -inf] }\n";
         let toks = all(text).unwrap();
         let words: Vec<_> = toks.iter().map(|(t, l)| (t.describe(), *l)).collect();
-        assert_eq!(words[0], ("`(`".into(), 3));
-        assert_eq!(words[3], ("string \"a\\nb\"".into(), 3));
-        assert_eq!(words[5], ("`def`".into(), 5));
-        assert!(words.contains(&("number `2.5e-3`".into(), 6)));
-        assert!(words.contains(&("number `-inf`".into(), 6)));
+        assert_eq!(words[0], ("`(`".into(), 4));
+        assert_eq!(words[3], ("string \"a\\nb\"".into(), 4));
+        assert_eq!(words[5], ("`def`".into(), 6));
+        assert!(words.contains(&("number `2.5e-3`".into(), 7)));
+        assert!(words.contains(&("number `-inf`".into(), 7)));
         assert_eq!(
             all("rel r = </a/b> @x.usd@ 'q\\'s'").unwrap()[3].0,
             Tok::Path("/a/b")
