@@ -32,6 +32,9 @@ enum Command {
     Bench(BenchArgs),
     /// Open a window: fly camera, every mode live by key (F1 lists the keys).
     View(vkhair::viewer::ViewArgs),
+    /// Pick guide strands and build the growth mesh (thesis chapters 4-5), automatically or
+    /// from a user-made growth mesh.
+    Prep(PrepArgs),
 }
 
 #[derive(Args)]
@@ -201,6 +204,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Convert(args)) => convert(&args),
         Some(Command::Generate(args)) => generate(&args),
         Some(Command::Bench(args)) => bench(&args),
+        Some(Command::Prep(args)) => prep(&args),
         Some(Command::View(args)) => view(&args),
         None => {
             // The README's main command: the viewer where a window can open, else the default
@@ -438,5 +442,53 @@ fn bench(args: &BenchArgs) -> Result<()> {
     if warnings > 0 {
         bail!("{warnings} validation message(s) (see the log above)");
     }
+    Ok(())
+}
+
+#[derive(Args)]
+struct PrepArgs {
+    /// Groom to prepare.
+    input: PathBuf,
+    /// Guide strands to pick (ignored with --growth-mesh, whose vertices are the guides).
+    #[arg(long, default_value_t = 418)]
+    guides: usize,
+    /// A hand-made growth mesh (.obj): each vertex takes the nearest unused strand.
+    #[arg(long)]
+    growth_mesh: Option<PathBuf>,
+    /// Output folder for growth_mesh.obj, guides.hair and summary.txt.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn prep(args: &PrepArgs) -> Result<()> {
+    use vkhair::hair::prep;
+    let groom = scene::load_scene(Some(&args.input), None)?.groom;
+    let params = prep::PrepParams { guides: args.guides, ..Default::default() };
+    let bar = std::cell::Cell::new(0usize);
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = |f: f32| {
+        if !tty {
+            return;
+        }
+        // A 40-column progress bar on stderr, redrawn only when it grows.
+        let filled = (f.clamp(0.0, 1.0) * 40.0) as usize;
+        if filled > bar.get() {
+            bar.set(filled);
+            eprint!("\rprep [{}{}] {:3.0}%", "#".repeat(filled), " ".repeat(40 - filled), f * 100.0);
+        }
+    };
+    let prepared = match &args.growth_mesh {
+        Some(mesh) => {
+            let mesh = scene::mesh::Mesh::load_obj(mesh)?;
+            prep::guides_from_mesh(&groom, &mesh, &params, Some(&progress))?
+        }
+        None => prep::prep(&groom, &params, Some(&progress))?,
+    };
+    if tty {
+        eprintln!();
+    }
+    prep::write_outputs(&prepared, &args.out)?;
+    print!("{}", prepared.summary);
+    println!("wrote {}/growth_mesh.obj, guides.hair, summary.txt", args.out.display());
     Ok(())
 }

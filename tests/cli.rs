@@ -81,3 +81,28 @@ fn bad_arguments_are_rejected() {
     assert_one_line_error(&vkhair(&["render", "--width", "0", "--out", "/dev/null"]), "out of range");
     assert!(vkhair(&["--help"]).status.success());
 }
+
+#[test]
+fn prep_writes_growth_mesh_guides_and_summary() {
+    let dir = scratch("prep");
+    let groom = dir.join("groom");
+    let out = vkhair(&["generate", "--strands", "800", "--points", "8", "--out-dir", groom.to_str().unwrap()]);
+    assert!(out.status.success());
+    let hair = groom.join("default.hair");
+    let auto = dir.join("auto");
+    let out = vkhair(&["prep", hair.to_str().unwrap(), "--guides", "60", "--out", auto.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("guides: 60 (requested 60) of 800 strands"), "{text}");
+    for f in ["growth_mesh.obj", "guides.hair", "summary.txt"] {
+        assert!(auto.join(f).exists(), "{f} missing");
+    }
+    // The thesis workflow: the written growth mesh fed back as a user-made one.
+    let user = dir.join("user");
+    let mesh = auto.join("growth_mesh.obj");
+    let out = vkhair(&["prep", hair.to_str().unwrap(), "--growth-mesh", mesh.to_str().unwrap(), "--out", user.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let info = vkhair(&["info", user.join("guides.hair").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&info.stdout).contains("strands:      60"));
+    assert_one_line_error(&vkhair(&["prep", "/nonexistent.hair", "--out", dir.to_str().unwrap()]), "/nonexistent.hair");
+}
