@@ -34,7 +34,11 @@ fn main() {
         let Some(kind) = stage_kind(path) else {
             continue; // shared include files (.glsl) are compiled as part of their users
         };
-        let rel = path.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = path
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         match compile(&compiler, path, &rel, kind, &glsl) {
             Ok(words) => {
                 let name = const_name(path.strip_prefix(&glsl).unwrap());
@@ -83,7 +87,13 @@ fn stage_kind(path: &Path) -> Option<shaderc::ShaderKind> {
 fn const_name(rel: &Path) -> String {
     rel.to_string_lossy()
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_uppercase()
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -96,7 +106,10 @@ fn compile(
 ) -> Result<Vec<u32>, String> {
     let source = std::fs::read_to_string(path).map_err(|e| format!("{rel}: {e}"))?;
     let mut options = shaderc::CompileOptions::new().unwrap();
-    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_2 as u32);
+    options.set_target_env(
+        shaderc::TargetEnv::Vulkan,
+        shaderc::EnvVersion::Vulkan1_2 as u32,
+    );
     options.set_source_language(shaderc::SourceLanguage::GLSL);
     options.set_generate_debug_info();
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
@@ -109,14 +122,20 @@ fn compile(
         let candidates = [includer_dir.join(name), common.join(name)];
         for c in candidates {
             if let Ok(content) = std::fs::read_to_string(&c) {
-                let resolved = c.strip_prefix(&root).unwrap_or(&c).to_string_lossy().into_owned();
+                let resolved = c
+                    .strip_prefix(&root)
+                    .unwrap_or(&c)
+                    .to_string_lossy()
+                    .into_owned();
                 return Ok(shaderc::ResolvedInclude {
                     resolved_name: resolved,
                     content,
                 });
             }
         }
-        Err(format!("#include \"{name}\" not found (looked next to {includer} and in glsl/common)"))
+        Err(format!(
+            "#include \"{name}\" not found (looked next to {includer} and in glsl/common)"
+        ))
     });
     compiler
         .compile_into_spirv(&source, kind, rel, "main", Some(&options))

@@ -6,6 +6,7 @@
 #![deny(unsafe_code)]
 
 pub mod bench;
+pub mod cli;
 pub mod gpu;
 pub mod hair;
 pub mod render;

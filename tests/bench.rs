@@ -7,19 +7,40 @@ use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::tess_pass::{max_tes_vertices, tess_tables};
-use vkhair::render::{RenderSettings, TessParams, Technique};
+use vkhair::render::{RenderSettings, Technique, TessParams};
 
 #[test]
 fn bench_counts_timestamps_and_reports() {
     let ctx = context();
     let scene = small_scene(HairStyle::Straight, 600, 8);
-    let base = RenderSettings { width: 96, height: 64, guides: 40, tess: TessParams { strands: 900, segments: 14, ..TessParams::default() }, ..RenderSettings::default() };
+    let base = RenderSettings {
+        width: 96,
+        height: 64,
+        guides: 40,
+        tess: TessParams {
+            strands: 900,
+            segments: 14,
+            ..TessParams::default()
+        },
+        ..RenderSettings::default()
+    };
     let sweep = Sweep::parse("segments=7,14").unwrap();
     let configs = bench::plan(&base, &Technique::ALL, Some(&sweep), &mut |_| 0);
     assert_eq!(configs.len(), 2 * Technique::ALL.len());
-    let options = BenchOptions { frames: 3, warmup: 1, interleave: true };
+    let options = BenchOptions {
+        frames: 3,
+        warmup: 1,
+        interleave: true,
+    };
     let mut calls = 0;
-    let results = bench::run(&ctx, std::slice::from_ref(&scene), &configs, &options, &mut |_, _| calls += 1).unwrap();
+    let results = bench::run(
+        &ctx,
+        std::slice::from_ref(&scene),
+        &configs,
+        &options,
+        &mut |_, _| calls += 1,
+    )
+    .unwrap();
     assert_eq!(calls, configs.len() * 4);
 
     let guides = scene.guides(40).unwrap();
@@ -28,18 +49,39 @@ fn bench_counts_timestamps_and_reports() {
         for f in &r.frames {
             // Marks are written in order: every pass is non-negative and within the frame.
             let sum: f64 = f.passes_ms.iter().sum();
-            assert!(f.passes_ms.iter().all(|&p| p >= 0.0 && p <= f.gpu_ms + 1e-6), "{:?}", f.passes_ms);
+            assert!(
+                f.passes_ms
+                    .iter()
+                    .all(|&p| p >= 0.0 && p <= f.gpu_ms + 1e-6),
+                "{:?}",
+                f.passes_ms
+            );
             assert!((sum - f.gpu_ms).abs() < 1e-3 && f.gpu_ms > 0.0 && f.cpu_ms > 0.0);
         }
         let s = &r.config.settings;
-        let Some(stats) = r.frames[0].statistics else { continue };
+        let Some(stats) = r.frames[0].statistics else {
+            continue;
+        };
         match s.technique {
             Technique::Tess => {
                 let (single, multi) = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
                 let spp = s.tess.segments_per_patch(guides.points_per_guide) as u64;
-                let lines: u64 = single.patches.iter().chain(&multi.patches).map(|p| p[3] as u64).sum();
-                assert_eq!(stats.tess_evaluation_invocations, lines * (spp + 1), "{}", r.config.label);
-                assert_eq!(stats.tess_control_patches, (single.patches.len() + multi.patches.len()) as u64);
+                let lines: u64 = single
+                    .patches
+                    .iter()
+                    .chain(&multi.patches)
+                    .map(|p| p[3] as u64)
+                    .sum();
+                assert_eq!(
+                    stats.tess_evaluation_invocations,
+                    lines * (spp + 1),
+                    "{}",
+                    r.config.label
+                );
+                assert_eq!(
+                    stats.tess_control_patches,
+                    (single.patches.len() + multi.patches.len()) as u64
+                );
                 assert_eq!(r.strands_drawn, 900);
             }
             Technique::Brute | Technique::BrutePerStrand => {
@@ -54,19 +96,33 @@ fn bench_counts_timestamps_and_reports() {
         }
         assert!(r.buffer_bytes > 0 && r.image_bytes > 0);
         // Per frame only the frame uniforms travel to the GPU.
-        assert_eq!(r.uploaded_per_frame, std::mem::size_of::<vkhair::render::FrameUniforms>() as f64);
+        assert_eq!(
+            r.uploaded_per_frame,
+            std::mem::size_of::<vkhair::render::FrameUniforms>() as f64
+        );
     }
 
-    let report = Report { device: ctx.info(), results: &results, command: "test".into(), frames: 3, warmup: 1, interleaved: true };
+    let report = Report {
+        device: ctx.info(),
+        results: &results,
+        command: "test".into(),
+        frames: 3,
+        warmup: 1,
+        interleaved: true,
+    };
     let csv = report.csv();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), results.len() + 1);
     let columns = lines[0].split(',').count();
-    assert!(lines.iter().all(|l| l.split(',').count() == columns), "ragged CSV:\n{csv}");
+    assert!(
+        lines.iter().all(|l| l.split(',').count() == columns),
+        "ragged CSV:\n{csv}"
+    );
     let dir = manifest_dir().join("target/bench-test");
     let files = bench::write_reports(&report, &dir).unwrap();
     assert_eq!(files.len(), 3);
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("bench.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("bench.json")).unwrap()).unwrap();
     assert_eq!(json["results"].as_array().unwrap().len(), results.len());
     assert_eq!(json["device"]["name"].as_str().unwrap(), ctx.info().name);
     assert_eq!(json["results"][0]["frames"].as_array().unwrap().len(), 3);

@@ -6,7 +6,10 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn vkhair(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkhair")).args(args).output().expect("running vkhair")
+    Command::new(env!("CARGO_BIN_EXE_vkhair"))
+        .args(args)
+        .output()
+        .expect("running vkhair")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -19,10 +22,20 @@ fn scratch(name: &str) -> PathBuf {
 fn assert_one_line_error(out: &Output, expect: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "expected one line, got: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "expected one line, got: {stderr}"
+    );
     assert!(stderr.starts_with("error: "), "{stderr}");
-    assert!(stderr.contains(expect), "`{stderr}` does not mention `{expect}`");
-    assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"), "{stderr}");
+    assert!(
+        stderr.contains(expect),
+        "`{stderr}` does not mention `{expect}`"
+    );
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -34,7 +47,16 @@ fn truncated_hair_file_is_a_one_line_error() {
     bytes.resize(200, 0); // header says 1600 points; the file ends long before
     bytes[12] = 2; // points array present
     std::fs::write(&path, &bytes).unwrap();
-    for cmd in [vec!["info", path.to_str().unwrap()], vec!["render", "--hair", path.to_str().unwrap(), "--out", "/dev/null"]] {
+    for cmd in [
+        vec!["info", path.to_str().unwrap()],
+        vec![
+            "render",
+            "--hair",
+            path.to_str().unwrap(),
+            "--out",
+            "/dev/null",
+        ],
+    ] {
         assert_one_line_error(&vkhair(&cmd), "truncated.hair");
     }
 }
@@ -43,8 +65,14 @@ fn truncated_hair_file_is_a_one_line_error() {
 fn garbage_and_missing_files_are_one_line_errors() {
     let garbage = scratch("garbage.hair");
     std::fs::write(&garbage, b"this is not a hair file at all, just some text that is long enough to fill a header of 128 bytes............................").unwrap();
-    assert_one_line_error(&vkhair(&["info", garbage.to_str().unwrap()]), "garbage.hair");
-    assert_one_line_error(&vkhair(&["info", "/nonexistent/x.hair"]), "/nonexistent/x.hair");
+    assert_one_line_error(
+        &vkhair(&["info", garbage.to_str().unwrap()]),
+        "garbage.hair",
+    );
+    assert_one_line_error(
+        &vkhair(&["info", "/nonexistent/x.hair"]),
+        "/nonexistent/x.hair",
+    );
     let empty = scratch("empty.hair");
     std::fs::write(&empty, b"").unwrap();
     assert_one_line_error(&vkhair(&["info", empty.to_str().unwrap()]), "empty.hair");
@@ -53,8 +81,22 @@ fn garbage_and_missing_files_are_one_line_errors() {
 #[test]
 fn generate_info_and_render_round_trip() {
     let dir = scratch("generated");
-    let out = vkhair(&["generate", "--style", "wavy", "--strands", "300", "--points", "6", "--out-dir", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = vkhair(&[
+        "generate",
+        "--style",
+        "wavy",
+        "--strands",
+        "300",
+        "--points",
+        "6",
+        "--out-dir",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let hair = dir.join("default.hair");
     let info = vkhair(&["info", hair.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&info.stdout);
@@ -66,19 +108,41 @@ fn generate_info_and_render_round_trip() {
     let png = dir.join("frame.png");
     let head = dir.join("head.obj");
     let out = vkhair(&[
-        "render", "--hair", hair.to_str().unwrap(), "--head", head.to_str().unwrap(), "--width", "96", "--height", "64",
-        "--technique", "brute-per-strand", "--validation", "--out", png.to_str().unwrap(),
+        "render",
+        "--hair",
+        hair.to_str().unwrap(),
+        "--head",
+        head.to_str().unwrap(),
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "--technique",
+        "brute-per-strand",
+        "--validation",
+        "--out",
+        png.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let img = image::open(&png).unwrap();
     assert_eq!((img.width(), img.height()), (96, 64));
 }
 
 #[test]
 fn bad_arguments_are_rejected() {
-    assert_one_line_error(&vkhair(&["render", "--technique", "raytraced"]), "unknown technique");
+    assert_one_line_error(
+        &vkhair(&["render", "--technique", "raytraced"]),
+        "unknown technique",
+    );
     assert_one_line_error(&vkhair(&["render", "--msaa", "3"]), "not 1 or 4");
-    assert_one_line_error(&vkhair(&["render", "--width", "0", "--out", "/dev/null"]), "out of range");
+    assert_one_line_error(
+        &vkhair(&["render", "--width", "0", "--out", "/dev/null"]),
+        "out of range",
+    );
     assert!(vkhair(&["--help"]).status.success());
 }
 
@@ -86,23 +150,59 @@ fn bad_arguments_are_rejected() {
 fn prep_writes_growth_mesh_guides_and_summary() {
     let dir = scratch("prep");
     let groom = dir.join("groom");
-    let out = vkhair(&["generate", "--strands", "800", "--points", "8", "--out-dir", groom.to_str().unwrap()]);
+    let out = vkhair(&[
+        "generate",
+        "--strands",
+        "800",
+        "--points",
+        "8",
+        "--out-dir",
+        groom.to_str().unwrap(),
+    ]);
     assert!(out.status.success());
     let hair = groom.join("default.hair");
     let auto = dir.join("auto");
-    let out = vkhair(&["prep", hair.to_str().unwrap(), "--guides", "60", "--out", auto.to_str().unwrap()]);
+    let out = vkhair(&[
+        "prep",
+        hair.to_str().unwrap(),
+        "--guides",
+        "60",
+        "--out",
+        auto.to_str().unwrap(),
+    ]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(text.contains("guides: 60 (requested 60) of 800 strands"), "{text}");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("guides: 60 (requested 60) of 800 strands"),
+        "{text}"
+    );
     for f in ["growth_mesh.obj", "guides.hair", "summary.txt"] {
         assert!(auto.join(f).exists(), "{f} missing");
     }
     // The thesis workflow: the written growth mesh fed back as a user-made one.
     let user = dir.join("user");
     let mesh = auto.join("growth_mesh.obj");
-    let out = vkhair(&["prep", hair.to_str().unwrap(), "--growth-mesh", mesh.to_str().unwrap(), "--out", user.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = vkhair(&[
+        "prep",
+        hair.to_str().unwrap(),
+        "--growth-mesh",
+        mesh.to_str().unwrap(),
+        "--out",
+        user.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let info = vkhair(&["info", user.join("guides.hair").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&info.stdout).contains("strands:      60"));
-    assert_one_line_error(&vkhair(&["prep", "/nonexistent.hair", "--out", dir.to_str().unwrap()]), "/nonexistent.hair");
+    assert_one_line_error(
+        &vkhair(&["prep", "/nonexistent.hair", "--out", dir.to_str().unwrap()]),
+        "/nonexistent.hair",
+    );
 }

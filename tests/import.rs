@@ -745,19 +745,3 @@ fn corrupted_bytes_never_panic() {
         }
     }
 }
-
-#[test]
-fn zz_timing() {
-    let Some(p) = common::tressfx("original/bear.tfx") else { return };
-    let (g, _) = read_groom(&p).unwrap();
-    let t = std::time::Instant::now();
-    let text = enc(&g, GroomFormat::Usda);
-    eprintln!("encode {} bytes {:?}", text.len(), t.elapsed());
-    let t = std::time::Instant::now();
-    let h = dec(&text, "bear.usda").unwrap();
-    eprintln!("decode {:?}", t.elapsed());
-    assert_eq!(h.points, g.points);
-    let t = std::time::Instant::now();
-    let _ = read_groom(&p).unwrap();
-    eprintln!("tfx {:?}", t.elapsed());
-}

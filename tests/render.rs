@@ -8,7 +8,14 @@ use vkhair::hair::generate::HairStyle;
 use vkhair::render::{render_offscreen, RenderSettings, Technique};
 
 fn settings(technique: Technique) -> RenderSettings {
-    RenderSettings { width: 256, height: 256, time: 1.5, technique, samples: 4 }
+    RenderSettings {
+        width: 256,
+        height: 256,
+        time: 1.5,
+        technique,
+        samples: 4,
+        ..RenderSettings::default()
+    }
 }
 
 #[test]
@@ -41,7 +48,10 @@ fn curly_groom_matches_golden_and_shows_hair_on_the_head() {
     // Independent of the golden: the frame is not empty, and hair-colored pixels exist.
     let bg = frame.image.get_pixel(0, 0).0;
     let covered = frame.image.pixels().filter(|p| p.0 != bg).count();
-    assert!(covered > 256 * 256 / 10, "only {covered} pixels differ from the background");
+    assert!(
+        covered > 256 * 256 / 10,
+        "only {covered} pixels differ from the background"
+    );
     assert_validation_clean(&ctx);
 }
 
@@ -54,8 +64,15 @@ fn the_light_orbits_with_time() {
     let again = render_offscreen(&ctx, &scene, &s).unwrap();
     s.time += 6.0; // half an orbit
     let b = render_offscreen(&ctx, &scene, &s).unwrap();
-    assert_eq!(diff_images(&a.image, &again.image).0.max, 0, "a frame at a fixed time must be deterministic");
-    assert!(diff_images(&a.image, &b.image).0.mean > 1.0, "moving the light must change the head's shading");
+    assert_eq!(
+        diff_images(&a.image, &again.image).0.max,
+        0,
+        "a frame at a fixed time must be deterministic"
+    );
+    assert!(
+        diff_images(&a.image, &b.image).0.mean > 1.0,
+        "moving the light must change the head's shading"
+    );
     assert_validation_clean(&ctx);
 }
 
@@ -74,12 +91,35 @@ fn single_sample_rendering_works() {
 
 #[test]
 fn real_ponytail_groom_renders_without_validation_messages() {
-    let Some(hair) = tressfx("ponytail_tressfx.hair") else { return };
+    let Some(hair) = tressfx("ponytail_tressfx.hair") else {
+        return;
+    };
     let head = tressfx("ponytail_head.obj");
     let ctx = context();
     let scene = vkhair::scene::load_scene(Some(&hair), head.as_deref()).unwrap();
     let frame = render_offscreen(&ctx, &scene, &settings(Technique::Brute)).unwrap();
     let bg = frame.image.get_pixel(0, 0).0;
     assert!(frame.image.pixels().filter(|p| p.0 != bg).count() > 2000);
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn each_shading_model_matches_golden() {
+    use vkhair::render::ShadingModel;
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 2000, 16);
+    for model in ShadingModel::ALL {
+        let mut s = settings(Technique::Tess);
+        s.guides = 120;
+        s.tess.strands = 3000;
+        s.shading = model;
+        s.hair_light_gain = if model == ShadingModel::Marschner {
+            4.0
+        } else {
+            1.0
+        };
+        let frame = render_offscreen(&ctx, &scene, &s).unwrap();
+        check_golden(&format!("shading_{model}"), &frame.image, &GOLDEN_TOLERANCE);
+    }
     assert_validation_clean(&ctx);
 }

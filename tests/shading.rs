@@ -12,52 +12,42 @@ use bytemuck::{Pod, Zeroable};
 use common::{assert_validation_clean, context};
 use glam::{DVec3, Vec4};
 use std::f64::consts::{FRAC_PI_2, PI};
-use vkhair::gpu::{
-    shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Pipeline,
-};
+use vkhair::gpu::{shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet};
+use vkhair::gpu::{MemoryLocation, Pipeline};
 use vkhair::render::shading::{self, HairShadingParams, ShadingModel};
 use ShadingModel::{KajiyaKay, Marschner};
 
 const REL_TOL: f64 = 1e-3;
 const FLOOR: f64 = 1e-3;
 
-/// Mirrors `ProbeCase` in the probe shader (std430, 96 bytes).
+/// Mirrors `ProbeCase` in the probe shader (std430, 96 bytes): T (w: strand shift), N, L, V and
+/// color, then (model index, params index, 0, 0).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct ProbeCase {
-    t: Vec4,
-    n: Vec4,
-    l: Vec4,
-    v: Vec4,
-    color: Vec4,
-    info: [u32; 4],
-}
+struct ProbeCase([Vec4; 5], [u32; 4]);
 
 /// One evaluation of `model` with `params[params]` on T, N, L, V, color and a strand shift.
-fn case(model: ShadingModel, params: u32, [t, n, l, v, c]: [DVec3; 5], shift: f64) -> ProbeCase {
-    let [n, l, v, color] = [n, l, v, c].map(|d| d.as_vec3().extend(0.0));
-    let (t, info) = (
-        t.as_vec3().extend(shift as f32),
-        [model.index(), params, 0, 0],
-    );
-    ProbeCase {
-        t,
-        n,
-        l,
-        v,
-        color,
-        info,
-    }
+fn case(model: ShadingModel, params: u32, vectors: [DVec3; 5], shift: f64) -> ProbeCase {
+    let mut v = vectors.map(|d| d.as_vec3().extend(0.0));
+    v[0].w = shift as f32;
+    ProbeCase(v, [model.index(), params, 0, 0])
 }
 
 impl ProbeCase {
     /// The CPU reference on exactly the f32 values the GPU gets.
     fn cpu(&self, params: &[HairShadingParams]) -> DVec3 {
-        let d = |v: Vec4| v.truncate().as_dvec3();
-        let model = ShadingModel::ALL[self.info[0] as usize];
-        let p = &params[self.info[1] as usize];
-        let (t, n, l, v, c) = (d(self.t), d(self.n), d(self.l), d(self.v), d(self.color));
-        shading::shade(model, p, t, n, l, v, c, self.t.w as f64)
+        let [t, n, l, v, c] = self.0.map(|v| v.truncate().as_dvec3());
+        let model = ShadingModel::ALL[self.1[0] as usize];
+        shading::shade(
+            model,
+            &params[self.1[1] as usize],
+            t,
+            n,
+            l,
+            v,
+            c,
+            self.0[0].w as f64,
+        )
     }
 }
 
@@ -87,11 +77,12 @@ fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> Vec<
     })
     .unwrap();
     let bytes = out.read().unwrap();
-    let rgb = |c: &[u8]| bytemuck::pod_read_unaligned::<Vec4>(c).truncate();
-    bytes[..size as usize]
-        .chunks_exact(16)
-        .map(|c| rgb(c).as_dvec3())
-        .collect()
+    let rgb = |c: &[u8]| {
+        bytemuck::pod_read_unaligned::<Vec4>(c)
+            .truncate()
+            .as_dvec3()
+    };
+    bytes[..size as usize].chunks_exact(16).map(rgb).collect()
 }
 
 fn rel_err(g: DVec3, c: DVec3) -> f64 {
@@ -99,15 +90,10 @@ fn rel_err(g: DVec3, c: DVec3) -> f64 {
 }
 
 /// Checks GPU against CPU (and both finite) on every case; returns the largest relative error.
-fn assert_gpu_matches_cpu(
-    what: &str,
-    params: &[HairShadingParams],
-    cases: &[ProbeCase],
-    gpu: &[DVec3],
-) -> f64 {
+fn check(what: &str, p: &[HairShadingParams], cases: &[ProbeCase], gpu: &[DVec3]) -> f64 {
     let mut worst = (0.0, 0);
     for (i, (c, g)) in cases.iter().zip(gpu).enumerate() {
-        let cpu = c.cpu(params);
+        let cpu = c.cpu(p);
         assert!(
             g.is_finite() && cpu.is_finite(),
             "{what}: {c:?}: gpu {g}, cpu {cpu}"
@@ -117,10 +103,9 @@ fn assert_gpu_matches_cpu(
             worst = (e, i);
         }
     }
-    let (e, i) = worst;
-    eprintln!("{what}: {} cases, max relative error {e:.3e}", cases.len());
-    let (c, g) = (&cases[i], gpu[i]);
-    let cpu = c.cpu(params);
+    let ((e, i), n) = (worst, cases.len());
+    eprintln!("{what}: {n} cases, max relative error {e:.3e}");
+    let (c, g, cpu) = (&cases[i], gpu[i], cases[i].cpu(p));
     assert!(
         e <= REL_TOL,
         "{what}: gpu {g} vs cpu {cpu} (error {e:.3e}) for {c:?}"
@@ -133,19 +118,24 @@ fn argmax(values: impl Iterator<Item = f64>) -> usize {
     best.unwrap().0
 }
 
+/// Every ordered pair of `xs`.
+fn pairs<T: Copy>(xs: &[T]) -> impl Iterator<Item = (T, T)> + '_ {
+    let with = move |a: T| xs.iter().map(move |&b| (a, b));
+    xs.iter().flat_map(move |&a| with(a))
+}
+
 type Frame = (DVec3, DVec3, DVec3);
 
-/// A fiber frame (T, U, W) tilted away from the axes, so no component is trivially 0.
-fn fiber_frame(k: usize) -> Frame {
-    const TANGENTS: [DVec3; 3] = [
-        DVec3::new(0.3, 0.8, -0.52),
-        DVec3::new(-0.9, 0.1, 0.42),
-        DVec3::Y,
-    ];
-    let t = TANGENTS[k].normalize();
+/// A fiber frame (T, U, W) around `t`; the tests tilt it away from the axes so that no
+/// component is trivially 0.
+fn fiber_frame(t: DVec3) -> Frame {
+    let t = t.normalize();
     let u = t.any_orthonormal_vector();
     (t, u, t.cross(u))
 }
+
+const TILTED: DVec3 = DVec3::new(0.3, 0.8, -0.52);
+const TILTED2: DVec3 = DVec3::new(-0.9, 0.1, 0.42);
 
 /// The direction at longitudinal angle `theta` (sin theta = w.T) and azimuth `phi`, radians.
 fn dir((t, u, w): Frame, theta: f64, phi: f64) -> DVec3 {
@@ -169,38 +159,31 @@ const WHITE: DVec3 = DVec3::ONE;
 const BROWN: DVec3 = DVec3::new(0.42, 0.26, 0.14);
 const COLORS: [DVec3; 3] = [WHITE, BROWN, DVec3::new(0.02, 0.012, 0.008)];
 
-/// Every ordered pair of `xs`.
-fn pairs<T: Copy>(xs: &[T]) -> impl Iterator<Item = (T, T)> + '_ {
-    xs.iter()
-        .flat_map(move |&a| xs.iter().map(move |&b| (a, b)))
-}
-
 #[test]
 fn gpu_matches_cpu_on_the_angle_and_roughness_grid() {
     // theta_i, theta_o in -85..85 deg (17 deg steps), phi in 0..180 deg (22.5 deg steps),
     // beta_R 3, 7.5 and 15 deg, three colors, two fiber frames, both lit models.
-    let betas = [3.0, 7.5, 15.0];
     let weights = Vec4::new(1.0, 1.0, 1.0, 0.05);
-    let params: Vec<_> = betas.map(|b| params_with(-7.0, b, weights)).into();
+    let params = [3.0, 7.5, 15.0].map(|beta| params_with(-7.0, beta, weights));
     let thetas: Vec<f64> = (-5..=5).map(|k| (17.0 * k as f64).to_radians()).collect();
     let mut cases = Vec::new();
-    for frame in [fiber_frame(0), fiber_frame(1)] {
-        for pi in 0..betas.len() {
+    for frame in [fiber_frame(TILTED), fiber_frame(TILTED2)] {
+        for pi in 0..params.len() {
             for (ti, to) in pairs(&thetas) {
                 for j in 0..=8 {
                     let l = dir(frame, ti, 0.3);
                     let v = dir(frame, to, 0.3 + PI * j as f64 / 8.0);
-                    let geometry = [frame.0, frame.1, l, v, COLORS[(j + pi) % 3]];
+                    let vectors = [frame.0, frame.1, l, v, COLORS[(j + pi) % 3]];
                     let shift = 0.05 * (j as f64 - 4.0) / 4.0;
-                    cases.push(case(KajiyaKay, pi as u32, geometry, shift));
-                    cases.push(case(Marschner, pi as u32, geometry, shift));
+                    cases.push(case(KajiyaKay, pi as u32, vectors, shift));
+                    cases.push(case(Marschner, pi as u32, vectors, shift));
                 }
             }
         }
     }
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
-    assert_gpu_matches_cpu("grid", &params, &cases, &results);
+    check("grid", &params, &cases, &results);
     assert_validation_clean(&ctx);
 }
 
@@ -208,32 +191,48 @@ fn gpu_matches_cpu_on_the_angle_and_roughness_grid() {
 /// -89.9 deg, +-A} (so T || L, T || V, L = V, L = -V, zero and unnormalized vectors) and N in
 /// {U, 0, T}, for every model, with the default parameters on a brown and a white fiber.
 /// Finite only (ill-conditioned in f32, so not compared): the same with extreme parameters (beta
-/// = 0, clamped to 1e-3 rad; exponents 0; eta = 1; opposite unit shifts) on a black fiber, and
+/// = 0, clamped to 1e-3 rad; exponents 0 and -5; eta = 1; opposite unit shifts) on a black
+/// fiber, with out-of-range ones (alpha_R = -86 deg, beta_R < 0, eta < 1) on a white one, and
 /// with L and V also 0.01 and 0.001 deg from the axis, where f32 unit vectors resolve
 /// cos(theta) only to ~1e-7 / 2e-4 and the TRT azimuthal lobe amplifies that 17 times.
 #[test]
 fn degenerate_cases_are_finite_and_match_on_the_gpu() {
-    let mut extreme = HairShadingParams::default();
-    extreme.lobes = Vec4::new(0.0, 0.0, 0.0, 1.0);
-    extreme.kajiya = Vec4::new(-1.0, 1.0, 0.0, 0.0);
-    let params = [HairShadingParams::default(), extreme];
-    let frame = fiber_frame(0);
+    let extreme = HairShadingParams {
+        lobes: Vec4::new(0.0, 0.0, 0.0, 1.0),
+        kajiya: Vec4::new(-1.0, 1.0, 0.0, -5.0),
+        ..HairShadingParams::default()
+    };
+    // Out of range: alpha_R = -86 deg, beta_R < 0, eta < 1.
+    let wild = HairShadingParams {
+        lobes: Vec4::new(-1.5, -1.0, 0.0, 0.5),
+        ..extreme
+    };
+    let params = [HairShadingParams::default(), extreme, wild];
+    let frame = fiber_frame(TILTED);
     let (t, u, w) = frame;
-    let z = DVec3::ZERO;
-    let (a, graze) = (dir(frame, 0.5, 0.7), |deg: f64, phi| {
-        dir(frame, deg.to_radians(), phi)
-    });
-    let mut dirs = vec![t, -t, u, -u, z, a, -a, 50.0 * w];
-    dirs.extend([graze(89.9, 0.0), graze(-89.9, 1.0)]);
+    let (z, a) = (DVec3::ZERO, dir(frame, 0.5, 0.7));
+    let graze = |deg: f64, phi| dir(frame, deg.to_radians(), phi);
+    let dirs = [
+        t,
+        -t,
+        u,
+        -u,
+        z,
+        a,
+        -a,
+        50.0 * w,
+        graze(89.9, 0.0),
+        graze(-89.9, 1.0),
+    ];
     let near_axis = [graze(89.99, 0.0), graze(-89.999, 1.0), u, t, -t];
     let mut cases = Vec::new();
     let mut add = |pi: u32, color: DVec3, dirs: &[DVec3]| {
-        for ((l, v), tt, n) in pairs(dirs)
-            .flat_map(|lv| [t, z, 1e3 * t].map(|tt| (lv, tt)))
-            .flat_map(|(lv, tt)| [u, z, t].map(|n| (lv, tt, n)))
-        {
-            for model in ShadingModel::ALL {
-                cases.push(case(model, pi, [tt, n, l, v, color], 0.0));
+        for (l, v) in pairs(dirs) {
+            for (tt, n) in [t, z, 1e3 * t].into_iter().zip([u, z, t]) {
+                for model in ShadingModel::ALL {
+                    cases.push(case(model, pi, [tt, n, l, v, color], 0.0));
+                    cases.push(case(model, pi, [tt, u - n, l, v, color], 0.0));
+                }
             }
         }
         cases.len()
@@ -241,11 +240,12 @@ fn degenerate_cases_are_finite_and_match_on_the_gpu() {
     add(0, BROWN, &dirs);
     let compared = add(0, WHITE, &dirs);
     add(1, DVec3::ZERO, &dirs);
+    add(2, WHITE, &dirs);
     add(0, BROWN, &near_axis);
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
     let (checked, rest) = (cases.split_at(compared), results.split_at(compared));
-    assert_gpu_matches_cpu("degenerate", &params, checked.0, rest.0);
+    check("degenerate", &params, checked.0, rest.0);
     for (c, g) in checked.1.iter().zip(rest.1) {
         assert!(
             g.is_finite() && c.cpu(&params).is_finite(),
@@ -262,7 +262,7 @@ fn degenerate_cases_are_finite_and_match_on_the_gpu() {
 #[test]
 fn lobe_peaks_sit_at_their_shifted_half_angles() {
     let step = 0.25f64;
-    let frame = fiber_frame(1);
+    let frame = fiber_frame(TILTED2);
     let scan: Vec<f64> = (0..=240).map(|k| -30.0 + step * k as f64).collect();
     let (mut params, mut cases, mut expected) = (Vec::new(), Vec::new(), Vec::new());
     for (alpha, beta) in [(-5.0, 5.0), (-5.0, 10.0), (-10.0, 5.0), (-10.0, 10.0)] {
@@ -280,17 +280,13 @@ fn lobe_peaks_sit_at_their_shifted_half_angles() {
     }
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
-    assert_gpu_matches_cpu("lobe scans", &params, &cases, &results);
+    check("lobe scans", &params, &cases, &results);
     for (lobe, alpha, want, start) in expected {
-        let cpu: Vec<_> = (start..start + scan.len())
-            .map(|k| cases[k].cpu(&params))
-            .collect();
-        for (on, values) in [
-            ("cpu", &cpu[..]),
-            ("gpu", &results[start..start + scan.len()]),
-        ] {
-            let got =
-                scan[argmax((0..scan.len()).map(|k| values[k].x / scan[k].to_radians().cos()))];
+        let range = start..start + scan.len();
+        let cpu: Vec<_> = range.clone().map(|k| cases[k].cpu(&params)).collect();
+        for (on, values) in [("cpu", &cpu[..]), ("gpu", &results[range])] {
+            let lobe_value = |k: usize| values[k].x / scan[k].to_radians().cos();
+            let got = scan[argmax((0..scan.len()).map(lobe_value))];
             let msg = format!("{on}: lobe {lobe}, alpha_R {alpha}: peak at {got} deg, not {want}");
             assert!((got - want).abs() <= step, "{msg}");
         }
@@ -298,29 +294,29 @@ fn lobe_peaks_sit_at_their_shifted_half_angles() {
     assert_validation_clean(&ctx);
 }
 
-/// Midpoints of a (theta_o, phi) grid over the sphere, with their solid angle cos(theta) dtheta
+/// Midpoints of a (theta, phi) grid over the sphere, with their solid angles cos(theta) dtheta
 /// dphi.
 fn sphere_samples(frame: Frame, n_theta: usize, n_phi: usize) -> Vec<(DVec3, f64)> {
     let (dt, dp) = (PI / n_theta as f64, 2.0 * PI / n_phi as f64);
-    let theta = |i: usize| -FRAC_PI_2 + (i as f64 + 0.5) * dt;
-    let sample = |i, j: usize| {
-        (
-            dir(frame, theta(i), (j as f64 + 0.5) * dp),
-            theta(i).cos() * dt * dp,
-        )
-    };
-    (0..n_theta)
-        .flat_map(|i| (0..n_phi).map(move |j| sample(i, j)))
-        .collect()
+    let mut out = Vec::with_capacity(n_theta * n_phi);
+    for i in 0..n_theta {
+        let theta = -FRAC_PI_2 + (i as f64 + 0.5) * dt;
+        for j in 0..n_phi {
+            out.push((
+                dir(frame, theta, (j as f64 + 0.5) * dp),
+                theta.cos() * dt * dp,
+            ));
+        }
+    }
+    out
 }
 
 /// The albedo of incident `l`: the integral over outgoing V of f(L, V) cos(theta_o) dV, where
-/// f = marschner() / cos(theta_i) is the BCSDF; `values[k]` is marschner() for `samples[k]`.
+/// f = marschner() / cos(theta_i) is the BCSDF; `values(k)` is marschner() for `samples[k]`.
 fn albedo(frame: Frame, l: DVec3, samples: &[(DVec3, f64)], values: impl Fn(usize) -> f64) -> f64 {
     let cos_i = cos_theta(frame, l);
-    let sample =
-        |(k, (v, dw)): (usize, &(DVec3, f64))| values(k) / cos_i * cos_theta(frame, *v) * dw;
-    samples.iter().enumerate().map(sample).sum()
+    let term = |(k, (v, dw)): (usize, &(DVec3, f64))| values(k) * cos_theta(frame, *v) * dw;
+    samples.iter().enumerate().map(term).sum::<f64>() / cos_i
 }
 
 /// White (non-absorbing) fibers scatter at most what they intercept: the albedo is <= 1.05 for
@@ -329,13 +325,14 @@ fn albedo(frame: Frame, l: DVec3, samples: &[(DVec3, f64)], values: impl Fn(usiz
 /// three incident directions, and on their integrals.
 #[test]
 fn white_fibers_do_not_create_energy() {
-    let frame = fiber_frame(0);
+    let frame = fiber_frame(TILTED);
     let samples = sphere_samples(frame, 360, 180);
     let mut configs = vec![("default".to_string(), HairShadingParams::default())];
-    for (alpha, beta) in pairs(&[-5.0, -10.0, 3.0, 7.5, 15.0]).filter(|(a, b)| *a < 0.0 && *b > 0.0)
-    {
-        let p = params_with(alpha, beta, Vec4::new(1.0, 1.0, 1.0, 0.0));
-        configs.push((format!("lobes only, alpha {alpha} beta {beta}"), p));
+    for alpha in [-5.0, -10.0] {
+        for beta in [3.0, 7.5, 15.0] {
+            let p = params_with(alpha, beta, Vec4::new(1.0, 1.0, 1.0, 0.0));
+            configs.push((format!("lobes only, alpha {alpha} beta {beta}"), p));
+        }
     }
     for (name, p) in &configs {
         let mut line = format!("albedo, {name}:");
@@ -356,15 +353,11 @@ fn white_fibers_do_not_create_energy() {
     for th in [-60.0f64, 30.0, 80.0] {
         let l = dir(frame, th.to_radians(), 0.4);
         let probe =
-            |(v, _): &(DVec3, f64)| case(Marschner, 0, [frame.0, frame.1, l, *v, WHITE], 0.0);
+            |&(v, _): &(DVec3, f64)| case(Marschner, 0, [frame.0, frame.1, l, v, WHITE], 0.0);
         let cases: Vec<_> = samples.iter().map(probe).collect();
         let results = gpu(&ctx, &params, &cases);
-        assert_gpu_matches_cpu(
-            &format!("energy samples, theta_i {th}"),
-            &params,
-            &cases,
-            &results,
-        );
+        let what = format!("energy samples, theta_i {th}");
+        check(&what, &params, &cases, &results);
         let on_gpu = albedo(frame, l, &samples, |k| results[k].x);
         let on_cpu = albedo(frame, l, &samples, |k| cases[k].cpu(&params).x);
         eprintln!("theta_i {th}: albedo gpu {on_gpu:.5}, cpu {on_cpu:.5}");
@@ -380,7 +373,7 @@ fn white_fibers_do_not_create_energy() {
 #[test]
 fn marschner_is_reciprocal() {
     let p = HairShadingParams::default();
-    let frame = fiber_frame(2);
+    let frame = fiber_frame(DVec3::Y);
     let angles = [-40.0f64, 25.0, 10.0, 12.0, 70.0, -65.0, -5.0, 80.0];
     for (k, (ti, to)) in pairs(&angles).enumerate() {
         let l = dir(frame, ti.to_radians(), 0.2);
@@ -399,28 +392,27 @@ fn marschner_is_reciprocal() {
 /// T' is perpendicular to H, for T' = T and for a tangent shifted by a strand shift.
 #[test]
 fn kajiya_kay_diffuse_and_highlight_follow_the_tangent() {
-    let frame = fiber_frame(1);
+    let frame = fiber_frame(TILTED2);
     let (t, n, _) = frame;
-    let mut diffuse = HairShadingParams::default();
-    diffuse.extra = Vec4::new(0.0, 1.0, 0.0, 0.0);
-    let mut spec = HairShadingParams::default();
-    spec.extra = Vec4::new(0.0, 0.0, 1.0, 0.0);
-    spec.kajiya.x = 0.0;
-    let params = [diffuse, spec];
+    // Diffuse alone, then the primary highlight alone with no shift of its own.
+    let only = |extra| HairShadingParams {
+        extra,
+        ..HairShadingParams::default()
+    };
+    let mut params = [Vec4::new(0.0, 1.0, 0.0, 0.0), Vec4::new(0.0, 0.0, 1.0, 0.0)].map(only);
+    params[1].kajiya.x = 0.0;
     let v = dir(frame, 20f64.to_radians(), 1.0);
     let light = |k: usize| dir(frame, (k as f64 - 90.0).to_radians(), 0.5);
     let shifts = [0.0, 0.3];
-    let scan =
-        |(p, shift)| (0..=180).map(move |k| case(KajiyaKay, p, [t, n, light(k), v, WHITE], shift));
-    let cases: Vec<_> = [(0, 0.0), (1, shifts[0]), (1, shifts[1])]
-        .into_iter()
-        .flat_map(scan)
-        .collect();
+    let mut cases = Vec::new();
+    for (pi, shift) in [(0, 0.0), (1, shifts[0]), (1, shifts[1])] {
+        cases.extend((0..=180).map(|k| case(KajiyaKay, pi, [t, n, light(k), v, WHITE], shift)));
+    }
     let ctx = context();
     let results = gpu(&ctx, &params, &cases);
-    assert_gpu_matches_cpu("kajiya-kay scans", &params, &cases, &results);
-    let d: Vec<f64> = results[..181].iter().map(|r| r.x).collect();
-    let (along, across) = ((d[0], d[180]), d[90]);
+    check("kajiya-kay scans", &params, &cases, &results);
+    let x: Vec<f64> = results.iter().map(|r| r.x).collect();
+    let (d, along, across) = (&x[..181], (x[0], x[180]), x[90]);
     assert!(
         along.0.abs() < 1e-6 && along.1.abs() < 1e-6,
         "diffuse at T || L: {along:?}"
@@ -431,14 +423,11 @@ fn kajiya_kay_diffuse_and_highlight_follow_the_tangent() {
     );
     let mut peaks = Vec::new();
     for (i, shift) in shifts.into_iter().enumerate() {
-        let s: Vec<f64> = results[181 * (i + 1)..][..181]
-            .iter()
-            .map(|r| r.x)
-            .collect();
+        let s = &x[181 * (i + 1)..][..181];
         let tp = (t + shift * n).normalize();
-        let tdoth = |k: usize| tp.dot((light(k) + v).normalize()).abs();
+        let t_dot_h = |k: usize| tp.dot((light(k) + v).normalize()).abs();
         let peak = argmax(s.iter().copied());
-        let closest = argmax((0..=180).map(|k| -tdoth(k)));
+        let closest = argmax((0..=180).map(|k| -t_dot_h(k)));
         assert_eq!(
             peak, closest,
             "shift {shift}: highlight peak vs T' perpendicular to H"

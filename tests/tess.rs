@@ -9,7 +9,7 @@ use vkhair::hair::follow::{multi_strand_point, single_strand_point, GuideSet, FA
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::tess_capture::{capture_tess_vertices, CapturedVertex};
 use vkhair::render::tess_pass::{max_tes_vertices, tess_tables};
-use vkhair::render::{render_offscreen, Interpolation, RenderSettings, TessParams, Technique};
+use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique, TessParams};
 use vkhair::scene::Scene;
 
 fn scene_and_guides() -> (Scene, GuideSet) {
@@ -19,7 +19,12 @@ fn scene_and_guides() -> (Scene, GuideSet) {
 }
 
 fn params(interpolation: Interpolation, strands: u32, segments: u32) -> TessParams {
-    TessParams { strands, segments, interpolation, ..TessParams::default() }
+    TessParams {
+        strands,
+        segments,
+        interpolation,
+        ..TessParams::default()
+    }
 }
 
 /// Scene size: the bounding-box diagonal.
@@ -28,11 +33,23 @@ fn scene_size(scene: &Scene) -> f32 {
     (hi - lo).length()
 }
 
-fn reference(guides: &GuideSet, fans: &[[u32; FAN_SIZE + 1]], p: &TessParams, v: &CapturedVertex) -> Vec3 {
+fn reference(
+    guides: &GuideSet,
+    fans: &[[u32; FAN_SIZE + 1]],
+    p: &TessParams,
+    v: &CapturedVertex,
+) -> Vec3 {
     if v.multi {
         multi_strand_point(guides, v.owner as usize, v.line, v.s)
     } else {
-        single_strand_point(guides, &p.follow, &fans[v.owner as usize], v.owner as usize, v.line, v.s)
+        single_strand_point(
+            guides,
+            &p.follow,
+            &fans[v.owner as usize],
+            v.owner as usize,
+            v.line,
+            v.s,
+        )
     }
 }
 
@@ -45,16 +62,24 @@ fn check_against_reference(interpolation: Interpolation) {
     let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
     let spp = p.segments_per_patch(guides.points_per_guide);
     assert_eq!(spp, 2);
-    assert_eq!(captured.len(), 3000 * 15 * 3, "every strand, patch and vertex is generated once");
+    assert_eq!(
+        captured.len(),
+        3000 * 15 * 3,
+        "every strand, patch and vertex is generated once"
+    );
     let (single, multi) = tess_tables(&guides, &p, max_tes_vertices(&ctx));
     if max_tes_vertices(&ctx) < u64::MAX {
-        assert!(single.draws.len() + multi.draws.len() > 1, "the test must cover split draws");
+        assert!(
+            single.draws.len() + multi.draws.len() > 1,
+            "the test must cover split draws"
+        );
     }
     let size = scene_size(&scene);
     let fans = guides.fans();
     let mut worst = 0.0f32;
     for v in &captured {
-        let expected_s = (v.segment as f32 + v.vertex as f32 / spp as f32) / (guides.points_per_guide - 1) as f32;
+        let expected_s = (v.segment as f32 + v.vertex as f32 / spp as f32)
+            / (guides.points_per_guide - 1) as f32;
         assert!((v.s - expected_s).abs() < 1e-6, "{v:?}");
         let err = v.position.distance(reference(&guides, &fans, &p, v)) / size;
         worst = worst.max(err);
@@ -62,7 +87,10 @@ fn check_against_reference(interpolation: Interpolation) {
         assert!((1.0 - p.follow.length_jitter..=1.0).contains(&v.keep));
     }
     eprintln!("{interpolation}: worst GPU-CPU distance {worst:.2e} of the scene size");
-    assert!(worst <= 1e-4, "GPU positions differ from the CPU reference by {worst:.2e} of the scene size");
+    assert!(
+        worst <= 1e-4,
+        "GPU positions differ from the CPU reference by {worst:.2e} of the scene size"
+    );
     assert_validation_clean(&ctx);
 }
 
@@ -80,7 +108,10 @@ fn multi_strand_generation_matches_cpu_reference() {
 fn mixed_generation_matches_cpu_reference_and_splits_strands() {
     check_against_reference(Interpolation::Mix);
     let (_, guides) = scene_and_guides();
-    let p = TessParams { mix_fraction: 0.25, ..params(Interpolation::Mix, 4000, 30) };
+    let p = TessParams {
+        mix_fraction: 0.25,
+        ..params(Interpolation::Mix, 4000, 30)
+    };
     let (single, multi) = tess_tables(&guides, &p, u64::MAX);
     assert_eq!((single.strands, multi.strands), (3000, 1000));
 }
@@ -93,11 +124,18 @@ fn strands_do_not_break_at_patch_boundaries() {
     let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
     let spp = p.segments_per_patch(guides.points_per_guide);
     let key = |v: &CapturedVertex| (v.multi, v.owner, v.line, v.segment, v.vertex);
-    let index: std::collections::HashMap<_, _> = captured.iter().map(|v| (key(v), v.position)).collect();
+    let index: std::collections::HashMap<_, _> =
+        captured.iter().map(|v| (key(v), v.position)).collect();
     let mut joints = 0;
-    for v in captured.iter().filter(|v| v.vertex == spp && (v.segment as usize) < guides.points_per_guide - 2) {
+    for v in captured
+        .iter()
+        .filter(|v| v.vertex == spp && (v.segment as usize) < guides.points_per_guide - 2)
+    {
         let next = index[&(v.multi, v.owner, v.line, v.segment + 1, 0)];
-        assert!(v.position.distance(next) <= 1e-5 * scene_size(&scene), "strand breaks at a patch boundary: {v:?} vs {next}");
+        assert!(
+            v.position.distance(next) <= 1e-5 * scene_size(&scene),
+            "strand breaks at a patch boundary: {v:?} vs {next}"
+        );
         joints += 1;
     }
     assert!(joints > 1000);
@@ -108,7 +146,9 @@ fn strands_do_not_break_at_patch_boundaries() {
 fn point_triangle_distance(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f32 {
     let n = (b - a).cross(c - a).normalize();
     let q = p - n * (p - a).dot(n);
-    let inside = [(a, b), (b, c), (c, a)].iter().all(|&(u, v)| (v - u).cross(q - u).dot(n) >= -1e-7);
+    let inside = [(a, b), (b, c), (c, a)]
+        .iter()
+        .all(|&(u, v)| (v - u).cross(q - u).dot(n) >= -1e-7);
     if inside {
         return (p - q).length();
     }
@@ -125,12 +165,23 @@ fn generated_roots_lie_on_the_growth_mesh() {
     let (scene, guides) = scene_and_guides();
     let p = params(Interpolation::Mix, 1200, 15);
     let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
-    let tris: Vec<[Vec3; 3]> = guides.triangles.iter().map(|t| t.map(|g| guides.root(g as usize))).collect();
+    let tris: Vec<[Vec3; 3]> = guides
+        .triangles
+        .iter()
+        .map(|t| t.map(|g| guides.root(g as usize)))
+        .collect();
     let size = scene_size(&scene);
     let mut roots = 0;
     for v in captured.iter().filter(|v| v.s == 0.0) {
-        let d = tris.iter().map(|t| point_triangle_distance(v.position, t[0], t[1], t[2])).fold(f32::MAX, f32::min);
-        assert!(d <= 1e-3 * size, "root {v:?} is {d} away from the growth mesh (limit {})", 1e-3 * size);
+        let d = tris
+            .iter()
+            .map(|t| point_triangle_distance(v.position, t[0], t[1], t[2]))
+            .fold(f32::MAX, f32::min);
+        assert!(
+            d <= 1e-3 * size,
+            "root {v:?} is {d} away from the growth mesh (limit {})",
+            1e-3 * size
+        );
         roots += 1;
     }
     assert_eq!(roots, 1200);
@@ -146,24 +197,50 @@ fn pipeline_statistics_match_the_patch_layout() {
     }
     let (scene, guides) = scene_and_guides();
     for interpolation in Interpolation::ALL {
-        let settings = RenderSettings { width: 128, height: 128, technique: Technique::Tess, guides: 80, tess: params(interpolation, 2000, 30), ..RenderSettings::default() };
+        let settings = RenderSettings {
+            width: 128,
+            height: 128,
+            technique: Technique::Tess,
+            guides: 80,
+            tess: params(interpolation, 2000, 30),
+            ..RenderSettings::default()
+        };
         let frame = render_offscreen(&ctx, &scene, &settings).unwrap();
         let stats = frame.statistics.unwrap();
         let (single, multi) = tess_tables(&guides, &settings.tess, max_tes_vertices(&ctx));
         let spp = settings.tess.segments_per_patch(guides.points_per_guide) as u64;
         let patches = (single.patches.len() + multi.patches.len()) as u64;
-        let lines: u64 = single.patches.iter().chain(&multi.patches).map(|p| p[3] as u64).sum();
+        let lines: u64 = single
+            .patches
+            .iter()
+            .chain(&multi.patches)
+            .map(|p| p[3] as u64)
+            .sum();
         assert_eq!(stats.tess_control_patches, patches, "{interpolation}");
-        assert_eq!(stats.tess_evaluation_invocations, lines * (spp + 1), "{interpolation}");
+        assert_eq!(
+            stats.tess_evaluation_invocations,
+            lines * (spp + 1),
+            "{interpolation}"
+        );
         assert_eq!(stats.geometry_invocations, lines * spp, "{interpolation}");
         // Ribbons past a strand's jittered length are not emitted, the others are 2 triangles.
-        assert!(stats.geometry_primitives <= 2 * lines * spp && stats.geometry_primitives > lines * spp);
+        assert!(
+            stats.geometry_primitives <= 2 * lines * spp && stats.geometry_primitives > lines * spp
+        );
     }
     assert_validation_clean(&ctx);
 }
 
 fn technique_settings(technique: Technique) -> RenderSettings {
-    RenderSettings { width: 256, height: 256, time: 1.5, technique, guides: 120, tess: params(Interpolation::Single, 3000, 30), ..RenderSettings::default() }
+    RenderSettings {
+        width: 256,
+        height: 256,
+        time: 1.5,
+        technique,
+        guides: 120,
+        tess: params(Interpolation::Single, 3000, 30),
+        ..RenderSettings::default()
+    }
 }
 
 #[test]
@@ -183,7 +260,11 @@ fn tessellated_hair_matches_golden_for_each_interpolation() {
         let mut s = technique_settings(Technique::Tess);
         s.tess.interpolation = interpolation;
         let frame = render_offscreen(&ctx, &scene, &s).unwrap();
-        check_golden(&format!("tess_wavy_{interpolation}"), &frame.image, &GOLDEN_TOLERANCE);
+        check_golden(
+            &format!("tess_wavy_{interpolation}"),
+            &frame.image,
+            &GOLDEN_TOLERANCE,
+        );
     }
     assert_validation_clean(&ctx);
 }

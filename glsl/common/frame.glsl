@@ -1,6 +1,7 @@
 // Per-frame uniforms, mirrored by `render::frame::FrameUniforms` (std140; sizes tested in Rust).
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
+#include "hair_shading.glsl"
 
 layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 view;
@@ -11,6 +12,16 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 light_color;  // rgb: light color, a: ambient fraction
     vec4 viewport;     // width, height, 1/width, 1/height (pixels)
     vec4 time;         // x: seconds
+    // Shadows (see common/shadows.glsl and render::shadow_pass).
+    mat4 light_view_proj;
+    vec4 shadow;       // x: mode (0 none, 1 PCF, 2 VSM, 3 DOM), y: PCF radius (texels), z: depth bias (light-linear units), w: 1 / map size
+    vec4 light_axis;   // xyz: light view direction (unit), w: unused
+    vec4 light_range;  // x: near, y: far (distance along light_axis), z: VSM minimum variance, w: VSM light-bleeding reduction
+    vec4 dom_layers;   // ends of the 4 opacity layers behind the first hair depth, light-linear units
+    vec4 dom_params;   // x: opacity added per hair fragment, y: extinction per unit opacity
+    // Hair shading (common/hair_shading.glsl, render::shading).
+    HairShadingParams hair_shading;
+    vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift
 } frame;
 
 #endif

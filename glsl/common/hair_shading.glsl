@@ -98,13 +98,14 @@ vec3 kajiya_kay(HairShadingParams p, vec3 T, vec3 N_or_B, vec3 L, vec3 V, vec3 c
                 float strand_shift) {
     hair_frame(T, L, V);
     vec3 N = safe_normalize(N_or_B, hair_perpendicular(T));
-    // L = -V has no half vector; H = T makes both highlights vanish there.
+    // L = -V has no half vector; H = T there (no unshifted highlight, no NaN).
     vec3 H = safe_normalize(L + V, T);
     vec3 t1 = safe_normalize(T + (p.kajiya.x + strand_shift) * N, T);
     vec3 t2 = safe_normalize(T + (p.kajiya.y + strand_shift) * N, T);
-    // max(.., 1e-20): pow(0, e) is exp2(e * log2(0)), NaN for e = 0.
-    float spec1 = pow(max(hair_sin_to(H, t1), 1e-20), p.kajiya.z);
-    float spec2 = pow(max(hair_sin_to(H, t2), 1e-20), p.kajiya.w);
+    // max(.., 1e-20): pow(0, e) is exp2(e * log2(0)), NaN for e = 0; negative exponents count
+    // as 0 (they would turn the dark side into infinity).
+    float spec1 = pow(max(hair_sin_to(H, t1), 1e-20), max(p.kajiya.z, 0.0));
+    float spec2 = pow(max(hair_sin_to(H, t2), 1e-20), max(p.kajiya.w, 0.0));
     float diffuse = hair_sin_to(L, T);
     return p.extra.y * diffuse * color + p.extra.z * spec1 + p.extra.w * spec2 * color;
 }
@@ -118,8 +119,9 @@ float hair_fresnel(float f0, float cos_theta) {
 
 // Longitudinal lobe M_p: a Gaussian of width beta in theta_h - alpha (Marschner 2003), halved
 // so that it has unit area over theta_o (d theta_h = d theta_o / 2). `h` = (cos, sin)(theta_h).
-// theta_h - alpha comes from rotating h by -alpha before the atan, so that the angle is exact
-// near the peak rather than a difference of two rounded angles.
+// theta_h - alpha comes from rotating h by -alpha before the atan, so that the angle keeps its
+// relative precision near the peak (drivers' atan is only good to ~1e-5 relative; a difference
+// of two such angles would not be, and a narrow lobe amplifies that error by x^2 / beta^2).
 float hair_longitudinal(vec2 h, float alpha, float beta) {
     float ca = cos(alpha);
     float sa = sin(alpha);
@@ -190,7 +192,8 @@ vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
 
     // TT: transmission through the fiber.
     float m_tt = hair_longitudinal(h, -0.5 * alpha, 0.5 * beta);
-    float a = cos_d / sqrt(eta * eta - 1.0 + cos_d * cos_d);
+    // 1 / eta' = cos(theta_d) / sqrt(eta^2 - sin^2 theta_d); the floor only matters for eta = 1.
+    float a = cos_d / sqrt(max(eta * eta - 1.0 + cos_d * cos_d, 1e-8));
     float hh = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     float f_tt = hair_fresnel(f0, cos_d * sqrt(max(1.0 - hh * hh, 0.0)));
     vec3 t_tt = exp(ln_color * (0.5 * sqrt(max(1.0 - hh * hh * a * a, 0.0)) * inv_cos_d));
@@ -200,9 +203,11 @@ vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
     float m_trt = hair_longitudinal(h, -1.5 * alpha, 2.0 * beta);
     float f_trt = hair_fresnel(f0, 0.5 * cos_d);
     vec3 t_trt = exp(ln_color * (0.8 * inv_cos_d));
-    vec3 s_trt = m_trt * exp(17.0 * cos_phi - 16.78) * (1.0 - f_trt) * (1.0 - f_trt) * f_trt * t_trt;
+    float a_trt = (1.0 - f_trt) * (1.0 - f_trt) * f_trt;
+    vec3 s_trt = m_trt * exp(17.0 * cos_phi - 16.78) * a_trt * t_trt;
 
-    float norm = max(max(cos_d * cos_d, HAIR_MIN_COS * HAIR_MIN_COS), max(cos_i * cos_i, cos_o * cos_o));
+    float norm = max(max(cos_d * cos_d, HAIR_MIN_COS * HAIR_MIN_COS),
+                     max(cos_i * cos_i, cos_o * cos_o));
     vec3 f = (p.weights.x * s_r + p.weights.y * s_tt + p.weights.z * s_trt) / norm
            + p.weights.w * color / (HAIR_PI * HAIR_PI);
     return f * cos_i;

@@ -1,6 +1,8 @@
 #version 450
-// Blinn-Phong under the orbiting point light (thesis chapter 3), with a skin-like albedo.
+// Blinn-Phong under the orbiting point light (thesis chapter 3), with a skin-like albedo, in
+// the shadow of the hair and of the head itself.
 #include "frame.glsl"
+#include "shadows.glsl"
 
 layout(push_constant) uniform HeadPush {
     vec4 albedo;      // rgb: diffuse color, a: unused
@@ -16,10 +18,14 @@ void main() {
     vec3 l = normalize(frame.light_pos.xyz - world_pos);
     vec3 v = normalize(frame.camera_pos.xyz - world_pos);
     vec3 h = normalize(l + v);
-    float diffuse = max(dot(n, l), 0.0);
+    float n_dot_l = dot(n, l);
+    float diffuse = max(n_dot_l, 0.0);
     // No highlight on faces turned away from the light.
     float spec = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), material.specular.a) : 0.0;
-    vec3 light = frame.light_color.rgb * frame.light_pos.w;
+    // Slope-scaled bias: grazing surfaces need more (tan of the light angle, capped).
+    float slope = clamp(sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0)) / max(abs(n_dot_l), 1e-3), 0.0, 8.0);
+    float visibility = n_dot_l > 0.0 ? shadow_visibility(world_pos, 1.0 + slope) : 1.0;
+    vec3 light = frame.light_color.rgb * frame.light_pos.w * visibility;
     vec3 color = material.albedo.rgb * (frame.light_color.a * frame.light_color.rgb + diffuse * light)
                + material.specular.rgb * spec * light;
     out_color = vec4(color, 1.0);

@@ -12,7 +12,9 @@ pub use report::{write_reports, Report};
 
 use crate::gpu::{Context, PipelineStatistics, QueryPool};
 use crate::hair::follow::GuideSet;
-use crate::render::{default_frame_state, Mark, RenderError, RenderSettings, RenderTargets, Renderer, TargetFormats};
+use crate::render::{
+    default_frame_state, Mark, RenderError, RenderSettings, RenderTargets, Renderer, TargetFormats,
+};
 use crate::scene::Scene;
 use glam::{Quat, Vec3};
 use std::time::Instant;
@@ -77,8 +79,15 @@ impl Summary {
         }
         let mut v = values.to_vec();
         v.sort_by(f64::total_cmp);
-        let rank = |p: f64| v[(((p / 100.0) * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-        Some(Summary { median: rank(50.0), p95: rank(95.0), p99: rank(99.0), min: v[0], max: v[v.len() - 1] })
+        let rank =
+            |p: f64| v[(((p / 100.0) * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+        Some(Summary {
+            median: rank(50.0),
+            p95: rank(95.0),
+            p99: rank(99.0),
+            min: v[0],
+            max: v[v.len() - 1],
+        })
     }
 }
 
@@ -94,7 +103,12 @@ pub struct BenchOptions {
 
 /// The camera of frame `i` of `n`: the framed camera orbited a quarter turn around the head
 /// over the run.
-fn frame_state(scene: &Scene, settings: &RenderSettings, i: usize, n: usize) -> crate::render::FrameState {
+fn frame_state(
+    scene: &Scene,
+    settings: &RenderSettings,
+    i: usize,
+    n: usize,
+) -> crate::render::FrameState {
     let mut state = default_frame_state(scene, settings);
     let angle = std::f32::consts::FRAC_PI_2 * i as f32 / n.max(1) as f32;
     let c = &mut state.camera;
@@ -110,10 +124,19 @@ struct Live {
     result: ConfigResult,
 }
 
-fn setup(ctx: &Context, scenes: &[Scene], guides: &mut [Option<GuideSet>], config: &BenchConfig) -> Result<Live, RenderError> {
+fn setup(
+    ctx: &Context,
+    scenes: &[Scene],
+    guides: &mut [Option<GuideSet>],
+    config: &BenchConfig,
+) -> Result<Live, RenderError> {
     let s = &config.settings;
     let scene = &scenes[config.scene];
-    if s.technique.uses_guides() && guides[config.scene].as_ref().map_or(true, |g| g.guide_count() != s.guides.min(scene.groom.strand_count())) {
+    if s.technique.uses_guides()
+        && guides[config.scene].as_ref().map_or(true, |g| {
+            g.guide_count() != s.guides.min(scene.groom.strand_count())
+        })
+    {
         guides[config.scene] = Some(scene.guides(s.guides)?);
     }
     let (b0, i0, u0) = ctx.memory_stats();
@@ -123,7 +146,9 @@ fn setup(ctx: &Context, scenes: &[Scene], guides: &mut [Option<GuideSet>], confi
     let (b1, i1, u1) = ctx.memory_stats();
     let strands_drawn = match renderer.hair_pass() {
         crate::render::HairPass::Tess(t) => t.counts().0,
-        crate::render::HairPass::Guides(_) => guides[config.scene].as_ref().map_or(0, |g| g.guide_count() as u64),
+        crate::render::HairPass::Guides(_) => guides[config.scene]
+            .as_ref()
+            .map_or(0, |g| g.guide_count() as u64),
         crate::render::HairPass::Brute(_) => scene.groom.strand_count() as u64,
     };
     Ok(Live {
@@ -144,7 +169,14 @@ fn setup(ctx: &Context, scenes: &[Scene], guides: &mut [Option<GuideSet>], confi
     })
 }
 
-fn measure(ctx: &Context, scene: &Scene, live: &mut Live, i: usize, n: usize, keep: bool) -> Result<(), RenderError> {
+fn measure(
+    ctx: &Context,
+    scene: &Scene,
+    live: &mut Live,
+    i: usize,
+    n: usize,
+    keep: bool,
+) -> Result<(), RenderError> {
     let state = frame_state(scene, &live.result.config.settings, i, n);
     let (_, _, up0) = ctx.memory_stats();
     live.renderer.update(&state)?;
@@ -155,7 +187,8 @@ fn measure(ctx: &Context, scene: &Scene, live: &mut Live, i: usize, n: usize, ke
             cmd.reset_queries(q);
             cmd.begin_query(q, 0);
         }
-        live.renderer.render_frame_timed(cmd, &live.targets, &state, Some(&live.timer));
+        live.renderer
+            .render_frame_timed(cmd, &live.targets, &state, Some(&live.timer));
         if let Some(q) = &live.statistics {
             cmd.end_query(q, 0);
         }
@@ -174,7 +207,8 @@ fn measure(ctx: &Context, scene: &Scene, live: &mut Live, i: usize, n: usize, ke
         None => None,
     };
     let frames = live.result.frames.len() as f64;
-    live.result.uploaded_per_frame = (live.result.uploaded_per_frame * frames + (up1 - up0) as f64) / (frames + 1.0);
+    live.result.uploaded_per_frame =
+        (live.result.uploaded_per_frame * frames + (up1 - up0) as f64) / (frames + 1.0);
     live.result.frames.push(FrameSample {
         cpu_ms,
         gpu_ms: ms(0, Mark::COUNT as usize - 1),
@@ -185,16 +219,32 @@ fn measure(ctx: &Context, scene: &Scene, live: &mut Live, i: usize, n: usize, ke
 }
 
 /// Measures every configuration. `progress` is told `(done, total)` frames.
-pub fn run(ctx: &Context, scenes: &[Scene], configs: &[BenchConfig], options: &BenchOptions, progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<ConfigResult>, RenderError> {
+pub fn run(
+    ctx: &Context,
+    scenes: &[Scene],
+    configs: &[BenchConfig],
+    options: &BenchOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<ConfigResult>, RenderError> {
     let mut guides: Vec<Option<GuideSet>> = vec![None; scenes.len()];
     let total = configs.len() * (options.frames + options.warmup);
     let mut done = 0;
     let n = options.frames + options.warmup;
     if options.interleave {
-        let mut live: Vec<Live> = configs.iter().map(|c| setup(ctx, scenes, &mut guides, c)).collect::<Result<_, _>>()?;
+        let mut live: Vec<Live> = configs
+            .iter()
+            .map(|c| setup(ctx, scenes, &mut guides, c))
+            .collect::<Result<_, _>>()?;
         for i in 0..n {
             for l in live.iter_mut() {
-                measure(ctx, &scenes[l.result.config.scene], l, i, n, i >= options.warmup)?;
+                measure(
+                    ctx,
+                    &scenes[l.result.config.scene],
+                    l,
+                    i,
+                    n,
+                    i >= options.warmup,
+                )?;
                 done += 1;
                 progress(done, total);
             }
@@ -223,7 +273,10 @@ mod tests {
     fn percentiles_use_nearest_rank() {
         let v: Vec<f64> = (1..=100).map(|x| x as f64).collect();
         let s = Summary::of(&v).unwrap();
-        assert_eq!((s.median, s.p95, s.p99, s.min, s.max), (50.0, 95.0, 99.0, 1.0, 100.0));
+        assert_eq!(
+            (s.median, s.p95, s.p99, s.min, s.max),
+            (50.0, 95.0, 99.0, 1.0, 100.0)
+        );
         assert_eq!(Summary::of(&[3.0]).unwrap().p99, 3.0);
         assert!(Summary::of(&[]).is_none());
     }

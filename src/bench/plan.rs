@@ -15,30 +15,55 @@ pub enum Sweep {
 
 impl Sweep {
     pub fn parse(spec: &str) -> Result<Sweep, String> {
-        let (name, values) = spec.split_once('=').ok_or_else(|| format!("--sweep `{spec}`: expected NAME=V1,V2,..."))?;
-        let list: Vec<&str> = values.split(',').map(str::trim).filter(|v| !v.is_empty()).collect();
+        let (name, values) = spec
+            .split_once('=')
+            .ok_or_else(|| format!("--sweep `{spec}`: expected NAME=V1,V2,..."))?;
+        let list: Vec<&str> = values
+            .split(',')
+            .map(str::trim)
+            .filter(|v| !v.is_empty())
+            .collect();
         if list.is_empty() {
             return Err(format!("--sweep `{spec}`: no values"));
         }
         let numbers = || -> Result<Vec<u32>, String> {
-            list.iter().map(|v| v.parse::<u32>().ok().filter(|&n| n > 0).ok_or_else(|| format!("--sweep {name}: `{v}` is not a positive integer"))).collect()
+            list.iter()
+                .map(|v| {
+                    v.parse::<u32>()
+                        .ok()
+                        .filter(|&n| n > 0)
+                        .ok_or_else(|| format!("--sweep {name}: `{v}` is not a positive integer"))
+                })
+                .collect()
         };
         match name {
             "strands" => Ok(Sweep::Strands(numbers()?)),
             "segments" => Ok(Sweep::Segments(numbers()?)),
-            "technique" => Ok(Sweep::Technique(list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?)),
+            "technique" => Ok(Sweep::Technique(
+                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
+            )),
             "resolution" => Ok(Sweep::Resolution(
                 list.iter()
                     .map(|v| {
-                        let (w, h) = v.split_once('x').ok_or_else(|| format!("--sweep resolution: `{v}` is not WxH"))?;
+                        let (w, h) = v
+                            .split_once('x')
+                            .ok_or_else(|| format!("--sweep resolution: `{v}` is not WxH"))?;
                         match (w.parse::<u32>(), h.parse::<u32>()) {
-                            (Ok(w), Ok(h)) if (1..=16384).contains(&w) && (1..=16384).contains(&h) => Ok((w, h)),
-                            _ => Err(format!("--sweep resolution: `{v}` is not WxH with sides in 1..=16384")),
+                            (Ok(w), Ok(h))
+                                if (1..=16384).contains(&w) && (1..=16384).contains(&h) =>
+                            {
+                                Ok((w, h))
+                            }
+                            _ => Err(format!(
+                                "--sweep resolution: `{v}` is not WxH with sides in 1..=16384"
+                            )),
                         }
                     })
                     .collect::<Result<_, _>>()?,
             )),
-            _ => Err(format!("--sweep: unknown variable `{name}` (strands, segments, technique or resolution)")),
+            _ => Err(format!(
+                "--sweep: unknown variable `{name}` (strands, segments, technique or resolution)"
+            )),
         }
     }
 
@@ -55,24 +80,59 @@ impl Sweep {
 /// The configurations of a run: every technique at every swept value (or once, unswept).
 /// `scene_for_strands(n)` returns the scene index to use for a brute-force configuration
 /// sweeping the groom to `n` strands (or 0 to keep the base scene).
-pub fn plan(base: &RenderSettings, techniques: &[Technique], sweep: Option<&Sweep>, scene_for_strands: &mut dyn FnMut(u32) -> usize) -> Vec<BenchConfig> {
+pub fn plan(
+    base: &RenderSettings,
+    techniques: &[Technique],
+    sweep: Option<&Sweep>,
+    scene_for_strands: &mut dyn FnMut(u32) -> usize,
+) -> Vec<BenchConfig> {
     let mut out = Vec::new();
-    let config = |label: String, variable: &str, value: String, settings: RenderSettings, scene: usize| BenchConfig { label, variable: variable.into(), value, settings, scene };
+    let config =
+        |label: String, variable: &str, value: String, settings: RenderSettings, scene: usize| {
+            BenchConfig {
+                label,
+                variable: variable.into(),
+                value,
+                settings,
+                scene,
+            }
+        };
     match sweep {
         None => {
             for &t in techniques {
-                out.push(config(t.to_string(), "technique", t.to_string(), RenderSettings { technique: t, ..base.clone() }, 0));
+                out.push(config(
+                    t.to_string(),
+                    "technique",
+                    t.to_string(),
+                    RenderSettings {
+                        technique: t,
+                        ..base.clone()
+                    },
+                    0,
+                ));
             }
         }
         Some(Sweep::Technique(list)) => {
             for &t in list {
-                out.push(config(t.to_string(), "technique", t.to_string(), RenderSettings { technique: t, ..base.clone() }, 0));
+                out.push(config(
+                    t.to_string(),
+                    "technique",
+                    t.to_string(),
+                    RenderSettings {
+                        technique: t,
+                        ..base.clone()
+                    },
+                    0,
+                ));
             }
         }
         Some(s @ Sweep::Strands(values)) | Some(s @ Sweep::Segments(values)) => {
             for &v in values {
                 for &t in techniques {
-                    let mut settings = RenderSettings { technique: t, ..base.clone() };
+                    let mut settings = RenderSettings {
+                        technique: t,
+                        ..base.clone()
+                    };
                     let mut scene = 0;
                     match s {
                         Sweep::Strands(_) => {
@@ -83,15 +143,32 @@ pub fn plan(base: &RenderSettings, techniques: &[Technique], sweep: Option<&Swee
                         }
                         _ => settings.tess.segments = v,
                     }
-                    out.push(config(format!("{t} {}={v}", s.name()), s.name(), v.to_string(), settings, scene));
+                    out.push(config(
+                        format!("{t} {}={v}", s.name()),
+                        s.name(),
+                        v.to_string(),
+                        settings,
+                        scene,
+                    ));
                 }
             }
         }
         Some(Sweep::Resolution(values)) => {
             for &(w, h) in values {
                 for &t in techniques {
-                    let settings = RenderSettings { technique: t, width: w, height: h, ..base.clone() };
-                    out.push(config(format!("{t} {w}x{h}"), "resolution", format!("{w}x{h}"), settings, 0));
+                    let settings = RenderSettings {
+                        technique: t,
+                        width: w,
+                        height: h,
+                        ..base.clone()
+                    };
+                    out.push(config(
+                        format!("{t} {w}x{h}"),
+                        "resolution",
+                        format!("{w}x{h}"),
+                        settings,
+                        0,
+                    ));
                 }
             }
         }
@@ -105,10 +182,27 @@ mod tests {
 
     #[test]
     fn sweeps_parse_and_reject_garbage() {
-        assert_eq!(Sweep::parse("strands=1000,5000").unwrap(), Sweep::Strands(vec![1000, 5000]));
-        assert_eq!(Sweep::parse("resolution=640x360").unwrap(), Sweep::Resolution(vec![(640, 360)]));
-        assert_eq!(Sweep::parse("technique=brute,tess").unwrap(), Sweep::Technique(vec![Technique::Brute, Technique::Tess]));
-        for bad in ["strands", "strands=", "strands=-1", "segments=0", "resolution=640", "technique=magic", "fps=1"] {
+        assert_eq!(
+            Sweep::parse("strands=1000,5000").unwrap(),
+            Sweep::Strands(vec![1000, 5000])
+        );
+        assert_eq!(
+            Sweep::parse("resolution=640x360").unwrap(),
+            Sweep::Resolution(vec![(640, 360)])
+        );
+        assert_eq!(
+            Sweep::parse("technique=brute,tess").unwrap(),
+            Sweep::Technique(vec![Technique::Brute, Technique::Tess])
+        );
+        for bad in [
+            "strands",
+            "strands=",
+            "strands=-1",
+            "segments=0",
+            "resolution=640",
+            "technique=magic",
+            "fps=1",
+        ] {
             assert!(Sweep::parse(bad).is_err(), "{bad}");
         }
     }
@@ -117,12 +211,20 @@ mod tests {
     fn plan_crosses_techniques_and_values() {
         let base = RenderSettings::default();
         let mut scenes = 0;
-        let configs = plan(&base, &[Technique::Brute, Technique::Tess], Some(&Sweep::Strands(vec![100, 200])), &mut |_| {
-            scenes += 1;
-            scenes
-        });
+        let configs = plan(
+            &base,
+            &[Technique::Brute, Technique::Tess],
+            Some(&Sweep::Strands(vec![100, 200])),
+            &mut |_| {
+                scenes += 1;
+                scenes
+            },
+        );
         assert_eq!(configs.len(), 4);
         assert_eq!(configs[1].settings.tess.strands, 100);
-        assert_eq!((configs[0].scene, configs[2].scene, configs[1].scene), (1, 2, 0));
+        assert_eq!(
+            (configs[0].scene, configs[2].scene, configs[1].scene),
+            (1, 2, 0)
+        );
     }
 }

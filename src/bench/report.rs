@@ -20,33 +20,84 @@ pub struct Report<'a> {
 }
 
 fn gpu(r: &ConfigResult) -> Summary {
-    Summary::of(&r.frames.iter().map(|f| f.gpu_ms).collect::<Vec<_>>()).unwrap_or(Summary { median: 0.0, p95: 0.0, p99: 0.0, min: 0.0, max: 0.0 })
+    Summary::of(&r.frames.iter().map(|f| f.gpu_ms).collect::<Vec<_>>()).unwrap_or(Summary {
+        median: 0.0,
+        p95: 0.0,
+        p99: 0.0,
+        min: 0.0,
+        max: 0.0,
+    })
 }
 
 fn cpu(r: &ConfigResult) -> Summary {
-    Summary::of(&r.frames.iter().map(|f| f.cpu_ms).collect::<Vec<_>>()).unwrap_or(Summary { median: 0.0, p95: 0.0, p99: 0.0, min: 0.0, max: 0.0 })
+    Summary::of(&r.frames.iter().map(|f| f.cpu_ms).collect::<Vec<_>>()).unwrap_or(Summary {
+        median: 0.0,
+        p95: 0.0,
+        p99: 0.0,
+        min: 0.0,
+        max: 0.0,
+    })
 }
 
 fn pass_medians(r: &ConfigResult) -> Vec<f64> {
-    (0..Mark::PASSES.len()).map(|p| Summary::of(&r.frames.iter().map(|f| f.passes_ms[p]).collect::<Vec<_>>()).map_or(0.0, |s| s.median)).collect()
+    (0..Mark::PASSES.len())
+        .map(|p| {
+            Summary::of(&r.frames.iter().map(|f| f.passes_ms[p]).collect::<Vec<_>>())
+                .map_or(0.0, |s| s.median)
+        })
+        .collect()
 }
 
 impl Report<'_> {
     /// The stdout table: one row per configuration, with the ratio to the brute-force
     /// single-draw configuration when there is one.
     pub fn table(&self) -> String {
-        let brute = self.results.iter().find(|r| r.config.settings.technique == crate::render::Technique::Brute).map(|r| gpu(r).median);
+        let brute = self
+            .results
+            .iter()
+            .find(|r| r.config.settings.technique == crate::render::Technique::Brute)
+            .map(|r| gpu(r).median);
         let mut out = String::new();
-        writeln!(out, "device: {} ({}), Vulkan {}", self.device.name, self.device.driver_info, self.device.api_version).unwrap();
-        writeln!(out, "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}", "configuration", "gpu med", "p95", "p99", "min", "max", "cpu med", "hair", "MiB", "x brute").unwrap();
+        writeln!(
+            out,
+            "device: {} ({}), Vulkan {}",
+            self.device.name, self.device.driver_info, self.device.api_version
+        )
+        .unwrap();
+        writeln!(
+            out,
+            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}",
+            "configuration",
+            "gpu med",
+            "p95",
+            "p99",
+            "min",
+            "max",
+            "cpu med",
+            "hair",
+            "MiB",
+            "x brute"
+        )
+        .unwrap();
         for r in self.results {
             let (g, c) = (gpu(r), cpu(r));
-            let ratio = brute.filter(|b| *b > 0.0).map_or("-".to_string(), |b| format!("{:.2}", g.median / b));
+            let ratio = brute
+                .filter(|b| *b > 0.0)
+                .map_or("-".to_string(), |b| format!("{:.2}", g.median / b));
             let mib = (r.buffer_bytes + r.image_bytes) as f64 / (1024.0 * 1024.0);
             writeln!(
                 out,
                 "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7}",
-                r.config.label, g.median, g.p95, g.p99, g.min, g.max, c.median, pass_medians(r)[2], mib, ratio
+                r.config.label,
+                g.median,
+                g.p95,
+                g.p99,
+                g.min,
+                g.max,
+                c.median,
+                pass_medians(r)[2],
+                mib,
+                ratio
             )
             .unwrap();
         }
@@ -66,17 +117,46 @@ impl Report<'_> {
             write!(
                 out,
                 "{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
-                csv_field(&r.config.label), s.technique, csv_field(&r.config.variable), csv_field(&r.config.value), s.width, s.height, r.groom_strands, r.strands_drawn, s.tess.segments, g.median, g.p95, g.p99, g.min, g.max, c.median
+                csv_field(&r.config.label),
+                s.technique,
+                csv_field(&r.config.variable),
+                csv_field(&r.config.value),
+                s.width,
+                s.height,
+                r.groom_strands,
+                r.strands_drawn,
+                s.tess.segments,
+                g.median,
+                g.p95,
+                g.p99,
+                g.min,
+                g.max,
+                c.median
             )
             .unwrap();
             for m in pass_medians(r) {
                 write!(out, ",{m:.4}").unwrap();
             }
-            let st = r.frames.last().and_then(|f| f.statistics).unwrap_or_default();
+            let st = r
+                .frames
+                .last()
+                .and_then(|f| f.statistics)
+                .unwrap_or_default();
             writeln!(
                 out,
                 ",{},{},{},{},{},{},{},{},{},{},{:.1},{}",
-                st.input_vertices, st.tess_control_patches, st.tess_evaluation_invocations, st.geometry_invocations, st.geometry_primitives, st.clipping_invocations, st.clipping_primitives, st.fragment_invocations, r.buffer_bytes, r.image_bytes, r.uploaded_per_frame, r.uploaded_at_setup
+                st.input_vertices,
+                st.tess_control_patches,
+                st.tess_evaluation_invocations,
+                st.geometry_invocations,
+                st.geometry_primitives,
+                st.clipping_invocations,
+                st.clipping_primitives,
+                st.fragment_invocations,
+                r.buffer_bytes,
+                r.image_bytes,
+                r.uploaded_per_frame,
+                r.uploaded_at_setup
             )
             .unwrap();
         }
@@ -148,25 +228,64 @@ impl Report<'_> {
             }
             acc
         });
-        let numeric: Option<Vec<f64>> = values.iter().map(|v| v.split('x').next().and_then(|x| x.parse().ok())).collect();
-        let xs: Vec<f64> = numeric.clone().unwrap_or_else(|| (0..values.len()).map(|i| i as f64).collect());
-        let (x0, x1) = xs.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-        let y1 = self.results.iter().map(|r| gpu(r).median).fold(0.0, f64::max).max(1e-3) * 1.1;
-        let px = |x: f64| margin + if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.5 } * (w - 2.0 * margin);
+        let numeric: Option<Vec<f64>> = values
+            .iter()
+            .map(|v| v.split('x').next().and_then(|x| x.parse().ok()))
+            .collect();
+        let xs: Vec<f64> = numeric
+            .clone()
+            .unwrap_or_else(|| (0..values.len()).map(|i| i as f64).collect());
+        let (x0, x1) = xs
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let y1 = self
+            .results
+            .iter()
+            .map(|r| gpu(r).median)
+            .fold(0.0, f64::max)
+            .max(1e-3)
+            * 1.1;
+        let px =
+            |x: f64| margin + if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.5 } * (w - 2.0 * margin);
         let py = |y: f64| h - margin - y / y1 * (h - 2.0 * margin);
         let mut svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-        let variable = self.results.first().map_or("", |r| r.config.variable.as_str());
-        writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", w / 2.0, h - 15.0, xml(variable)).unwrap();
+        let variable = self
+            .results
+            .first()
+            .map_or("", |r| r.config.variable.as_str());
+        writeln!(
+            svg,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            w / 2.0,
+            h - 15.0,
+            xml(variable)
+        )
+        .unwrap();
         writeln!(svg, "<text x=\"15\" y=\"{}\" transform=\"rotate(-90 15 {})\" text-anchor=\"middle\">median GPU frame time (ms), {}</text>", h / 2.0, h / 2.0, xml(&self.device.name)).unwrap();
         writeln!(svg, "<line x1=\"{margin}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{margin}\" y1=\"{margin}\" x2=\"{margin}\" y2=\"{}\" stroke=\"black\"/>", h - margin, w - margin, h - margin, h - margin).unwrap();
         for k in 0..=4 {
             let y = y1 * k as f64 / 4.0;
-            writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{y:.1}</text>", margin - 5.0, py(y) + 4.0).unwrap();
+            writeln!(
+                svg,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{y:.1}</text>",
+                margin - 5.0,
+                py(y) + 4.0
+            )
+            .unwrap();
         }
         for (v, &x) in values.iter().zip(&xs) {
-            writeln!(svg, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", px(x), h - margin + 16.0, xml(v)).unwrap();
+            writeln!(
+                svg,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+                px(x),
+                h - margin + 16.0,
+                xml(v)
+            )
+            .unwrap();
         }
-        let colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
+        let colors = [
+            "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+        ];
         let techniques: Vec<String> = self.results.iter().fold(Vec::new(), |mut acc, r| {
             let t = r.config.settings.technique.to_string();
             if !acc.contains(&t) {
@@ -180,14 +299,35 @@ impl Report<'_> {
                 .results
                 .iter()
                 .filter(|r| &r.config.settings.technique.to_string() == t)
-                .filter_map(|r| values.iter().position(|v| v == &r.config.value).map(|i| format!("{:.1},{:.1}", px(xs[i]), py(gpu(r).median))))
+                .filter_map(|r| {
+                    values
+                        .iter()
+                        .position(|v| v == &r.config.value)
+                        .map(|i| format!("{:.1},{:.1}", px(xs[i]), py(gpu(r).median)))
+                })
                 .collect();
-            writeln!(svg, "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"2\" points=\"{}\"/>", points.join(" ")).unwrap();
+            writeln!(
+                svg,
+                "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"2\" points=\"{}\"/>",
+                points.join(" ")
+            )
+            .unwrap();
             for p in &points {
                 let (x, y) = p.split_once(',').unwrap();
-                writeln!(svg, "<circle cx=\"{x}\" cy=\"{y}\" r=\"3\" fill=\"{color}\"/>").unwrap();
+                writeln!(
+                    svg,
+                    "<circle cx=\"{x}\" cy=\"{y}\" r=\"3\" fill=\"{color}\"/>"
+                )
+                .unwrap();
             }
-            writeln!(svg, "<text x=\"{}\" y=\"{}\" fill=\"{color}\">{}</text>", w - margin - 110.0, margin + 16.0 * ti as f64, xml(t)).unwrap();
+            writeln!(
+                svg,
+                "<text x=\"{}\" y=\"{}\" fill=\"{color}\">{}</text>",
+                w - margin - 110.0,
+                margin + 16.0 * ti as f64,
+                xml(t)
+            )
+            .unwrap();
         }
         svg.push_str("</svg>\n");
         svg
@@ -203,7 +343,9 @@ fn csv_field(s: &str) -> String {
 }
 
 fn xml(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// Writes `bench.csv`, `bench.json` and `bench.svg` into `dir`; returns their paths.
@@ -211,7 +353,10 @@ pub fn write_reports(report: &Report, dir: &Path) -> std::io::Result<Vec<PathBuf
     std::fs::create_dir_all(dir)?;
     let files = [
         ("bench.csv", report.csv()),
-        ("bench.json", serde_json::to_string_pretty(&report.json()).unwrap_or_default() + "\n"),
+        (
+            "bench.json",
+            serde_json::to_string_pretty(&report.json()).unwrap_or_default() + "\n",
+        ),
         ("bench.svg", report.svg()),
     ];
     let mut out = Vec::new();

@@ -5,8 +5,8 @@ use super::descriptors::DescriptorSet;
 use super::error::{GpuError, VkContext};
 use super::memory::{aspect_of, Buffer, Image};
 use super::pipeline::Pipeline;
+use super::present::SwapchainImage;
 use super::query::QueryPool;
-use super::swapchain::SwapchainImage;
 use super::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -117,7 +117,11 @@ impl Cmd<'_> {
     /// Begins dynamic rendering over the full extent of the first attachment (all attachments
     /// must share it). Viewport and scissor are set to that extent.
     pub fn begin_rendering(&self, colors: &[Attachment], depth: Option<&Attachment>) {
-        let extent = colors.first().or(depth).map(|a| a.image.extent()).unwrap_or_default();
+        let extent = colors
+            .first()
+            .or(depth)
+            .map(|a| a.image.extent())
+            .unwrap_or_default();
         let info = |a: &Attachment| {
             let (load_op, clear) = match a.load {
                 Load::Clear(v) => (vk::AttachmentLoadOp::CLEAR, v),
@@ -125,16 +129,29 @@ impl Cmd<'_> {
                 Load::DontCare => (vk::AttachmentLoadOp::DONT_CARE, vk::ClearValue::default()),
             };
             let depth = aspect_of(a.image.desc.format).contains(vk::ImageAspectFlags::DEPTH);
-            let layout = if depth { ImageUse::DepthAttachment } else { ImageUse::ColorAttachment }.layout();
+            let layout = if depth {
+                ImageUse::DepthAttachment
+            } else {
+                ImageUse::ColorAttachment
+            }
+            .layout();
             let mut ai = vk::RenderingAttachmentInfo::default()
                 .image_view(a.image.view)
                 .image_layout(layout)
                 .load_op(load_op)
-                .store_op(if a.store { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::DONT_CARE })
+                .store_op(if a.store {
+                    vk::AttachmentStoreOp::STORE
+                } else {
+                    vk::AttachmentStoreOp::DONT_CARE
+                })
                 .clear_value(clear);
             if let Some(r) = a.resolve {
                 ai = ai
-                    .resolve_mode(if depth { vk::ResolveModeFlags::SAMPLE_ZERO } else { vk::ResolveModeFlags::AVERAGE })
+                    .resolve_mode(if depth {
+                        vk::ResolveModeFlags::SAMPLE_ZERO
+                    } else {
+                        vk::ResolveModeFlags::AVERAGE
+                    })
                     .resolve_image_view(r.view)
                     .resolve_image_layout(layout);
             }
@@ -143,7 +160,10 @@ impl Cmd<'_> {
         let color_infos: Vec<_> = colors.iter().map(info).collect();
         let depth_info = depth.map(info);
         let mut ri = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .render_area(vk::Rect2D {
+                offset: vk::Offset2D::default(),
+                extent,
+            })
             .layer_count(1)
             .color_attachments(&color_infos);
         if let Some(d) = depth_info.as_ref() {
@@ -169,7 +189,10 @@ impl Cmd<'_> {
             min_depth: 0.0,
             max_depth: 1.0,
         }];
-        let scissor = [vk::Rect2D { offset: vk::Offset2D::default(), extent }];
+        let scissor = [vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent,
+        }];
         // SAFETY: recording state; pipelines declare viewport and scissor dynamic.
         unsafe {
             self.dev.raw.cmd_set_viewport(self.raw, 0, &viewport);
@@ -179,44 +202,92 @@ impl Cmd<'_> {
 
     pub fn bind_pipeline(&self, pipeline: &Pipeline) {
         // SAFETY: recording state; the pipeline is alive.
-        unsafe { self.dev.raw.cmd_bind_pipeline(self.raw, pipeline.bind_point, pipeline.raw) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_bind_pipeline(self.raw, pipeline.bind_point, pipeline.raw)
+        };
     }
 
     pub fn bind_descriptor_set(&self, pipeline: &Pipeline, index: u32, set: &DescriptorSet) {
         // SAFETY: the set's layout is the pipeline layout's set `index` (checked when the
         // pipeline was made from the same DescriptorSet layouts).
         unsafe {
-            self.dev.raw.cmd_bind_descriptor_sets(self.raw, pipeline.bind_point, pipeline.layout, index, &[set.raw], &[])
+            self.dev.raw.cmd_bind_descriptor_sets(
+                self.raw,
+                pipeline.bind_point,
+                pipeline.layout,
+                index,
+                &[set.raw],
+                &[],
+            )
         };
     }
 
     /// Pushes `data` at offset 0 for all stages of the pipeline's push-constant range.
     pub fn push_constants(&self, pipeline: &Pipeline, data: &[u8]) {
-        assert!(data.len() as u32 <= pipeline.push_constant_size, "push constants larger than the pipeline's range");
+        assert!(
+            data.len() as u32 <= pipeline.push_constant_size,
+            "push constants larger than the pipeline's range"
+        );
         // SAFETY: the range was declared in the pipeline layout with these stages.
-        unsafe { self.dev.raw.cmd_push_constants(self.raw, pipeline.layout, pipeline.push_stages, 0, data) };
+        unsafe {
+            self.dev.raw.cmd_push_constants(
+                self.raw,
+                pipeline.layout,
+                pipeline.push_stages,
+                0,
+                data,
+            )
+        };
     }
 
     pub fn bind_vertex_buffers(&self, first_binding: u32, buffers: &[&Buffer]) {
         let raws: Vec<_> = buffers.iter().map(|b| b.raw).collect();
         let offsets = vec![0u64; raws.len()];
         // SAFETY: recording state; the buffers are alive and were made with VERTEX_BUFFER usage.
-        unsafe { self.dev.raw.cmd_bind_vertex_buffers(self.raw, first_binding, &raws, &offsets) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_bind_vertex_buffers(self.raw, first_binding, &raws, &offsets)
+        };
     }
 
     pub fn bind_index_buffer(&self, buffer: &Buffer) {
         // SAFETY: recording state; u32 indices.
-        unsafe { self.dev.raw.cmd_bind_index_buffer(self.raw, buffer.raw, 0, vk::IndexType::UINT32) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_bind_index_buffer(self.raw, buffer.raw, 0, vk::IndexType::UINT32)
+        };
     }
 
-    pub fn draw(&self, vertex_count: u32, instance_count: u32, first_vertex: u32, first_instance: u32) {
+    pub fn draw(
+        &self,
+        vertex_count: u32,
+        instance_count: u32,
+        first_vertex: u32,
+        first_instance: u32,
+    ) {
         // SAFETY: recording inside a rendering scope with a bound graphics pipeline.
-        unsafe { self.dev.raw.cmd_draw(self.raw, vertex_count, instance_count, first_vertex, first_instance) };
+        unsafe {
+            self.dev.raw.cmd_draw(
+                self.raw,
+                vertex_count,
+                instance_count,
+                first_vertex,
+                first_instance,
+            )
+        };
     }
 
     pub fn draw_indexed(&self, index_count: u32, first_index: u32, vertex_offset: i32) {
         // SAFETY: recording inside a rendering scope with bound pipeline and index buffer.
-        unsafe { self.dev.raw.cmd_draw_indexed(self.raw, index_count, 1, first_index, vertex_offset, 0) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_draw_indexed(self.raw, index_count, 1, first_index, vertex_offset, 0)
+        };
     }
 
     pub fn dispatch(&self, x: u32, y: u32, z: u32) {
@@ -225,9 +296,17 @@ impl Cmd<'_> {
     }
 
     pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
-        let region = [vk::BufferCopy { src_offset: 0, dst_offset: 0, size }];
+        let region = [vk::BufferCopy {
+            src_offset: 0,
+            dst_offset: 0,
+            size,
+        }];
         // SAFETY: both buffers are alive, big enough, and have TRANSFER usage.
-        unsafe { self.dev.raw.cmd_copy_buffer(self.raw, src.raw, dst.raw, &region) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_copy_buffer(self.raw, src.raw, dst.raw, &region)
+        };
     }
 
     /// Blits layer 0 of a color image onto the whole swapchain image (which
@@ -238,15 +317,28 @@ impl Cmd<'_> {
         if src_use != ImageUse::TransferSrc {
             self.transition(src, src_use, ImageUse::TransferSrc);
         }
-        let layers = vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 };
-        let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
+        let layers = vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        let corner = |e: vk::Extent2D| vk::Offset3D {
+            x: e.width as i32,
+            y: e.height as i32,
+            z: 1,
+        };
         let region = [vk::ImageBlit {
             src_subresource: layers,
             src_offsets: [vk::Offset3D::default(), corner(src.extent())],
             dst_subresource: layers,
             dst_offsets: [vk::Offset3D::default(), corner(dst.extent)],
         }];
-        let filter = if src.extent() == dst.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+        let filter = if src.extent() == dst.extent {
+            vk::Filter::NEAREST
+        } else {
+            vk::Filter::LINEAR
+        };
         // SAFETY: recording outside rendering; `src` was made with TRANSFER_SRC usage and is
         // now in TRANSFER_SRC_OPTIMAL, `dst` is a live swapchain image in TRANSFER_DST_OPTIMAL
         // whose format supports BLIT_DST (checked when the swapchain chose it).
@@ -272,17 +364,31 @@ impl Cmd<'_> {
                 base_array_layer: 0,
                 layer_count: 1,
             })
-            .image_extent(vk::Extent3D { width: image.desc.width, height: image.desc.height, depth: 1 })];
+            .image_extent(vk::Extent3D {
+                width: image.desc.width,
+                height: image.desc.height,
+                depth: 1,
+            })];
         // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (caller transitions) and the buffer is
         // large enough for a tightly packed copy.
         unsafe {
-            self.dev.raw.cmd_copy_image_to_buffer(self.raw, image.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.raw, &region)
+            self.dev.raw.cmd_copy_image_to_buffer(
+                self.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.raw,
+                &region,
+            )
         };
     }
 
     pub fn reset_queries(&self, pool: &QueryPool) {
         // SAFETY: recording outside a rendering scope; the range is the whole pool.
-        unsafe { self.dev.raw.cmd_reset_query_pool(self.raw, pool.raw, 0, pool.count) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_reset_query_pool(self.raw, pool.raw, 0, pool.count)
+        };
     }
 
     /// Writes a timestamp after all previous commands complete.
@@ -290,14 +396,23 @@ impl Cmd<'_> {
         assert!(index < pool.count);
         // SAFETY: index in range; the pool is a timestamp pool (checked by QueryPool).
         unsafe {
-            self.dev.raw.cmd_write_timestamp2(self.raw, vk::PipelineStageFlags2::ALL_COMMANDS, pool.raw, index)
+            self.dev.raw.cmd_write_timestamp2(
+                self.raw,
+                vk::PipelineStageFlags2::ALL_COMMANDS,
+                pool.raw,
+                index,
+            )
         };
     }
 
     pub fn begin_query(&self, pool: &QueryPool, index: u32) {
         assert!(index < pool.count);
         // SAFETY: index in range, the query was reset, and is not active.
-        unsafe { self.dev.raw.cmd_begin_query(self.raw, pool.raw, index, vk::QueryControlFlags::empty()) };
+        unsafe {
+            self.dev
+                .raw
+                .cmd_begin_query(self.raw, pool.raw, index, vk::QueryControlFlags::empty())
+        };
     }
 
     pub fn end_query(&self, pool: &QueryPool, index: u32) {
@@ -315,9 +430,11 @@ impl Context {
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         // SAFETY: the pool belongs to this device and is only used from this thread.
-        let raw = unsafe { dev.raw.allocate_command_buffers(&ai) }.vk("vkAllocateCommandBuffers")?[0];
+        let raw =
+            unsafe { dev.raw.allocate_command_buffers(&ai) }.vk("vkAllocateCommandBuffers")?[0];
         let result = (|| {
-            let bi = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            let bi = vk::CommandBufferBeginInfo::default()
+                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             // SAFETY: freshly allocated command buffer.
             unsafe { dev.raw.begin_command_buffer(raw, &bi) }.vk("vkBeginCommandBuffer")?;
             record(&Cmd { dev, raw })?;
@@ -334,7 +451,11 @@ impl Context {
                 dev.raw
                     .queue_submit(self.queue, &submit, fence)
                     .vk("vkQueueSubmit")
-                    .and_then(|_| dev.raw.wait_for_fences(&[fence], true, u64::MAX).vk("vkWaitForFences"))
+                    .and_then(|_| {
+                        dev.raw
+                            .wait_for_fences(&[fence], true, u64::MAX)
+                            .vk("vkWaitForFences")
+                    })
             };
             // SAFETY: the fence is signalled or the submit failed; either way it is unused.
             unsafe { dev.raw.destroy_fence(fence, None) };
@@ -349,11 +470,23 @@ impl Context {
     /// in `current` use; it is left in `TransferSrc` use.
     pub fn read_rgba8(&self, image: &Image, current: ImageUse) -> Result<image::RgbaImage> {
         let d = image.desc;
-        if !matches!(d.format, vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB) {
-            return Err(GpuError::Invalid(format!("cannot read back {:?} as RGBA8", d.format)));
+        if !matches!(
+            d.format,
+            vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB
+        ) {
+            return Err(GpuError::Invalid(format!(
+                "cannot read back {:?} as RGBA8",
+                d.format
+            )));
         }
         let size = d.width as u64 * d.height as u64 * 4;
-        let buffer = Buffer::new(self, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+        let buffer = Buffer::new(
+            self,
+            "readback",
+            size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
         self.submit_and_wait(|cmd| {
             cmd.transition(image, current, ImageUse::TransferSrc);
             cmd.copy_image_to_buffer(image, &buffer);

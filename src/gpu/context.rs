@@ -138,6 +138,8 @@ pub struct Context {
     pub(crate) queue_family: u32,
     pub(crate) pool: vk::CommandPool,
     info: DeviceInfo,
+    /// What the context was made with (the window code checks its extensions).
+    pub(crate) options: ContextOptions,
 }
 
 impl Drop for Context {
@@ -169,8 +171,11 @@ impl Context {
         };
 
         let report = Arc::new(ValidationReport::default());
-        let mut extensions: Vec<*const c_char> =
-            options.instance_extensions.iter().map(|e| e.as_ptr()).collect();
+        let mut extensions: Vec<*const c_char> = options
+            .instance_extensions
+            .iter()
+            .map(|e| e.as_ptr())
+            .collect();
         let layer_ptrs = [VALIDATION_LAYER.as_ptr()];
         if validate {
             extensions.push(ext::debug_utils::NAME.as_ptr());
@@ -193,15 +198,19 @@ impl Context {
             if r == vk::Result::ERROR_INCOMPATIBLE_DRIVER {
                 GpuError::NoDevice
             } else {
-                GpuError::Vk { call: "vkCreateInstance", result: r }
+                GpuError::Vk {
+                    call: "vkCreateInstance",
+                    result: r,
+                }
             }
         })?;
         let debug = if validate {
             let loader = ext::debug_utils::Instance::new(&entry, &instance);
             // SAFETY: valid instance with the debug-utils extension enabled; the report the
             // callback points to is kept alive by `Device::report` until the messenger is gone.
-            let messenger = unsafe { loader.create_debug_utils_messenger(&messenger_info(&report), None) }
-                .vk("vkCreateDebugUtilsMessengerEXT")?;
+            let messenger =
+                unsafe { loader.create_debug_utils_messenger(&messenger_info(&report), None) }
+                    .vk("vkCreateDebugUtilsMessengerEXT")?;
             Some((loader, messenger))
         } else {
             None
@@ -223,7 +232,10 @@ impl Context {
                     buffer_device_address: false,
                     allocation_sizes: Default::default(),
                 })
-                .map_err(|source| GpuError::Alloc { name: "allocator".into(), source })?;
+                .map_err(|source| GpuError::Alloc {
+                    name: "allocator".into(),
+                    source,
+                })?;
                 let dev = Arc::new(Device {
                     raw,
                     instance,
@@ -242,8 +254,20 @@ impl Context {
                 // SAFETY: valid device and create info.
                 let pool = unsafe { dev.raw.create_command_pool(&pool_ci, None) }
                     .vk("vkCreateCommandPool")?;
-                log::info!("vulkan device: {} ({}), {}", info.name, info.device_type, info.driver_info);
-                Ok(Context { dev, queue, queue_family, pool, info })
+                log::info!(
+                    "vulkan device: {} ({}), {}",
+                    info.name,
+                    info.device_type,
+                    info.driver_info
+                );
+                Ok(Context {
+                    dev,
+                    queue,
+                    queue_family,
+                    pool,
+                    info,
+                    options: options.clone(),
+                })
             }
             Err(e) => {
                 // SAFETY: nothing else was created from this instance.
@@ -263,8 +287,8 @@ impl Context {
         options: &ContextOptions,
     ) -> Result<(vk::PhysicalDevice, ash::Device, u32, DeviceInfo)> {
         // SAFETY: valid instance.
-        let physicals = unsafe { instance.enumerate_physical_devices() }
-            .vk("vkEnumeratePhysicalDevices")?;
+        let physicals =
+            unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         if physicals.is_empty() {
             return Err(GpuError::NoDevice);
         }
@@ -274,19 +298,32 @@ impl Context {
             .map(|&p| unsafe { instance.get_physical_device_properties(p) })
             .collect();
         let name_of = |p: &vk::PhysicalDeviceProperties| {
-            p.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+            p.device_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
         };
         let available = || {
-            props.iter().enumerate().map(|(i, p)| format!("{i}: {}", name_of(p))).collect::<Vec<_>>().join(", ")
+            props
+                .iter()
+                .enumerate()
+                .map(|(i, p)| format!("{i}: {}", name_of(p)))
+                .collect::<Vec<_>>()
+                .join(", ")
         };
         let index = match &options.device {
             DeviceSelector::Index(i) if *i < physicals.len() => *i,
             DeviceSelector::Name(n) => props
                 .iter()
                 .position(|p| name_of(p).to_lowercase().contains(&n.to_lowercase()))
-                .ok_or_else(|| GpuError::DeviceNotFound { selector: n.clone(), available: available() })?,
+                .ok_or_else(|| GpuError::DeviceNotFound {
+                    selector: n.clone(),
+                    available: available(),
+                })?,
             DeviceSelector::Index(i) => {
-                return Err(GpuError::DeviceNotFound { selector: i.to_string(), available: available() })
+                return Err(GpuError::DeviceNotFound {
+                    selector: i.to_string(),
+                    available: available(),
+                })
             }
             DeviceSelector::Auto => (0..physicals.len())
                 .filter(|&i| props[i].api_version >= vk::API_VERSION_1_3)
@@ -296,7 +333,10 @@ impl Context {
         let (physical, prop) = (physicals[index], props[index]);
         let name = name_of(&prop);
         if prop.api_version < vk::API_VERSION_1_3 {
-            return Err(GpuError::MissingFeature { device: name, feature: "Vulkan 1.3" });
+            return Err(GpuError::MissingFeature {
+                device: name,
+                feature: "Vulkan 1.3",
+            });
         }
 
         let mut f13 = vk::PhysicalDeviceVulkan13Features::default();
@@ -305,7 +345,10 @@ impl Context {
         unsafe { instance.get_physical_device_features2(physical, &mut f2) };
         let f = f2.features;
         let (dynamic_rendering, synchronization2) = (f13.dynamic_rendering, f13.synchronization2);
-        let f13 = vk::PhysicalDeviceVulkan13Features { p_next: std::ptr::null_mut(), ..f13 };
+        let f13 = vk::PhysicalDeviceVulkan13Features {
+            p_next: std::ptr::null_mut(),
+            ..f13
+        };
         for (have, feature) in [
             (f.tessellation_shader, "tessellationShader"),
             (f.geometry_shader, "geometryShader"),
@@ -313,16 +356,24 @@ impl Context {
             (synchronization2, "synchronization2"),
         ] {
             if have != vk::TRUE {
-                return Err(GpuError::MissingFeature { device: name, feature });
+                return Err(GpuError::MissingFeature {
+                    device: name,
+                    feature,
+                });
             }
         }
         // SAFETY: valid physical device.
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let queue_family = families
             .iter()
-            .position(|q| q.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE))
-            .ok_or(GpuError::MissingFeature { device: name.clone(), feature: "a graphics+compute queue" })?
-            as u32;
+            .position(|q| {
+                q.queue_flags
+                    .contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
+            })
+            .ok_or(GpuError::MissingFeature {
+                device: name.clone(),
+                feature: "a graphics+compute queue",
+            })? as u32;
 
         let enabled = vk::PhysicalDeviceFeatures::default()
             .tessellation_shader(true)
@@ -341,26 +392,39 @@ impl Context {
         let queue_ci = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
-        let device_exts = if options.swapchain { vec![khr::swapchain::NAME.as_ptr()] } else { vec![] };
+        let device_exts = if options.swapchain {
+            vec![khr::swapchain::NAME.as_ptr()]
+        } else {
+            vec![]
+        };
         let device_ci = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_ci)
             .enabled_extension_names(&device_exts)
             .enabled_features(&enabled)
             .push_next(&mut enabled13);
         // SAFETY: features and extensions were checked above; the create info outlives the call.
-        let device = unsafe { instance.create_device(physical, &device_ci, None) }.vk("vkCreateDevice")?;
+        let device =
+            unsafe { instance.create_device(physical, &device_ci, None) }.vk("vkCreateDevice")?;
 
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
         let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
         // SAFETY: valid physical device, chain on the stack.
         unsafe { instance.get_physical_device_properties2(physical, &mut p2) };
-        let cstr = |s: Result<&CStr, _>| s.map(|s: &CStr| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let cstr = |s: Result<&CStr, _>| {
+            s.map(|s: &CStr| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        };
         let v = prop.api_version;
         let limits = prop.limits;
         let info = DeviceInfo {
             name,
             device_type: format!("{:?}", prop.device_type),
-            api_version: format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v)),
+            api_version: format!(
+                "{}.{}.{}",
+                vk::api_version_major(v),
+                vk::api_version_minor(v),
+                vk::api_version_patch(v)
+            ),
             driver_name: cstr(driver.driver_name_as_c_str()),
             driver_info: cstr(driver.driver_info_as_c_str()),
             timestamp_period_ns: limits.timestamp_period,
@@ -368,8 +432,12 @@ impl Context {
             pipeline_statistics: f.pipeline_statistics_query == vk::TRUE,
             fill_mode_non_solid: f.fill_mode_non_solid == vk::TRUE,
             vertex_stores: f.vertex_pipeline_stores_and_atomics == vk::TRUE,
-            msaa4: limits.framebuffer_color_sample_counts.contains(vk::SampleCountFlags::TYPE_4)
-                && limits.framebuffer_depth_sample_counts.contains(vk::SampleCountFlags::TYPE_4),
+            msaa4: limits
+                .framebuffer_color_sample_counts
+                .contains(vk::SampleCountFlags::TYPE_4)
+                && limits
+                    .framebuffer_depth_sample_counts
+                    .contains(vk::SampleCountFlags::TYPE_4),
         };
         Ok((physical, device, queue_family, info))
     }

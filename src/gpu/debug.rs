@@ -13,11 +13,17 @@ pub struct ValidationReport {
 impl ValidationReport {
     /// Warnings and errors reported so far (info and verbose messages are not kept).
     pub fn messages(&self) -> Vec<String> {
-        self.messages.lock().unwrap_or_else(|e| e.into_inner()).clone()
+        self.messages
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
     }
 
     pub fn count(&self) -> usize {
-        self.messages.lock().unwrap_or_else(|e| e.into_inner()).len()
+        self.messages
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .len()
     }
 
     fn push(&self, message: String) {
@@ -28,7 +34,9 @@ impl ValidationReport {
     }
 }
 
-pub(crate) fn messenger_info(report: &ValidationReport) -> vk::DebugUtilsMessengerCreateInfoEXT<'_> {
+pub(crate) fn messenger_info(
+    report: &ValidationReport,
+) -> vk::DebugUtilsMessengerCreateInfoEXT<'_> {
     vk::DebugUtilsMessengerCreateInfoEXT::default()
         .message_severity(
             vk::DebugUtilsMessageSeverityFlagsEXT::WARNING

@@ -55,22 +55,35 @@ impl DescriptorSet {
             .vk("vkCreateDescriptorSetLayout")?;
         let sizes: Vec<_> = bindings
             .iter()
-            .map(|b| vk::DescriptorPoolSize { ty: kind(&b.resource), descriptor_count: 1 })
+            .map(|b| vk::DescriptorPoolSize {
+                ty: kind(&b.resource),
+                descriptor_count: 1,
+            })
             .collect();
-        let pool_ci = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+        let pool_ci = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(1)
+            .pool_sizes(&sizes);
         // SAFETY: valid device; an empty `sizes` is allowed only with bindings, which is the
         // case whenever a pass asks for a set.
-        let pool = unsafe { dev.raw.create_descriptor_pool(&pool_ci, None) }.vk("vkCreateDescriptorPool")?;
+        let pool = unsafe { dev.raw.create_descriptor_pool(&pool_ci, None) }
+            .vk("vkCreateDescriptorPool")?;
         let layouts = [layout];
-        let ai = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+        let ai = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(pool)
+            .set_layouts(&layouts);
         // SAFETY: the pool has room for exactly this set.
-        let raw = unsafe { dev.raw.allocate_descriptor_sets(&ai) }.vk("vkAllocateDescriptorSets")?[0];
+        let raw =
+            unsafe { dev.raw.allocate_descriptor_sets(&ai) }.vk("vkAllocateDescriptorSets")?[0];
 
         let buffer_infos: Vec<_> = bindings
             .iter()
             .map(|b| match b.resource {
                 BindingResource::UniformBuffer(buf) | BindingResource::StorageBuffer(buf) => {
-                    [vk::DescriptorBufferInfo { buffer: buf.raw, offset: 0, range: vk::WHOLE_SIZE }]
+                    [vk::DescriptorBufferInfo {
+                        buffer: buf.raw,
+                        offset: 0,
+                        range: vk::WHOLE_SIZE,
+                    }]
                 }
                 BindingResource::SampledImage(..) => [vk::DescriptorBufferInfo::default()],
             })
@@ -102,7 +115,12 @@ impl DescriptorSet {
             .collect();
         // SAFETY: every write refers to live resources of the declared types.
         unsafe { dev.raw.update_descriptor_sets(&writes, &[]) };
-        Ok(DescriptorSet { dev: dev.clone(), layout, pool, raw })
+        Ok(DescriptorSet {
+            dev: dev.clone(),
+            layout,
+            pool,
+            raw,
+        })
     }
 }
 
@@ -112,7 +130,9 @@ impl Drop for DescriptorSet {
         // frees the set.
         unsafe {
             self.dev.raw.destroy_descriptor_pool(self.pool, None);
-            self.dev.raw.destroy_descriptor_set_layout(self.layout, None);
+            self.dev
+                .raw
+                .destroy_descriptor_set_layout(self.layout, None);
         }
     }
 }

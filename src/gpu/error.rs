@@ -24,7 +24,10 @@ pub enum GpuError {
         "Vulkan device `{device}` lacks {feature}, which vkhair requires (any GPU since ~2012 has \
          it; Mesa's lavapipe from `mesa-vulkan-drivers` does too)"
     )]
-    MissingFeature { device: String, feature: &'static str },
+    MissingFeature {
+        device: String,
+        feature: &'static str,
+    },
 
     #[error(
         "validation layers were requested but VK_LAYER_KHRONOS_validation is not installed; run \
@@ -33,7 +36,10 @@ pub enum GpuError {
     NoValidationLayers,
 
     #[error("{call} failed: {result}")]
-    Vk { call: &'static str, result: vk::Result },
+    Vk {
+        call: &'static str,
+        result: vk::Result,
+    },
 
     #[error("allocating GPU memory for `{name}` failed: {source}")]
     Alloc {

@@ -29,12 +29,20 @@ fn allocate(
             linear,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })
-        .map_err(|source| GpuError::Alloc { name: name.to_string(), source })
+        .map_err(|source| GpuError::Alloc {
+            name: name.to_string(),
+            source,
+        })
 }
 
 fn free(dev: &Device, allocation: Option<Allocation>) {
     if let Some(a) = allocation {
-        if let Err(e) = dev.allocator.lock().unwrap_or_else(|e| e.into_inner()).free(a) {
+        if let Err(e) = dev
+            .allocator
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .free(a)
+        {
             log::error!("freeing GPU memory failed: {e}");
         }
     }
@@ -50,10 +58,19 @@ pub struct Buffer {
 
 impl Buffer {
     /// An uninitialised buffer of `size` bytes (at least 4).
-    pub fn new(ctx: &Context, name: &str, size: u64, usage: vk::BufferUsageFlags, location: MemoryLocation) -> Result<Buffer> {
+    pub fn new(
+        ctx: &Context,
+        name: &str,
+        size: u64,
+        usage: vk::BufferUsageFlags,
+        location: MemoryLocation,
+    ) -> Result<Buffer> {
         let dev = &ctx.dev;
         let size = size.max(4);
-        let ci = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let ci = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info.
         let raw = unsafe { dev.raw.create_buffer(&ci, None) }.vk("vkCreateBuffer")?;
         // SAFETY: `raw` was just created on this device.
@@ -67,21 +84,48 @@ impl Buffer {
             }
         };
         // SAFETY: memory and offset come from an allocation sized by the buffer's requirements.
-        unsafe { dev.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
-            .vk("vkBindBufferMemory")?;
-        dev.stats.buffer_bytes.fetch_add(allocation.size(), Ordering::Relaxed);
-        Ok(Buffer { dev: dev.clone(), raw, allocation: Some(allocation), size })
+        unsafe {
+            dev.raw
+                .bind_buffer_memory(raw, allocation.memory(), allocation.offset())
+        }
+        .vk("vkBindBufferMemory")?;
+        dev.stats
+            .buffer_bytes
+            .fetch_add(allocation.size(), Ordering::Relaxed);
+        Ok(Buffer {
+            dev: dev.clone(),
+            raw,
+            allocation: Some(allocation),
+            size,
+        })
     }
 
     /// A device-local buffer filled with `data` through a staging copy (the path a discrete GPU
     /// needs; lavapipe has one memory type, so it would hide a missing copy).
-    pub fn with_data(ctx: &Context, name: &str, data: &[u8], usage: vk::BufferUsageFlags) -> Result<Buffer> {
+    pub fn with_data(
+        ctx: &Context,
+        name: &str,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+    ) -> Result<Buffer> {
         if data.is_empty() {
             // Nothing to copy (a zero-size copy is invalid); the buffer keeps its minimum size.
             return Buffer::new(ctx, name, 0, usage, MemoryLocation::GpuOnly);
         }
-        let buffer = Buffer::new(ctx, name, data.len() as u64, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
-        let staging = Buffer::new(ctx, &format!("{name} (staging)"), data.len() as u64, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+        let buffer = Buffer::new(
+            ctx,
+            name,
+            data.len() as u64,
+            usage | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let staging = Buffer::new(
+            ctx,
+            &format!("{name} (staging)"),
+            data.len() as u64,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
         staging.write(0, data)?;
         ctx.submit_and_wait(|cmd| {
             cmd.copy_buffer(&staging, &buffer, data.len() as u64);
@@ -98,14 +142,24 @@ impl Buffer {
     pub fn write(&self, offset: u64, data: &[u8]) -> Result<()> {
         let mapped = self.mapped()?;
         let start = offset as usize;
-        let end = start.checked_add(data.len()).filter(|&e| e as u64 <= self.size).ok_or_else(|| {
-            GpuError::Invalid(format!("write of {} bytes at {offset} past a {}-byte buffer", data.len(), self.size))
-        })?;
+        let end = start
+            .checked_add(data.len())
+            .filter(|&e| e as u64 <= self.size)
+            .ok_or_else(|| {
+                GpuError::Invalid(format!(
+                    "write of {} bytes at {offset} past a {}-byte buffer",
+                    data.len(),
+                    self.size
+                ))
+            })?;
         // SAFETY: `mapped` points to at least `size` host-visible bytes that stay mapped while
         // the allocation lives; the range was bounds-checked; the GPU is not using the range
         // (callers write only between submissions or into per-frame copies).
         unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), mapped.add(start), end - start) };
-        self.dev.stats.uploaded_bytes.fetch_add(data.len() as u64, Ordering::Relaxed);
+        self.dev
+            .stats
+            .uploaded_bytes
+            .fetch_add(data.len() as u64, Ordering::Relaxed);
         Ok(())
     }
 
@@ -131,7 +185,10 @@ impl Buffer {
 impl Drop for Buffer {
     fn drop(&mut self) {
         if let Some(a) = &self.allocation {
-            self.dev.stats.buffer_bytes.fetch_sub(a.size(), Ordering::Relaxed);
+            self.dev
+                .stats
+                .buffer_bytes
+                .fetch_sub(a.size(), Ordering::Relaxed);
         }
         // SAFETY: owners drop buffers only when no pending GPU work uses them (they wait for
         // the queue or the frame's fence first).
@@ -154,7 +211,14 @@ pub struct ImageDesc {
 
 impl ImageDesc {
     pub fn new(width: u32, height: u32, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
-        ImageDesc { width, height, format, usage, samples: vk::SampleCountFlags::TYPE_1, layers: 1 }
+        ImageDesc {
+            width,
+            height,
+            format,
+            usage,
+            samples: vk::SampleCountFlags::TYPE_1,
+            layers: 1,
+        }
     }
 }
 
@@ -169,7 +233,9 @@ pub struct Image {
 
 pub(crate) fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
     match format {
-        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => {
+            vk::ImageAspectFlags::DEPTH
+        }
         vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT => {
             vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
         }
@@ -183,7 +249,11 @@ impl Image {
         let ci = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
-            .extent(vk::Extent3D { width: desc.width.max(1), height: desc.height.max(1), depth: 1 })
+            .extent(vk::Extent3D {
+                width: desc.width.max(1),
+                height: desc.height.max(1),
+                depth: 1,
+            })
             .mip_levels(1)
             .array_layers(desc.layers.max(1))
             .samples(desc.samples)
@@ -203,10 +273,18 @@ impl Image {
             }
         };
         // SAFETY: allocation sized by the image's requirements.
-        unsafe { dev.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
+        unsafe {
+            dev.raw
+                .bind_image_memory(raw, allocation.memory(), allocation.offset())
+        }
+        .vk("vkBindImageMemory")?;
         let view_ci = vk::ImageViewCreateInfo::default()
             .image(raw)
-            .view_type(if desc.layers > 1 { vk::ImageViewType::TYPE_2D_ARRAY } else { vk::ImageViewType::TYPE_2D })
+            .view_type(if desc.layers > 1 {
+                vk::ImageViewType::TYPE_2D_ARRAY
+            } else {
+                vk::ImageViewType::TYPE_2D
+            })
             .format(desc.format)
             .subresource_range(vk::ImageSubresourceRange {
                 aspect_mask: aspect_of(desc.format),
@@ -217,8 +295,16 @@ impl Image {
             });
         // SAFETY: the image is bound to memory; the view matches its format and layers.
         let view = unsafe { dev.raw.create_image_view(&view_ci, None) }.vk("vkCreateImageView")?;
-        dev.stats.image_bytes.fetch_add(allocation.size(), Ordering::Relaxed);
-        Ok(Image { dev: dev.clone(), raw, view, allocation: Some(allocation), desc })
+        dev.stats
+            .image_bytes
+            .fetch_add(allocation.size(), Ordering::Relaxed);
+        Ok(Image {
+            dev: dev.clone(),
+            raw,
+            view,
+            allocation: Some(allocation),
+            desc,
+        })
     }
 
     pub fn desc(&self) -> &ImageDesc {
@@ -226,14 +312,20 @@ impl Image {
     }
 
     pub fn extent(&self) -> vk::Extent2D {
-        vk::Extent2D { width: self.desc.width, height: self.desc.height }
+        vk::Extent2D {
+            width: self.desc.width,
+            height: self.desc.height,
+        }
     }
 }
 
 impl Drop for Image {
     fn drop(&mut self) {
         if let Some(a) = &self.allocation {
-            self.dev.stats.image_bytes.fetch_sub(a.size(), Ordering::Relaxed);
+            self.dev
+                .stats
+                .image_bytes
+                .fetch_sub(a.size(), Ordering::Relaxed);
         }
         // SAFETY: owners drop images only when no pending GPU work uses them.
         unsafe {
@@ -252,7 +344,11 @@ pub struct Sampler {
 
 impl Sampler {
     pub fn new(ctx: &Context, linear: bool) -> Result<Sampler> {
-        let filter = if linear { vk::Filter::LINEAR } else { vk::Filter::NEAREST };
+        let filter = if linear {
+            vk::Filter::LINEAR
+        } else {
+            vk::Filter::NEAREST
+        };
         let ci = vk::SamplerCreateInfo::default()
             .mag_filter(filter)
             .min_filter(filter)
@@ -263,7 +359,10 @@ impl Sampler {
             .max_lod(0.0);
         // SAFETY: valid device and create info.
         let raw = unsafe { ctx.dev.raw.create_sampler(&ci, None) }.vk("vkCreateSampler")?;
-        Ok(Sampler { dev: ctx.dev.clone(), raw })
+        Ok(Sampler {
+            dev: ctx.dev.clone(),
+            raw,
+        })
     }
 }
 

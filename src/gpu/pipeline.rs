@@ -119,18 +119,31 @@ impl Drop for Modules<'_> {
 }
 
 fn modules<'a>(dev: &'a Device, stages: &[(ShaderStage, &[u32])]) -> Result<Modules<'a>> {
-    let mut out = Modules { dev, raw: Vec::new() };
+    let mut out = Modules {
+        dev,
+        raw: Vec::new(),
+    };
     for (_, code) in stages {
         let ci = vk::ShaderModuleCreateInfo::default().code(code);
         // SAFETY: `code` is SPIR-V produced by build.rs.
-        out.raw.push(unsafe { dev.raw.create_shader_module(&ci, None) }.vk("vkCreateShaderModule")?);
+        out.raw
+            .push(unsafe { dev.raw.create_shader_module(&ci, None) }.vk("vkCreateShaderModule")?);
     }
     Ok(out)
 }
 
-fn layout(dev: &Device, sets: &[&DescriptorSet], push_size: u32, stages: vk::ShaderStageFlags) -> Result<vk::PipelineLayout> {
+fn layout(
+    dev: &Device,
+    sets: &[&DescriptorSet],
+    push_size: u32,
+    stages: vk::ShaderStageFlags,
+) -> Result<vk::PipelineLayout> {
     let set_layouts: Vec<_> = sets.iter().map(|s| s.layout).collect();
-    let ranges = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: push_size }];
+    let ranges = [vk::PushConstantRange {
+        stage_flags: stages,
+        offset: 0,
+        size: push_size,
+    }];
     let mut ci = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
     if push_size > 0 {
         ci = ci.push_constant_ranges(&ranges);
@@ -142,14 +155,22 @@ fn layout(dev: &Device, sets: &[&DescriptorSet], push_size: u32, stages: vk::Sha
 impl Pipeline {
     pub fn graphics(ctx: &Context, d: &GraphicsPipelineDesc) -> Result<Pipeline> {
         let dev = &ctx.dev;
-        let push_stages = d.stages.iter().fold(vk::ShaderStageFlags::empty(), |acc, (s, _)| acc | s.flag());
+        let push_stages = d
+            .stages
+            .iter()
+            .fold(vk::ShaderStageFlags::empty(), |acc, (s, _)| acc | s.flag());
         let layout = layout(dev, d.sets, d.push_constant_size, push_stages)?;
         let mods = modules(dev, d.stages)?;
         let stage_infos: Vec<_> = d
             .stages
             .iter()
             .zip(&mods.raw)
-            .map(|((s, _), &m)| vk::PipelineShaderStageCreateInfo::default().stage(s.flag()).module(m).name(c"main"))
+            .map(|((s, _), &m)| {
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(s.flag())
+                    .module(m)
+                    .name(c"main")
+            })
             .collect();
         let bindings: Vec<_> = d
             .vertex
@@ -166,7 +187,14 @@ impl Pipeline {
             .vertex
             .attributes
             .iter()
-            .map(|&(location, binding, format, offset)| vk::VertexInputAttributeDescription { location, binding, format, offset })
+            .map(
+                |&(location, binding, format, offset)| vk::VertexInputAttributeDescription {
+                    location,
+                    binding,
+                    format,
+                    offset,
+                },
+            )
             .collect();
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
@@ -174,9 +202,14 @@ impl Pipeline {
         let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
             .topology(d.topology)
             .primitive_restart_enable(d.primitive_restart);
-        let tessellation = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(d.patch_control_points);
-        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        let (bias_on, bias_const, bias_slope) = d.depth_bias.map_or((false, 0.0, 0.0), |(c, s)| (true, c, s));
+        let tessellation = vk::PipelineTessellationStateCreateInfo::default()
+            .patch_control_points(d.patch_control_points);
+        let viewport = vk::PipelineViewportStateCreateInfo::default()
+            .viewport_count(1)
+            .scissor_count(1);
+        let (bias_on, bias_const, bias_slope) = d
+            .depth_bias
+            .map_or((false, 0.0, 0.0), |(c, s)| (true, c, s));
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(d.polygon_mode)
             .cull_mode(d.cull_mode)
@@ -185,13 +218,15 @@ impl Pipeline {
             .depth_bias_enable(bias_on)
             .depth_bias_constant_factor(bias_const)
             .depth_bias_slope_factor(bias_slope);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(d.samples);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(d.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(d.depth_test)
             .depth_write_enable(d.depth_write)
             .depth_compare_op(vk::CompareOp::LESS_OR_EQUAL);
         let blend_attachment = {
-            let a = vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+            let a = vk::PipelineColorBlendAttachmentState::default()
+                .color_write_mask(vk::ColorComponentFlags::RGBA);
             match d.blend {
                 BlendMode::Opaque => a,
                 BlendMode::Alpha => a
@@ -213,7 +248,8 @@ impl Pipeline {
             }
         };
         let blend_attachments = vec![blend_attachment; d.color_formats.len()];
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let blend =
+            vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
@@ -236,13 +272,19 @@ impl Pipeline {
         }
         // SAFETY: every pointer in `ci` refers to locals alive for the call; the layout and
         // modules are valid.
-        let result = unsafe { dev.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[ci], None) };
+        let result = unsafe {
+            dev.raw
+                .create_graphics_pipelines(vk::PipelineCache::null(), &[ci], None)
+        };
         let raw = match result {
             Ok(p) => p[0],
             Err((_, r)) => {
                 // SAFETY: the layout is unused.
                 unsafe { dev.raw.destroy_pipeline_layout(layout, None) };
-                return Err(GpuError::Vk { call: "vkCreateGraphicsPipelines", result: r });
+                return Err(GpuError::Vk {
+                    call: "vkCreateGraphicsPipelines",
+                    result: r,
+                });
             }
         };
         log::debug!("pipeline `{}` created", d.name);
@@ -256,21 +298,37 @@ impl Pipeline {
         })
     }
 
-    pub fn compute(ctx: &Context, code: &[u32], sets: &[&DescriptorSet], push_constant_size: u32) -> Result<Pipeline> {
+    pub fn compute(
+        ctx: &Context,
+        code: &[u32],
+        sets: &[&DescriptorSet],
+        push_constant_size: u32,
+    ) -> Result<Pipeline> {
         let dev = &ctx.dev;
         let stages = vk::ShaderStageFlags::COMPUTE;
         let layout = layout(dev, sets, push_constant_size, stages)?;
         let mods = modules(dev, &[(ShaderStage::Compute, code)])?;
-        let stage = vk::PipelineShaderStageCreateInfo::default().stage(stages).module(mods.raw[0]).name(c"main");
-        let ci = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(stages)
+            .module(mods.raw[0])
+            .name(c"main");
+        let ci = vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(layout);
         // SAFETY: valid module and layout.
-        let result = unsafe { dev.raw.create_compute_pipelines(vk::PipelineCache::null(), &[ci], None) };
+        let result = unsafe {
+            dev.raw
+                .create_compute_pipelines(vk::PipelineCache::null(), &[ci], None)
+        };
         let raw = match result {
             Ok(p) => p[0],
             Err((_, r)) => {
                 // SAFETY: the layout is unused.
                 unsafe { dev.raw.destroy_pipeline_layout(layout, None) };
-                return Err(GpuError::Vk { call: "vkCreateComputePipelines", result: r });
+                return Err(GpuError::Vk {
+                    call: "vkCreateComputePipelines",
+                    result: r,
+                });
             }
         };
         Ok(Pipeline {

@@ -35,7 +35,6 @@ pub struct PipelineStatistics {
     pub tess_evaluation_invocations: u64,
 }
 
-
 pub struct QueryPool {
     dev: Arc<Device>,
     pub(crate) raw: vk::QueryPool,
@@ -45,7 +44,12 @@ pub struct QueryPool {
 
 impl QueryPool {
     pub fn timestamps(ctx: &Context, count: u32) -> Result<QueryPool> {
-        Self::new(ctx, vk::QueryType::TIMESTAMP, count, vk::QueryPipelineStatisticFlags::empty())
+        Self::new(
+            ctx,
+            vk::QueryType::TIMESTAMP,
+            count,
+            vk::QueryPipelineStatisticFlags::empty(),
+        )
     }
 
     /// A pipeline-statistics pool; `None` when the device lacks `pipelineStatisticsQuery`.
@@ -56,14 +60,24 @@ impl QueryPool {
         Self::new(ctx, vk::QueryType::PIPELINE_STATISTICS, count, STATISTICS).map(Some)
     }
 
-    fn new(ctx: &Context, kind: vk::QueryType, count: u32, stats: vk::QueryPipelineStatisticFlags) -> Result<QueryPool> {
+    fn new(
+        ctx: &Context,
+        kind: vk::QueryType,
+        count: u32,
+        stats: vk::QueryPipelineStatisticFlags,
+    ) -> Result<QueryPool> {
         let ci = vk::QueryPoolCreateInfo::default()
             .query_type(kind)
             .query_count(count)
             .pipeline_statistics(stats);
         // SAFETY: valid device; statistics pools are made only when the feature is enabled.
         let raw = unsafe { ctx.dev.raw.create_query_pool(&ci, None) }.vk("vkCreateQueryPool")?;
-        Ok(QueryPool { dev: ctx.dev.clone(), raw, count, kind })
+        Ok(QueryPool {
+            dev: ctx.dev.clone(),
+            raw,
+            count,
+            kind,
+        })
     }
 
     pub fn count(&self) -> u32 {
@@ -77,7 +91,12 @@ impl QueryPool {
         let mut out = vec![0u64; self.count as usize];
         // SAFETY: all queries were written by a submission the caller waited for.
         unsafe {
-            self.dev.raw.get_query_pool_results(self.raw, 0, &mut out, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
+            self.dev.raw.get_query_pool_results(
+                self.raw,
+                0,
+                &mut out,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+            )
         }
         .vk("vkGetQueryPoolResults")?;
         Ok(out)
@@ -88,7 +107,12 @@ impl QueryPool {
         let mut raw = vec![[0u64; 10]; self.count as usize];
         // SAFETY: as above; each result is 10 u64 values in the flag bit order.
         unsafe {
-            self.dev.raw.get_query_pool_results(self.raw, 0, &mut raw, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
+            self.dev.raw.get_query_pool_results(
+                self.raw,
+                0,
+                &mut raw,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+            )
         }
         .vk("vkGetQueryPoolResults")?;
         Ok(raw

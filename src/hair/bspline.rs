@@ -16,7 +16,12 @@ pub fn basis(t: f32) -> [f32; 4] {
     let it = 1.0 - t;
     let t2 = t * t;
     let t3 = t2 * t;
-    [it * it * it / 6.0, (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0, (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t3 / 6.0]
+    [
+        it * it * it / 6.0,
+        (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+        (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+        t3 / 6.0,
+    ]
 }
 
 /// Evaluates one segment from its 4 control points.
@@ -77,7 +82,11 @@ pub fn resample(points: &[Vec3], attrs: &[f32], count: usize) -> (Vec<Vec3>, Vec
             seg += 1;
         }
         let len = cumulative[seg + 1] - cumulative[seg];
-        let t = if len > 0.0 { ((target - cumulative[seg]) / len).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if len > 0.0 {
+            ((target - cumulative[seg]) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         out.push(points[seg].lerp(points[seg + 1], t));
         out_attrs.push(attr(seg) + (attr(seg + 1) - attr(seg)) * t);
     }
@@ -91,7 +100,13 @@ mod tests {
     use super::*;
 
     fn strand() -> Vec<Vec3> {
-        vec![Vec3::ZERO, Vec3::new(0.0, -1.0, 0.2), Vec3::new(0.3, -2.0, 0.5), Vec3::new(0.2, -3.2, 1.0), Vec3::new(-0.4, -4.0, 1.1)]
+        vec![
+            Vec3::ZERO,
+            Vec3::new(0.0, -1.0, 0.2),
+            Vec3::new(0.3, -2.0, 0.5),
+            Vec3::new(0.2, -3.2, 1.0),
+            Vec3::new(-0.4, -4.0, 1.1),
+        ]
     }
 
     #[test]
@@ -120,7 +135,10 @@ mod tests {
             let left = (eval_strand(&padded, s - 1e-6) - eval_strand(&padded, s - h)) / h;
             let right = (eval_strand(&padded, s + h) - eval_strand(&padded, s + 1e-6)) / h;
             assert!(eval_strand(&padded, s - 1e-6).distance(eval_strand(&padded, s + 1e-6)) < 1e-4);
-            assert!((left - right).length() < 0.05 * left.length(), "kink at joint {joint}: {left} vs {right}");
+            assert!(
+                (left - right).length() < 0.05 * left.length(),
+                "kink at joint {joint}: {left} vs {right}"
+            );
         }
     }
 

@@ -43,9 +43,20 @@ impl GuideSet {
     }
 
     /// Builds a set from guide polylines of any point counts, resampling each to `points`.
-    pub fn from_polylines(guides: &[(Vec<Vec3>, Vec<f32>, Vec3, Vec3)], triangles: Vec<[u32; 3]>, points: usize) -> GuideSet {
+    pub fn from_polylines(
+        guides: &[(Vec<Vec3>, Vec<f32>, Vec3, Vec3)],
+        triangles: Vec<[u32; 3]>,
+        points: usize,
+    ) -> GuideSet {
         let n = points.max(2);
-        let mut set = GuideSet { points_per_guide: n, points: vec![], thickness: vec![], colors: vec![], normals: vec![], triangles };
+        let mut set = GuideSet {
+            points_per_guide: n,
+            points: vec![],
+            thickness: vec![],
+            colors: vec![],
+            normals: vec![],
+            triangles,
+        };
         for (pts, th, color, normal) in guides {
             let (p, t) = resample(pts, th, n);
             set.points.extend(p);
@@ -59,11 +70,23 @@ impl GuideSet {
     /// The guides and growth mesh of a preprocessing run, resampled to the longest guide's point
     /// count (so one patch layout fits all).
     pub fn from_prepared(prepared: &super::prep::Prepared) -> GuideSet {
-        let points = prepared.guides.iter().map(|g| g.points.len()).max().unwrap_or(2);
+        let points = prepared
+            .guides
+            .iter()
+            .map(|g| g.points.len())
+            .max()
+            .unwrap_or(2);
         let guides: Vec<_> = prepared
             .guides
             .iter()
-            .map(|g| (g.points.clone(), g.thickness.clone(), g.colors.first().copied().unwrap_or(Vec3::ONE), g.normal))
+            .map(|g| {
+                (
+                    g.points.clone(),
+                    g.thickness.clone(),
+                    g.colors.first().copied().unwrap_or(Vec3::ONE),
+                    g.normal,
+                )
+            })
             .collect();
         GuideSet::from_polylines(&guides, prepared.growth_mesh.triangles.clone(), points)
     }
@@ -94,7 +117,11 @@ impl GuideSet {
         }
         fans.into_iter()
             .map(|mut f| {
-                f.sort_by(|&a, &b| self.triangle_area(b as usize).total_cmp(&self.triangle_area(a as usize)).then(a.cmp(&b)));
+                f.sort_by(|&a, &b| {
+                    self.triangle_area(b as usize)
+                        .total_cmp(&self.triangle_area(a as usize))
+                        .then(a.cmp(&b))
+                });
                 f.truncate(FAN_SIZE);
                 let mut out = [0u32; FAN_SIZE + 1];
                 out[..f.len()].copy_from_slice(&f);
@@ -124,7 +151,11 @@ pub struct FollowParams {
 
 impl Default for FollowParams {
     fn default() -> Self {
-        FollowParams { radius: 0.6, tip_spread: 1.3, length_jitter: 0.15 }
+        FollowParams {
+            radius: 0.6,
+            tip_spread: 1.3,
+            length_jitter: 0.15,
+        }
     }
 }
 
@@ -183,7 +214,9 @@ pub fn project_on_triangle(point: Vec3, normal: Vec3, a: Vec3, b: Vec3, c: Vec3)
     }
     let q = point + normal * ((a - point).dot(n) / denom);
     let eps = -1e-5 * n.length_squared();
-    let inside = (b - a).cross(q - a).dot(n) >= eps && (c - b).cross(q - b).dot(n) >= eps && (a - c).cross(q - c).dot(n) >= eps;
+    let inside = (b - a).cross(q - a).dot(n) >= eps
+        && (c - b).cross(q - b).dot(n) >= eps
+        && (a - c).cross(q - c).dot(n) >= eps;
     inside.then_some(q)
 }
 
@@ -215,9 +248,21 @@ pub fn offset_on_mesh(set: &GuideSet, fan: &[u32; FAN_SIZE + 1], g: usize, offse
 
 /// CPU reference: point at parameter `s` (0 root … 1 full guide length) of single-strand follow
 /// strand `line` of guide `g` (`fan` = `set.fans()[g]`).
-pub fn single_strand_point(set: &GuideSet, params: &FollowParams, fan: &[u32; FAN_SIZE + 1], g: usize, line: u32, s: f32) -> Vec3 {
+pub fn single_strand_point(
+    set: &GuideSet,
+    params: &FollowParams,
+    fan: &[u32; FAN_SIZE + 1],
+    g: usize,
+    line: u32,
+    s: f32,
+) -> Vec3 {
     let seed = strand_seed(g as u32, line);
-    let offset = offset_on_mesh(set, fan, g, disc_offset(seed, set.normals[g], params.radius));
+    let offset = offset_on_mesh(
+        set,
+        fan,
+        g,
+        disc_offset(seed, set.normals[g], params.radius),
+    );
     let spread = 1.0 + (params.tip_spread - 1.0) * s;
     eval_strand(&padded_control_points(set.guide(g)), s) + offset * spread
 }
@@ -227,7 +272,9 @@ pub fn single_strand_point(set: &GuideSet, params: &FollowParams, fan: &[u32; FA
 pub fn multi_strand_point(set: &GuideSet, t: usize, line: u32, s: f32) -> Vec3 {
     let w = barycentric(strand_seed(t as u32 | MULTI_SALT, line));
     let tri = set.triangles[t];
-    (0..3).map(|k| w[k] * eval_strand(&padded_control_points(set.guide(tri[k] as usize)), s)).sum()
+    (0..3)
+        .map(|k| w[k] * eval_strand(&padded_control_points(set.guide(tri[k] as usize)), s))
+        .sum()
 }
 
 #[cfg(test)]
@@ -235,7 +282,18 @@ mod tests {
     use super::*;
 
     fn set() -> GuideSet {
-        let g = |x: f32| (vec![Vec3::new(x, 0.0, 0.0), Vec3::new(x, -1.0, 0.1), Vec3::new(x, -2.0, 0.3)], vec![0.02, 0.015, 0.01], Vec3::ONE, Vec3::Y);
+        let g = |x: f32| {
+            (
+                vec![
+                    Vec3::new(x, 0.0, 0.0),
+                    Vec3::new(x, -1.0, 0.1),
+                    Vec3::new(x, -2.0, 0.3),
+                ],
+                vec![0.02, 0.015, 0.01],
+                Vec3::ONE,
+                Vec3::Y,
+            )
+        };
         GuideSet::from_polylines(&[g(0.0), g(1.0), g(0.5)], vec![[0, 1, 2]], 5)
     }
 

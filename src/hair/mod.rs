@@ -7,8 +7,8 @@ pub mod bspline;
 pub mod follow;
 pub mod format;
 pub mod generate;
-pub mod import;
 mod groom;
+pub mod import;
 pub mod prep;
 pub mod rng;
 

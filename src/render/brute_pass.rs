@@ -4,17 +4,23 @@
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use super::Technique;
-use crate::gpu::{shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result, ShaderStage, VertexLayout};
+use crate::gpu::{
+    shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
+    Result, ShaderStage, VertexLayout,
+};
 use crate::hair::Groom;
 use bytemuck::{Pod, Zeroable};
 
-/// One strand point as the vertex shader reads it (16 bytes).
+/// One strand point as the vertex shader reads it (20 bytes).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct StrandVertex {
     pub position: [f32; 3],
     /// Linear RGB and opacity (1 - transparency), 8-bit unorm.
     pub color: [u8; 4],
+    /// Unit tangent toward the tip (the segment leaving the point; the last point takes the
+    /// segment arriving), 8-bit snorm; w unused.
+    pub tangent: [i8; 4],
 }
 
 /// The restart index that separates strands in the single-draw index buffer.
@@ -35,15 +41,31 @@ fn unorm8(x: f32) -> u8 {
 
 /// Vertices of every strand point, in groom order.
 pub fn strand_vertices(groom: &Groom) -> Vec<StrandVertex> {
-    (0..groom.point_count())
-        .map(|i| {
+    let snorm8 = |x: f32| (x.clamp(-1.0, 1.0) * 127.0).round() as i8;
+    let mut out = Vec::with_capacity(groom.point_count());
+    for s in 0..groom.strand_count() {
+        let r = groom.strand_range(s);
+        for i in r.clone() {
             let (p, c) = (groom.points[i], groom.colors[i]);
-            StrandVertex {
+            let (a, b) = if i + 1 < r.end {
+                (p, groom.points[i + 1])
+            } else {
+                (groom.points[i - 1], p)
+            };
+            let t = (b - a).normalize_or_zero();
+            out.push(StrandVertex {
                 position: p.to_array(),
-                color: [unorm8(c.x), unorm8(c.y), unorm8(c.z), unorm8(1.0 - groom.transparency[i])],
-            }
-        })
-        .collect()
+                color: [
+                    unorm8(c.x),
+                    unorm8(c.y),
+                    unorm8(c.z),
+                    unorm8(1.0 - groom.transparency[i]),
+                ],
+                tangent: [snorm8(t.x), snorm8(t.y), snorm8(t.z), 0],
+            });
+        }
+    }
+    out
 }
 
 /// Line-strip indices for all strands, separated by the restart index.
@@ -57,13 +79,29 @@ pub fn strip_indices(groom: &Groom) -> Vec<u32> {
 }
 
 impl BrutePass {
-    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, groom: &Groom, technique: Technique) -> Result<BrutePass> {
-        let vertices = Buffer::with_data(ctx, "strand vertices", bytemuck::cast_slice(&strand_vertices(groom)), vk::BufferUsageFlags::VERTEX_BUFFER)?;
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        groom: &Groom,
+        technique: Technique,
+    ) -> Result<BrutePass> {
+        let vertices = Buffer::with_data(
+            ctx,
+            "strand vertices",
+            bytemuck::cast_slice(&strand_vertices(groom)),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
         let indices = match technique {
             Technique::BrutePerStrand => None,
             _ => {
                 let idx = strip_indices(groom);
-                let buffer = Buffer::with_data(ctx, "strand indices", bytemuck::cast_slice(&idx), vk::BufferUsageFlags::INDEX_BUFFER)?;
+                let buffer = Buffer::with_data(
+                    ctx,
+                    "strand indices",
+                    bytemuck::cast_slice(&idx),
+                    vk::BufferUsageFlags::INDEX_BUFFER,
+                )?;
                 Some((buffer, idx.len() as u32))
             }
         };
@@ -73,21 +111,32 @@ impl BrutePass {
                 (r.start as u32, r.len() as u32)
             })
             .collect();
-        let stages = [(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT), (ShaderStage::Fragment, shaders::HAIR_BRUTE_FRAG)];
+        let mut stages = vec![(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT)];
+        stages.extend(
+            formats
+                .fragment(shaders::HAIR_BRUTE_FRAG)
+                .map(|f| (ShaderStage::Fragment, f)),
+        );
         let mut desc = GraphicsPipelineDesc::new("brute hair", &stages);
         desc.vertex = VertexLayout {
             bindings: vec![std::mem::size_of::<StrandVertex>() as u32],
-            attributes: vec![(0, 0, vk::Format::R32G32B32_SFLOAT, 0), (1, 0, vk::Format::R8G8B8A8_UNORM, 12)],
+            attributes: vec![
+                (0, 0, vk::Format::R32G32B32_SFLOAT, 0),
+                (1, 0, vk::Format::R8G8B8A8_UNORM, 12),
+                (2, 0, vk::Format::R8G8B8A8_SNORM, 16),
+            ],
         };
         desc.topology = vk::PrimitiveTopology::LINE_STRIP;
         desc.primitive_restart = indices.is_some();
-        desc.blend = BlendMode::Alpha;
-        desc.color_formats = std::slice::from_ref(&formats.color);
-        desc.depth_format = Some(formats.depth);
-        desc.samples = formats.samples;
+        formats.configure(&mut desc, BlendMode::Alpha);
         desc.sets = std::slice::from_ref(&frame_set);
         let pipeline = Pipeline::graphics(ctx, &desc)?;
-        Ok(BrutePass { pipeline, vertices, indices, strands })
+        Ok(BrutePass {
+            pipeline,
+            vertices,
+            indices,
+            strands,
+        })
     }
 
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
@@ -125,13 +174,22 @@ mod tests {
 
     #[test]
     fn strip_indices_separate_strands_with_restart() {
-        assert_eq!(strip_indices(&two_strands()), vec![0, 1, RESTART, 2, 3, 4, RESTART]);
+        assert_eq!(
+            strip_indices(&two_strands()),
+            vec![0, 1, RESTART, 2, 3, 4, RESTART]
+        );
     }
 
     #[test]
     fn vertices_carry_color_and_opacity() {
         let v = strand_vertices(&two_strands());
-        assert_eq!(std::mem::size_of::<StrandVertex>(), 16);
+        assert_eq!(std::mem::size_of::<StrandVertex>(), 20);
+        assert_eq!(v[0].tangent, [127, 0, 0, 0]);
+        assert_eq!(
+            v[1].tangent,
+            [127, 0, 0, 0],
+            "the tip takes the arriving segment"
+        );
         assert_eq!(v[0].color, [255, 128, 0, 255]);
         assert_eq!(v[2].color[3], 128);
         assert_eq!(v[4].color[3], 0);

@@ -1,5 +1,6 @@
 //! Per-frame uniforms and the CPU-side state they are made from.
 
+use super::shading::HairShadingParams;
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use bytemuck::{Pod, Zeroable};
@@ -18,6 +19,39 @@ pub struct FrameUniforms {
     pub light_color: Vec4,
     pub viewport: Vec4,
     pub time: Vec4,
+    /// Shadows (see `ShadowUniforms`).
+    pub light_view_proj: Mat4,
+    pub shadow: Vec4,
+    pub light_axis: Vec4,
+    pub light_range: Vec4,
+    pub dom_layers: Vec4,
+    pub dom_params: Vec4,
+    /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
+    pub hair_shading: HairShadingParams,
+    pub hair_model: Vec4,
+}
+
+/// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ShadowUniforms {
+    pub light_view_proj: Mat4,
+    pub shadow: Vec4,
+    pub light_axis: Vec4,
+    pub light_range: Vec4,
+    pub dom_layers: Vec4,
+    pub dom_params: Vec4,
+}
+
+impl FrameUniforms {
+    pub fn with_shadows(mut self, s: &ShadowUniforms) -> FrameUniforms {
+        self.light_view_proj = s.light_view_proj;
+        self.shadow = s.shadow;
+        self.light_axis = s.light_axis;
+        self.light_range = s.light_range;
+        self.dom_layers = s.dom_layers;
+        self.dom_params = s.dom_params;
+        self
+    }
 }
 
 /// What changes from frame to frame.
@@ -43,6 +77,7 @@ impl FrameUniforms {
             light_color: Vec4::ONE,
             viewport: Vec4::ONE,
             time: Vec4::ZERO,
+            ..FrameUniforms::zeroed()
         }
     }
 }
@@ -62,6 +97,7 @@ impl FrameState {
             light_color: self.light.color.extend(self.light.ambient),
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
             time: Vec4::new(self.time, 0.0, 0.0, 0.0),
+            ..FrameUniforms::zeroed()
         }
     }
 }
@@ -72,9 +108,12 @@ mod tests {
 
     #[test]
     fn frame_uniforms_match_the_glsl_std140_size() {
-        // 3 mat4 (64 B each) + 5 vec4 (16 B each), see glsl/common/frame.glsl.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 3 * 64 + 5 * 16);
+        // 4 mat4 (64 B each) + 16 vec4 (16 B each), see glsl/common/frame.glsl.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 4 * 64 + 16 * 16);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);
         assert_eq!(std::mem::offset_of!(FrameUniforms, camera_pos), 192);
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, light_view_proj), 272);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, dom_params), 400);
     }
 }

@@ -6,7 +6,9 @@ use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use super::tess_pass::ribbon_pipeline;
-use crate::gpu::{shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout};
+use crate::gpu::{
+    shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
+};
 use crate::hair::follow::{FollowParams, GuideSet};
 use bytemuck::{Pod, Zeroable};
 
@@ -32,7 +34,13 @@ pub struct GuidesPass {
 }
 
 impl GuidesPass {
-    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, guides: &GuideSet, ribbon: &RibbonParams) -> Result<GuidesPass> {
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        guides: &GuideSet,
+        ribbon: &RibbonParams,
+    ) -> Result<GuidesPass> {
         let n = guides.points_per_guide;
         let unorm = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
         let mut vertices = Vec::with_capacity(guides.points.len());
@@ -50,8 +58,18 @@ impl GuidesPass {
             }
             indices.push(u32::MAX);
         }
-        let vbuf = Buffer::with_data(ctx, "guide vertices", bytemuck::cast_slice(&vertices), vk::BufferUsageFlags::VERTEX_BUFFER)?;
-        let ibuf = Buffer::with_data(ctx, "guide indices", bytemuck::cast_slice(&indices), vk::BufferUsageFlags::INDEX_BUFFER)?;
+        let vbuf = Buffer::with_data(
+            ctx,
+            "guide vertices",
+            bytemuck::cast_slice(&vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let ibuf = Buffer::with_data(
+            ctx,
+            "guide indices",
+            bytemuck::cast_slice(&indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        )?;
         let buffers = GuideBuffers::new(ctx, guides)?;
         // The ribbon shader reads the ribbon settings from the hair uniforms; guides are drawn as
         // they are, so the follow-strand settings do not apply.
@@ -62,20 +80,34 @@ impl GuidesPass {
             (ShaderStage::Geometry, shaders::HAIR_STRANDS_GEOM),
             (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
         ];
-        let pipeline = ribbon_pipeline(ctx, formats, "guide ribbons", &stages, &[frame_set, &bindings.set], |d| {
-            d.vertex = VertexLayout {
-                bindings: vec![std::mem::size_of::<GuideVertex>() as u32],
-                attributes: vec![
-                    (0, 0, vk::Format::R32G32B32_SFLOAT, 0),
-                    (1, 0, vk::Format::R32_SFLOAT, 12),
-                    (2, 0, vk::Format::R32_SFLOAT, 16),
-                    (3, 0, vk::Format::R8G8B8A8_UNORM, 20),
-                ],
-            };
-            d.topology = vk::PrimitiveTopology::LINE_STRIP;
-            d.primitive_restart = true;
-        })?;
-        Ok(GuidesPass { pipeline, vertices: vbuf, indices: ibuf, index_count: indices.len() as u32, bindings, _guides: buffers })
+        let pipeline = ribbon_pipeline(
+            ctx,
+            formats,
+            "guide ribbons",
+            &stages,
+            &[frame_set, &bindings.set],
+            |d| {
+                d.vertex = VertexLayout {
+                    bindings: vec![std::mem::size_of::<GuideVertex>() as u32],
+                    attributes: vec![
+                        (0, 0, vk::Format::R32G32B32_SFLOAT, 0),
+                        (1, 0, vk::Format::R32_SFLOAT, 12),
+                        (2, 0, vk::Format::R32_SFLOAT, 16),
+                        (3, 0, vk::Format::R8G8B8A8_UNORM, 20),
+                    ],
+                };
+                d.topology = vk::PrimitiveTopology::LINE_STRIP;
+                d.primitive_restart = true;
+            },
+        )?;
+        Ok(GuidesPass {
+            pipeline,
+            vertices: vbuf,
+            indices: ibuf,
+            index_count: indices.len() as u32,
+            bindings,
+            _guides: buffers,
+        })
     }
 
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {

@@ -1,7 +1,9 @@
 //! GPU copies of the guide strands and the uniforms of the hair passes (descriptor set 1,
 //! `glsl/common/hair.glsl`).
 
-use crate::gpu::{vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Result};
+use crate::gpu::{
+    vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Result,
+};
 use crate::hair::follow::{FollowParams, GuideSet};
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec4};
@@ -32,14 +34,29 @@ pub struct RibbonParams {
 
 impl Default for RibbonParams {
     fn default() -> Self {
-        RibbonParams { width_scale: 1.0, min_pixels: 1.0, color_jitter: 0.3, opacity: 1.0 }
+        RibbonParams {
+            width_scale: 2.5,
+            min_pixels: 1.0,
+            color_jitter: 0.3,
+            opacity: 1.0,
+        }
     }
 }
 
 impl HairUniforms {
-    pub fn new(guides: &GuideSet, follow: &FollowParams, ribbon: &RibbonParams, segments_per_patch: u32) -> Self {
+    pub fn new(
+        guides: &GuideSet,
+        follow: &FollowParams,
+        ribbon: &RibbonParams,
+        segments_per_patch: u32,
+    ) -> Self {
         HairUniforms {
-            follow: Vec4::new(follow.radius, follow.tip_spread, follow.length_jitter, ribbon.width_scale),
+            follow: Vec4::new(
+                follow.radius,
+                follow.tip_spread,
+                follow.length_jitter,
+                ribbon.width_scale,
+            ),
             ribbon: Vec4::new(ribbon.min_pixels, ribbon.color_jitter, ribbon.opacity, 0.0),
             counts: UVec4::new(guides.points_per_guide as u32, segments_per_patch, 0, 0),
         }
@@ -58,15 +75,40 @@ pub struct GuideBuffers {
 impl GuideBuffers {
     pub fn new(ctx: &Context, guides: &GuideSet) -> Result<GuideBuffers> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let control_points = Buffer::with_data(ctx, "guide control points", bytemuck::cast_slice(&guides.control_points()), storage)?;
+        let control_points = Buffer::with_data(
+            ctx,
+            "guide control points",
+            bytemuck::cast_slice(&guides.control_points()),
+            storage,
+        )?;
         let data: Vec<Vec4> = (0..guides.guide_count())
             .flat_map(|g| [guides.normals[g].extend(0.0), guides.colors[g].extend(1.0)])
             .collect();
-        let guide_data = Buffer::with_data(ctx, "guide data", bytemuck::cast_slice(&data), storage)?;
-        let tris: Vec<UVec4> = guides.triangles.iter().map(|t| UVec4::new(t[0], t[1], t[2], 0)).collect();
-        let triangles = Buffer::with_data(ctx, "growth mesh triangles", bytemuck::cast_slice(&tris), storage)?;
-        let fans = Buffer::with_data(ctx, "guide fans", bytemuck::cast_slice(&guides.fans()), storage)?;
-        Ok(GuideBuffers { control_points, guide_data, triangles, fans })
+        let guide_data =
+            Buffer::with_data(ctx, "guide data", bytemuck::cast_slice(&data), storage)?;
+        let tris: Vec<UVec4> = guides
+            .triangles
+            .iter()
+            .map(|t| UVec4::new(t[0], t[1], t[2], 0))
+            .collect();
+        let triangles = Buffer::with_data(
+            ctx,
+            "growth mesh triangles",
+            bytemuck::cast_slice(&tris),
+            storage,
+        )?;
+        let fans = Buffer::with_data(
+            ctx,
+            "guide fans",
+            bytemuck::cast_slice(&guides.fans()),
+            storage,
+        )?;
+        Ok(GuideBuffers {
+            control_points,
+            guide_data,
+            triangles,
+            fans,
+        })
     }
 }
 
@@ -79,23 +121,67 @@ pub struct HairBindings {
 }
 
 impl HairBindings {
-    pub fn new(ctx: &Context, guides: &GuideBuffers, uniforms: &HairUniforms, patches: &[[u32; 4]]) -> Result<HairBindings> {
-        let ubo = Buffer::new(ctx, "hair uniforms", std::mem::size_of::<HairUniforms>() as u64, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+    pub fn new(
+        ctx: &Context,
+        guides: &GuideBuffers,
+        uniforms: &HairUniforms,
+        patches: &[[u32; 4]],
+    ) -> Result<HairBindings> {
+        let ubo = Buffer::new(
+            ctx,
+            "hair uniforms",
+            std::mem::size_of::<HairUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
         ubo.write(0, bytemuck::bytes_of(uniforms))?;
-        let patches = Buffer::with_data(ctx, "patch table", bytemuck::cast_slice(patches), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        let patches = Buffer::with_data(
+            ctx,
+            "patch table",
+            bytemuck::cast_slice(patches),
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+        )?;
         let stages = vk::ShaderStageFlags::ALL_GRAPHICS;
         let set = DescriptorSet::new(
             ctx,
             &[
-                Binding { binding: 0, stages, resource: BindingResource::UniformBuffer(&ubo) },
-                Binding { binding: 1, stages, resource: BindingResource::StorageBuffer(&guides.control_points) },
-                Binding { binding: 2, stages, resource: BindingResource::StorageBuffer(&patches) },
-                Binding { binding: 3, stages, resource: BindingResource::StorageBuffer(&guides.guide_data) },
-                Binding { binding: 4, stages, resource: BindingResource::StorageBuffer(&guides.triangles) },
-                Binding { binding: 5, stages, resource: BindingResource::StorageBuffer(&guides.fans) },
+                Binding {
+                    binding: 0,
+                    stages,
+                    resource: BindingResource::UniformBuffer(&ubo),
+                },
+                Binding {
+                    binding: 1,
+                    stages,
+                    resource: BindingResource::StorageBuffer(&guides.control_points),
+                },
+                Binding {
+                    binding: 2,
+                    stages,
+                    resource: BindingResource::StorageBuffer(&patches),
+                },
+                Binding {
+                    binding: 3,
+                    stages,
+                    resource: BindingResource::StorageBuffer(&guides.guide_data),
+                },
+                Binding {
+                    binding: 4,
+                    stages,
+                    resource: BindingResource::StorageBuffer(&guides.triangles),
+                },
+                Binding {
+                    binding: 5,
+                    stages,
+                    resource: BindingResource::StorageBuffer(&guides.fans),
+                },
             ],
         )?;
-        Ok(HairBindings { set, _uniforms: ubo, _patches: patches })
+        Ok(HairBindings {
+            set,
+            _uniforms: ubo,
+            _patches: patches,
+        })
     }
 }
 

@@ -1,8 +1,11 @@
 //! The head mesh with Blinn-Phong under the orbiting point light.
 
 use super::renderer::Frame;
-use super::targets::TargetFormats;
-use crate::gpu::{shaders, vk, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result, ShaderStage, VertexLayout};
+use super::targets::{OutputKind, TargetFormats};
+use crate::gpu::{
+    shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
+    Result, ShaderStage, VertexLayout,
+};
 use crate::scene::mesh::Mesh;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -19,7 +22,10 @@ pub struct HeadMaterial {
 
 impl Default for HeadMaterial {
     fn default() -> Self {
-        HeadMaterial { albedo: Vec4::new(0.62, 0.44, 0.36, 1.0), specular: Vec4::new(0.12, 0.12, 0.12, 32.0) }
+        HeadMaterial {
+            albedo: Vec4::new(0.62, 0.44, 0.36, 1.0),
+            specular: Vec4::new(0.12, 0.12, 0.12, 32.0),
+        }
     }
 }
 
@@ -29,38 +35,73 @@ pub struct HeadPass {
     indices: Buffer,
     index_count: u32,
     material: HeadMaterial,
+    shaded: bool,
 }
 
 impl HeadPass {
-    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, mesh: &Mesh) -> Result<HeadPass> {
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        mesh: &Mesh,
+    ) -> Result<HeadPass> {
         let interleaved: Vec<[f32; 6]> = mesh
             .positions
             .iter()
             .zip(&mesh.normals)
             .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
             .collect();
-        let vertices = Buffer::with_data(ctx, "head vertices", bytemuck::cast_slice(&interleaved), vk::BufferUsageFlags::VERTEX_BUFFER)?;
-        let indices = Buffer::with_data(ctx, "head indices", bytemuck::cast_slice(&mesh.indices), vk::BufferUsageFlags::INDEX_BUFFER)?;
-        let stages = [(ShaderStage::Vertex, shaders::HEAD_HEAD_VERT), (ShaderStage::Fragment, shaders::HEAD_HEAD_FRAG)];
+        let vertices = Buffer::with_data(
+            ctx,
+            "head vertices",
+            bytemuck::cast_slice(&interleaved),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let indices = Buffer::with_data(
+            ctx,
+            "head indices",
+            bytemuck::cast_slice(&mesh.indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        )?;
+        let mut stages = vec![(ShaderStage::Vertex, shaders::HEAD_HEAD_VERT)];
+        stages.extend(
+            formats
+                .fragment(shaders::HEAD_HEAD_FRAG)
+                .map(|f| (ShaderStage::Fragment, f)),
+        );
         let mut desc = GraphicsPipelineDesc::new("head", &stages);
         desc.vertex = VertexLayout {
             bindings: vec![24],
-            attributes: vec![(0, 0, vk::Format::R32G32B32_SFLOAT, 0), (1, 0, vk::Format::R32G32B32_SFLOAT, 12)],
+            attributes: vec![
+                (0, 0, vk::Format::R32G32B32_SFLOAT, 0),
+                (1, 0, vk::Format::R32G32B32_SFLOAT, 12),
+            ],
         };
         desc.cull_mode = vk::CullModeFlags::BACK;
-        desc.color_formats = std::slice::from_ref(&formats.color);
-        desc.depth_format = Some(formats.depth);
-        desc.samples = formats.samples;
+        formats.configure(&mut desc, BlendMode::Opaque);
         desc.sets = std::slice::from_ref(&frame_set);
-        desc.push_constant_size = std::mem::size_of::<HeadMaterial>() as u32;
+        desc.push_constant_size = if formats.kind == OutputKind::Shaded {
+            std::mem::size_of::<HeadMaterial>() as u32
+        } else {
+            0
+        };
         let pipeline = Pipeline::graphics(ctx, &desc)?;
-        Ok(HeadPass { pipeline, vertices, indices, index_count: mesh.indices.len() as u32, material: HeadMaterial::default() })
+        Ok(HeadPass {
+            pipeline,
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            material: HeadMaterial::default(),
+            shaded: formats.kind == OutputKind::Shaded,
+        })
     }
 
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
-        cmd.push_constants(&self.pipeline, bytemuck::bytes_of(&self.material));
+        if self.shaded {
+            cmd.push_constants(&self.pipeline, bytemuck::bytes_of(&self.material));
+        }
         cmd.bind_vertex_buffers(0, &[&self.vertices]);
         cmd.bind_index_buffer(&self.indices);
         cmd.draw_indexed(self.index_count, 0, 0);

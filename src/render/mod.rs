@@ -8,17 +8,22 @@ mod head_pass;
 mod offscreen;
 pub mod overlay_pass;
 mod renderer;
-mod targets;
 pub mod shading;
+mod shadow_maps;
+mod shadow_pass;
+mod shadow_probe;
+mod targets;
 pub mod tess_capture;
 pub mod tess_layout;
 pub mod tess_pass;
 
 pub use frame::{FrameState, FrameUniforms};
-pub use offscreen::{render_offscreen, OffscreenFrame};
-pub use offscreen::default_frame_state;
-pub use renderer::{HairPass, Mark, Renderer};
 pub use hair_data::{HairUniforms, RibbonParams};
+pub use offscreen::default_frame_state;
+pub use offscreen::{render_offscreen, OffscreenFrame};
+pub use renderer::{HairPass, Mark, Renderer};
+pub use shading::{HairShadingParams, ShadingModel};
+pub use shadow_maps::{ShadowMode, ShadowSettings};
 pub use targets::{RenderTargets, TargetFormats};
 pub use tess_pass::{Interpolation, TessParams};
 
@@ -58,7 +63,12 @@ impl Technique {
         matches!(self, Technique::Guides | Technique::Tess)
     }
 
-    pub const ALL: [Technique; 4] = [Technique::Brute, Technique::BrutePerStrand, Technique::Guides, Technique::Tess];
+    pub const ALL: [Technique; 4] = [
+        Technique::Brute,
+        Technique::BrutePerStrand,
+        Technique::Guides,
+        Technique::Tess,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -84,7 +94,10 @@ impl FromStr for Technique {
             .find(|t| t.name() == s)
             .ok_or_else(|| {
                 let names: Vec<_> = Technique::ALL.iter().map(|t| t.name()).collect();
-                format!("unknown technique `{s}` (expected one of: {})", names.join(", "))
+                format!(
+                    "unknown technique `{s}` (expected one of: {})",
+                    names.join(", ")
+                )
             })
     }
 }
@@ -103,6 +116,13 @@ pub struct RenderSettings {
     pub guides: usize,
     /// Follow-strand generation (tess technique).
     pub tess: TessParams,
+    pub shading: ShadingModel,
+    pub shading_params: HairShadingParams,
+    /// Multiplies the light on hair (Marschner's physical albedo is darker than Kajiya-Kay's).
+    pub hair_light_gain: f32,
+    pub shadows: ShadowSettings,
+    /// Head and hair ribbons as wireframe (devices with `fillModeNonSolid`).
+    pub wireframe: bool,
 }
 
 impl RenderSettings {
@@ -116,7 +136,10 @@ impl RenderSettings {
             )));
         }
         if !matches!(self.samples, 1 | 4) {
-            return Err(RenderError::Invalid(format!("{} MSAA samples: use 1 or 4", self.samples)));
+            return Err(RenderError::Invalid(format!(
+                "{} MSAA samples: use 1 or 4",
+                self.samples
+            )));
         }
         Ok(())
     }
@@ -132,6 +155,11 @@ impl Default for RenderSettings {
             samples: 4,
             guides: 418,
             tess: TessParams::default(),
+            shading: ShadingModel::default(),
+            shading_params: HairShadingParams::default(),
+            hair_light_gain: 1.0,
+            shadows: ShadowSettings::default(),
+            wireframe: false,
         }
     }
 }

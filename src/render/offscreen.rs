@@ -31,11 +31,23 @@ pub fn default_frame_state(scene: &Scene, settings: &RenderSettings) -> FrameSta
     }
 }
 
-pub fn render_offscreen(ctx: &Context, scene: &Scene, settings: &RenderSettings) -> Result<OffscreenFrame> {
+pub fn render_offscreen(
+    ctx: &Context,
+    scene: &Scene,
+    settings: &RenderSettings,
+) -> Result<OffscreenFrame> {
     settings.validate()?;
-    let samples = if settings.samples >= 4 && ctx.info().msaa4 { 4 } else { 1 };
+    let samples = if settings.samples >= 4 && ctx.info().msaa4 {
+        4
+    } else {
+        1
+    };
     let formats = TargetFormats::new(samples);
-    let guides = if settings.technique.uses_guides() { Some(scene.guides(settings.guides)?) } else { None };
+    let guides = if settings.technique.uses_guides() {
+        Some(scene.guides(settings.guides)?)
+    } else {
+        None
+    };
     let renderer = Renderer::new(ctx, formats, scene, guides.as_ref(), settings)?;
     let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
     let state = default_frame_state(scene, settings);
@@ -57,5 +69,9 @@ pub fn render_offscreen(ctx: &Context, scene: &Scene, settings: &RenderSettings)
         None => None,
     };
     let image = ctx.read_rgba8(targets.output(), ImageUse::ColorAttachment)?;
-    Ok(OffscreenFrame { image, state, statistics })
+    Ok(OffscreenFrame {
+        image,
+        state,
+        statistics,
+    })
 }

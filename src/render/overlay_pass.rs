@@ -5,8 +5,9 @@
 //! turn it off (`vkhair view --no-overlay`).
 
 use crate::gpu::{
-    shaders, vk, Attachment, Binding, BindingResource, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Image,
-    ImageUse, Load, MemoryLocation, Pipeline, Result, ShaderStage,
+    shaders, vk, Attachment, Binding, BindingResource, BlendMode, Buffer, Cmd, Context,
+    DescriptorSet, GraphicsPipelineDesc, Image, ImageUse, Load, MemoryLocation, Pipeline, Result,
+    ShaderStage,
 };
 use bytemuck::{Pod, Zeroable};
 
@@ -14,30 +15,101 @@ use bytemuck::{Pod, Zeroable};
 /// PC BIOS font). Each glyph is 8 rows, row r in byte r (top row in the low byte), bit 7 of a
 /// row is its leftmost pixel.
 const FONT: [u64; 95] = [
-    0x0000000000000000, 0x00180018183c3c18, 0x0000000000006c6c, 0x006c6cfe6cfe6c6c,
-    0x0030f80c78c07c30, 0x00c6663018ccc600, 0x0076ccdc76386c38, 0x0000000000c06060,
-    0x0018306060603018, 0x0060301818183060, 0x0000663cff3c6600, 0x00003030fc303000,
-    0x6030300000000000, 0x00000000fc000000, 0x0030300000000000, 0x0080c06030180c06,
-    0x007ce6f6decec67c, 0x00fc303030307030, 0x00fccc60380ccc78, 0x0078cc0c380ccc78,
-    0x001e0cfecc6c3c1c, 0x0078cc0c0cf8c0fc, 0x0078ccccf8c06038, 0x00303030180cccfc,
-    0x0078cccc78cccc78, 0x0070180c7ccccc78, 0x0030300000303000, 0x6030300000303000,
-    0x00183060c0603018, 0x0000fc0000fc0000, 0x006030180c183060, 0x00300030180ccc78,
-    0x0078c0dededec67c, 0x00ccccfccccc7830, 0x00fc66667c6666fc, 0x003c66c0c0c0663c,
-    0x00f86c6666666cf8, 0x00fe6268786862fe, 0x00f06068786862fe, 0x003e66cec0c0663c,
-    0x00ccccccfccccccc, 0x0078303030303078, 0x0078cccc0c0c0c1e, 0x00e6666c786c66e6,
-    0x00fe6662606060f0, 0x00c6c6d6fefeeec6, 0x00c6c6cedef6e6c6, 0x00386cc6c6c66c38,
-    0x00f060607c6666fc, 0x001c78dccccccc78, 0x00e6666c7c6666fc, 0x0078cc1c70e0cc78,
-    0x007830303030b4fc, 0x00fccccccccccccc, 0x003078cccccccccc, 0x00c6eefed6c6c6c6,
-    0x00c66c38386cc6c6, 0x0078303078cccccc, 0x00fe6632188cc6fe, 0x0078606060606078,
-    0x0002060c183060c0, 0x0078181818181878, 0x00000000c66c3810, 0xff00000000000000,
-    0x0000000000183030, 0x0076cc7c0c780000, 0x00dc66667c6060e0, 0x0078ccc0cc780000,
-    0x0076cccc7c0c0c1c, 0x0078c0fccc780000, 0x00f06060f0606c38, 0xf80c7ccccc760000,
-    0x00e66666766c60e0, 0x0078303030700030, 0x78cccc0c0c0c000c, 0x00e66c786c6660e0,
-    0x0078303030303070, 0x00c6d6fefecc0000, 0x00ccccccccf80000, 0x0078cccccc780000,
-    0xf0607c6666dc0000, 0x1e0c7ccccc760000, 0x00f0606676dc0000, 0x00f80c78c07c0000,
-    0x00183430307c3010, 0x0076cccccccc0000, 0x003078cccccc0000, 0x006cfefed6c60000,
-    0x00c66c386cc60000, 0xf80c7ccccccc0000, 0x00fc643098fc0000, 0x001c3030e030301c,
-    0x0018181800181818, 0x00e030301c3030e0, 0x000000000000dc76,
+    0x0000000000000000,
+    0x00180018183c3c18,
+    0x0000000000006c6c,
+    0x006c6cfe6cfe6c6c,
+    0x0030f80c78c07c30,
+    0x00c6663018ccc600,
+    0x0076ccdc76386c38,
+    0x0000000000c06060,
+    0x0018306060603018,
+    0x0060301818183060,
+    0x0000663cff3c6600,
+    0x00003030fc303000,
+    0x6030300000000000,
+    0x00000000fc000000,
+    0x0030300000000000,
+    0x0080c06030180c06,
+    0x007ce6f6decec67c,
+    0x00fc303030307030,
+    0x00fccc60380ccc78,
+    0x0078cc0c380ccc78,
+    0x001e0cfecc6c3c1c,
+    0x0078cc0c0cf8c0fc,
+    0x0078ccccf8c06038,
+    0x00303030180cccfc,
+    0x0078cccc78cccc78,
+    0x0070180c7ccccc78,
+    0x0030300000303000,
+    0x6030300000303000,
+    0x00183060c0603018,
+    0x0000fc0000fc0000,
+    0x006030180c183060,
+    0x00300030180ccc78,
+    0x0078c0dededec67c,
+    0x00ccccfccccc7830,
+    0x00fc66667c6666fc,
+    0x003c66c0c0c0663c,
+    0x00f86c6666666cf8,
+    0x00fe6268786862fe,
+    0x00f06068786862fe,
+    0x003e66cec0c0663c,
+    0x00ccccccfccccccc,
+    0x0078303030303078,
+    0x0078cccc0c0c0c1e,
+    0x00e6666c786c66e6,
+    0x00fe6662606060f0,
+    0x00c6c6d6fefeeec6,
+    0x00c6c6cedef6e6c6,
+    0x00386cc6c6c66c38,
+    0x00f060607c6666fc,
+    0x001c78dccccccc78,
+    0x00e6666c7c6666fc,
+    0x0078cc1c70e0cc78,
+    0x007830303030b4fc,
+    0x00fccccccccccccc,
+    0x003078cccccccccc,
+    0x00c6eefed6c6c6c6,
+    0x00c66c38386cc6c6,
+    0x0078303078cccccc,
+    0x00fe6632188cc6fe,
+    0x0078606060606078,
+    0x0002060c183060c0,
+    0x0078181818181878,
+    0x00000000c66c3810,
+    0xff00000000000000,
+    0x0000000000183030,
+    0x0076cc7c0c780000,
+    0x00dc66667c6060e0,
+    0x0078ccc0cc780000,
+    0x0076cccc7c0c0c1c,
+    0x0078c0fccc780000,
+    0x00f06060f0606c38,
+    0xf80c7ccccc760000,
+    0x00e66666766c60e0,
+    0x0078303030700030,
+    0x78cccc0c0c0c000c,
+    0x00e66c786c6660e0,
+    0x0078303030303070,
+    0x00c6d6fefecc0000,
+    0x00ccccccccf80000,
+    0x0078cccccc780000,
+    0xf0607c6666dc0000,
+    0x1e0c7ccccc760000,
+    0x00f0606676dc0000,
+    0x00f80c78c07c0000,
+    0x00183430307c3010,
+    0x0076cccccccc0000,
+    0x003078cccccc0000,
+    0x006cfefed6c60000,
+    0x00c66c386cc60000,
+    0xf80c7ccccccc0000,
+    0x00fc643098fc0000,
+    0x001c3030e030301c,
+    0x0018181800181818,
+    0x00e030301c3030e0,
+    0x000000000000dc76,
 ];
 
 /// Glyph cell size in pixels at scale 1 (glyphs touch: the font has its own spacing).
@@ -71,7 +143,10 @@ pub struct TextLine {
 
 impl TextLine {
     pub fn new(text: impl Into<String>, color: [f32; 4]) -> TextLine {
-        TextLine { text: text.into(), color }
+        TextLine {
+            text: text.into(),
+            color,
+        }
     }
 }
 
@@ -100,7 +175,12 @@ const LINE_GAP: f32 = 2.0;
 /// Pixel size (width, height) of a panel, background included.
 pub fn panel_size(panel: &TextPanel) -> (f32, f32) {
     let s = panel.scale.max(1) as f32;
-    let cols = panel.lines.iter().map(|l| l.text.chars().count()).max().unwrap_or(0) as f32;
+    let cols = panel
+        .lines
+        .iter()
+        .map(|l| l.text.chars().count())
+        .max()
+        .unwrap_or(0) as f32;
     let rows = panel.lines.len() as f32;
     let w = cols * GLYPH_PX as f32 * s + 2.0 * PAD * s;
     let h = rows * (GLYPH_PX as f32 + LINE_GAP) * s - LINE_GAP * s + 2.0 * PAD * s;
@@ -116,17 +196,33 @@ pub fn layout(panels: &[TextPanel]) -> Vec<Quad> {
         let cell = GLYPH_PX as f32 * s;
         if p.background[3] > 0.0 {
             let (w, h) = panel_size(p);
-            quads.push(Quad { pos: [p.x, p.y], size: [w, h], glyph: SOLID, color: pack(p.background), _pad: [0; 2] });
+            quads.push(Quad {
+                pos: [p.x, p.y],
+                size: [w, h],
+                glyph: SOLID,
+                color: pack(p.background),
+                _pad: [0; 2],
+            });
         }
         for (row, line) in p.lines.iter().enumerate() {
             let y = p.y + PAD * s + row as f32 * (GLYPH_PX as f32 + LINE_GAP) * s;
             for (col, ch) in line.text.chars().enumerate() {
-                let code = if (' '..='~').contains(&ch) { ch as u32 } else { '?' as u32 };
+                let code = if (' '..='~').contains(&ch) {
+                    ch as u32
+                } else {
+                    '?' as u32
+                };
                 if code == ' ' as u32 {
                     continue;
                 }
                 let x = p.x + PAD * s + col as f32 * cell;
-                quads.push(Quad { pos: [x, y], size: [cell, cell], glyph: code - 32, color: pack(line.color), _pad: [0; 2] });
+                quads.push(Quad {
+                    pos: [x, y],
+                    size: [cell, cell],
+                    glyph: code - 32,
+                    color: pack(line.color),
+                    _pad: [0; 2],
+                });
             }
         }
     }
@@ -146,7 +242,12 @@ pub struct OverlayPass {
 impl OverlayPass {
     /// A pass drawing into single-sample images of `color_format` (the render target's output).
     pub fn new(ctx: &Context, color_format: vk::Format) -> Result<OverlayPass> {
-        let font = Buffer::with_data(ctx, "overlay font", bytemuck::cast_slice(&FONT), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+        let font = Buffer::with_data(
+            ctx,
+            "overlay font",
+            bytemuck::cast_slice(&FONT),
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+        )?;
         let quads = Buffer::new(
             ctx,
             "overlay quads",
@@ -157,11 +258,22 @@ impl OverlayPass {
         let set = DescriptorSet::new(
             ctx,
             &[
-                Binding { binding: 0, stages: vk::ShaderStageFlags::FRAGMENT, resource: BindingResource::StorageBuffer(&font) },
-                Binding { binding: 1, stages: vk::ShaderStageFlags::VERTEX, resource: BindingResource::StorageBuffer(&quads) },
+                Binding {
+                    binding: 0,
+                    stages: vk::ShaderStageFlags::FRAGMENT,
+                    resource: BindingResource::StorageBuffer(&font),
+                },
+                Binding {
+                    binding: 1,
+                    stages: vk::ShaderStageFlags::VERTEX,
+                    resource: BindingResource::StorageBuffer(&quads),
+                },
             ],
         )?;
-        let stages = [(ShaderStage::Vertex, shaders::OVERLAY_TEXT_VERT), (ShaderStage::Fragment, shaders::OVERLAY_TEXT_FRAG)];
+        let stages = [
+            (ShaderStage::Vertex, shaders::OVERLAY_TEXT_VERT),
+            (ShaderStage::Fragment, shaders::OVERLAY_TEXT_FRAG),
+        ];
         let mut desc = GraphicsPipelineDesc::new("overlay text", &stages);
         desc.depth_test = false;
         desc.depth_write = false;
@@ -171,7 +283,13 @@ impl OverlayPass {
         desc.sets = std::slice::from_ref(&set_ref);
         desc.push_constant_size = 8;
         let pipeline = Pipeline::graphics(ctx, &desc)?;
-        Ok(OverlayPass { pipeline, set, quads, _font: font, count: 0 })
+        Ok(OverlayPass {
+            pipeline,
+            set,
+            quads,
+            _font: font,
+            count: 0,
+        })
     }
 
     /// Replaces the text. The GPU must not be reading the quads (call it after the previous
@@ -191,7 +309,15 @@ impl OverlayPass {
         }
         // Make the frame's color (or resolve) writes visible to blending.
         cmd.transition(target, ImageUse::ColorAttachment, ImageUse::ColorAttachment);
-        cmd.begin_rendering(&[Attachment { image: target, load: Load::Keep, store: true, resolve: None }], None);
+        cmd.begin_rendering(
+            &[Attachment {
+                image: target,
+                load: Load::Keep,
+                store: true,
+                resolve: None,
+            }],
+            None,
+        );
         let e = target.extent();
         let inv = [1.0 / e.width.max(1) as f32, 1.0 / e.height.max(1) as f32];
         cmd.bind_pipeline(&self.pipeline);
@@ -225,7 +351,10 @@ mod tests {
         assert_eq!(glyph_rows('A')[7], 0);
         // '_' has pixels on its bottom row only.
         assert_eq!(glyph_rows('_'), [0, 0, 0, 0, 0, 0, 0, 0xff]);
-        assert!(FONT.iter().skip(1).all(|&g| g != 0), "every printable glyph but space has pixels");
+        assert!(
+            FONT.iter().skip(1).all(|&g| g != 0),
+            "every printable glyph but space has pixels"
+        );
     }
 
     #[test]
@@ -234,7 +363,10 @@ mod tests {
             x: 10.0,
             y: 20.0,
             scale: 2,
-            lines: vec![TextLine::new("A b", [1.0; 4]), TextLine::new("\u{e9}", [1.0, 0.0, 0.0, 1.0])],
+            lines: vec![
+                TextLine::new("A b", [1.0; 4]),
+                TextLine::new("\u{e9}", [1.0, 0.0, 0.0, 1.0]),
+            ],
             background: [0.0, 0.0, 0.0, 0.5],
         };
         let q = layout(std::slice::from_ref(&panel));
@@ -252,7 +384,13 @@ mod tests {
 
     #[test]
     fn empty_panels_draw_nothing() {
-        let p = TextPanel { x: 0.0, y: 0.0, scale: 1, lines: vec![], background: [0.0, 0.0, 0.0, 1.0] };
+        let p = TextPanel {
+            x: 0.0,
+            y: 0.0,
+            scale: 1,
+            lines: vec![],
+            background: [0.0, 0.0, 0.0, 1.0],
+        };
         assert!(layout(&[p]).is_empty());
     }
 }

@@ -4,12 +4,17 @@ use super::brute_pass::BrutePass;
 use super::frame::{FrameState, FrameUniforms};
 use super::guides_pass::GuidesPass;
 use super::head_pass::HeadPass;
+use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
+use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::targets::{RenderTargets, TargetFormats};
 use super::tess_pass::TessPass;
 use super::{RenderSettings, Result, Technique};
+use crate::gpu::{
+    vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
+};
 use crate::hair::follow::GuideSet;
-use crate::gpu::{vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool};
 use crate::scene::Scene;
+use glam::{Vec3, Vec4};
 
 /// Per-frame bindings every pass reads.
 pub struct Frame<'a> {
@@ -48,7 +53,49 @@ pub enum HairPass {
 }
 
 impl HairPass {
-    fn record(&self, cmd: &Cmd, frame: &Frame) {
+    /// The hair pass of `settings.technique` writing `formats` (also used for the light's passes).
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        scene: &Scene,
+        guides: Option<&GuideSet>,
+        settings: &RenderSettings,
+    ) -> Result<HairPass> {
+        let need_guides = || {
+            guides.ok_or_else(|| {
+                super::RenderError::Invalid(format!(
+                    "the {} technique needs guide strands",
+                    settings.technique
+                ))
+            })
+        };
+        Ok(match settings.technique {
+            Technique::Brute | Technique::BrutePerStrand => HairPass::Brute(BrutePass::new(
+                ctx,
+                formats,
+                frame_set,
+                &scene.groom,
+                settings.technique,
+            )?),
+            Technique::Guides => HairPass::Guides(GuidesPass::new(
+                ctx,
+                formats,
+                frame_set,
+                need_guides()?,
+                &settings.tess.ribbon,
+            )?),
+            Technique::Tess => HairPass::Tess(TessPass::new(
+                ctx,
+                formats,
+                frame_set,
+                need_guides()?,
+                &settings.tess,
+            )?),
+        })
+    }
+
+    pub(super) fn record(&self, cmd: &Cmd, frame: &Frame) {
         match self {
             HairPass::Brute(p) => p.record(cmd, frame),
             HairPass::Guides(p) => p.record(cmd, frame),
@@ -59,16 +106,28 @@ impl HairPass {
 
 pub struct Renderer {
     formats: TargetFormats,
-    // Passes first: they are dropped before the uniform buffer their pipelines' set refers to.
+    settings: RenderSettings,
+    /// Bounding sphere of the scene, for the light's projection.
+    center: Vec3,
+    radius: f32,
+    // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
     hair: HairPass,
+    shadow: Option<ShadowPass>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
+    shadow_maps: ShadowMaps,
 }
 
 impl Renderer {
     /// `guides` is required by the guides and tess techniques (see `Scene::guides`).
-    pub fn new(ctx: &Context, formats: TargetFormats, scene: &Scene, guides: Option<&GuideSet>, settings: &RenderSettings) -> Result<Renderer> {
+    pub fn new(
+        ctx: &Context,
+        formats: TargetFormats,
+        scene: &Scene,
+        guides: Option<&GuideSet>,
+        settings: &RenderSettings,
+    ) -> Result<Renderer> {
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -76,24 +135,35 @@ impl Renderer {
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             MemoryLocation::CpuToGpu,
         )?;
-        let frame_set = DescriptorSet::new(
-            ctx,
-            &[Binding {
-                binding: 0,
-                stages: vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                resource: BindingResource::UniformBuffer(&frame_uniforms),
-            }],
-        )?;
-        let head = scene.head.as_ref().map(|m| HeadPass::new(ctx, &formats, &frame_set, m)).transpose()?;
-        let need_guides = || {
-            guides.ok_or_else(|| super::RenderError::Invalid(format!("the {} technique needs guide strands", settings.technique)))
+        let formats = TargetFormats {
+            wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
+            ..formats
         };
-        let hair = match settings.technique {
-            Technique::Brute | Technique::BrutePerStrand => HairPass::Brute(BrutePass::new(ctx, &formats, &frame_set, &scene.groom, settings.technique)?),
-            Technique::Guides => HairPass::Guides(GuidesPass::new(ctx, &formats, &frame_set, need_guides()?, &settings.tess.ribbon)?),
-            Technique::Tess => HairPass::Tess(TessPass::new(ctx, &formats, &frame_set, need_guides()?, &settings.tess)?),
+        let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
+        let frame_set = DescriptorSet::new(ctx, &frame_bindings(&frame_uniforms, &shadow_maps))?;
+        let head = scene
+            .head
+            .as_ref()
+            .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
+            .transpose()?;
+        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings)?;
+        let shadow = match settings.shadows.mode {
+            ShadowMode::None => None,
+            _ => Some(ShadowPass::new(ctx, &shadow_maps, scene, guides, settings)?),
         };
-        Ok(Renderer { formats, head, hair, frame_set, frame_uniforms })
+        let (lo, hi) = scene.bounds();
+        Ok(Renderer {
+            formats,
+            settings: settings.clone(),
+            center: (lo + hi) * 0.5,
+            radius: ((hi - lo).length() * 0.5).max(1e-3),
+            head,
+            hair,
+            shadow,
+            frame_set,
+            frame_uniforms,
+            shadow_maps,
+        })
     }
 
     pub fn hair_pass(&self) -> &HairPass {
@@ -107,7 +177,26 @@ impl Renderer {
     /// Uploads this frame's uniforms. The GPU must not be reading the previous frame's copy
     /// (callers wait for the frame's fence first).
     pub fn update(&self, state: &FrameState) -> Result<()> {
-        self.frame_uniforms.write(0, bytemuck::bytes_of(&state.uniforms()))?;
+        let s = &self.settings;
+        let (shadows, light_view, light_proj) = shadow_uniforms(
+            &s.shadows,
+            state.light.position(state.time),
+            self.center,
+            self.radius,
+        );
+        let mut u = state.uniforms().with_shadows(&shadows);
+        u.hair_shading = s.shading_params;
+        u.hair_model = Vec4::new(s.shading.index() as f32, s.hair_light_gain, 0.08, 0.0);
+        self.frame_uniforms.write(0, bytemuck::bytes_of(&u))?;
+        if let Some(shadow) = &self.shadow {
+            shadow.update(&light_frame(
+                &u,
+                &shadows,
+                light_view,
+                light_proj,
+                self.shadow_maps.size,
+            ))?;
+        }
         Ok(())
     }
 
@@ -117,15 +206,24 @@ impl Renderer {
     }
 
     /// [`Renderer::render_frame`], writing a GPU timestamp at each [`Mark`] when `timer` is given.
-    pub fn render_frame_timed(&self, cmd: &Cmd, targets: &RenderTargets, state: &FrameState, timer: Option<&QueryPool>) {
+    pub fn render_frame_timed(
+        &self,
+        cmd: &Cmd,
+        targets: &RenderTargets,
+        state: &FrameState,
+        timer: Option<&QueryPool>,
+    ) {
         let mark = |m: Mark| {
             if let Some(t) = timer {
                 cmd.timestamp(t, m as u32);
             }
         };
-        let frame = Frame { set: &self.frame_set, state };
+        let frame = Frame {
+            set: &self.frame_set,
+            state,
+        };
         mark(Mark::Start);
-        // (The shadow passes of the shadow issue go here.)
+        self.record_shadows(cmd, &frame);
         mark(Mark::Shadow);
         self.begin_main_pass(cmd, targets);
         if let Some(head) = &self.head {
@@ -138,14 +236,40 @@ impl Renderer {
         mark(Mark::End);
     }
 
+    /// The light's passes (nothing when shadows are off).
+    pub(super) fn record_shadows(&self, cmd: &Cmd, frame: &Frame) {
+        if let Some(shadow) = &self.shadow {
+            shadow.record(cmd, &self.shadow_maps, frame);
+        }
+    }
+
+    pub(super) fn frame_set(&self) -> &DescriptorSet {
+        &self.frame_set
+    }
+
     fn begin_main_pass(&self, cmd: &Cmd, targets: &RenderTargets) {
-        cmd.transition(&targets.color, ImageUse::Undefined, ImageUse::ColorAttachment);
+        cmd.transition(
+            &targets.color,
+            ImageUse::Undefined,
+            ImageUse::ColorAttachment,
+        );
         if let Some(resolve) = &targets.resolve {
             cmd.transition(resolve, ImageUse::Undefined, ImageUse::ColorAttachment);
         }
-        cmd.transition(&targets.depth, ImageUse::Undefined, ImageUse::DepthAttachment);
-        let clear_color = vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR } };
-        let clear_depth = vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } };
+        cmd.transition(
+            &targets.depth,
+            ImageUse::Undefined,
+            ImageUse::DepthAttachment,
+        );
+        let clear_color = vk::ClearValue {
+            color: vk::ClearColorValue { float32: CLEAR },
+        };
+        let clear_depth = vk::ClearValue {
+            depth_stencil: vk::ClearDepthStencilValue {
+                depth: 1.0,
+                stencil: 0,
+            },
+        };
         cmd.begin_rendering(
             &[Attachment {
                 image: &targets.color,
@@ -153,7 +277,12 @@ impl Renderer {
                 store: targets.resolve.is_none(),
                 resolve: targets.resolve.as_ref(),
             }],
-            Some(&Attachment { image: &targets.depth, load: Load::Clear(clear_depth), store: false, resolve: None }),
+            Some(&Attachment {
+                image: &targets.depth,
+                load: Load::Clear(clear_depth),
+                store: false,
+                resolve: None,
+            }),
         );
     }
 }

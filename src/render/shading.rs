@@ -164,8 +164,8 @@ pub fn kajiya_kay(
     let h = safe_normalize(l + v, t);
     let t1 = safe_normalize(t + (k.x + strand_shift) * n, t);
     let t2 = safe_normalize(t + (k.y + strand_shift) * n, t);
-    let spec1 = sin_to(h, t1).max(1e-20).powf(k.z);
-    let spec2 = sin_to(h, t2).max(1e-20).powf(k.w);
+    let spec1 = sin_to(h, t1).max(1e-20).powf(k.z.max(0.0));
+    let spec2 = sin_to(h, t2).max(1e-20).powf(k.w.max(0.0));
     let diffuse = sin_to(l, t);
     w.y * diffuse * color + DVec3::splat(w.z * spec1) + w.w * spec2 * color
 }
@@ -216,7 +216,7 @@ pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVe
     let s_r = m_r * 0.25 * cos_half_phi * fresnel(f0, cos_half_lv);
 
     let m_tt = longitudinal(h, -0.5 * alpha, 0.5 * beta);
-    let a = cos_d / (eta * eta - 1.0 + cos_d * cos_d).sqrt();
+    let a = cos_d / (eta * eta - 1.0 + cos_d * cos_d).max(1e-8).sqrt();
     let hh = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(f0, cos_d * (1.0 - hh * hh).max(0.0).sqrt());
     let t_tt = (ln_color * (0.5 * (1.0 - hh * hh * a * a).max(0.0).sqrt() * inv_cos_d)).exp();

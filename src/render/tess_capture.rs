@@ -6,7 +6,10 @@ use super::frame::FrameUniforms;
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
 use super::tess_pass::{max_tes_vertices, tess_tables};
 use super::{RenderError, Result, TessParams};
-use crate::gpu::{shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet, GraphicsPipelineDesc, Image, ImageDesc, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage};
+use crate::gpu::{
+    shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet,
+    GraphicsPipelineDesc, Image, ImageDesc, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage,
+};
 use crate::hair::follow::GuideSet;
 use crate::render::tess_layout::MAX_LINES_PER_PATCH;
 use glam::Vec3;
@@ -28,31 +31,78 @@ pub struct CapturedVertex {
 }
 
 /// Runs the tessellation of `guides` once and returns every evaluated vertex.
-pub fn capture_tess_vertices(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<Vec<CapturedVertex>> {
+pub fn capture_tess_vertices(
+    ctx: &Context,
+    guides: &GuideSet,
+    params: &TessParams,
+) -> Result<Vec<CapturedVertex>> {
     if !ctx.info().vertex_stores {
-        return Err(RenderError::Invalid("capturing needs vertexPipelineStoresAndAtomics".into()));
+        return Err(RenderError::Invalid(
+            "capturing needs vertexPipelineStoresAndAtomics".into(),
+        ));
     }
     let buffers = GuideBuffers::new(ctx, guides)?;
     let spp = params.segments_per_patch(guides.points_per_guide);
     let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
     let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
-    let frame_ubo = Buffer::new(ctx, "capture frame", std::mem::size_of::<FrameUniforms>() as u64, vk::BufferUsageFlags::UNIFORM_BUFFER, MemoryLocation::CpuToGpu)?;
+    let frame_ubo = Buffer::new(
+        ctx,
+        "capture frame",
+        std::mem::size_of::<FrameUniforms>() as u64,
+        vk::BufferUsageFlags::UNIFORM_BUFFER,
+        MemoryLocation::CpuToGpu,
+    )?;
     frame_ubo.write(0, bytemuck::bytes_of(&FrameUniforms::zeroed_identity()))?;
-    let frame_set = DescriptorSet::new(ctx, &[Binding { binding: 0, stages: vk::ShaderStageFlags::ALL_GRAPHICS, resource: BindingResource::UniformBuffer(&frame_ubo) }])?;
-    let target = Image::new(ctx, "capture target", ImageDesc::new(4, 4, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::COLOR_ATTACHMENT))?;
+    let frame_set = DescriptorSet::new(
+        ctx,
+        &[Binding {
+            binding: 0,
+            stages: vk::ShaderStageFlags::ALL_GRAPHICS,
+            resource: BindingResource::UniformBuffer(&frame_ubo),
+        }],
+    )?;
+    let target = Image::new(
+        ctx,
+        "capture target",
+        ImageDesc::new(
+            4,
+            4,
+            vk::Format::R8G8B8A8_UNORM,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT,
+        ),
+    )?;
     let mut out = Vec::new();
-    for (table, tesc, patch_vertices, multi) in [(single, shaders::HAIR_STRANDS_TESC, 4u32, false), (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12, true)] {
+    for (table, tesc, patch_vertices, multi) in [
+        (single, shaders::HAIR_STRANDS_TESC, 4u32, false),
+        (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12, true),
+    ] {
         if table.patches.is_empty() {
             continue;
         }
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
         let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * (spp as u64 + 1);
-        let capture = Buffer::new(ctx, "tess capture", slots * 32, vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-        let capture_set = DescriptorSet::new(ctx, &[Binding { binding: 0, stages: vk::ShaderStageFlags::TESSELLATION_EVALUATION, resource: BindingResource::StorageBuffer(&capture) }])?;
+        let capture = Buffer::new(
+            ctx,
+            "tess capture",
+            slots * 32,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let capture_set = DescriptorSet::new(
+            ctx,
+            &[Binding {
+                binding: 0,
+                stages: vk::ShaderStageFlags::TESSELLATION_EVALUATION,
+                resource: BindingResource::StorageBuffer(&capture),
+            }],
+        )?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
             (ShaderStage::TessControl, tesc),
-            (ShaderStage::TessEvaluation, shaders::TESTS_STRANDS_CAPTURE_TESE),
+            (
+                ShaderStage::TessEvaluation,
+                shaders::TESTS_STRANDS_CAPTURE_TESE,
+            ),
             (ShaderStage::Fragment, shaders::TESTS_CAPTURE_FRAG),
         ];
         let mut desc = GraphicsPipelineDesc::new("tess capture", &stages);
@@ -67,7 +117,15 @@ pub fn capture_tess_vertices(ctx: &Context, guides: &GuideSet, params: &TessPara
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         ctx.submit_and_wait(|cmd| {
             cmd.transition(&target, ImageUse::Undefined, ImageUse::ColorAttachment);
-            cmd.begin_rendering(&[Attachment { image: &target, load: Load::DontCare, store: false, resolve: None }], None);
+            cmd.begin_rendering(
+                &[Attachment {
+                    image: &target,
+                    load: Load::DontCare,
+                    store: false,
+                    resolve: None,
+                }],
+                None,
+            );
             cmd.bind_pipeline(&pipeline);
             for (i, set) in sets.iter().enumerate() {
                 cmd.bind_descriptor_set(&pipeline, i as u32, set);
@@ -85,7 +143,9 @@ pub fn capture_tess_vertices(ctx: &Context, guides: &GuideSet, params: &TessPara
         for (pi, p) in table.patches.iter().enumerate() {
             for l in 0..p[3] {
                 for k in 0..=spp {
-                    let slot = ((pi as u64 * MAX_LINES_PER_PATCH as u64 + l as u64) * (spp as u64 + 1) + k as u64) as usize;
+                    let slot = ((pi as u64 * MAX_LINES_PER_PATCH as u64 + l as u64)
+                        * (spp as u64 + 1)
+                        + k as u64) as usize;
                     let (a, b) = (data[2 * slot], data[2 * slot + 1]);
                     out.push(CapturedVertex {
                         multi,

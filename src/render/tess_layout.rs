@@ -37,7 +37,16 @@ impl PatchTable {
 /// Splits `total` into integer shares proportional to `weights` (largest remainder), so the
 /// shares add up to `total` exactly. Non-positive or non-finite weights get nothing.
 pub fn distribute(total: u64, weights: &[f32]) -> Vec<u32> {
-    let clean: Vec<f64> = weights.iter().map(|&w| if w.is_finite() && w > 0.0 { w as f64 } else { 0.0 }).collect();
+    let clean: Vec<f64> = weights
+        .iter()
+        .map(|&w| {
+            if w.is_finite() && w > 0.0 {
+                w as f64
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let sum: f64 = clean.iter().sum();
     if sum <= 0.0 || total == 0 {
         return vec![0; weights.len()];
@@ -47,7 +56,11 @@ pub fn distribute(total: u64, weights: &[f32]) -> Vec<u32> {
     let assigned: u64 = shares.iter().map(|&s| s as u64).sum();
     let mut order: Vec<usize> = (0..weights.len()).filter(|&i| clean[i] > 0.0).collect();
     // Largest fractional part first; ties by index for determinism.
-    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        (exact[b] - exact[b].floor())
+            .total_cmp(&(exact[a] - exact[a].floor()))
+            .then(a.cmp(&b))
+    });
     for &i in order.iter().cycle().take((total - assigned) as usize) {
         shares[i] += 1;
     }
@@ -57,7 +70,12 @@ pub fn distribute(total: u64, weights: &[f32]) -> Vec<u32> {
 /// Builds the patch table: `owner_lines[o]` follow strands for owner `o`, each owner's curve
 /// split into `segments_per_owner` patches. Draws hold at most `max_tes_vertices` evaluation
 /// vertices at `segments_per_patch` (a single patch larger than that still gets its own draw).
-pub fn patch_table(owner_lines: &[u32], segments_per_owner: u32, segments_per_patch: u32, max_tes_vertices: u64) -> PatchTable {
+pub fn patch_table(
+    owner_lines: &[u32],
+    segments_per_owner: u32,
+    segments_per_patch: u32,
+    max_tes_vertices: u64,
+) -> PatchTable {
     let mut table = PatchTable::default();
     for (owner, &lines) in owner_lines.iter().enumerate() {
         let mut first = 0;
@@ -81,7 +99,9 @@ pub fn patch_table(owner_lines: &[u32], segments_per_owner: u32, segments_per_pa
         vertices += v;
     }
     if (table.patches.len() as u32) > start {
-        table.draws.push((start, table.patches.len() as u32 - start));
+        table
+            .draws
+            .push((start, table.patches.len() as u32 - start));
     }
     table
 }

@@ -5,8 +5,13 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_layout::{distribute, patch_table, PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
-use crate::gpu::{shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result, ShaderStage};
+use super::tess_layout::{
+    distribute, patch_table, PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH,
+};
+use crate::gpu::{
+    shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result,
+    ShaderStage,
+};
 use crate::hair::follow::{FollowParams, GuideSet};
 use std::fmt;
 use std::str::FromStr;
@@ -23,7 +28,11 @@ pub enum Interpolation {
 }
 
 impl Interpolation {
-    pub const ALL: [Interpolation; 3] = [Interpolation::Single, Interpolation::Multi, Interpolation::Mix];
+    pub const ALL: [Interpolation; 3] = [
+        Interpolation::Single,
+        Interpolation::Multi,
+        Interpolation::Mix,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Interpolation::Single => "single",
@@ -42,7 +51,10 @@ impl fmt::Display for Interpolation {
 impl FromStr for Interpolation {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Interpolation::ALL.into_iter().find(|i| i.name() == s).ok_or_else(|| format!("unknown interpolation `{s}` (expected single, multi or mix)"))
+        Interpolation::ALL
+            .into_iter()
+            .find(|i| i.name() == s)
+            .ok_or_else(|| format!("unknown interpolation `{s}` (expected single, multi or mix)"))
     }
 }
 
@@ -63,7 +75,14 @@ pub struct TessParams {
 impl Default for TessParams {
     fn default() -> Self {
         // The thesis scene: ~12.5k generated strands of 30 segments.
-        TessParams { strands: 12_500, segments: 30, interpolation: Interpolation::Single, mix_fraction: 0.5, follow: FollowParams::default(), ribbon: RibbonParams::default() }
+        TessParams {
+            strands: 12_500,
+            segments: 30,
+            interpolation: Interpolation::Single,
+            mix_fraction: 0.5,
+            follow: FollowParams::default(),
+            ribbon: RibbonParams::default(),
+        }
     }
 }
 
@@ -80,14 +99,20 @@ impl TessParams {
         let multi = match (self.interpolation, has_triangles) {
             (_, false) | (Interpolation::Single, _) => 0,
             (Interpolation::Multi, true) => total,
-            (Interpolation::Mix, true) => (total as f64 * self.mix_fraction.clamp(0.0, 1.0) as f64).round() as u64,
+            (Interpolation::Mix, true) => {
+                (total as f64 * self.mix_fraction.clamp(0.0, 1.0) as f64).round() as u64
+            }
         };
         (total - multi, multi)
     }
 }
 
 /// The patch tables of both interpolation modes (pure CPU; also used by tests and benchmarks).
-pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64) -> (PatchTable, PatchTable) {
+pub fn tess_tables(
+    guides: &GuideSet,
+    params: &TessParams,
+    max_tes_vertices: u64,
+) -> (PatchTable, PatchTable) {
     let (single, multi) = params.split(!guides.triangles.is_empty());
     let segments_per_owner = guides.points_per_guide.saturating_sub(1) as u32;
     let spp = params.segments_per_patch(guides.points_per_guide);
@@ -106,7 +131,9 @@ pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64
         weights.iter_mut().for_each(|w| *w = 1.0);
     }
     let single_lines = distribute(single, &weights);
-    let areas: Vec<f32> = (0..guides.triangles.len()).map(|t| guides.triangle_area(t)).collect();
+    let areas: Vec<f32> = (0..guides.triangles.len())
+        .map(|t| guides.triangle_area(t))
+        .collect();
     let multi_lines = distribute(multi, &areas);
     (
         patch_table(&single_lines, segments_per_owner, spp, max_tes_vertices),
@@ -117,7 +144,9 @@ pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64
 /// The largest tessellated draw the device renders correctly.
 pub fn max_tes_vertices(ctx: &Context) -> u64 {
     let info = ctx.info();
-    let lavapipe = [&info.name, &info.driver_name].iter().any(|s| s.to_lowercase().contains("llvmpipe"));
+    let lavapipe = [&info.name, &info.driver_name]
+        .iter()
+        .any(|s| s.to_lowercase().contains("llvmpipe"));
     if lavapipe {
         LAVAPIPE_MAX_TES_VERTICES
     } else {
@@ -139,25 +168,46 @@ pub struct TessPass {
 }
 
 /// The ribbon pipeline shared by the guide and tessellated techniques.
-pub(super) fn ribbon_pipeline(ctx: &Context, formats: &TargetFormats, name: &str, stages: &[(ShaderStage, &[u32])], sets: &[&DescriptorSet], configure: impl FnOnce(&mut GraphicsPipelineDesc)) -> Result<Pipeline> {
-    let mut desc = GraphicsPipelineDesc::new(name, stages);
-    desc.blend = BlendMode::Alpha;
-    desc.color_formats = std::slice::from_ref(&formats.color);
-    desc.depth_format = Some(formats.depth);
-    desc.samples = formats.samples;
+pub(super) fn ribbon_pipeline(
+    ctx: &Context,
+    formats: &TargetFormats,
+    name: &str,
+    stages: &[(ShaderStage, &[u32])],
+    sets: &[&DescriptorSet],
+    configure: impl FnOnce(&mut GraphicsPipelineDesc),
+) -> Result<Pipeline> {
+    // The stages end with the shaded fragment shader; the output kind may swap or drop it.
+    let (fragment, geometry) = stages.split_last().expect("ribbon stages");
+    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
+    all.extend(
+        formats
+            .fragment(fragment.1)
+            .map(|f| (ShaderStage::Fragment, f)),
+    );
+    let mut desc = GraphicsPipelineDesc::new(name, &all);
+    formats.configure(&mut desc, BlendMode::Alpha);
     desc.sets = sets;
     configure(&mut desc);
     Pipeline::graphics(ctx, &desc)
 }
 
 impl TessPass {
-    pub fn new(ctx: &Context, formats: &TargetFormats, frame_set: &DescriptorSet, guides: &GuideSet, params: &TessParams) -> Result<TessPass> {
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        guides: &GuideSet,
+        params: &TessParams,
+    ) -> Result<TessPass> {
         let buffers = GuideBuffers::new(ctx, guides)?;
         let spp = params.segments_per_patch(guides.points_per_guide);
         let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
         let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
         let mut draws = Vec::new();
-        for (table, tesc, patch_vertices) in [(single, shaders::HAIR_STRANDS_TESC, 4u32), (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12)] {
+        for (table, tesc, patch_vertices) in [
+            (single, shaders::HAIR_STRANDS_TESC, 4u32),
+            (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12),
+        ] {
             if table.patches.is_empty() {
                 continue;
             }
@@ -169,14 +219,30 @@ impl TessPass {
                 (ShaderStage::Geometry, shaders::HAIR_STRANDS_GEOM),
                 (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
             ];
-            let pipeline = ribbon_pipeline(ctx, formats, "tessellated hair", &stages, &[frame_set, &bindings.set], |d| {
-                d.topology = vk::PrimitiveTopology::PATCH_LIST;
-                d.patch_control_points = patch_vertices;
-                d.push_constant_size = 4;
-            })?;
-            draws.push(TessDraws { pipeline, bindings, table, patch_vertices });
+            let pipeline = ribbon_pipeline(
+                ctx,
+                formats,
+                "tessellated hair",
+                &stages,
+                &[frame_set, &bindings.set],
+                |d| {
+                    d.topology = vk::PrimitiveTopology::PATCH_LIST;
+                    d.patch_control_points = patch_vertices;
+                    d.push_constant_size = 4;
+                },
+            )?;
+            draws.push(TessDraws {
+                pipeline,
+                bindings,
+                table,
+                patch_vertices,
+            });
         }
-        Ok(TessPass { draws, _guides: buffers, segments_per_patch: spp })
+        Ok(TessPass {
+            draws,
+            _guides: buffers,
+            segments_per_patch: spp,
+        })
     }
 
     pub fn segments_per_patch(&self) -> u32 {
@@ -185,7 +251,10 @@ impl TessPass {
 
     /// Follow strands generated, and draw calls per frame.
     pub fn counts(&self) -> (u64, usize) {
-        (self.draws.iter().map(|d| d.table.strands).sum(), self.draws.iter().map(|d| d.table.draws.len()).sum())
+        (
+            self.draws.iter().map(|d| d.table.strands).sum(),
+            self.draws.iter().map(|d| d.table.draws.len()).sum(),
+        )
     }
 
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {

@@ -66,8 +66,15 @@ mod tests {
                 let clip = vp * corner.extend(1.0);
                 let ndc = clip.truncate() / clip.w;
                 assert!(clip.w > 0.0, "corner behind the camera");
-                assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0, "corner {corner} off screen: {ndc}");
-                assert!((0.0..=1.0).contains(&ndc.z), "corner {corner} clipped in depth: {}", ndc.z);
+                assert!(
+                    ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0,
+                    "corner {corner} off screen: {ndc}"
+                );
+                assert!(
+                    (0.0..=1.0).contains(&ndc.z),
+                    "corner {corner} clipped in depth: {}",
+                    ndc.z
+                );
             }
         }
     }

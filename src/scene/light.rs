@@ -33,7 +33,12 @@ impl OrbitLight {
     /// World position at time `t` seconds. At t = 0 the light is at +x rotated 45° toward +z.
     pub fn position(&self, t: f32) -> Vec3 {
         let angle = std::f32::consts::FRAC_PI_4 + t / self.period * std::f32::consts::TAU;
-        self.center + Vec3::new(self.radius * angle.cos(), self.height, self.radius * angle.sin())
+        self.center
+            + Vec3::new(
+                self.radius * angle.cos(),
+                self.height,
+                self.radius * angle.sin(),
+            )
     }
 }
 

@@ -18,8 +18,17 @@ pub struct Scene {
 
 impl Scene {
     /// `count` guide strands picked from the groom, with their growth mesh (see `hair::prep`).
-    pub fn guides(&self, count: usize) -> Result<crate::hair::follow::GuideSet, crate::hair::prep::PrepError> {
-        let params = crate::hair::prep::PrepParams { guides: count, ..Default::default() };
+    pub fn guides(
+        &self,
+        count: usize,
+    ) -> Result<crate::hair::follow::GuideSet, crate::hair::prep::PrepError> {
+        // Keep the groom's own thickness: the renderer's ribbons fade with their width, and a
+        // taper to zero would make the lower half of every follow strand vanish.
+        let params = crate::hair::prep::PrepParams {
+            guides: count,
+            taper_start: 1.0,
+            ..Default::default()
+        };
         let prepared = crate::hair::prep::prep(&self.groom, &params, None)?;
         Ok(crate::hair::follow::GuideSet::from_prepared(&prepared))
     }
@@ -27,7 +36,11 @@ impl Scene {
     /// Bounds of the head and the groom together; a unit box around the origin when empty.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let hair = self.groom.bounds();
-        let head = self.head.as_ref().filter(|m| !m.positions.is_empty()).map(|m| m.bounds());
+        let head = self
+            .head
+            .as_ref()
+            .filter(|m| !m.positions.is_empty())
+            .map(|m| m.bounds());
         match (hair, head) {
             (Some((a, b)), Some((c, d))) => (a.min(c), b.max(d)),
             (Some(x), None) | (None, Some(x)) => x,
@@ -57,7 +70,10 @@ pub enum SceneError {
 
 /// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or
 /// generates it in memory when the assets are not there (an installed binary).
-pub fn load_scene(hair: Option<&std::path::Path>, head: Option<&std::path::Path>) -> Result<Scene, SceneError> {
+pub fn load_scene(
+    hair: Option<&std::path::Path>,
+    head: Option<&std::path::Path>,
+) -> Result<Scene, SceneError> {
     load_scene_with(hair, head, &crate::hair::import::ImportOptions::default())
 }
 
@@ -70,7 +86,10 @@ pub fn load_scene_with(
 ) -> Result<Scene, SceneError> {
     let head = head.map(mesh::Mesh::load_obj).transpose()?;
     if let Some(hair) = hair {
-        return Ok(Scene { head, groom: crate::hair::import::read_groom_with(hair, options)?.0 });
+        return Ok(Scene {
+            head,
+            groom: crate::hair::import::read_groom_with(hair, options)?.0,
+        });
     }
     let dir = default_asset_dir();
     let (hair_path, head_path) = (dir.join(DEFAULT_HAIR), dir.join(DEFAULT_HEAD));
@@ -80,11 +99,20 @@ pub fn load_scene_with(
             None if head_path.exists() => Some(mesh::Mesh::load_obj(&head_path)?),
             None => None,
         };
-        return Ok(Scene { head, groom: crate::hair::import::read_groom(&hair_path)?.0 });
+        return Ok(Scene {
+            head,
+            groom: crate::hair::import::read_groom(&hair_path)?.0,
+        });
     }
-    log::warn!("{} not found: generating the default scene in memory", hair_path.display());
+    log::warn!(
+        "{} not found: generating the default scene in memory",
+        hair_path.display()
+    );
     let (shape, groom) = default_scene_data(&crate::hair::generate::GroomParams::default());
-    Ok(Scene { head: Some(head.unwrap_or_else(|| shape.mesh(HEAD_RESOLUTION))), groom })
+    Ok(Scene {
+        head: Some(head.unwrap_or_else(|| shape.mesh(HEAD_RESOLUTION))),
+        groom,
+    })
 }
 
 /// Mesh resolution of the committed head (see `HeadShape::mesh`).

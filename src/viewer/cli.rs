@@ -41,10 +41,10 @@ pub struct ViewArgs {
     #[arg(long)]
     pub frames: Option<u32>,
     /// With --frames: save the last frame (as presented) to this PNG.
-    #[arg(long, requires = "frames")]
+    #[arg(long)]
     pub screenshot: Option<PathBuf>,
     /// With --frames: resize the window to WxH before frame F, e.g. 320x200@10.
-    #[arg(long, requires = "frames")]
+    #[arg(long)]
     pub script_resize: Option<ScriptResize>,
     /// Start without the text overlay (O toggles it).
     #[arg(long)]
@@ -56,6 +56,10 @@ pub struct ViewArgs {
     /// validation message makes the exit status 1.
     #[arg(long)]
     pub validation: bool,
+    #[command(flatten)]
+    pub import: crate::cli::ImportArgs,
+    #[command(flatten)]
+    pub hair_options: crate::cli::HairArgs,
 }
 
 fn technique_parser() -> impl TypedValueParser<Value = Technique> {
@@ -68,7 +72,8 @@ fn msaa_parser() -> impl TypedValueParser<Value = u32> {
 }
 
 fn present_mode_parser() -> impl TypedValueParser<Value = PresentMode> {
-    PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name())).try_map(|s| s.parse::<PresentMode>())
+    PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name()))
+        .try_map(|s| s.parse::<PresentMode>())
 }
 
 impl Default for ViewArgs {
@@ -84,16 +89,19 @@ impl Default for ViewArgs {
 }
 
 impl ViewArgs {
-    /// The render settings at start (window size, technique, MSAA, time); the rest default.
+    /// The render settings at start: window size, technique, MSAA, time and the hair options.
     pub fn settings(&self) -> RenderSettings {
-        RenderSettings {
+        let mut s = RenderSettings {
             width: self.width,
             height: self.height,
             time: self.time,
             technique: self.technique,
             samples: self.msaa,
             ..RenderSettings::default()
-        }
+        };
+        // Out-of-range options are reported by `validate`, which `run` calls first.
+        let _ = self.hair_options.apply(&mut s);
+        s
     }
 
     pub fn device(&self) -> DeviceSelector {
@@ -107,6 +115,23 @@ impl ViewArgs {
             Validation::IfAvailable
         } else {
             Validation::Off
+        }
+    }
+
+    /// Checks what clap cannot: the scripted options need `--frames`, and the resize must
+    /// happen within the run.
+    pub fn validate(&self) -> Result<(), String> {
+        self.hair_options.apply(&mut RenderSettings::default())?;
+        match (self.frames, self.script_resize) {
+            (Some(0), _) => Err("--frames must be at least 1".into()),
+            (None, _) if self.screenshot.is_some() || self.script_resize.is_some() => {
+                Err("--screenshot and --script-resize need --frames N (a scripted run)".into())
+            }
+            (Some(n), Some(r)) if r.at_frame >= n => Err(format!(
+                "--script-resize at frame {} never happens in a run of {n} frames",
+                r.at_frame
+            )),
+            _ => Ok(()),
         }
     }
 
@@ -131,9 +156,15 @@ impl FromStr for ScriptResize {
         let (size, frame) = s.split_once('@').ok_or_else(bad)?;
         let (w, h) = size.split_once(['x', 'X']).ok_or_else(bad)?;
         let num = |v: &str| v.trim().parse::<u32>().map_err(|_| bad());
-        let r = ScriptResize { width: num(w)?, height: num(h)?, at_frame: num(frame)? };
+        let r = ScriptResize {
+            width: num(w)?,
+            height: num(h)?,
+            at_frame: num(frame)?,
+        };
         if !(1..=16384).contains(&r.width) || !(1..=16384).contains(&r.height) {
-            return Err(format!("`{s}`: the size must be 1 to 16384 pixels per side"));
+            return Err(format!(
+                "`{s}`: the size must be 1 to 16384 pixels per side"
+            ));
         }
         Ok(r)
     }
@@ -145,7 +176,14 @@ mod tests {
 
     #[test]
     fn script_resize_parses() {
-        assert_eq!("320x200@10".parse(), Ok(ScriptResize { width: 320, height: 200, at_frame: 10 }));
+        assert_eq!(
+            "320x200@10".parse(),
+            Ok(ScriptResize {
+                width: 320,
+                height: 200,
+                at_frame: 10
+            })
+        );
         assert_eq!("64X48@0".parse::<ScriptResize>().map(|r| r.height), Ok(48));
         for bad in ["320x200", "320@10", "ax2@1", "0x10@1", "10x10@-1"] {
             assert!(bad.parse::<ScriptResize>().is_err(), "{bad}");
@@ -153,11 +191,51 @@ mod tests {
     }
 
     #[test]
+    fn scripted_options_need_frames() {
+        let base = ViewArgs::default();
+        assert!(base.validate().is_ok());
+        let shot = ViewArgs {
+            screenshot: Some("a.png".into()),
+            ..base.clone()
+        };
+        assert!(shot.validate().unwrap_err().contains("--frames"));
+        assert!(ViewArgs {
+            frames: Some(3),
+            ..shot
+        }
+        .validate()
+        .is_ok());
+        let resize = ScriptResize {
+            width: 8,
+            height: 8,
+            at_frame: 5,
+        };
+        let late = ViewArgs {
+            frames: Some(5),
+            script_resize: Some(resize),
+            ..base.clone()
+        };
+        assert!(late.validate().unwrap_err().contains("never happens"));
+        assert!(ViewArgs {
+            frames: Some(0),
+            ..base
+        }
+        .validate()
+        .is_err());
+    }
+
+    #[test]
     fn defaults_match_the_render_defaults_and_time_steps_are_fixed() {
         let a = ViewArgs::default();
         let s = a.settings();
-        assert_eq!((s.width, s.height, s.technique, s.samples), (1280, 720, Technique::Brute, 4));
-        let a = ViewArgs { time: 1.5, ..ViewArgs::default() };
+        assert_eq!(
+            (s.width, s.height, s.technique, s.samples),
+            (1280, 720, Technique::Brute, 4)
+        );
+        let a = ViewArgs {
+            time: 1.5,
+            ..ViewArgs::default()
+        };
         assert_eq!(a.script_time(0), 1.5);
         assert!((a.script_time(30) - 2.0).abs() < 1e-6);
     }

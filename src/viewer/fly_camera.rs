@@ -33,7 +33,11 @@ fn yaw_pitch(dir: Vec3) -> (f32, f32) {
 }
 
 fn direction(yaw: f32, pitch: f32) -> Vec3 {
-    Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), -yaw.cos() * pitch.cos())
+    Vec3::new(
+        yaw.sin() * pitch.cos(),
+        pitch.sin(),
+        -yaw.cos() * pitch.cos(),
+    )
 }
 
 impl FlyCamera {
@@ -42,7 +46,15 @@ impl FlyCamera {
         let radius = radius.max(1e-4);
         let (yaw, pitch) = yaw_pitch(home.target - home.eye);
         // Crossing the whole scene takes about two seconds by default.
-        FlyCamera { home, camera: home, yaw, pitch, speed: radius, radius, moved: false }
+        FlyCamera {
+            home,
+            camera: home,
+            yaw,
+            pitch,
+            speed: radius,
+            radius,
+            moved: false,
+        }
     }
 
     /// The camera to render with. Until the user moves, exactly the framed camera (so a
@@ -100,7 +112,8 @@ impl FlyCamera {
 
     /// Changes the speed by `SCROLL_FACTOR` per notch (positive: faster).
     pub fn scroll(&mut self, notches: f32) {
-        self.speed = (self.speed * SCROLL_FACTOR.powf(notches)).clamp(self.radius * 1e-3, self.radius * 1e3);
+        self.speed =
+            (self.speed * SCROLL_FACTOR.powf(notches)).clamp(self.radius * 1e-3, self.radius * 1e3);
     }
 
     /// Rebuilds target and clip planes after a move or turn. The framed camera's planes hug
@@ -145,14 +158,24 @@ mod tests {
         assert!((moved.length() - 1.7 * 0.5).abs() < 1e-4, "{moved}");
         assert!(moved.normalize().dot(dir) > 0.9999);
         let view_dir = (fly.camera().target - fly.camera().eye).normalize();
-        assert!(view_dir.dot(dir) > 0.9999, "moving must not turn the camera");
+        assert!(
+            view_dir.dot(dir) > 0.9999,
+            "moving must not turn the camera"
+        );
         // A moved camera keeps its place when the framing changes.
         let eye = fly.camera().eye;
-        fly.set_home(Camera::frame_bounds(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5));
+        fly.set_home(Camera::frame_bounds(
+            Vec3::splat(-1.0),
+            Vec3::splat(1.0),
+            0.5,
+        ));
         assert_eq!(fly.camera().eye, eye);
         fly.reset();
         assert!(!fly.moved());
-        assert_eq!(fly.camera().eye, Camera::frame_bounds(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5).eye);
+        assert_eq!(
+            fly.camera().eye,
+            Camera::frame_bounds(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5).eye
+        );
     }
 
     #[test]
@@ -166,7 +189,10 @@ mod tests {
         assert!(before.cross(after).y < 0.0);
         fly.look(0.0, 1.0e6);
         let down = (fly.camera().target - fly.camera().eye).normalize();
-        assert!(down.y < -0.99 && down.y > -1.0, "pitch is clamped short of straight down: {down}");
+        assert!(
+            down.y < -0.99 && down.y > -1.0,
+            "pitch is clamped short of straight down: {down}"
+        );
     }
 
     #[test]
@@ -175,7 +201,10 @@ mod tests {
         fly.look(0.0, -200.0);
         fly.fly(Vec3::Y, 1.0);
         let d = fly.camera().eye - home().eye;
-        assert!(d.x.abs() < 1e-5 && (d.y - 2.0).abs() < 1e-5 && d.z.abs() < 1e-5, "{d}");
+        assert!(
+            d.x.abs() < 1e-5 && (d.y - 2.0).abs() < 1e-5 && d.z.abs() < 1e-5,
+            "{d}"
+        );
         fly.scroll(2.0);
         assert!((fly.speed() - 2.0 * 1.5625).abs() < 1e-5);
         fly.scroll(-1000.0);

@@ -75,7 +75,10 @@ impl Hud {
     }
 
     fn current_message(&self) -> Option<&str> {
-        self.message.as_ref().filter(|(_, at)| at.elapsed() < MESSAGE_TIME).map(|(m, _)| m.as_str())
+        self.message
+            .as_ref()
+            .filter(|(_, at)| at.elapsed() < MESSAGE_TIME)
+            .map(|(m, _)| m.as_str())
     }
 
     /// The status panel (top-left) and, with F1, the help panel below it.
@@ -85,13 +88,13 @@ impl Hud {
             TextLine::new(s.modes, WHITE),
             TextLine::new(
                 format!(
-                    "{}x{} {}  t {:.1} s{}  speed {:.3}/s",
+                    "{}x{} {}  t {:.1} s{}  speed {}/s",
                     s.width,
                     s.height,
                     s.present_mode,
                     s.time,
                     if s.light_paused { " (paused)" } else { "" },
-                    s.speed
+                    three_digits(s.speed)
                 ),
                 GREY,
             ),
@@ -102,25 +105,52 @@ impl Hud {
         if !self.show_help {
             lines.push(TextLine::new("F1: keys", GREY));
         }
-        let status = TextPanel { x: 8.0, y: 8.0, scale: 1, lines, background: PANEL };
+        let status = TextPanel {
+            x: 8.0,
+            y: 8.0,
+            scale: 1,
+            lines,
+            background: PANEL,
+        };
         let mut panels = vec![status];
         if self.show_help {
             let (_, h) = crate::render::overlay_pass::panel_size(&panels[0]);
-            let lines = keys::help_lines().into_iter().map(|l| TextLine::new(l, WHITE)).collect();
-            panels.push(TextPanel { x: 8.0, y: 8.0 + h + 6.0, scale: 1, lines, background: PANEL });
+            let lines = keys::help_lines()
+                .into_iter()
+                .map(|l| TextLine::new(l, WHITE))
+                .collect();
+            panels.push(TextPanel {
+                x: 8.0,
+                y: 8.0 + h + 6.0,
+                scale: 1,
+                lines,
+                background: PANEL,
+            });
         }
         panels
     }
 
     /// `vkhair | 12.3 ms (81 fps) | brute`.
     pub fn title(&self, modes: &str) -> String {
-        format!("vkhair | {:.1} ms ({:.0} fps) | {modes}", self.timer.ms(), self.timer.fps())
+        format!(
+            "vkhair | {:.1} ms ({:.0} fps) | {modes}",
+            self.timer.ms(),
+            self.timer.fps()
+        )
     }
+}
+
+/// About three significant digits: `28.3`, `0.0123`, `1520`.
+fn three_digits(v: f32) -> String {
+    let decimals = (2 - v.abs().max(1e-6).log10().floor() as i32).clamp(0, 6) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// `vkhair-YYYYMMDD-HHMMSS-mmm.png` for the current UTC time.
 pub fn screenshot_name() -> String {
-    let now = SystemTime::now().duration_since(UNIX_EPOCH).unwrap_or_default();
+    let now = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .unwrap_or_default();
     screenshot_name_at(now)
 }
 
@@ -128,7 +158,13 @@ fn screenshot_name_at(since_epoch: Duration) -> String {
     let secs = since_epoch.as_secs();
     let (y, m, d) = civil_from_days((secs / 86_400) as i64);
     let t = secs % 86_400;
-    format!("vkhair-{y:04}{m:02}{d:02}-{:02}{:02}{:02}-{:03}.png", t / 3600, t / 60 % 60, t % 60, since_epoch.subsec_millis())
+    format!(
+        "vkhair-{y:04}{m:02}{d:02}-{:02}{:02}{:02}-{:03}.png",
+        t / 3600,
+        t / 60 % 60,
+        t % 60,
+        since_epoch.subsec_millis()
+    )
 }
 
 /// Days since 1970-01-01 to a proleptic Gregorian (year, month, day); Howard Hinnant's
@@ -168,17 +204,39 @@ mod tests {
     }
 
     #[test]
+    fn speeds_show_three_digits() {
+        assert_eq!(three_digits(28.285), "28.3");
+        assert_eq!(three_digits(0.012345), "0.0123");
+        assert_eq!(three_digits(1520.4), "1520");
+        assert_eq!(three_digits(1.0), "1.00");
+    }
+
+    #[test]
     fn screenshot_names_carry_the_utc_date_and_time() {
-        assert_eq!(screenshot_name_at(Duration::from_millis(0)), "vkhair-19700101-000000-000.png");
+        assert_eq!(
+            screenshot_name_at(Duration::from_millis(0)),
+            "vkhair-19700101-000000-000.png"
+        );
         // 2024-02-29 13:45:07.089 UTC (a leap day).
-        assert_eq!(screenshot_name_at(Duration::from_millis(1_709_214_307_089)), "vkhair-20240229-134507-089.png");
+        assert_eq!(
+            screenshot_name_at(Duration::from_millis(1_709_214_307_089)),
+            "vkhair-20240229-134507-089.png"
+        );
         assert!(screenshot_name().starts_with("vkhair-2"));
     }
 
     #[test]
     fn help_panel_appears_below_the_status() {
         let mut hud = Hud::default();
-        let s = Status { modes: "brute", width: 640, height: 480, present_mode: "fifo", time: 1.0, light_paused: true, speed: 1.0 };
+        let s = Status {
+            modes: "brute",
+            width: 640,
+            height: 480,
+            present_mode: "fifo",
+            time: 1.0,
+            light_paused: true,
+            speed: 1.0,
+        };
         let one = hud.panels(&s);
         assert_eq!(one.len(), 1);
         assert!(one[0].lines.iter().any(|l| l.text.contains("(paused)")));

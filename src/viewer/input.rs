@@ -35,12 +35,22 @@ impl Input {
     /// Opposite keys cancel; the result is not normalized (diagonals are faster, as in most
     /// fly cameras, which keeps the math obvious).
     pub fn movement(&self) -> Vec3 {
-        let axis = |pos: Action, neg: Action| self.held.contains(&pos) as i32 as f32 - self.held.contains(&neg) as i32 as f32;
-        Vec3::new(axis(Action::Right, Action::Left), axis(Action::Up, Action::Down), axis(Action::Forward, Action::Back))
+        let axis = |pos: Action, neg: Action| {
+            self.held.contains(&pos) as i32 as f32 - self.held.contains(&neg) as i32 as f32
+        };
+        Vec3::new(
+            axis(Action::Right, Action::Left),
+            axis(Action::Up, Action::Down),
+            axis(Action::Forward, Action::Back),
+        )
     }
 
     pub fn mouse_button(&mut self, pressed: bool) {
-        self.buttons = if pressed { self.buttons + 1 } else { self.buttons.saturating_sub(1) };
+        self.buttons = if pressed {
+            self.buttons + 1
+        } else {
+            self.buttons.saturating_sub(1)
+        };
     }
 
     pub fn cursor_moved(&mut self, x: f64, y: f64) {

@@ -35,7 +35,15 @@ pub enum Action {
 impl Action {
     /// Whether the action lasts while the key is held (fly movement).
     pub fn is_held(self) -> bool {
-        matches!(self, Action::Forward | Action::Back | Action::Left | Action::Right | Action::Down | Action::Up)
+        matches!(
+            self,
+            Action::Forward
+                | Action::Back
+                | Action::Left
+                | Action::Right
+                | Action::Down
+                | Action::Up
+        )
     }
 }
 
@@ -49,17 +57,50 @@ pub struct Binding {
 
 pub const BINDINGS: &[Binding] = &[
     Binding {
-        keys: &[(KeyCode::KeyW, Action::Forward), (KeyCode::KeyA, Action::Left), (KeyCode::KeyS, Action::Back), (KeyCode::KeyD, Action::Right)],
+        keys: &[
+            (KeyCode::KeyW, Action::Forward),
+            (KeyCode::KeyA, Action::Left),
+            (KeyCode::KeyS, Action::Back),
+            (KeyCode::KeyD, Action::Right),
+        ],
         label: "W A S D",
         help: "fly forward / left / back / right",
     },
-    Binding { keys: &[(KeyCode::KeyQ, Action::Down), (KeyCode::KeyE, Action::Up)], label: "Q E", help: "fly down / up" },
-    Binding { keys: &[(KeyCode::KeyR, Action::ResetCamera)], label: "R", help: "reset the camera to the framed view" },
-    Binding { keys: &[(KeyCode::KeyP, Action::PauseLight)], label: "P", help: "pause / resume the orbiting light" },
-    Binding { keys: &[(KeyCode::KeyT, Action::Technique)], label: "T", help: "next technique (Shift: previous)" },
-    Binding { keys: &[(KeyCode::KeyH, Action::Shading)], label: "H", help: "next shading model" },
-    Binding { keys: &[(KeyCode::KeyM, Action::Shadows)], label: "M", help: "next shadow mode" },
-    Binding { keys: &[(KeyCode::KeyI, Action::Interpolation)], label: "I", help: "next strand interpolation" },
+    Binding {
+        keys: &[(KeyCode::KeyQ, Action::Down), (KeyCode::KeyE, Action::Up)],
+        label: "Q E",
+        help: "fly down / up",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyR, Action::ResetCamera)],
+        label: "R",
+        help: "reset the camera to the framed view",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyP, Action::PauseLight)],
+        label: "P",
+        help: "pause / resume the orbiting light",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyT, Action::Technique)],
+        label: "T",
+        help: "next technique (Shift: previous)",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyH, Action::Shading)],
+        label: "H",
+        help: "next shading model",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyM, Action::Shadows)],
+        label: "M",
+        help: "next shadow mode",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyI, Action::Interpolation)],
+        label: "I",
+        help: "next strand interpolation",
+    },
     Binding {
         keys: &[
             (KeyCode::Equal, Action::MoreStrands),
@@ -71,30 +112,69 @@ pub const BINDINGS: &[Binding] = &[
         help: "more / fewer strands",
     },
     Binding {
-        keys: &[(KeyCode::BracketLeft, Action::FewerSegments), (KeyCode::BracketRight, Action::MoreSegments)],
+        keys: &[
+            (KeyCode::BracketLeft, Action::FewerSegments),
+            (KeyCode::BracketRight, Action::MoreSegments),
+        ],
         label: "[ ]",
         help: "fewer / more segments per strand",
     },
-    Binding { keys: &[(KeyCode::KeyF, Action::Wireframe)], label: "F", help: "wireframe on / off" },
-    Binding { keys: &[(KeyCode::F1, Action::Help)], label: "F1", help: "this help" },
-    Binding { keys: &[(KeyCode::KeyO, Action::Overlay)], label: "O", help: "overlay on / off" },
-    Binding { keys: &[(KeyCode::KeyK, Action::Screenshot)], label: "K", help: "screenshot (vkhair-<date>-<time>.png)" },
-    Binding { keys: &[(KeyCode::Escape, Action::Quit)], label: "Esc", help: "quit" },
+    Binding {
+        keys: &[(KeyCode::KeyF, Action::Wireframe)],
+        label: "F",
+        help: "wireframe on / off",
+    },
+    Binding {
+        keys: &[(KeyCode::F1, Action::Help)],
+        label: "F1",
+        help: "this help",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyO, Action::Overlay)],
+        label: "O",
+        help: "overlay on / off",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyK, Action::Screenshot)],
+        label: "K",
+        help: "screenshot (vkhair-<date>-<time>.png)",
+    },
+    Binding {
+        keys: &[(KeyCode::Escape, Action::Quit)],
+        label: "Esc",
+        help: "quit",
+    },
 ];
 
 /// Mouse controls, shown after the keys.
-pub const MOUSE_HELP: &[(&str, &str)] = &[("drag", "look around (any mouse button)"), ("wheel", "fly speed")];
+pub const MOUSE_HELP: &[(&str, &str)] = &[
+    ("drag", "look around (any mouse button)"),
+    ("wheel", "fly speed"),
+];
 
 /// The action bound to a physical key.
 pub fn action_for(code: KeyCode) -> Option<Action> {
-    BINDINGS.iter().flat_map(|b| b.keys.iter()).find(|(k, _)| *k == code).map(|&(_, a)| a)
+    BINDINGS
+        .iter()
+        .flat_map(|b| b.keys.iter())
+        .find(|(k, _)| *k == code)
+        .map(|&(_, a)| a)
 }
 
 /// The help panel's lines: `label  description`, aligned.
 pub fn help_lines() -> Vec<String> {
-    let rows = BINDINGS.iter().map(|b| (b.label, b.help)).chain(MOUSE_HELP.iter().copied());
-    let width = BINDINGS.iter().map(|b| b.label.len()).chain(MOUSE_HELP.iter().map(|m| m.0.len())).max().unwrap_or(0);
-    rows.map(|(label, help)| format!("{label:<width$}  {help}")).collect()
+    let rows = BINDINGS
+        .iter()
+        .map(|b| (b.label, b.help))
+        .chain(MOUSE_HELP.iter().copied());
+    let width = BINDINGS
+        .iter()
+        .map(|b| b.label.len())
+        .chain(MOUSE_HELP.iter().map(|m| m.0.len()))
+        .max()
+        .unwrap_or(0);
+    rows.map(|(label, help)| format!("{label:<width$}  {help}"))
+        .collect()
 }
 
 #[cfg(test)]
@@ -136,7 +216,10 @@ mod tests {
             Action::Quit,
         ];
         for a in all {
-            assert!(BINDINGS.iter().any(|b| b.keys.iter().any(|&(_, x)| x == a)), "{a:?} has no key");
+            assert!(
+                BINDINGS.iter().any(|b| b.keys.iter().any(|&(_, x)| x == a)),
+                "{a:?} has no key"
+            );
         }
         assert_eq!(help_lines().len(), BINDINGS.len() + MOUSE_HELP.len());
         assert_eq!(action_for(KeyCode::KeyK), Some(Action::Screenshot));
@@ -149,6 +232,11 @@ mod tests {
         let lines = help_lines();
         let col = lines[0].find("fly").unwrap();
         // Every description starts in the same column.
-        assert!(lines.iter().all(|l| l.as_bytes()[col - 1] == b' ' && l.as_bytes()[col] != b' '), "{lines:#?}");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.as_bytes()[col - 1] == b' ' && l.as_bytes()[col] != b' '),
+            "{lines:#?}"
+        );
     }
 }

@@ -49,12 +49,16 @@ pub enum ViewerError {
 /// A one-line `NoDisplay` error: why, and what to run instead.
 fn no_display(why: &str) -> ViewerError {
     let why = why.split_whitespace().collect::<Vec<_>>().join(" ");
-    ViewerError::NoDisplay(format!("{why}; to render without a window use `vkhair render` (writes a PNG)"))
+    ViewerError::NoDisplay(format!(
+        "{why}; to render without a window use `vkhair render` (writes a PNG)"
+    ))
 }
 
 /// Whether a display server is named in the environment (X11 `DISPLAY` or `WAYLAND_DISPLAY`).
 pub fn display_available() -> bool {
-    ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+    ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
 }
 
 /// What a finished run did.
@@ -80,7 +84,13 @@ impl fmt::Display for Summary {
         write!(
             f,
             "{} frames at {}x{} ({}, {}) on {}, {:.1} ms/frame",
-            self.frames, self.width, self.height, self.modes, self.present_mode, self.device, self.mean_ms
+            self.frames,
+            self.width,
+            self.height,
+            self.modes,
+            self.present_mode,
+            self.device,
+            self.mean_ms
         )?;
         if let Some(p) = &self.screenshot {
             write!(f, "; screenshot {}", p.display())?;
@@ -93,14 +103,28 @@ impl fmt::Display for Summary {
 /// `NoDisplay` when there is no display to open a window on, and with `Validation` when the
 /// validation layer reported anything.
 pub fn run(args: &ViewArgs) -> Result<Summary, ViewerError> {
-    if !display_available() {
-        return Err(no_display("no display: neither DISPLAY nor WAYLAND_DISPLAY is set"));
-    }
+    args.validate().map_err(ViewerError::Other)?;
     args.settings().validate()?;
+    if !display_available() {
+        return Err(no_display(
+            "no display: neither DISPLAY nor WAYLAND_DISPLAY is set",
+        ));
+    }
     // Before loading the scene, so a missing display costs nothing.
-    let event_loop = EventLoop::new().map_err(|e| no_display(&format!("cannot connect to the display: {e}")))?;
-    let scene = crate::scene::load_scene(args.hair.as_deref(), args.head.as_deref())?;
-    let mut app = App { args, scene: Some(scene), session: None, error: None, modifiers: ModifiersState::empty() };
+    let event_loop =
+        EventLoop::new().map_err(|e| no_display(&format!("cannot connect to the display: {e}")))?;
+    let scene = crate::scene::load_scene_with(
+        args.hair.as_deref(),
+        args.head.as_deref(),
+        &args.import.options(),
+    )?;
+    let mut app = App {
+        args,
+        scene: Some(scene),
+        session: None,
+        error: None,
+        modifiers: ModifiersState::empty(),
+    };
     let result = event_loop.run_app(&mut app);
     let summary = app.session.take().map(Session::finish);
     if let Some(e) = app.error.take() {
@@ -135,7 +159,9 @@ impl App<'_> {
 impl ApplicationHandler for App<'_> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         // Desktop platforms resume once; a second resume keeps the open window.
-        let Some(scene) = self.scene.take() else { return };
+        let Some(scene) = self.scene.take() else {
+            return;
+        };
         match Session::new(event_loop, self.args, scene) {
             Ok(s) => {
                 s.window.request_redraw();
@@ -150,15 +176,21 @@ impl ApplicationHandler for App<'_> {
             self.modifiers = m.state();
         }
         let shift = self.modifiers.shift_key();
-        let Some(s) = self.session.as_mut() else { return };
+        let Some(s) = self.session.as_mut() else {
+            return;
+        };
         let mut failed = None;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => s.resized(size.width, size.height),
             WindowEvent::Focused(false) => s.input.clear(),
             WindowEvent::KeyboardInput { event, .. } => {
-                let PhysicalKey::Code(code) = event.physical_key else { return };
-                let Some(action) = keys::action_for(code) else { return };
+                let PhysicalKey::Code(code) = event.physical_key else {
+                    return;
+                };
+                let Some(action) = keys::action_for(code) else {
+                    return;
+                };
                 let pressed = event.state == ElementState::Pressed;
                 if action.is_held() {
                     s.input.key(action, pressed);
@@ -166,8 +198,12 @@ impl ApplicationHandler for App<'_> {
                     event_loop.exit();
                 }
             }
-            WindowEvent::MouseInput { state, .. } => s.input.mouse_button(state == ElementState::Pressed),
-            WindowEvent::CursorMoved { position, .. } => s.input.cursor_moved(position.x, position.y),
+            WindowEvent::MouseInput { state, .. } => {
+                s.input.mouse_button(state == ElementState::Pressed)
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                s.input.cursor_moved(position.x, position.y)
+            }
             WindowEvent::MouseWheel { delta, .. } => s.input.scrolled(match delta {
                 MouseScrollDelta::LineDelta(_, y) => y,
                 MouseScrollDelta::PixelDelta(p) => (p.y / PIXELS_PER_NOTCH) as f32,
@@ -200,9 +236,14 @@ mod tests {
 
     #[test]
     fn no_display_errors_are_one_line_and_point_to_render() {
-        let ViewerError::NoDisplay(m) = no_display("cannot connect:\n  X11 said no") else { unreachable!() };
+        let ViewerError::NoDisplay(m) = no_display("cannot connect:\n  X11 said no") else {
+            unreachable!()
+        };
         assert_eq!(m.lines().count(), 1);
-        assert!(m.contains("cannot connect: X11 said no") && m.contains("vkhair render"), "{m}");
+        assert!(
+            m.contains("cannot connect: X11 said no") && m.contains("vkhair render"),
+            "{m}"
+        );
     }
 
     #[test]

@@ -1,12 +1,10 @@
 //! Live mode switching: each key edits `RenderSettings`, and the viewer rebuilds the renderer.
 //!
-//! Cycling goes through each mode's `ALL` list, so new techniques or interpolations appear
-//! without changes here. Settings that `RenderSettings` does not have yet report "not
-//! available yet" instead of being faked: to hook one up, replace its `Unavailable` arm with
-//! a `cycle` over the new enum's `ALL`.
+//! Cycling goes through each mode's `ALL` list, so new techniques, shading models or shadow
+//! modes appear without changes here.
 
 use super::keys::Action;
-use crate::render::{Interpolation, RenderSettings, Technique};
+use crate::render::{Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique};
 
 /// What a mode key did.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,18 +33,24 @@ const STEP: f64 = 1.25;
 /// `value` scaled by `STEP` up or down, moving by at least 1, within `limits`.
 fn scale(value: u32, up: bool, limits: (u32, u32)) -> u32 {
     let v = value as f64;
-    let next = if up { (v * STEP).round().max(v + 1.0) } else { (v / STEP).round().min(v - 1.0) };
+    let next = if up {
+        (v * STEP).round().max(v + 1.0)
+    } else {
+        (v / STEP).round().min(v - 1.0)
+    };
     (next.max(limits.0 as f64).min(limits.1 as f64)) as u32
-}
-
-fn unavailable(what: &str) -> Change {
-    Change::Unavailable(format!("{what}: not available yet"))
 }
 
 /// Applies a mode key to `s`. `reverse` (Shift) cycles backwards. Non-mode actions do nothing.
 pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
     let step = if reverse { -1 } else { 1 };
-    let uses_tess = |s: &RenderSettings| if s.technique == Technique::Tess { "" } else { " (used by tess)" };
+    let uses_tess = |s: &RenderSettings| {
+        if s.technique == Technique::Tess {
+            ""
+        } else {
+            " (used by tess)"
+        }
+    };
     match action {
         Action::Technique => {
             s.technique = cycle(&Technique::ALL, s.technique, step);
@@ -54,7 +58,11 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
         }
         Action::Interpolation => {
             s.tess.interpolation = cycle(&Interpolation::ALL, s.tess.interpolation, step);
-            Change::Applied(format!("interpolation: {}{}", s.tess.interpolation, uses_tess(s)))
+            Change::Applied(format!(
+                "interpolation: {}{}",
+                s.tess.interpolation,
+                uses_tess(s)
+            ))
         }
         Action::MoreStrands | Action::FewerStrands => {
             let next = scale(s.tess.strands, action == Action::MoreStrands, STRANDS);
@@ -72,21 +80,48 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             s.tess.segments = next;
             Change::Applied(format!("segments: {next}{}", uses_tess(s)))
         }
-        Action::Shading => unavailable("shading model"),
-        Action::Shadows => unavailable("shadow mode"),
-        Action::Wireframe => unavailable("wireframe"),
+        Action::Shading => {
+            s.shading = cycle(&ShadingModel::ALL, s.shading, step);
+            // Marschner's physical albedo is darker than Kajiya-Kay's unit diffuse (as the CLI).
+            s.hair_light_gain = if s.shading == ShadingModel::Marschner {
+                4.0
+            } else {
+                1.0
+            };
+            Change::Applied(format!("shading: {}", s.shading))
+        }
+        Action::Shadows => {
+            s.shadows.mode = cycle(&ShadowMode::ALL, s.shadows.mode, step);
+            Change::Applied(format!("shadows: {}", s.shadows.mode))
+        }
+        Action::Wireframe => {
+            s.wireframe = !s.wireframe;
+            Change::Applied(format!(
+                "wireframe: {}",
+                if s.wireframe { "on" } else { "off" }
+            ))
+        }
         _ => Change::Unavailable(String::new()),
     }
 }
 
 /// One-line summary of the modes, for the overlay.
 pub fn describe(s: &RenderSettings) -> String {
-    let mut line = format!("{}  {}x MSAA", s.technique, s.samples);
+    let mut line = format!(
+        "{}  {}  shadows {}  {}x MSAA",
+        s.technique, s.shading, s.shadows.mode, s.samples
+    );
+    if s.wireframe {
+        line += "  wireframe";
+    }
     if s.technique.uses_guides() {
         line += &format!("  {} guides", s.guides);
     }
     if s.technique == Technique::Tess {
-        line += &format!("  {} strands x {} seg  {}", s.tess.strands, s.tess.segments, s.tess.interpolation);
+        line += &format!(
+            "  {} strands x {} seg  {}",
+            s.tess.strands, s.tess.segments, s.tess.interpolation
+        );
     }
     line
 }
@@ -113,9 +148,15 @@ mod tests {
     fn keys_edit_the_settings() {
         let mut s = RenderSettings::default();
         let before = s.clone();
-        assert!(matches!(apply(Action::Technique, &mut s, false), Change::Applied(_)));
+        assert!(matches!(
+            apply(Action::Technique, &mut s, false),
+            Change::Applied(_)
+        ));
         assert_eq!(s.technique, cycle(&Technique::ALL, before.technique, 1));
-        assert!(matches!(apply(Action::Technique, &mut s, true), Change::Applied(_)));
+        assert!(matches!(
+            apply(Action::Technique, &mut s, true),
+            Change::Applied(_)
+        ));
         assert_eq!(s, before);
         apply(Action::MoreStrands, &mut s, false);
         assert!(s.tess.strands > before.tess.strands);
@@ -126,15 +167,27 @@ mod tests {
     }
 
     #[test]
-    fn absent_modes_say_so_and_change_nothing() {
+    fn shading_shadows_and_wireframe_cycle_through_every_mode() {
         let mut s = RenderSettings::default();
-        for a in [Action::Shading, Action::Shadows, Action::Wireframe] {
-            match apply(a, &mut s, false) {
-                Change::Unavailable(m) => assert!(m.ends_with("not available yet"), "{m}"),
-                c => panic!("{a:?}: {c:?}"),
-            }
+        let mut seen = vec![s.shading];
+        for _ in 1..ShadingModel::ALL.len() {
+            assert!(matches!(
+                apply(Action::Shading, &mut s, false),
+                Change::Applied(_)
+            ));
+            seen.push(s.shading);
         }
-        assert_eq!(s, RenderSettings::default());
+        assert!(ShadingModel::ALL.iter().all(|m| seen.contains(m)));
+        let mut modes = vec![s.shadows.mode];
+        for _ in 1..ShadowMode::ALL.len() {
+            apply(Action::Shadows, &mut s, false);
+            modes.push(s.shadows.mode);
+        }
+        assert!(ShadowMode::ALL.iter().all(|m| modes.contains(m)));
+        apply(Action::Wireframe, &mut s, false);
+        assert!(s.wireframe);
+        apply(Action::Wireframe, &mut s, false);
+        assert!(!s.wireframe);
     }
 
     #[test]
@@ -146,6 +199,9 @@ mod tests {
         assert_eq!(scale(4000, true, SEGMENTS), 4096);
         let mut s = RenderSettings::default();
         s.tess.segments = 1;
-        assert!(matches!(apply(Action::FewerSegments, &mut s, false), Change::Unavailable(_)));
+        assert!(matches!(
+            apply(Action::FewerSegments, &mut s, false),
+            Change::Unavailable(_)
+        ));
     }
 }

@@ -7,10 +7,15 @@ use super::input::Input;
 use super::keys::Action;
 use super::modes::{self, Change};
 use super::{Summary, ViewerError};
-use crate::gpu::{surface_instance_extensions, Context, ContextOptions, FrameOutcome, ImageUse, Surface, Swapchain};
+use crate::gpu::{
+    surface_instance_extensions, Context, ContextOptions, FrameOutcome, ImageUse, Surface,
+    Swapchain,
+};
 use crate::hair::follow::GuideSet;
 use crate::render::overlay_pass::OverlayPass;
-use crate::render::{default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats};
+use crate::render::{
+    default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats,
+};
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
 use std::path::PathBuf;
@@ -82,16 +87,34 @@ fn build_renderer(
     settings: &RenderSettings,
 ) -> Result<Renderer, ViewerError> {
     if settings.technique.uses_guides() && guides.as_ref().map(|g| g.0) != Some(settings.guides) {
-        *guides = Some((settings.guides, scene.guides(settings.guides).map_err(crate::render::RenderError::from)?));
+        *guides = Some((
+            settings.guides,
+            scene
+                .guides(settings.guides)
+                .map_err(crate::render::RenderError::from)?,
+        ));
     }
-    let g = guides.as_ref().filter(|_| settings.technique.uses_guides()).map(|g| &g.1);
+    let g = guides
+        .as_ref()
+        .filter(|_| settings.technique.uses_guides())
+        .map(|g| &g.1);
     Ok(Renderer::new(ctx, formats, scene, g, settings)?)
 }
 
 impl Session {
-    pub fn new(event_loop: &ActiveEventLoop, args: &ViewArgs, scene: Scene) -> Result<Session, ViewerError> {
-        let attributes = Window::default_attributes().with_title("vkhair").with_inner_size(PhysicalSize::new(args.width, args.height));
-        let window = Arc::new(event_loop.create_window(attributes).map_err(|e| super::no_display(&format!("cannot open a window: {e}")))?);
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        args: &ViewArgs,
+        scene: Scene,
+    ) -> Result<Session, ViewerError> {
+        let attributes = Window::default_attributes()
+            .with_title("vkhair")
+            .with_inner_size(PhysicalSize::new(args.width, args.height));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| super::no_display(&format!("cannot open a window: {e}")))?,
+        );
         let options = ContextOptions {
             validation: args.validation(),
             device: args.device(),
@@ -104,11 +127,19 @@ impl Session {
         let swapchain = Swapchain::new(&ctx, surface, size.width, size.height, args.present_mode)?;
         let mut hud = Hud::default();
         if swapchain.present_mode() != args.present_mode {
-            hud.message(format!("present mode {} is not supported: using {}", args.present_mode, swapchain.present_mode()));
+            hud.message(format!(
+                "present mode {} is not supported: using {}",
+                args.present_mode,
+                swapchain.present_mode()
+            ));
         }
         let mut settings = args.settings();
         // As `render_offscreen` does: 4x MSAA where the device has it.
-        settings.samples = if settings.samples >= 4 && ctx.info().msaa4 { 4 } else { 1 };
+        settings.samples = if settings.samples >= 4 && ctx.info().msaa4 {
+            4
+        } else {
+            1
+        };
         let formats = TargetFormats::new(settings.samples);
         let extent = swapchain.extent();
         (settings.width, settings.height) = (extent.width.max(1), extent.height.max(1));
@@ -119,7 +150,12 @@ impl Session {
         let overlay = OverlayPass::new(&ctx, formats.color)?;
         let targets = RenderTargets::new(&ctx, settings.width, settings.height, formats)?;
         Ok(Session {
-            gpu: Some(Gpu { renderer, overlay, targets, swapchain }),
+            gpu: Some(Gpu {
+                renderer,
+                overlay,
+                targets,
+                swapchain,
+            }),
             ctx,
             window,
             input: Input::default(),
@@ -161,7 +197,11 @@ impl Session {
             }
             Action::PauseLight => {
                 self.light_paused = !self.light_paused;
-                self.hud.message(if self.light_paused { "light paused" } else { "light orbiting" });
+                self.hud.message(if self.light_paused {
+                    "light paused"
+                } else {
+                    "light orbiting"
+                });
             }
             Action::Help => self.hud.show_help = !self.hud.show_help,
             Action::Overlay => self.overlay_on = !self.overlay_on,
@@ -185,11 +225,20 @@ impl Session {
                     self.hud.message(format!("{m}: {e}"));
                     return;
                 }
-                match build_renderer(&self.ctx, self.formats, &self.scene, &mut self.guides, &next) {
+                match build_renderer(
+                    &self.ctx,
+                    self.formats,
+                    &self.scene,
+                    &mut self.guides,
+                    &next,
+                ) {
                     Ok(r) => {
                         gpu.renderer = r;
                         self.settings = next;
-                        format!("{m} ({:.0} ms to rebuild)", started.elapsed().as_secs_f64() * 1e3)
+                        format!(
+                            "{m} ({:.0} ms to rebuild)",
+                            started.elapsed().as_secs_f64() * 1e3
+                        )
                     }
                     Err(e) => format!("{m}: failed, keeping {}: {e}", self.settings.technique),
                 }
@@ -200,9 +249,14 @@ impl Session {
 
     /// Renders and presents one frame. `Ok(false)`: a scripted run is complete.
     pub fn redraw(&mut self) -> Result<bool, ViewerError> {
-        let Some(gpu) = self.gpu.as_mut() else { return Ok(false) };
+        let Some(gpu) = self.gpu.as_mut() else {
+            return Ok(false);
+        };
         let now = Instant::now();
-        let dt = self.last_frame.map_or(0.0, |t| (now - t).as_secs_f32()).min(MAX_STEP);
+        let dt = self
+            .last_frame
+            .map_or(0.0, |t| (now - t).as_secs_f32())
+            .min(MAX_STEP);
         self.last_frame = Some(now);
         let (dx, dy) = self.input.take_look();
         self.camera.look(dx, dy);
@@ -213,14 +267,25 @@ impl Session {
         } else if !self.light_paused {
             self.time += dt;
         }
-        if let Some(r) = self.args.script_resize.filter(|r| r.at_frame == self.frames && !self.resize_requested) {
+        if let Some(r) = self
+            .args
+            .script_resize
+            .filter(|r| r.at_frame == self.frames && !self.resize_requested)
+        {
             self.resize_requested = true;
-            if let Some(size) = self.window.request_inner_size(PhysicalSize::new(r.width, r.height)) {
+            if let Some(size) = self
+                .window
+                .request_inner_size(PhysicalSize::new(r.width, r.height))
+            {
                 gpu.swapchain.resize(size.width, size.height); // applied at once: no Resized event
             }
         }
         let last_scripted = self.args.frames.is_some_and(|n| self.frames + 1 >= n);
-        let capture = if last_scripted { self.args.screenshot.clone() } else { self.screenshot.take() };
+        let capture = if last_scripted {
+            self.args.screenshot.clone()
+        } else {
+            self.screenshot.take()
+        };
         let modes_line = modes::describe(&self.settings);
         let extent = gpu.swapchain.extent();
         let present_mode = gpu.swapchain.present_mode().to_string();
@@ -238,28 +303,44 @@ impl Session {
             Vec::new()
         };
 
-        let Gpu { renderer, overlay, targets, swapchain } = gpu;
-        let (ctx, scene, formats, light, time) = (&self.ctx, &self.scene, self.formats, self.light, self.time);
+        let Gpu {
+            renderer,
+            overlay,
+            targets,
+            swapchain,
+        } = gpu;
+        let (ctx, scene, formats, light, time) =
+            (&self.ctx, &self.scene, self.formats, self.light, self.time);
         let (camera, settings) = (&mut self.camera, &mut self.settings);
-        let outcome = swapchain.frame(ctx, capture.is_some(), |cmd, image| -> Result<(), ViewerError> {
-            let e = image.extent;
-            if targets.output().extent() != e {
-                // The previous frame has completed (see `Swapchain::frame`): the old targets
-                // may go. The framed camera follows the new aspect ratio.
-                *targets = RenderTargets::new(ctx, e.width, e.height, formats)?;
-                (settings.width, settings.height) = (e.width, e.height);
-                camera.set_home(default_frame_state(scene, settings).camera);
-            }
-            let state = FrameState { camera: camera.camera(), light, time, width: e.width, height: e.height };
-            renderer.update(&state)?;
-            renderer.render_frame(cmd, targets, &state);
-            if !panels.is_empty() {
-                overlay.set_panels(&panels)?;
-                overlay.record(cmd, targets.output());
-            }
-            cmd.blit_to_swapchain(targets.output(), ImageUse::ColorAttachment, image);
-            Ok(())
-        })?;
+        let outcome = swapchain.frame(
+            ctx,
+            capture.is_some(),
+            |cmd, image| -> Result<(), ViewerError> {
+                let e = image.extent;
+                if targets.output().extent() != e {
+                    // The previous frame has completed (see `Swapchain::frame`): the old targets
+                    // may go. The framed camera follows the new aspect ratio.
+                    *targets = RenderTargets::new(ctx, e.width, e.height, formats)?;
+                    (settings.width, settings.height) = (e.width, e.height);
+                    camera.set_home(default_frame_state(scene, settings).camera);
+                }
+                let state = FrameState {
+                    camera: camera.camera(),
+                    light,
+                    time,
+                    width: e.width,
+                    height: e.height,
+                };
+                renderer.update(&state)?;
+                renderer.render_frame(cmd, targets, &state);
+                if !panels.is_empty() {
+                    overlay.set_panels(&panels)?;
+                    overlay.record(cmd, targets.output());
+                }
+                cmd.blit_to_swapchain(targets.output(), ImageUse::ColorAttachment, image);
+                Ok(())
+            },
+        )?;
         let captured = match outcome {
             FrameOutcome::Skipped => {
                 if !last_scripted {
@@ -284,11 +365,19 @@ impl Session {
                 Some(i) => i,
                 None => ctx.read_rgba8(targets.output(), ImageUse::TransferSrc)?,
             };
-            image.save(&path).map_err(|e| ViewerError::Other(format!("{}: writing the screenshot failed: {e}", path.display())))?;
+            image.save(&path).map_err(|e| {
+                ViewerError::Other(format!(
+                    "{}: writing the screenshot failed: {e}",
+                    path.display()
+                ))
+            })?;
             self.hud.message(format!("saved {}", path.display()));
             self.saved = Some(path);
         }
-        if self.last_title.map_or(true, |t| t.elapsed() >= TITLE_PERIOD) {
+        if self
+            .last_title
+            .map_or(true, |t| t.elapsed() >= TITLE_PERIOD)
+        {
             self.window.set_title(&self.hud.title(&modes_line));
             self.last_title = Some(now);
         }
@@ -313,8 +402,16 @@ impl Session {
     /// of the whole run; the context and window go when `self` drops.
     pub fn finish(mut self) -> Summary {
         let _ = self.ctx.wait_idle();
-        let extent = self.gpu.as_ref().map(|g| g.swapchain.extent()).unwrap_or_default();
-        let present_mode = self.gpu.as_ref().map(|g| g.swapchain.present_mode().to_string()).unwrap_or_default();
+        let extent = self
+            .gpu
+            .as_ref()
+            .map(|g| g.swapchain.extent())
+            .unwrap_or_default();
+        let present_mode = self
+            .gpu
+            .as_ref()
+            .map(|g| g.swapchain.present_mode().to_string())
+            .unwrap_or_default();
         self.gpu = None;
         Summary {
             frames: self.frames,

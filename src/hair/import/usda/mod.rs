@@ -123,7 +123,7 @@ impl<'a> Parser<'a> {
             ..CurvesPrim::default()
         });
         loop {
-            let t = self.next(&format!(
+            let t = self.next(format_args!(
                 "`}}` to close the prim opened on line {}",
                 spec.line
             ))?;

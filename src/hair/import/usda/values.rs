@@ -22,7 +22,10 @@ impl<'a> Parser<'a> {
         Ok(self.peek()?.is_some_and(|t| t.tok == tok))
     }
 
-    pub(super) fn next(&mut self, wanted: &str) -> Result<Token<'a>, ImportError> {
+    pub(super) fn next(
+        &mut self,
+        wanted: impl std::fmt::Display,
+    ) -> Result<Token<'a>, ImportError> {
         match self.lex.next() {
             Ok(Some(t)) => Ok(t),
             Ok(None) => {
@@ -34,7 +37,7 @@ impl<'a> Parser<'a> {
     }
 
     pub(super) fn expect(&mut self, c: u8) -> Result<usize, ImportError> {
-        let t = self.next(&format!("`{}`", c as char))?;
+        let t = self.next(format_args!("`{}`", c as char))?;
         if t.tok != Tok::Punct(c) {
             let problem = format!("expected `{}`, found {}", c as char, t.tok.describe());
             return Err(self.err(t.line, problem));
@@ -52,7 +55,7 @@ impl<'a> Parser<'a> {
         };
         let mut stack = vec![(closer(&open.tok).unwrap_or(b')'), open.line)];
         while let Some(&(want, from)) = stack.last() {
-            let t = self.next(&format!(
+            let t = self.next(format_args!(
                 "`{}` for the group opened on line {from}",
                 want as char
             ))?;
@@ -131,7 +134,7 @@ impl<'a> Parser<'a> {
                 return Ok(out);
             }
             out.push(item(self)?);
-            let t = self.next(&format!("`,` or `]` in the {what} list"))?;
+            let t = self.next(format_args!("`,` or `]` in the {what} list"))?;
             match t.tok {
                 Tok::Punct(b',') => {}
                 Tok::Punct(b']') => return Ok(out),

@@ -1,0 +1,31 @@
+// The lit color of a hair fragment, shared by every hair technique's fragment shader: the
+// chosen shading model (common/hair_shading.glsl) under the point light, times the shadowing.
+#ifndef HAIR_FRAGMENT_GLSL
+#define HAIR_FRAGMENT_GLSL
+#include "frame.glsl"
+#include "shadows.glsl"
+#include "hash.glsl"
+
+// Fibers are thin: a constant bias of two steps instead of a surface slope.
+const float HAIR_SHADOW_BIAS_SCALE = 2.0;
+
+vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 color, uint seed) {
+    int model = int(frame.hair_model.x);
+    if (model == HAIR_SHADING_FLAT) {
+        return color;
+    }
+    vec3 l = frame.light_pos.xyz - world_pos;
+    vec3 v = frame.camera_pos.xyz - world_pos;
+    vec3 t = safe_normalize(tangent, vec3(0.0, -1.0, 0.0));
+    // Kajiya-Kay shifts the tangent along the fiber's normal: the view direction made
+    // perpendicular to the fiber (the ribbon faces the eye).
+    vec3 vn = safe_normalize(v, vec3(0.0, 0.0, 1.0));
+    vec3 n = safe_normalize(vn - dot(vn, t) * t, vec3(0.0, 0.0, 1.0));
+    float shift = frame.hair_model.z * (unit_float(pcg_hash(seed ^ 0x5bd1e995u)) - 0.5);
+    vec3 f = hair_shade(model, frame.hair_shading, t, n, l, v, color, shift);
+    float visibility = shadow_visibility(world_pos, HAIR_SHADOW_BIAS_SCALE);
+    vec3 light = frame.light_color.rgb * frame.light_pos.w * frame.hair_model.y;
+    return f * light * visibility + hair_ambient(frame.hair_shading, color);
+}
+
+#endif

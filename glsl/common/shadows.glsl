@@ -1,0 +1,125 @@
+// Shadow lookups for the main pass: PCF and variance shadow maps over the head and hair depth,
+// and deep opacity maps (Yuksel & Keyser 2008) for hair. Maps are made by render::shadow_pass.
+// Lavapipe cannot filter depth formats, so PCF taps are explicit texelFetches.
+#ifndef SHADOWS_GLSL
+#define SHADOWS_GLSL
+#include "frame.glsl"
+
+layout(set = 0, binding = 1) uniform sampler2D shadow_head_depth;  // hardware depth, head only
+layout(set = 0, binding = 2) uniform sampler2D shadow_hair_depth;  // hardware depth, hair only
+layout(set = 0, binding = 3) uniform sampler2D shadow_moments;     // VSM: E[d], E[d^2], blurred
+layout(set = 0, binding = 4) uniform sampler2D shadow_opacity;     // DOM: opacity at each layer end
+
+// Hardware depth of the light's (Vulkan, [0, 1]) perspective projection to light-linear depth:
+// 0 at the near plane, 1 at the far plane.
+float light_linear(float z) {
+    float n = frame.light_range.x, f = frame.light_range.y;
+    float dist = n * f / max(f - z * (f - n), 1e-12);
+    return (dist - n) / (f - n);
+}
+
+// Light-map texel coordinates and light-linear depth of a world point; false outside the map's
+// frustum sides. Points beyond the far plane are behind every occluder and clamp to it.
+bool light_lookup(vec3 world, out vec2 uv, out float depth) {
+    vec4 clip = frame.light_view_proj * vec4(world, 1.0);
+    if (clip.w <= 0.0) {
+        return false;
+    }
+    uv = clip.xy / clip.w * 0.5 + 0.5;
+    float dist = dot(world - (frame.light_pos.xyz), frame.light_axis.xyz);
+    depth = min((dist - frame.light_range.x) / (frame.light_range.y - frame.light_range.x), 1.0);
+    return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
+}
+
+// Fraction of PCF taps (a (2r+1)^2 texel square) where the point is in front of `map` + bias.
+float pcf(sampler2D map, vec2 uv, float depth, float bias, bool also_hair) {
+    ivec2 size = textureSize(map, 0);
+    ivec2 center = ivec2(uv * vec2(size));
+    int r = int(frame.shadow.y);
+    float lit = 0.0;
+    for (int y = -r; y <= r; ++y) {
+        for (int x = -r; x <= r; ++x) {
+            ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
+            float occluder = light_linear(texelFetch(map, t, 0).r);
+            if (also_hair) {
+                occluder = min(occluder, light_linear(texelFetch(shadow_hair_depth, t, 0).r));
+            }
+            lit += depth <= occluder + bias ? 1.0 : 0.0;
+        }
+    }
+    return lit / float((2 * r + 1) * (2 * r + 1));
+}
+
+// Chebyshev upper bound with light-bleeding reduction (Donnelly & Lauritzen 2006; Lauritzen 2007).
+float vsm(vec2 uv, float depth, float bias) {
+    vec2 m = texture(shadow_moments, uv).xy;
+    float t = depth - bias;
+    if (t <= m.x) {
+        return 1.0;
+    }
+    float variance = max(m.y - m.x * m.x, frame.light_range.z);
+    float d = t - m.x;
+    float p = variance / (variance + d * d);
+    float amount = frame.light_range.w;
+    return clamp((p - amount) / (1.0 - amount), 0.0, 1.0);
+}
+
+// Deep opacity map: opacity accumulated from the first hair depth, linearly interpolated
+// between layer ends (monotonic in depth), turned into transmittance. Fibers are far thinner
+// than a texel, so opacity is averaged (and the first depth taken) over the PCF footprint: a
+// density estimate rather than a hit-or-miss per texel.
+float dom(vec2 uv, float depth) {
+    ivec2 size = textureSize(shadow_hair_depth, 0);
+    ivec2 center = ivec2(uv * vec2(size));
+    int r = int(frame.shadow.y);
+    float z0 = 1.0;
+    vec4 o = vec4(0.0);
+    for (int y = -r; y <= r; ++y) {
+        for (int x = -r; x <= r; ++x) {
+            ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
+            z0 = min(z0, light_linear(texelFetch(shadow_hair_depth, t, 0).r));
+            o += texelFetch(shadow_opacity, t, 0);
+        }
+    }
+    o /= float((2 * r + 1) * (2 * r + 1));
+    float rel = depth - z0;
+    if (rel <= 0.0) {
+        return 1.0;
+    }
+    vec4 ends = frame.dom_layers;
+    float opacity;
+    if (rel <= ends.x) {
+        opacity = o.x * rel / ends.x;
+    } else if (rel <= ends.y) {
+        opacity = mix(o.x, o.y, (rel - ends.x) / (ends.y - ends.x));
+    } else if (rel <= ends.z) {
+        opacity = mix(o.y, o.z, (rel - ends.y) / (ends.z - ends.y));
+    } else if (rel <= ends.w) {
+        opacity = mix(o.z, o.w, (rel - ends.z) / (ends.w - ends.z));
+    } else {
+        opacity = o.w;
+    }
+    return exp(-frame.dom_params.y * opacity);
+}
+
+// Light visibility in [0, 1] of a world point. `bias_scale` multiplies the depth bias (slope
+// scaling for surfaces, a constant for fibers).
+float shadow_visibility(vec3 world, float bias_scale) {
+    int mode = int(frame.shadow.x);
+    vec2 uv;
+    float depth;
+    if (mode == 0 || !light_lookup(world, uv, depth)) {
+        return 1.0;
+    }
+    float bias = frame.shadow.z * bias_scale;
+    if (mode == 1) {
+        return pcf(shadow_head_depth, uv, depth, bias, true);
+    }
+    if (mode == 2) {
+        return vsm(uv, depth, bias);
+    }
+    // DOM: opaque occluders (the head) by PCF, hair as translucent attenuation.
+    return pcf(shadow_head_depth, uv, depth, bias, false) * dom(uv, depth);
+}
+
+#endif

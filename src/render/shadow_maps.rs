@@ -1,0 +1,234 @@
+//! Shadow settings, the light's projection, and the shadow-map images every main pass samples.
+
+use super::frame::{FrameUniforms, ShadowUniforms};
+use crate::gpu::{vk, Context, Image, ImageDesc, ImageUse, Result, Sampler};
+use glam::{Mat4, Vec3, Vec4};
+use std::fmt;
+use std::str::FromStr;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShadowMode {
+    None,
+    /// Percentage-closer filtering of the head and hair depth.
+    Pcf,
+    /// Variance shadow maps: blurred depth moments and the Chebyshev bound.
+    Vsm,
+    /// Deep opacity maps for hair (translucent self-shadowing), PCF for the head.
+    Dom,
+}
+
+impl ShadowMode {
+    pub const ALL: [ShadowMode; 4] = [
+        ShadowMode::None,
+        ShadowMode::Pcf,
+        ShadowMode::Vsm,
+        ShadowMode::Dom,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowMode::None => "none",
+            ShadowMode::Pcf => "pcf",
+            ShadowMode::Vsm => "vsm",
+            ShadowMode::Dom => "dom",
+        }
+    }
+}
+
+impl fmt::Display for ShadowMode {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ShadowMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        ShadowMode::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown shadow mode `{s}` (expected none, pcf, vsm or dom)"))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowSettings {
+    pub mode: ShadowMode,
+    /// Shadow-map width and height, texels.
+    pub size: u32,
+    /// PCF taps on each side of the center texel.
+    pub pcf_radius: u32,
+    /// Depth bias in light-linear units (the light's depth range is 1).
+    pub bias: f32,
+    /// VSM Gaussian blur radius, texels.
+    pub vsm_blur: u32,
+    /// VSM: variance floor, and the fraction of the Chebyshev bound cut to reduce light bleeding.
+    pub min_variance: f32,
+    pub light_bleed: f32,
+    /// DOM: opacity each hair fragment adds, and the extinction per unit opacity.
+    pub dom_opacity: f32,
+    pub dom_extinction: f32,
+    /// Follow strands and segments in the light's pass (tess technique): `None` = as the
+    /// main pass. Fewer segments cost little quality in a shadow map (thesis chapter 9).
+    pub strands: Option<u32>,
+    pub segments: u32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        ShadowSettings {
+            mode: ShadowMode::None,
+            size: 1024,
+            pcf_radius: 2,
+            bias: 0.003,
+            vsm_blur: 3,
+            min_variance: 1e-6,
+            light_bleed: 0.3,
+            dom_opacity: 0.5,
+            dom_extinction: 1.0,
+            strands: None,
+            segments: 10,
+        }
+    }
+}
+
+/// The light's perspective view of a scene sphere and the shadow uniforms for it.
+pub fn shadow_uniforms(
+    settings: &ShadowSettings,
+    light: Vec3,
+    center: Vec3,
+    radius: f32,
+) -> (ShadowUniforms, Mat4, Mat4) {
+    let to_center = center - light;
+    let d = to_center.length().max(1e-4);
+    let axis = to_center / d;
+    let r = radius * 1.05;
+    let near = (d - r).max(d * 0.05);
+    let far = d + r;
+    let fov = 2.0 * (r / d).min(0.99).asin();
+    let up = if axis.y.abs() > 0.99 {
+        Vec3::Z
+    } else {
+        Vec3::Y
+    };
+    let view = glam::camera::rh::view::look_at_mat4(light, center, up);
+    let proj = glam::camera::rh::proj::vulkan::perspective(fov, 1.0, near, far);
+    let range = far - near;
+    // Layer ends behind the first hair: a few percent of the scene radius, growing, as
+    // Yuksel & Keyser suggest for a hair volume.
+    let layers = Vec4::new(0.03, 0.08, 0.16, 0.32) * radius / range;
+    let mode = match settings.mode {
+        ShadowMode::None => 0.0,
+        ShadowMode::Pcf => 1.0,
+        ShadowMode::Vsm => 2.0,
+        ShadowMode::Dom => 3.0,
+    };
+    let u = ShadowUniforms {
+        light_view_proj: proj * view,
+        shadow: Vec4::new(
+            mode,
+            settings.pcf_radius as f32,
+            settings.bias,
+            1.0 / settings.size.max(1) as f32,
+        ),
+        light_axis: axis.extend(0.0),
+        light_range: Vec4::new(near, far, settings.min_variance, settings.light_bleed),
+        dom_layers: layers,
+        dom_params: Vec4::new(settings.dom_opacity, settings.dom_extinction, 0.0, 0.0),
+    };
+    (u, view, proj)
+}
+
+/// The light's frame: its view and projection in place of the camera's.
+pub fn light_frame(
+    camera_frame: &FrameUniforms,
+    shadows: &ShadowUniforms,
+    view: Mat4,
+    proj: Mat4,
+    size: u32,
+) -> FrameUniforms {
+    let s = size as f32;
+    FrameUniforms {
+        view,
+        proj,
+        view_proj: proj * view,
+        camera_pos: camera_frame.light_pos,
+        viewport: Vec4::new(s, s, 1.0 / s, 1.0 / s),
+        ..*camera_frame
+    }
+    .with_shadows(shadows)
+}
+
+/// The maps; 1x1 when shadows are off, so descriptor sets are always complete.
+pub struct ShadowMaps {
+    pub size: u32,
+    pub head_depth: Image,
+    pub hair_depth: Image,
+    pub moments: Image,
+    pub blur_temp: Image,
+    pub opacity: Image,
+    pub nearest: Sampler,
+    pub linear: Sampler,
+}
+
+impl ShadowMaps {
+    /// Creates the maps and leaves them all in `ShaderRead` use.
+    pub fn new(ctx: &Context, settings: &ShadowSettings) -> Result<ShadowMaps> {
+        let size = if settings.mode == ShadowMode::None {
+            1
+        } else {
+            settings.size.clamp(16, 8192)
+        };
+        let sampled = vk::ImageUsageFlags::SAMPLED;
+        let depth = |name| {
+            Image::new(
+                ctx,
+                name,
+                ImageDesc::new(
+                    size,
+                    size,
+                    vk::Format::D32_SFLOAT,
+                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | sampled,
+                ),
+            )
+        };
+        let color = |name, format| {
+            Image::new(
+                ctx,
+                name,
+                ImageDesc::new(
+                    size,
+                    size,
+                    format,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT | sampled,
+                ),
+            )
+        };
+        let maps = ShadowMaps {
+            size,
+            head_depth: depth("shadow head depth")?,
+            hair_depth: depth("shadow hair depth")?,
+            moments: color("vsm moments", vk::Format::R32G32_SFLOAT)?,
+            blur_temp: color("vsm blur", vk::Format::R32G32_SFLOAT)?,
+            opacity: color("deep opacity", vk::Format::R16G16B16A16_SFLOAT)?,
+            nearest: Sampler::new(ctx, false)?,
+            linear: Sampler::new(ctx, true)?,
+        };
+        ctx.submit_and_wait(|cmd| {
+            for image in maps.images() {
+                cmd.transition(image, ImageUse::Undefined, ImageUse::ShaderRead);
+            }
+            Ok(())
+        })?;
+        Ok(maps)
+    }
+
+    pub fn images(&self) -> [&Image; 5] {
+        [
+            &self.head_depth,
+            &self.hair_depth,
+            &self.moments,
+            &self.blur_temp,
+            &self.opacity,
+        ]
+    }
+}

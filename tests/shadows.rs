@@ -1,0 +1,194 @@
+//! Shadow modes: deep opacity maps attenuate monotonically with depth into the hair, hair
+//! shadows the scalp, the lit face has no acne, and golden images per mode.
+
+mod common;
+
+use common::*;
+use glam::Vec3;
+use vkhair::hair::generate::HairStyle;
+use vkhair::hair::Groom;
+use vkhair::render::{
+    default_frame_state, render_offscreen, RenderSettings, Renderer, ShadowMode, ShadowSettings,
+    TargetFormats, Technique,
+};
+use vkhair::scene::Scene;
+
+fn settings(mode: ShadowMode, technique: Technique) -> RenderSettings {
+    let mut s = RenderSettings {
+        width: 256,
+        height: 256,
+        time: 2.0,
+        technique,
+        guides: 120,
+        ..RenderSettings::default()
+    };
+    s.tess.strands = 3000;
+    s.shadows = ShadowSettings {
+        mode,
+        size: 512,
+        ..ShadowSettings::default()
+    };
+    s
+}
+
+/// A 10 x 10 x 4 cm slab of straight strands along x: a controlled hair volume.
+fn hair_slab() -> Scene {
+    let mut g = Groom {
+        points: vec![],
+        strand_offsets: vec![0],
+        thickness: vec![],
+        transparency: vec![],
+        colors: vec![],
+    };
+    for iy in 0..=40 {
+        for iz in 0..=16 {
+            for ix in 0..=10 {
+                g.points.push(Vec3::new(
+                    -5.0 + ix as f32,
+                    -5.0 + 0.25 * iy as f32,
+                    -2.0 + 0.25 * iz as f32,
+                ));
+                g.thickness.push(0.02);
+                g.transparency.push(0.0);
+                g.colors.push(Vec3::new(0.3, 0.2, 0.1));
+            }
+            g.strand_offsets.push(g.points.len() as u32);
+        }
+    }
+    Scene {
+        head: None,
+        groom: g,
+    }
+}
+
+fn renderer(ctx: &vkhair::gpu::Context, scene: &Scene, s: &RenderSettings) -> Renderer {
+    let guides = s
+        .technique
+        .uses_guides()
+        .then(|| scene.guides(s.guides).unwrap());
+    Renderer::new(ctx, TargetFormats::new(1), scene, guides.as_ref(), s).unwrap()
+}
+
+#[test]
+fn deep_opacity_never_brightens_deeper_into_the_hair() {
+    let ctx = context();
+    let scene = hair_slab();
+    let s = settings(ShadowMode::Dom, Technique::Brute);
+    let r = renderer(&ctx, &scene, &s);
+    let state = default_frame_state(&scene, &s);
+    let light = state.light.position(state.time);
+    // A ray from the light through (nearly) the slab's center, from 10 cm in front of it to 10 cm
+    // behind. The small offset keeps the ray off shadow-map texel edges, where rounding could
+    // move the lookup to the neighbouring texel.
+    let target = Vec3::new(0.0123, 0.0371, 0.0057);
+    let dir = (target - light).normalize();
+    let points: Vec<(Vec3, f32)> = (0..=200)
+        .map(|k| (target + dir * (-10.0 + 0.1 * k as f32), 2.0))
+        .collect();
+    let v = r.probe_shadows(&ctx, &state, &points).unwrap();
+    assert!(
+        (v[0] - 1.0).abs() < 1e-6,
+        "in front of the hair the light is unattenuated: {}",
+        v[0]
+    );
+    for k in 1..v.len() {
+        assert!(
+            v[k] <= v[k - 1] + 1e-5,
+            "deeper point {k} is brighter: {} after {}",
+            v[k],
+            v[k - 1]
+        );
+    }
+    let last = *v.last().unwrap();
+    assert!(
+        last < 0.5,
+        "the far side of a 4 cm slab must be in shadow: {last}"
+    );
+    // Translucent, not binary: some points partly lit.
+    assert!(
+        v.iter().any(|&x| x > 0.1 && x < 0.9),
+        "no partial attenuation: {v:?}"
+    );
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn hair_shadows_the_scalp_and_the_lit_face_has_no_acne() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 2000, 16);
+    let head = scene.head.as_ref().unwrap();
+    for mode in [
+        ShadowMode::None,
+        ShadowMode::Pcf,
+        ShadowMode::Vsm,
+        ShadowMode::Dom,
+    ] {
+        let s = settings(mode, Technique::Tess);
+        let r = renderer(&ctx, &scene, &s);
+        let state = default_frame_state(&scene, &s);
+        let light = state.light.position(state.time);
+        // Scalp: the groom's roots, where they face the light. Face: head vertices below the
+        // hairline on the lit side, facing the light squarely.
+        let roots: Vec<(Vec3, f32)> = (0..scene.groom.strand_count())
+            .map(|i| scene.groom.strand(i)[0])
+            .filter(|&p| {
+                (light - p)
+                    .normalize()
+                    .dot((p - Vec3::new(0.0, 2.0, -1.0)).normalize())
+                    > 0.3
+            })
+            .map(|p| (p, 2.0))
+            .collect();
+        let face: Vec<(Vec3, f32)> = head
+            .positions
+            .iter()
+            .zip(&head.normals)
+            .filter(|(p, n)| p.y < -3.0 && p.z > 2.0 && n.dot((light - **p).normalize()) > 0.6)
+            .map(|(p, _)| (*p, 1.5))
+            .collect();
+        assert!(
+            roots.len() > 100 && face.len() > 50,
+            "{} roots, {} face points",
+            roots.len(),
+            face.len()
+        );
+        let scalp = r.probe_shadows(&ctx, &state, &roots).unwrap();
+        let lit = r.probe_shadows(&ctx, &state, &face).unwrap();
+        let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+        let unshadowed = lit.iter().filter(|&&x| x > 0.95).count() as f32 / lit.len() as f32;
+        eprintln!(
+            "{mode}: scalp visibility {:.3}, lit face points unshadowed {:.3}",
+            mean(&scalp),
+            unshadowed
+        );
+        if mode == ShadowMode::None {
+            assert!(scalp.iter().chain(&lit).all(|&x| x == 1.0));
+        } else {
+            assert!(
+                mean(&scalp) < 0.9,
+                "{mode}: the scalp under the hair is not darker: {}",
+                mean(&scalp)
+            );
+            assert!(
+                unshadowed > 0.9,
+                "{mode}: shadow acne on the lit face: only {unshadowed} of the points are lit"
+            );
+        }
+    }
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn each_shadow_mode_matches_golden() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Wavy, 2000, 16);
+    for mode in [ShadowMode::Pcf, ShadowMode::Vsm, ShadowMode::Dom] {
+        let frame = render_offscreen(&ctx, &scene, &settings(mode, Technique::Tess)).unwrap();
+        check_golden(&format!("shadows_{mode}"), &frame.image, &GOLDEN_TOLERANCE);
+    }
+    // Brute-force hair casts shadows too.
+    let frame =
+        render_offscreen(&ctx, &scene, &settings(ShadowMode::Pcf, Technique::Brute)).unwrap();
+    check_golden("shadows_pcf_brute", &frame.image, &GOLDEN_TOLERANCE);
+    assert_validation_clean(&ctx);
+}

@@ -1,0 +1,279 @@
+//! The windowed viewer (`vkhair view`) run as the binary under Xvfb: a scripted run with a
+//! resize exits 0 without validation messages or leaks, and its last presented frame equals
+//! `vkhair render` of the same settings. Without a display it fails with one line.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Mutex;
+use vkhair::render::Technique;
+use vkhair::viewer::ViewArgs;
+
+/// `xvfb-run -a` picks a free display, but two starting at once can pick the same one.
+static XVFB: Mutex<()> = Mutex::new(());
+
+fn vkhair() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vkhair"))
+}
+
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(program).is_file()))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = common::manifest_dir()
+        .join("target/viewer-tests")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn check(out: &Output, what: &str) {
+    assert!(
+        out.status.success(),
+        "{what} failed ({}):\n{}{}",
+        out.status,
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+}
+
+/// A small groom on the default head, written by `vkhair generate`: (hair, head).
+fn small_scene(dir: &Path) -> (String, String) {
+    let scene = dir.join("scene");
+    let out = vkhair()
+        .args([
+            "generate",
+            "--strands",
+            "1500",
+            "--points",
+            "12",
+            "--out-dir",
+        ])
+        .arg(&scene)
+        .output()
+        .unwrap();
+    check(&out, "vkhair generate");
+    let s = |f: &str| scene.join(f).to_string_lossy().into_owned();
+    (s("default.hair"), s("head.obj"))
+}
+
+/// Runs `vkhair view <args> --validation` under Xvfb and checks it exited 0 with nothing from
+/// the validation layer or gpu-allocator (leaks) on stderr, including messages logged while
+/// the device was destroyed, which the exit status cannot see.
+fn view_under_xvfb(args: &[&str]) -> Output {
+    let _one_at_a_time = XVFB.lock().unwrap_or_else(|e| e.into_inner());
+    let out = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1280x720x24",
+            env!("CARGO_BIN_EXE_vkhair"),
+            "view",
+            "--validation",
+        ])
+        .args(args)
+        .output()
+        .expect("running xvfb-run");
+    check(&out, "vkhair view");
+    let stderr = text(&out.stderr);
+    for bad in ["validation", "leak", "panicked"] {
+        assert!(
+            !stderr.to_lowercase().contains(bad),
+            "`{bad}` on stderr:\n{stderr}"
+        );
+    }
+    out
+}
+
+/// `vkhair render` of the same scene at the viewer's last scripted frame.
+fn render(
+    dir: &Path,
+    scene: &(String, String),
+    technique: Technique,
+    (w, h): (u32, u32),
+    time: f32,
+) -> image::RgbaImage {
+    let out_png = dir.join(format!("render-{technique}.png"));
+    let out = vkhair()
+        .args([
+            "render",
+            "--hair",
+            &scene.0,
+            "--head",
+            &scene.1,
+            "--validation",
+        ])
+        .args([
+            "--technique",
+            technique.name(),
+            "--width",
+            &w.to_string(),
+            "--height",
+            &h.to_string(),
+        ])
+        // f32's Display round-trips, so the render sees the viewer's exact time.
+        .args(["--time", &time.to_string()])
+        .arg("--out")
+        .arg(&out_png)
+        .output()
+        .unwrap();
+    check(&out, "vkhair render");
+    image::open(&out_png).unwrap().to_rgba8()
+}
+
+fn assert_same_frame(shot: &Path, reference: &image::RgbaImage, what: &str) {
+    let shot = image::open(shot)
+        .unwrap_or_else(|e| panic!("{}: {e}", shot.display()))
+        .to_rgba8();
+    assert_eq!(
+        shot.dimensions(),
+        reference.dimensions(),
+        "{what}: the screenshot has the wrong size"
+    );
+    let (d, _) = common::diff_images(&shot, reference);
+    eprintln!("{what}: mean {:.3}, p99 {}, max {}", d.mean, d.p99, d.max);
+    let tol = common::GOLDEN_TOLERANCE;
+    assert!(
+        d.mean <= tol.mean && d.p99 <= tol.p99,
+        "{what}: the viewer's frame differs from `vkhair render`: {d:?}"
+    );
+}
+
+/// The scene time the viewer gives scripted frame `index` when started at `start`.
+fn script_time(start: f32, index: u32) -> f32 {
+    ViewArgs {
+        time: start,
+        ..ViewArgs::default()
+    }
+    .script_time(index)
+}
+
+#[test]
+fn scripted_run_with_a_resize_matches_vkhair_render() {
+    if !on_path("xvfb-run") {
+        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+        return;
+    }
+    let dir = scratch("resize");
+    let scene = small_scene(&dir);
+    let shot = dir.join("shot.png");
+    let _ = std::fs::remove_file(&shot);
+    let frames = 30;
+    let out = view_under_xvfb(&[
+        "--hair",
+        &scene.0,
+        "--head",
+        &scene.1,
+        "--width",
+        "256",
+        "--height",
+        "256",
+        "--time",
+        "1.5",
+        "--frames",
+        &frames.to_string(),
+        "--script-resize",
+        "320x200@10",
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--no-overlay",
+    ]);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(&format!("{frames} frames at 320x200")),
+        "{stdout}"
+    );
+    let reference = render(
+        &dir,
+        &scene,
+        Technique::Brute,
+        (320, 200),
+        script_time(1.5, frames - 1),
+    );
+    assert_same_frame(&shot, &reference, "brute after a resize");
+}
+
+#[test]
+fn every_technique_in_the_viewer_matches_vkhair_render() {
+    if !on_path("xvfb-run") {
+        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+        return;
+    }
+    let dir = scratch("techniques");
+    let scene = small_scene(&dir);
+    for technique in Technique::ALL {
+        let shot = dir.join(format!("view-{technique}.png"));
+        let _ = std::fs::remove_file(&shot);
+        view_under_xvfb(&[
+            "--hair",
+            &scene.0,
+            "--head",
+            &scene.1,
+            "--technique",
+            technique.name(),
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--frames",
+            "2",
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--no-overlay",
+        ]);
+        let reference = render(&dir, &scene, technique, (160, 120), script_time(0.0, 1));
+        assert_same_frame(&shot, &reference, technique.name());
+    }
+}
+
+/// A failing command prints exactly one line on stderr and exits 1.
+fn assert_one_line_error(out: &Output, expect: &str) {
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "expected one line, got: {stderr}"
+    );
+    assert!(
+        stderr.starts_with("error: ") && stderr.contains(expect),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn without_a_display_view_fails_with_one_line_pointing_to_render() {
+    let out = vkhair()
+        .args(["view", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_one_line_error(&out, "vkhair render");
+    assert!(text(&out.stderr).contains("DISPLAY"));
+}
+
+#[test]
+fn without_a_display_the_default_command_renders_a_png() {
+    // The README's main command: no window possible, so the default scene goes to vkhair.png
+    // in the current folder.
+    let dir = scratch("default-command");
+    let png = dir.join("vkhair.png");
+    let _ = std::fs::remove_file(&png);
+    let out = vkhair()
+        .current_dir(&dir)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    check(&out, "vkhair (no arguments)");
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (1280, 720));
+}
