@@ -103,7 +103,7 @@ pub struct BenchOptions {
 
 /// The camera of frame `i` of `n`: the framed camera orbited a quarter turn around the head
 /// over the run.
-fn frame_state(
+pub fn frame_state(
     scene: &Scene,
     settings: &RenderSettings,
     i: usize,
@@ -116,11 +116,71 @@ fn frame_state(
     state
 }
 
+/// GPU timestamps and pipeline statistics of one frame: record with [`FrameProbe::record`]
+/// inside the frame's command buffer, read with [`FrameProbe::sample`] after it completed.
+pub struct FrameProbe {
+    timer: QueryPool,
+    statistics: Option<QueryPool>,
+}
+
+impl FrameProbe {
+    pub fn new(ctx: &Context) -> Result<FrameProbe, RenderError> {
+        Ok(FrameProbe {
+            timer: QueryPool::timestamps(ctx, Mark::COUNT)?,
+            statistics: QueryPool::statistics(ctx, 1)?,
+        })
+    }
+
+    /// Records the frame, with timestamps at each pass and statistics around it all.
+    pub fn record(
+        &self,
+        cmd: &crate::gpu::Cmd,
+        renderer: &Renderer,
+        targets: &RenderTargets,
+        state: &crate::render::FrameState,
+    ) {
+        cmd.reset_queries(&self.timer);
+        if let Some(q) = &self.statistics {
+            cmd.reset_queries(q);
+            cmd.begin_query(q, 0);
+        }
+        renderer.render_frame_timed(cmd, targets, state, Some(&self.timer));
+        if let Some(q) = &self.statistics {
+            cmd.end_query(q, 0);
+        }
+    }
+
+    /// The measured frame; `cpu_ms` is the caller's wall time for it.
+    pub fn sample(&self, ctx: &Context, cpu_ms: f64) -> Result<FrameSample, RenderError> {
+        let ticks = self.timer.timestamp_ticks()?;
+        let ns = ctx.info().timestamp_period_ns as f64;
+        let ms = |a: usize, b: usize| ticks[b].wrapping_sub(ticks[a]) as f64 * ns * 1e-6;
+        let statistics = match &self.statistics {
+            Some(q) => q.statistics_results()?.first().copied(),
+            None => None,
+        };
+        Ok(FrameSample {
+            cpu_ms,
+            gpu_ms: ms(0, Mark::COUNT as usize - 1),
+            passes_ms: [ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4)],
+            statistics,
+        })
+    }
+}
+
+impl ConfigResult {
+    /// Adds a measured frame, with the host bytes uploaded for it.
+    pub fn push(&mut self, frame: FrameSample, uploaded: u64) {
+        let n = self.frames.len() as f64;
+        self.uploaded_per_frame = (self.uploaded_per_frame * n + uploaded as f64) / (n + 1.0);
+        self.frames.push(frame);
+    }
+}
+
 struct Live {
     renderer: Renderer,
     targets: RenderTargets,
-    timer: QueryPool,
-    statistics: Option<QueryPool>,
+    probe: FrameProbe,
     result: ConfigResult,
 }
 
@@ -154,8 +214,7 @@ fn setup(
     Ok(Live {
         renderer,
         targets,
-        timer: QueryPool::timestamps(ctx, Mark::COUNT)?,
-        statistics: QueryPool::statistics(ctx, 1)?,
+        probe: FrameProbe::new(ctx)?,
         result: ConfigResult {
             config: config.clone(),
             frames: Vec::new(),
@@ -182,39 +241,16 @@ fn measure(
     live.renderer.update(&state)?;
     let t0 = Instant::now();
     ctx.submit_and_wait(|cmd| {
-        cmd.reset_queries(&live.timer);
-        if let Some(q) = &live.statistics {
-            cmd.reset_queries(q);
-            cmd.begin_query(q, 0);
-        }
-        live.renderer
-            .render_frame_timed(cmd, &live.targets, &state, Some(&live.timer));
-        if let Some(q) = &live.statistics {
-            cmd.end_query(q, 0);
-        }
+        live.probe
+            .record(cmd, &live.renderer, &live.targets, &state);
         Ok(())
     })?;
     let cpu_ms = t0.elapsed().as_secs_f64() * 1e3;
     let (_, _, up1) = ctx.memory_stats();
-    if !keep {
-        return Ok(());
+    if keep {
+        let sample = live.probe.sample(ctx, cpu_ms)?;
+        live.result.push(sample, up1 - up0);
     }
-    let ticks = live.timer.timestamp_ticks()?;
-    let ns = ctx.info().timestamp_period_ns as f64;
-    let ms = |a: usize, b: usize| ticks[b].wrapping_sub(ticks[a]) as f64 * ns * 1e-6;
-    let statistics = match &live.statistics {
-        Some(q) => q.statistics_results()?.first().copied(),
-        None => None,
-    };
-    let frames = live.result.frames.len() as f64;
-    live.result.uploaded_per_frame =
-        (live.result.uploaded_per_frame * frames + (up1 - up0) as f64) / (frames + 1.0);
-    live.result.frames.push(FrameSample {
-        cpu_ms,
-        gpu_ms: ms(0, Mark::COUNT as usize - 1),
-        passes_ms: [ms(0, 1), ms(1, 2), ms(2, 3), ms(3, 4)],
-        statistics,
-    });
     Ok(())
 }
 
