@@ -369,9 +369,11 @@ struct BenchArgs {
     #[arg(long, default_value_t = 3)]
     warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | technique=brute,tess | resolution=640x360,1280x720
+    /// | shadows=none,pcf,vsm,dom | shading=flat,kajiya-kay,marschner
     #[arg(long)]
     sweep: Option<String>,
-    /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments, 1366x768.
+    /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments,
+    /// Marschner shading, PCF shadows, 1366x768.
     #[arg(long)]
     preset: Option<String>,
     /// Every technique in one run, frames interleaved, with ratios to brute force.
@@ -394,12 +396,15 @@ fn bench(args: &BenchArgs) -> Result<()> {
     match args.preset.as_deref() {
         None => {}
         Some("thesis") => {
-            // Thesis chapter 6-8 setup; shading and shadows are added here as they land.
+            // The thesis's final setup (chapters 6-8): Marschner shading with PCF shadows.
             base.width = 1366;
             base.height = 768;
             base.guides = 418;
             base.tess.strands = 12_500;
             base.tess.segments = 30;
+            base.shading = vkhair::render::ShadingModel::Marschner;
+            base.hair_light_gain = 4.0;
+            base.shadows.mode = vkhair::render::ShadowMode::Pcf;
         }
         Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),
     }

@@ -1,7 +1,7 @@
 //! Turns the bench command line (techniques, a sweep, presets) into configurations.
 
 use super::BenchConfig;
-use crate::render::{RenderSettings, Technique};
+use crate::render::{RenderSettings, ShadingModel, ShadowMode, Technique};
 
 /// What is swept, parsed from `--sweep NAME=V1,V2,...`.
 #[derive(Debug, Clone, PartialEq)]
@@ -11,6 +11,8 @@ pub enum Sweep {
     Segments(Vec<u32>),
     Technique(Vec<Technique>),
     Resolution(Vec<(u32, u32)>),
+    Shadows(Vec<ShadowMode>),
+    Shading(Vec<ShadingModel>),
 }
 
 impl Sweep {
@@ -73,6 +75,8 @@ impl Sweep {
             Sweep::Segments(_) => "segments",
             Sweep::Technique(_) => "technique",
             Sweep::Resolution(_) => "resolution",
+            Sweep::Shadows(_) => "shadows",
+            Sweep::Shading(_) => "shading",
         }
     }
 }
@@ -149,6 +153,47 @@ pub fn plan(
                         v.to_string(),
                         settings,
                         scene,
+                    ));
+                }
+            }
+        }
+        Some(Sweep::Shadows(modes)) => {
+            for &m in modes {
+                for &t in techniques {
+                    let mut settings = RenderSettings {
+                        technique: t,
+                        ..base.clone()
+                    };
+                    settings.shadows.mode = m;
+                    out.push(config(
+                        format!("{t} shadows={m}"),
+                        "shadows",
+                        m.to_string(),
+                        settings,
+                        0,
+                    ));
+                }
+            }
+        }
+        Some(Sweep::Shading(models)) => {
+            for &m in models {
+                for &t in techniques {
+                    let mut settings = RenderSettings {
+                        technique: t,
+                        shading: m,
+                        ..base.clone()
+                    };
+                    settings.hair_light_gain = if m == ShadingModel::Marschner {
+                        4.0
+                    } else {
+                        1.0
+                    };
+                    out.push(config(
+                        format!("{t} shading={m}"),
+                        "shading",
+                        m.to_string(),
+                        settings,
+                        0,
                     ));
                 }
             }
