@@ -5,7 +5,7 @@ use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use vkhair::cli::{HairArgs, ImportArgs};
-use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
+use vkhair::gpu::{Context, ContextOptions, DeviceSelector, PresentMode, Validation};
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::import::GroomFormat;
 use vkhair::render::{render_offscreen, RenderSettings, Technique};
@@ -192,8 +192,13 @@ impl RenderArgs {
 }
 
 fn context(scene: &SceneArgs) -> Result<Context> {
+    Ok(Context::new(&context_options(scene))?)
+}
+
+/// The device and validation layer `--device` and `--validation` ask for.
+fn context_options(scene: &SceneArgs) -> ContextOptions {
     let defaults = ContextOptions::default();
-    let options = ContextOptions {
+    ContextOptions {
         device: DeviceSelector::from_arg_or_env(scene.device.as_deref()),
         validation: if scene.validation {
             Validation::Required
@@ -201,8 +206,7 @@ fn context(scene: &SceneArgs) -> Result<Context> {
             defaults.validation
         },
         ..defaults
-    };
-    Ok(Context::new(&options)?)
+    }
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
@@ -357,7 +361,9 @@ struct BenchArgs {
     /// Light time of every frame, seconds.
     #[arg(long, default_value_t = 0.0)]
     time: f32,
-    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
+    /// MSAA samples: 1 by default here (the thesis measured without MSAA; on lavapipe 4x
+    /// costs ~10x on hair lines).
+    #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
     msaa: u32,
     /// Techniques to measure, comma separated (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -379,8 +385,23 @@ struct BenchArgs {
     /// Every technique in one run, frames interleaved, with ratios to brute force.
     #[arg(long)]
     compare: bool,
+    /// Present every frame in a window (offscreen by default); CPU times then include
+    /// acquire, blit and present.
+    #[arg(long)]
+    window: bool,
+    /// With --window: immediate (the default, so vsync does not cap the frame rate), mailbox
+    /// or fifo; falls back to fifo when unsupported.
+    #[arg(long, value_parser = present_mode_parser())]
+    present_mode: Option<PresentMode>,
     #[arg(long, default_value = "bench-out")]
     out: PathBuf,
+}
+
+/// The viewer's `--present-mode` values.
+fn present_mode_parser() -> impl clap::builder::TypedValueParser<Value = PresentMode> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name()))
+        .try_map(|s| s.parse::<PresentMode>())
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
@@ -409,6 +430,9 @@ fn bench(args: &BenchArgs) -> Result<()> {
         Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),
     }
     base.validate()?;
+    if args.present_mode.is_some() && !args.window {
+        bail!("--present-mode applies to --window only (offscreen frames are not presented)");
+    }
     let sweep = args
         .sweep
         .as_deref()
@@ -442,35 +466,63 @@ fn bench(args: &BenchArgs) -> Result<()> {
         });
         scenes.len() - 1
     });
-    let ctx = context(&args.scene)?;
     let options = BenchOptions {
         frames: args.frames.max(1),
         warmup: args.warmup,
         interleave: args.compare,
     };
     let mut last = std::time::Instant::now();
-    let results = bench::run(&ctx, &scenes, &configs, &options, &mut |done, total| {
+    let mut progress = |done: usize, total: usize| {
         if last.elapsed().as_secs_f32() > 2.0 || done == total {
             eprint!("\rbench: {done}/{total} frames");
             last = std::time::Instant::now();
         }
-    })?;
+    };
+    // (device, results, the present mode when windowed, validation messages)
+    let (device, results, window, warnings) = if args.window {
+        let run = vkhair::viewer::bench_window::run_windowed(
+            &context_options(&args.scene),
+            &scenes,
+            &configs,
+            &options,
+            args.present_mode.unwrap_or(PresentMode::Immediate),
+            &mut progress,
+        )?;
+        (
+            run.device,
+            run.results,
+            Some(run.present_mode),
+            run.validation,
+        )
+    } else {
+        let ctx = context(&args.scene)?;
+        let results = bench::run(&ctx, &scenes, &configs, &options, &mut progress)?;
+        (ctx.info().clone(), results, None, ctx.validation().count())
+    };
     eprintln!();
     let report = bench::Report {
-        device: ctx.info(),
+        device: &device,
         results: &results,
         command: std::env::args().collect::<Vec<_>>().join(" "),
         frames: options.frames,
         warmup: options.warmup,
         interleaved: options.interleave,
     };
-    print!("{}", report.table());
-    for p in bench::write_reports(&report, &args.out)
-        .with_context(|| format!("{}: writing the reports failed", args.out.display()))?
+    let written = match window {
+        Some(mode) => {
+            print!("{}", report.table_windowed(mode.name()));
+            report.write_windowed(&args.out, mode.name())
+        }
+        None => {
+            print!("{}", report.table());
+            bench::write_reports(&report, &args.out)
+        }
+    };
+    for p in
+        written.with_context(|| format!("{}: writing the reports failed", args.out.display()))?
     {
         println!("wrote {}", p.display());
     }
-    let warnings = ctx.validation().count();
     if warnings > 0 {
         bail!("{warnings} validation message(s) (see the log above)");
     }

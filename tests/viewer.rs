@@ -277,3 +277,76 @@ fn without_a_display_the_default_command_renders_a_png() {
     let img = image::open(&png).unwrap();
     assert_eq!((img.width(), img.height()), (1280, 720));
 }
+
+#[test]
+fn bench_in_a_window_measures_every_frame_with_gpu_timestamps() {
+    if !on_path("xvfb-run") {
+        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+        return;
+    }
+    let dir = scratch("bench-window");
+    let scene = small_scene(&dir);
+    let json_path = dir.join("bench.json");
+    let _ = std::fs::remove_file(&json_path);
+    let out = {
+        let _one_at_a_time = XVFB.lock().unwrap_or_else(|e| e.into_inner());
+        Command::new("xvfb-run")
+            .args(["-a", "-s", "-screen 0 1280x720x24"])
+            .arg(env!("CARGO_BIN_EXE_vkhair"))
+            .args(["bench", "--window", "--frames", "3", "--warmup", "1"])
+            .args([
+                "--width",
+                "160",
+                "--height",
+                "120",
+                "--techniques",
+                "brute,guides",
+            ])
+            .args(["--validation", "--hair", &scene.0, "--head", &scene.1])
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .expect("running xvfb-run")
+    };
+    check(&out, "vkhair bench --window");
+    // Messages logged while the device is destroyed do not reach the exit status.
+    let stderr = text(&out.stderr);
+    for bad in ["validation", "leak", "panicked"] {
+        assert!(
+            !stderr.to_lowercase().contains(bad),
+            "`{bad}` on stderr:\n{stderr}"
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert_eq!(json["window"], serde_json::json!(true), "{json}");
+    assert!(json["present_mode"].is_string(), "{json}");
+    let results = json["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2);
+    for r in results {
+        let frames = r["frames"].as_array().unwrap();
+        assert_eq!(frames.len(), 3, "{}", r["label"]);
+        for f in frames {
+            let (gpu, cpu) = (f["gpu_ms"].as_f64().unwrap(), f["cpu_ms"].as_f64().unwrap());
+            assert!(gpu > 0.0, "{}: gpu_ms {gpu}", r["label"]);
+            // The CPU time spans the whole frame, presentation included.
+            assert!(
+                cpu >= gpu * 0.5,
+                "{}: cpu_ms {cpu}, gpu_ms {gpu}",
+                r["label"]
+            );
+        }
+    }
+}
+
+#[test]
+fn without_a_display_bench_in_a_window_fails_with_one_line() {
+    let out = vkhair()
+        .args(["bench", "--window", "--frames", "1", "--out"])
+        .arg(scratch("bench-window-no-display"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_one_line_error(&out, "no display");
+}

@@ -177,14 +177,18 @@ impl ConfigResult {
     }
 }
 
-struct Live {
-    renderer: Renderer,
-    targets: RenderTargets,
-    probe: FrameProbe,
-    result: ConfigResult,
+/// One configuration being measured: its renderer, targets, probe and result so far.
+pub struct Live {
+    pub renderer: Renderer,
+    pub targets: RenderTargets,
+    pub probe: FrameProbe,
+    pub result: ConfigResult,
 }
 
-fn setup(
+/// Builds the renderer and targets of `config` and an empty result, measuring the memory and
+/// uploads of their creation. `guides` caches each scene's guide strands between
+/// configurations. Shared by the offscreen run and the windowed one (`viewer::bench_window`).
+pub fn prepare(
     ctx: &Context,
     scenes: &[Scene],
     guides: &mut [Option<GuideSet>],
@@ -269,7 +273,7 @@ pub fn run(
     if options.interleave {
         let mut live: Vec<Live> = configs
             .iter()
-            .map(|c| setup(ctx, scenes, &mut guides, c))
+            .map(|c| prepare(ctx, scenes, &mut guides, c))
             .collect::<Result<_, _>>()?;
         for i in 0..n {
             for l in live.iter_mut() {
@@ -289,7 +293,7 @@ pub fn run(
     } else {
         let mut out = Vec::new();
         for c in configs {
-            let mut l = setup(ctx, scenes, &mut guides, c)?;
+            let mut l = prepare(ctx, scenes, &mut guides, c)?;
             for i in 0..n {
                 measure(ctx, &scenes[c.scene], &mut l, i, n, i >= options.warmup)?;
                 done += 1;

@@ -52,6 +52,16 @@ impl Report<'_> {
     /// The stdout table: one row per configuration, with the ratio to the brute-force
     /// single-draw configuration when there is one.
     pub fn table(&self) -> String {
+        self.table_shown(None)
+    }
+
+    /// The table of a run presented in a window (`vkhair bench --window`) with `present_mode`:
+    /// its header says so, because its CPU times then include presentation.
+    pub fn table_windowed(&self, present_mode: &str) -> String {
+        self.table_shown(Some(present_mode))
+    }
+
+    fn table_shown(&self, present_mode: Option<&str>) -> String {
         let brute = self
             .results
             .iter()
@@ -64,6 +74,9 @@ impl Report<'_> {
             self.device.name, self.device.driver_info, self.device.api_version
         )
         .unwrap();
+        if let Some(mode) = present_mode {
+            writeln!(out, "in a window, present mode {mode}: cpu includes acquire, blit, present and the wait for the frame").unwrap();
+        }
         writeln!(
             out,
             "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}",
@@ -164,6 +177,11 @@ impl Report<'_> {
     }
 
     pub fn json(&self) -> Value {
+        self.json_shown(None)
+    }
+
+    /// `present_mode`: the frames were presented in a window with it (`None`: offscreen).
+    fn json_shown(&self, present_mode: Option<&str>) -> Value {
         let results: Vec<Value> = self
             .results
             .iter()
@@ -215,6 +233,7 @@ impl Report<'_> {
                 "timestamp_period_ns": self.device.timestamp_period_ns,
             },
             "frames": self.frames, "warmup": self.warmup, "interleaved": self.interleaved,
+            "window": present_mode.is_some(), "present_mode": present_mode,
             "results": results,
         })
     }
@@ -350,12 +369,29 @@ fn xml(s: &str) -> String {
 
 /// Writes `bench.csv`, `bench.json` and `bench.svg` into `dir`; returns their paths.
 pub fn write_reports(report: &Report, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    write_files(report, dir, None)
+}
+
+impl Report<'_> {
+    /// As [`write_reports`], for a run presented in a window with `present_mode`: bench.json
+    /// records `"window": true` and the mode.
+    pub fn write_windowed(&self, dir: &Path, present_mode: &str) -> std::io::Result<Vec<PathBuf>> {
+        write_files(self, dir, Some(present_mode))
+    }
+}
+
+fn write_files(
+    report: &Report,
+    dir: &Path,
+    present_mode: Option<&str>,
+) -> std::io::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)?;
+    let json = report.json_shown(present_mode);
     let files = [
         ("bench.csv", report.csv()),
         (
             "bench.json",
-            serde_json::to_string_pretty(&report.json()).unwrap_or_default() + "\n",
+            serde_json::to_string_pretty(&json).unwrap_or_default() + "\n",
         ),
         ("bench.svg", report.svg()),
     ];

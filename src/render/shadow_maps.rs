@@ -191,25 +191,31 @@ impl ShadowMaps {
                 ),
             )
         };
-        let color = |name, format| {
+        // Maps the mode does not use stay 1x1 (bound, never read).
+        let color = |name, format, used: bool| {
+            let n = if used { size } else { 1 };
             Image::new(
                 ctx,
                 name,
                 ImageDesc::new(
-                    size,
-                    size,
+                    n,
+                    n,
                     format,
                     vk::ImageUsageFlags::COLOR_ATTACHMENT | sampled,
                 ),
             )
         };
+        let (vsm, dom) = (
+            settings.mode == ShadowMode::Vsm,
+            settings.mode == ShadowMode::Dom,
+        );
         let maps = ShadowMaps {
             size,
             head_depth: depth("shadow head depth")?,
             hair_depth: depth("shadow hair depth")?,
-            moments: color("vsm moments", vk::Format::R32G32_SFLOAT)?,
-            blur_temp: color("vsm blur", vk::Format::R32G32_SFLOAT)?,
-            opacity: color("deep opacity", vk::Format::R16G16B16A16_SFLOAT)?,
+            moments: color("vsm moments", vk::Format::R32G32_SFLOAT, vsm)?,
+            blur_temp: color("vsm blur", vk::Format::R32G32_SFLOAT, vsm)?,
+            opacity: color("deep opacity", vk::Format::R16G16B16A16_SFLOAT, dom)?,
             nearest: Sampler::new(ctx, false)?,
             linear: Sampler::new(ctx, true)?,
         };

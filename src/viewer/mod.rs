@@ -4,6 +4,7 @@
 //! Controls are in [`keys::BINDINGS`] (F1 shows them). `--frames N` makes a scripted run with
 //! a fixed time step, so its last frame can be compared with `vkhair render`.
 
+pub mod bench_window;
 mod cli;
 pub mod fly_camera;
 pub mod hud;
