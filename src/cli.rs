@@ -39,6 +39,9 @@ pub struct HairArgs {
     /// Marschner lobe weights R,TT,TRT.
     #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [1.0, 1.0, 1.0])]
     pub lobes: Vec<f32>,
+    /// Hair color r,g,b (linear, 0..1) replacing the groom's; drives Marschner's absorption.
+    #[arg(long, value_delimiter = ',', num_args = 3)]
+    pub hair_color: Option<Vec<f32>>,
     /// Multiplies the light on hair (Marschner is a physical, darker albedo).
     #[arg(long)]
     pub hair_gain: Option<f32>,
@@ -76,20 +79,19 @@ impl HairArgs {
         settings.tess.mix_fraction = self.mix;
         settings.tess.follow.radius = self.radius;
         settings.shading = self.shading;
+        if let Some(c) = &self.hair_color {
+            if c.len() != 3 || c.iter().any(|x| !(0.0..=1.0).contains(x)) {
+                return Err("--hair-color takes three values in [0, 1]".into());
+            }
+            settings.hair_color = Some(glam::Vec3::new(c[0], c[1], c[2]));
+        }
         let p = &mut settings.shading_params;
         p.lobes.x = self.shift.to_radians();
         p.lobes.y = self.roughness.to_radians();
         if self.lobes.len() == 3 {
             p.weights = glam::Vec4::new(self.lobes[0], self.lobes[1], self.lobes[2], p.weights.w);
         }
-        // Marschner's single-fiber albedo is darker than Kajiya-Kay's unit diffuse.
-        settings.hair_light_gain =
-            self.hair_gain
-                .unwrap_or(if self.shading == ShadingModel::Marschner {
-                    4.0
-                } else {
-                    1.0
-                });
+        settings.hair_light_gain = self.hair_gain.unwrap_or(self.shading.default_light_gain());
         if !(16..=8192).contains(&self.shadow_size)
             || self.pcf_radius > 8
             || !(1..=4096).contains(&self.shadow_segments)

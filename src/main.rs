@@ -424,7 +424,7 @@ fn bench(args: &BenchArgs) -> Result<()> {
             base.tess.strands = 12_500;
             base.tess.segments = 30;
             base.shading = vkhair::render::ShadingModel::Marschner;
-            base.hair_light_gain = 4.0;
+            base.hair_light_gain = base.shading.default_light_gain();
             base.shadows.mode = vkhair::render::ShadowMode::Pcf;
         }
         Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),

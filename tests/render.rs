@@ -113,13 +113,40 @@ fn each_shading_model_matches_golden() {
         s.guides = 120;
         s.tess.strands = 3000;
         s.shading = model;
-        s.hair_light_gain = if model == ShadingModel::Marschner {
-            4.0
-        } else {
-            1.0
-        };
+        s.hair_light_gain = model.default_light_gain();
         let frame = render_offscreen(&ctx, &scene, &s).unwrap();
         check_golden(&format!("shading_{model}"), &frame.image, &GOLDEN_TOLERANCE);
     }
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn hair_color_overrides_the_groom_colors() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 800, 8);
+    let mut s = settings(Technique::Brute);
+    s.width = 96;
+    s.height = 96;
+    let base = render_offscreen(&ctx, &scene, &s).unwrap();
+    s.hair_color = Some(glam::Vec3::new(0.0, 0.6, 0.0));
+    let green = render_offscreen(&ctx, &scene, &s).unwrap();
+    // Pixels that changed are hair pixels, and they turned green.
+    let changed: Vec<_> = base
+        .image
+        .pixels()
+        .zip(green.image.pixels())
+        .filter(|(a, b)| a != b)
+        .map(|(_, b)| b.0)
+        .collect();
+    assert!(changed.len() > 200, "only {} pixels changed", changed.len());
+    let greener = changed
+        .iter()
+        .filter(|p| p[1] > p[0] && p[1] > p[2])
+        .count();
+    assert!(
+        greener * 10 > changed.len() * 9,
+        "{greener} of {} changed pixels are green",
+        changed.len()
+    );
     assert_validation_clean(&ctx);
 }

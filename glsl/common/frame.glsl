@@ -21,7 +21,8 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 dom_params;   // x: opacity added per hair fragment, y: extinction per unit opacity
     // Hair shading (common/hair_shading.glsl, render::shading).
     HairShadingParams hair_shading;
-    vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift
+    vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift,
+                       // w: 1 to use hair_shading.base_color instead of the groom's colors
 } frame;
 
 #endif

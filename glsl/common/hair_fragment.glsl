@@ -9,8 +9,9 @@
 // Fibers are thin: a constant bias of two steps instead of a surface slope.
 const float HAIR_SHADOW_BIAS_SCALE = 2.0;
 
-vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 color, uint seed) {
+vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 groom_color, uint seed) {
     int model = int(frame.hair_model.x);
+    vec3 color = frame.hair_model.w > 0.5 ? frame.hair_shading.base_color.rgb : groom_color;
     if (model == HAIR_SHADING_FLAT) {
         return color;
     }

@@ -44,6 +44,12 @@ impl Sweep {
             "technique" => Ok(Sweep::Technique(
                 list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
             )),
+            "shadows" => Ok(Sweep::Shadows(
+                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
+            )),
+            "shading" => Ok(Sweep::Shading(
+                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
+            )),
             "resolution" => Ok(Sweep::Resolution(
                 list.iter()
                     .map(|v| {
@@ -64,7 +70,8 @@ impl Sweep {
                     .collect::<Result<_, _>>()?,
             )),
             _ => Err(format!(
-                "--sweep: unknown variable `{name}` (strands, segments, technique or resolution)"
+                "--sweep: unknown variable `{name}` (strands, segments, technique, resolution, shadows \
+                 or shading)"
             )),
         }
     }
@@ -183,11 +190,7 @@ pub fn plan(
                         shading: m,
                         ..base.clone()
                     };
-                    settings.hair_light_gain = if m == ShadingModel::Marschner {
-                        4.0
-                    } else {
-                        1.0
-                    };
+                    settings.hair_light_gain = m.default_light_gain();
                     out.push(config(
                         format!("{t} shading={m}"),
                         "shading",
@@ -239,6 +242,14 @@ mod tests {
             Sweep::parse("technique=brute,tess").unwrap(),
             Sweep::Technique(vec![Technique::Brute, Technique::Tess])
         );
+        assert_eq!(
+            Sweep::parse("shadows=none,dom").unwrap(),
+            Sweep::Shadows(vec![ShadowMode::None, ShadowMode::Dom])
+        );
+        assert_eq!(
+            Sweep::parse("shading=marschner").unwrap(),
+            Sweep::Shading(vec![ShadingModel::Marschner])
+        );
         for bad in [
             "strands",
             "strands=",
@@ -247,6 +258,7 @@ mod tests {
             "resolution=640",
             "technique=magic",
             "fps=1",
+            "shadows=soft",
         ] {
             assert!(Sweep::parse(bad).is_err(), "{bad}");
         }

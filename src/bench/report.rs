@@ -62,11 +62,16 @@ impl Report<'_> {
     }
 
     fn table_shown(&self, present_mode: Option<&str>) -> String {
-        let brute = self
-            .results
-            .iter()
-            .find(|r| r.config.settings.technique == crate::render::Technique::Brute)
-            .map(|r| gpu(r).median);
+        // The brute-force single-draw configuration at the same swept value, if measured.
+        let brute = |value: &str| {
+            self.results
+                .iter()
+                .find(|r| {
+                    r.config.settings.technique == crate::render::Technique::Brute
+                        && (r.config.variable == "technique" || r.config.value == value)
+                })
+                .map(|r| gpu(r).median)
+        };
         let mut out = String::new();
         writeln!(
             out,
@@ -94,7 +99,7 @@ impl Report<'_> {
         .unwrap();
         for r in self.results {
             let (g, c) = (gpu(r), cpu(r));
-            let ratio = brute
+            let ratio = brute(&r.config.value)
                 .filter(|b| *b > 0.0)
                 .map_or("-".to_string(), |b| format!("{:.2}", g.median / b));
             let mib = (r.buffer_bytes + r.image_bytes) as f64 / (1024.0 * 1024.0);

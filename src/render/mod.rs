@@ -120,6 +120,8 @@ pub struct RenderSettings {
     pub shading_params: HairShadingParams,
     /// Multiplies the light on hair (Marschner's physical albedo is darker than Kajiya-Kay's).
     pub hair_light_gain: f32,
+    /// Linear RGB replacing the groom's colors (and so Marschner's absorption) when set.
+    pub hair_color: Option<glam::Vec3>,
     pub shadows: ShadowSettings,
     /// Head and hair ribbons as wireframe (devices with `fillModeNonSolid`).
     pub wireframe: bool,
@@ -158,6 +160,7 @@ impl Default for RenderSettings {
             shading: ShadingModel::default(),
             shading_params: HairShadingParams::default(),
             hair_light_gain: 1.0,
+            hair_color: None,
             shadows: ShadowSettings::default(),
             wireframe: false,
         }

@@ -186,7 +186,16 @@ impl Renderer {
         );
         let mut u = state.uniforms().with_shadows(&shadows);
         u.hair_shading = s.shading_params;
-        u.hair_model = Vec4::new(s.shading.index() as f32, s.hair_light_gain, 0.08, 0.0);
+        if let Some(c) = s.hair_color {
+            u.hair_shading.base_color = c.extend(1.0);
+        }
+        let override_color = if s.hair_color.is_some() { 1.0 } else { 0.0 };
+        u.hair_model = Vec4::new(
+            s.shading.index() as f32,
+            s.hair_light_gain,
+            0.08,
+            override_color,
+        );
         self.frame_uniforms.write(0, bytemuck::bytes_of(&u))?;
         if let Some(shadow) = &self.shadow {
             shadow.update(&light_frame(

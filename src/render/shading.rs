@@ -80,6 +80,16 @@ impl ShadingModel {
     pub fn index(self) -> u32 {
         self as u32
     }
+
+    /// The default light gain on hair for this model: Marschner's single-fiber albedo (<= ~1 of
+    /// the intercepted light, mostly in narrow highlights) reads much darker than Kajiya-Kay's
+    /// unit diffuse under the same light, so it gets 4x.
+    pub fn default_light_gain(self) -> f32 {
+        match self {
+            ShadingModel::Marschner => 4.0,
+            _ => 1.0,
+        }
+    }
 }
 
 impl fmt::Display for ShadingModel {

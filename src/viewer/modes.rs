@@ -82,12 +82,7 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
         }
         Action::Shading => {
             s.shading = cycle(&ShadingModel::ALL, s.shading, step);
-            // Marschner's physical albedo is darker than Kajiya-Kay's unit diffuse (as the CLI).
-            s.hair_light_gain = if s.shading == ShadingModel::Marschner {
-                4.0
-            } else {
-                1.0
-            };
+            s.hair_light_gain = s.shading.default_light_gain();
             Change::Applied(format!("shading: {}", s.shading))
         }
         Action::Shadows => {
