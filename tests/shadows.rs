@@ -192,3 +192,88 @@ fn each_shadow_mode_matches_golden() {
     check_golden("shadows_pcf_brute", &frame.image, &GOLDEN_TOLERANCE);
     assert_validation_clean(&ctx);
 }
+
+/// A 40 x 40 cm ground plane (y = 0) with a 4 cm cube standing on it, as the "head" mesh: an
+/// opaque occluder whose shadow must touch its base (no peter-panning) and a lit plane that
+/// must stay lit (no acne).
+fn cube_on_ground() -> Scene {
+    let mut m = vkhair::scene::mesh::Mesh::default();
+    let mut quad = |corners: [Vec3; 4], normal: Vec3| {
+        let base = m.positions.len() as u32;
+        m.positions.extend(corners);
+        m.normals.extend([normal; 4]);
+        m.indices
+            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    };
+    let g = 20.0;
+    quad(
+        [
+            Vec3::new(-g, 0.0, g),
+            Vec3::new(g, 0.0, g),
+            Vec3::new(g, 0.0, -g),
+            Vec3::new(-g, 0.0, -g),
+        ],
+        Vec3::Y,
+    );
+    let (lo, hi) = (Vec3::new(-2.0, 0.0, -2.0), Vec3::new(2.0, 4.0, 2.0));
+    let c =
+        |x: usize, y: usize, z: usize| Vec3::new([lo.x, hi.x][x], [lo.y, hi.y][y], [lo.z, hi.z][z]);
+    quad([c(0, 1, 1), c(1, 1, 1), c(1, 1, 0), c(0, 1, 0)], Vec3::Y);
+    quad([c(0, 0, 1), c(1, 0, 1), c(1, 1, 1), c(0, 1, 1)], Vec3::Z);
+    quad([c(1, 0, 0), c(0, 0, 0), c(0, 1, 0), c(1, 1, 0)], -Vec3::Z);
+    quad([c(1, 0, 1), c(1, 0, 0), c(1, 1, 0), c(1, 1, 1)], Vec3::X);
+    quad([c(0, 0, 0), c(0, 0, 1), c(0, 1, 1), c(0, 1, 0)], -Vec3::X);
+    // A few strands far from the cube, so the scene has a groom.
+    let points: Vec<Vec3> = (0..4)
+        .map(|k| Vec3::new(15.0, 0.5 + k as f32, 15.0))
+        .collect();
+    let groom = Groom {
+        thickness: vec![0.02; 4],
+        transparency: vec![0.0; 4],
+        colors: vec![Vec3::splat(0.3); 4],
+        strand_offsets: vec![0, 4],
+        points,
+    };
+    Scene {
+        head: Some(m),
+        groom,
+    }
+}
+
+#[test]
+fn shadows_touch_their_occluder_and_lit_ground_has_no_acne() {
+    let ctx = context();
+    let scene = cube_on_ground();
+    for mode in [ShadowMode::Pcf, ShadowMode::Vsm, ShadowMode::Dom] {
+        let s = settings(mode, Technique::Brute);
+        let r = renderer(&ctx, &scene, &s);
+        let state = default_frame_state(&scene, &s);
+        let light = state.light.position(state.time);
+        // Horizontal direction from the light toward the cube: the shadow falls that way.
+        let away = Vec3::new(-light.x, 0.0, -light.z).normalize();
+        let edge = |d: f32| {
+            // The point where the ray from the cube's center, going away, leaves the base.
+            let t = 2.0 / away.x.abs().max(away.z.abs());
+            away * (t + d)
+        };
+        let near_shadow: Vec<(Vec3, f32)> = [0.1, 0.25, 0.5, 1.0]
+            .iter()
+            .map(|&d| (edge(d), 1.0))
+            .collect();
+        let lit_ground: Vec<(Vec3, f32)> =
+            [1.0, 3.0, 6.0].iter().map(|&d| (-edge(d), 1.0)).collect();
+        let shadowed = r.probe_shadows(&ctx, &state, &near_shadow).unwrap();
+        let lit = r.probe_shadows(&ctx, &state, &lit_ground).unwrap();
+        eprintln!("{mode}: next to the base {shadowed:?}, lit side {lit:?}");
+        // PCF and the head term of DOM filter over a few texels: the first 1 mm may be soft.
+        assert!(
+            shadowed[1..].iter().all(|&v| v < 0.2),
+            "{mode}: the shadow does not reach the cube's base (peter-panning): {shadowed:?}"
+        );
+        assert!(
+            lit.iter().all(|&v| v > 0.95),
+            "{mode}: shadow acne on the lit ground: {lit:?}"
+        );
+    }
+    assert_validation_clean(&ctx);
+}
