@@ -1,0 +1,192 @@
+//! `vkhair bench`: offscreen, or in a window with `--window`.
+
+use super::{context, context_options, parse_msaa, SceneArgs};
+use anyhow::{bail, Context as _, Result};
+use clap::Args;
+use std::path::PathBuf;
+use vkhair::cli::HairArgs;
+use vkhair::gpu::PresentMode;
+use vkhair::hair::generate::GroomParams;
+use vkhair::render::{RenderSettings, Technique};
+use vkhair::scene;
+
+#[derive(Args)]
+pub(crate) struct BenchArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[command(flatten)]
+    hair: HairArgs,
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Light time of every frame, seconds.
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// MSAA samples: 1 by default here (the thesis measured without MSAA; on lavapipe 4x
+    /// costs ~10x on hair lines).
+    #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
+    msaa: u32,
+    /// Techniques to measure, comma separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    techniques: Vec<Technique>,
+    /// Measured frames per configuration.
+    #[arg(long, default_value_t = 30)]
+    frames: usize,
+    /// Unmeasured frames first.
+    #[arg(long, default_value_t = 3)]
+    warmup: usize,
+    /// strands=1000,5000 | segments=8,16,32 | technique=brute,tess | resolution=640x360,1280x720
+    /// | shadows=none,pcf,vsm,dom | shading=flat,kajiya-kay,marschner
+    #[arg(long)]
+    sweep: Option<String>,
+    /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments,
+    /// Marschner shading, PCF shadows, 1366x768.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Every technique in one run, frames interleaved, with ratios to brute force.
+    #[arg(long)]
+    compare: bool,
+    /// Present every frame in a window (offscreen by default); CPU times then include
+    /// acquire, blit and present.
+    #[arg(long)]
+    window: bool,
+    /// With --window: immediate (the default, so vsync does not cap the frame rate), mailbox
+    /// or fifo; falls back to fifo when unsupported.
+    #[arg(long, value_parser = present_mode_parser())]
+    present_mode: Option<PresentMode>,
+    #[arg(long, default_value = "bench-out")]
+    out: PathBuf,
+}
+
+/// The viewer's `--present-mode` values.
+fn present_mode_parser() -> impl clap::builder::TypedValueParser<Value = PresentMode> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name()))
+        .try_map(|s| s.parse::<PresentMode>())
+}
+
+pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
+    use vkhair::bench::{self, BenchOptions, Sweep};
+    let mut base = RenderSettings {
+        width: args.width,
+        height: args.height,
+        time: args.time,
+        samples: args.msaa,
+        ..RenderSettings::default()
+    };
+    args.hair.apply(&mut base).map_err(anyhow::Error::msg)?;
+    match args.preset.as_deref() {
+        None => {}
+        Some("thesis") => {
+            // The thesis's final setup (chapters 6-8): Marschner shading with PCF shadows.
+            base.width = 1366;
+            base.height = 768;
+            base.guides = 418;
+            base.tess.strands = 12_500;
+            base.tess.segments = 30;
+            base.shading = vkhair::render::ShadingModel::Marschner;
+            base.hair_light_gain = base.shading.default_light_gain();
+            base.shadows.mode = vkhair::render::ShadowMode::Pcf;
+        }
+        Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),
+    }
+    base.validate()?;
+    if args.present_mode.is_some() && !args.window {
+        bail!("--present-mode applies to --window only (offscreen frames are not presented)");
+    }
+    let sweep = args
+        .sweep
+        .as_deref()
+        .map(Sweep::parse)
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    let techniques = if args.techniques.is_empty() || args.compare {
+        Technique::ALL.to_vec()
+    } else {
+        args.techniques.clone()
+    };
+    let base_scene = scene::load_scene_with(
+        args.scene.hair.as_deref(),
+        args.scene.head.as_deref(),
+        &args.scene.import.options(),
+    )?;
+    let builtin = args.scene.hair.is_none();
+    let mut scenes = vec![base_scene];
+    let configs = bench::plan(&base, &techniques, sweep.as_ref(), &mut |strands| {
+        if !builtin {
+            return 0;
+        }
+        let params = GroomParams {
+            strands: strands as usize,
+            ..GroomParams::default()
+        };
+        let (_, groom) = scene::default_scene_data(&params);
+        scenes.push(scene::Scene {
+            head: scenes[0].head.clone(),
+            groom,
+        });
+        scenes.len() - 1
+    });
+    let options = BenchOptions {
+        frames: args.frames.max(1),
+        warmup: args.warmup,
+        interleave: args.compare,
+    };
+    let mut last = std::time::Instant::now();
+    let mut progress = |done: usize, total: usize| {
+        if last.elapsed().as_secs_f32() > 2.0 || done == total {
+            eprint!("\rbench: {done}/{total} frames");
+            last = std::time::Instant::now();
+        }
+    };
+    // (device, results, the present mode when windowed, validation messages)
+    let (device, results, window, warnings) = if args.window {
+        let run = vkhair::viewer::bench_window::run_windowed(
+            &context_options(&args.scene),
+            &scenes,
+            &configs,
+            &options,
+            args.present_mode.unwrap_or(PresentMode::Immediate),
+            &mut progress,
+        )?;
+        (
+            run.device,
+            run.results,
+            Some(run.present_mode),
+            run.validation,
+        )
+    } else {
+        let ctx = context(&args.scene)?;
+        let results = bench::run(&ctx, &scenes, &configs, &options, &mut progress)?;
+        (ctx.info().clone(), results, None, ctx.validation().count())
+    };
+    eprintln!();
+    let report = bench::Report {
+        device: &device,
+        results: &results,
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+        frames: options.frames,
+        warmup: options.warmup,
+        interleaved: options.interleave,
+    };
+    let written = match window {
+        Some(mode) => {
+            print!("{}", report.table_windowed(mode.name()));
+            report.write_windowed(&args.out, mode.name())
+        }
+        None => {
+            print!("{}", report.table());
+            bench::write_reports(&report, &args.out)
+        }
+    };
+    for p in
+        written.with_context(|| format!("{}: writing the reports failed", args.out.display()))?
+    {
+        println!("wrote {}", p.display());
+    }
+    if warnings > 0 {
+        bail!("{warnings} validation message(s) (see the log above)");
+    }
+    Ok(())
+}

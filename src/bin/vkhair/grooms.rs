@@ -1,0 +1,194 @@
+//! Groom commands: `info`, `convert`, `generate` and `prep`.
+
+use super::ImportArgs;
+use anyhow::{bail, Context as _, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use vkhair::hair::generate::{GroomParams, HairStyle};
+use vkhair::hair::import::GroomFormat;
+use vkhair::scene;
+
+#[derive(Args)]
+pub(crate) struct ConvertArgs {
+    /// Groom to read; the format is detected from the content, then the extension.
+    input: PathBuf,
+    /// .hair file to write.
+    output: PathBuf,
+    #[command(flatten)]
+    import: ImportArgs,
+}
+
+#[derive(Args)]
+pub(crate) struct GenerateArgs {
+    /// straight | wavy | curly
+    #[arg(long, default_value = "straight")]
+    style: HairStyle,
+    #[arg(long, default_value_t = 10_000)]
+    strands: usize,
+    /// Points per strand, root and tip included.
+    #[arg(long, default_value_t = 16)]
+    points: usize,
+    #[arg(long, default_value_t = vkhair::hair::generate::DEFAULT_SEED)]
+    seed: u64,
+    /// Output folder for head.obj and default.hair.
+    #[arg(long, default_value = "assets")]
+    out_dir: PathBuf,
+}
+
+pub(crate) fn info(file: &Path) -> Result<()> {
+    let (groom, format) = vkhair::hair::import::read_groom(file)?;
+    // The stored arrays and the info text exist only in .hair files.
+    let raw = match format {
+        GroomFormat::Hair => Some(vkhair::hair::format::read_hair_file_raw(file)?),
+        _ => None,
+    };
+    let s = groom.stats();
+    println!("file:         {}", file.display());
+    println!("format:       {format}");
+    println!("strands:      {}", s.strand_count);
+    println!("points:       {}", s.point_count);
+    if let Some(raw) = &raw {
+        let names = ["segments", "points", "thickness", "transparency", "colors"];
+        let present: Vec<_> = names
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| raw.arrays() & (1 << i) != 0)
+            .map(|(_, n)| *n)
+            .collect();
+        println!("arrays:       {}", present.join(", "));
+    }
+    println!(
+        "segments:     min {} / mean {:.2} / max {}",
+        s.min_segments, s.mean_segments, s.max_segments
+    );
+    println!("mean length:  {:.4}", s.mean_length);
+    println!("bounds:       {:.4} .. {:.4}", s.bounds_min, s.bounds_max);
+    println!("size:         {:.4}", s.bounds_max - s.bounds_min);
+    if let Some(info) = raw.as_ref().map(|r| &r.info).filter(|i| !i.is_empty()) {
+        println!("info:         {info}");
+    }
+    Ok(())
+}
+
+pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if ["tfx", "data", "usda", "usd"].contains(&ext.as_str()) {
+        bail!(
+            "{}: convert writes .hair only (the output would be a .hair file named .{ext})",
+            args.output.display()
+        );
+    }
+    let (groom, format) =
+        vkhair::hair::import::read_groom_with(&args.input, &args.import.options())?;
+    let name = args
+        .input
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
+    let info = format!("vkhair convert from {format}: {name}");
+    vkhair::hair::write_hair_file(&args.output, &groom, &info)?;
+    println!(
+        "wrote {} ({} strands, {} points) from {} ({format})",
+        args.output.display(),
+        groom.strand_count(),
+        groom.point_count(),
+        args.input.display()
+    );
+    Ok(())
+}
+
+pub(crate) fn generate(args: &GenerateArgs) -> Result<()> {
+    let params = GroomParams {
+        style: args.style,
+        strands: args.strands,
+        points_per_strand: args.points,
+        seed: args.seed,
+        ..GroomParams::default()
+    };
+    if params.strands == 0 {
+        bail!("--strands must be at least 1");
+    }
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("{}: cannot create folder", args.out_dir.display()))?;
+    let (shape, groom) = scene::default_scene_data(&params);
+    let head_path = args.out_dir.join(scene::DEFAULT_HEAD);
+    let hair_path = args.out_dir.join(scene::DEFAULT_HAIR);
+    shape.mesh(scene::HEAD_RESOLUTION).write_obj(&head_path)?;
+    let info = format!(
+        "vkhair generate --style {} --strands {} --points {} --seed {}",
+        args.style, args.strands, args.points, args.seed
+    );
+    vkhair::hair::write_hair_file(&hair_path, &groom, &info)?;
+    println!(
+        "wrote {} and {} ({} strands x {} points)",
+        head_path.display(),
+        hair_path.display(),
+        groom.strand_count(),
+        args.points
+    );
+    Ok(())
+}
+
+#[derive(Args)]
+pub(crate) struct PrepArgs {
+    /// Groom to prepare.
+    input: PathBuf,
+    /// Guide strands to pick (ignored with --growth-mesh, whose vertices are the guides).
+    #[arg(long, default_value_t = 418)]
+    guides: usize,
+    /// A hand-made growth mesh (.obj): each vertex takes the nearest unused strand.
+    #[arg(long)]
+    growth_mesh: Option<PathBuf>,
+    /// Output folder for growth_mesh.obj, guides.hair and summary.txt.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub(crate) fn prep(args: &PrepArgs) -> Result<()> {
+    use vkhair::hair::prep;
+    let groom = scene::load_scene(Some(&args.input), None)?.groom;
+    let params = prep::PrepParams {
+        guides: args.guides,
+        ..Default::default()
+    };
+    let bar = std::cell::Cell::new(0usize);
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = |f: f32| {
+        if !tty {
+            return;
+        }
+        // A 40-column progress bar on stderr, redrawn only when it grows.
+        let filled = (f.clamp(0.0, 1.0) * 40.0) as usize;
+        if filled > bar.get() {
+            bar.set(filled);
+            eprint!(
+                "\rprep [{}{}] {:3.0}%",
+                "#".repeat(filled),
+                " ".repeat(40 - filled),
+                f * 100.0
+            );
+        }
+    };
+    let prepared = match &args.growth_mesh {
+        Some(mesh) => {
+            let mesh = scene::mesh::Mesh::load_obj(mesh)?;
+            prep::guides_from_mesh(&groom, &mesh, &params, Some(&progress))?
+        }
+        None => prep::prep(&groom, &params, Some(&progress))?,
+    };
+    if tty {
+        eprintln!();
+    }
+    prep::write_outputs(&prepared, &args.out)?;
+    print!("{}", prepared.summary);
+    println!(
+        "wrote {}/growth_mesh.obj, guides.hair, summary.txt",
+        args.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,228 @@
+//! The `vkhair` command line: `render` and `view` here, `bench` and the groom commands (`info`,
+//! `convert`, `generate`, `prep`) in their modules.
+
+use anyhow::{bail, Context as _, Result};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use vkhair::cli::{HairArgs, ImportArgs};
+
+mod bench;
+mod grooms;
+
+use bench::BenchArgs;
+use grooms::{ConvertArgs, GenerateArgs, PrepArgs};
+use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
+use vkhair::render::{render_offscreen, RenderSettings, Technique};
+use vkhair::scene;
+
+#[derive(Parser)]
+#[command(
+    name = "vkhair",
+    version,
+    about = "Real-time strand hair rendering on Vulkan (tessellation + geometry shaders)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render one frame offscreen to a PNG.
+    Render(RenderArgs),
+    /// Print the detected format, counts, bounds, arrays and segment statistics of a groom.
+    Info { file: PathBuf },
+    /// Convert a groom (.hair, .tfx, .data, .usda) to .hair.
+    Convert(ConvertArgs),
+    /// Write the procedural default scene (head mesh + groom).
+    Generate(GenerateArgs),
+    /// Measure frame time: per-pass GPU timestamps, pipeline statistics, sweeps, CSV/JSON/SVG.
+    Bench(BenchArgs),
+    /// Open a window: fly camera, every mode live by key (F1 lists the keys).
+    View(vkhair::viewer::ViewArgs),
+    /// Pick guide strands and build the growth mesh (thesis chapters 4-5), automatically or
+    /// from a user-made growth mesh.
+    Prep(PrepArgs),
+}
+
+#[derive(Args)]
+struct SceneArgs {
+    /// Groom file (.hair, .tfx, .data, .usda). Default: the built-in scene.
+    #[arg(long)]
+    hair: Option<PathBuf>,
+    #[command(flatten)]
+    import: ImportArgs,
+    /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
+    #[arg(long)]
+    head: Option<PathBuf>,
+    /// Vulkan device: index or name substring (also VKHAIR_DEVICE).
+    #[arg(long)]
+    device: Option<String>,
+    /// Load the Khronos validation layer (default: on in debug builds when installed).
+    #[arg(long)]
+    validation: bool,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Scene time in seconds (drives the orbiting light).
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// brute | brute-per-strand | guides | tess
+    #[arg(long, default_value = "brute")]
+    technique: Technique,
+    #[command(flatten)]
+    hair: HairArgs,
+    /// MSAA samples (1 or 4).
+    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
+    msaa: u32,
+    #[arg(long, default_value = "vkhair.png")]
+    out: PathBuf,
+}
+
+fn parse_msaa(s: &str) -> Result<u32, String> {
+    match s {
+        "1" => Ok(1),
+        "4" => Ok(4),
+        _ => Err(format!(
+            "`{s}` is not 1 or 4 (the sample counts every Vulkan device supports)"
+        )),
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // Usage errors too are one line with exit status 1; `--help` shows the usage.
+            let text = e.render().to_string();
+            eprintln!(
+                "{} (see --help)",
+                text.lines().next().unwrap_or("invalid arguments")
+            );
+            return ExitCode::FAILURE;
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Render(args)) => render(&args),
+        Some(Command::Info { file }) => grooms::info(&file),
+        Some(Command::Convert(args)) => grooms::convert(&args),
+        Some(Command::Generate(args)) => grooms::generate(&args),
+        Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Prep(args)) => grooms::prep(&args),
+        Some(Command::View(args)) => view(&args),
+        None => {
+            // The README's main command: the viewer where a window can open, else the default
+            // scene to a PNG.
+            match vkhair::viewer::run(&vkhair::viewer::ViewArgs::default()) {
+                Ok(summary) => {
+                    println!("{summary}");
+                    Ok(())
+                }
+                Err(vkhair::viewer::ViewerError::NoDisplay(why)) => {
+                    log::info!("{why}");
+                    render(&RenderArgs::parse_default())
+                }
+                Err(e) => Err(e.into()),
+            }
+        }
+    }
+}
+
+fn view(args: &vkhair::viewer::ViewArgs) -> Result<()> {
+    let summary = vkhair::viewer::run(args)?;
+    println!("{summary}");
+    Ok(())
+}
+
+impl RenderArgs {
+    fn parse_default() -> RenderArgs {
+        #[derive(Parser)]
+        struct Wrapper {
+            #[command(flatten)]
+            args: RenderArgs,
+        }
+        Wrapper::parse_from(["vkhair"]).args
+    }
+}
+
+fn context(scene: &SceneArgs) -> Result<Context> {
+    Ok(Context::new(&context_options(scene))?)
+}
+
+/// The device and validation layer `--device` and `--validation` ask for.
+fn context_options(scene: &SceneArgs) -> ContextOptions {
+    let defaults = ContextOptions::default();
+    ContextOptions {
+        device: DeviceSelector::from_arg_or_env(scene.device.as_deref()),
+        validation: if scene.validation {
+            Validation::Required
+        } else {
+            defaults.validation
+        },
+        ..defaults
+    }
+}
+
+fn render(args: &RenderArgs) -> Result<()> {
+    let mut settings = RenderSettings {
+        width: args.width,
+        height: args.height,
+        time: args.time,
+        technique: args.technique,
+        samples: args.msaa,
+        ..RenderSettings::default()
+    };
+    args.hair.apply(&mut settings).map_err(anyhow::Error::msg)?;
+    settings.validate()?;
+    let options = args.scene.import.options();
+    let scene = scene::load_scene_with(
+        args.scene.hair.as_deref(),
+        args.scene.head.as_deref(),
+        &options,
+    )?;
+    let ctx = context(&args.scene)?;
+    let frame = render_offscreen(&ctx, &scene, &settings)?;
+    frame
+        .image
+        .save(&args.out)
+        .with_context(|| format!("{}: writing the PNG failed", args.out.display()))?;
+    let warnings = ctx.validation().count();
+    println!(
+        "{}: {}x{} {} ({} strands, {} points) on {}",
+        args.out.display(),
+        args.width,
+        args.height,
+        args.technique,
+        scene.groom.strand_count(),
+        scene.groom.point_count(),
+        ctx.info().name
+    );
+    if warnings > 0 {
+        bail!("{warnings} validation message(s) (see the log above)");
+    }
+    Ok(())
+}
