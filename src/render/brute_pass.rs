@@ -10,6 +10,7 @@ use crate::gpu::{
 };
 use crate::hair::Groom;
 use bytemuck::{Pod, Zeroable};
+use std::sync::Arc;
 
 /// One strand point as the vertex shader reads it (20 bytes).
 #[repr(C)]
@@ -26,13 +27,53 @@ pub struct StrandVertex {
 /// The restart index that separates strands in the single-draw index buffer.
 const RESTART: u32 = u32::MAX;
 
-pub struct BrutePass {
-    pipeline: Pipeline,
+/// The groom on the GPU, shared by the main pass and the light's pass.
+pub struct StrandGeometry {
     vertices: Buffer,
     /// Index buffer for the single draw (`None` in per-strand mode).
     indices: Option<(Buffer, u32)>,
     /// `(first point, point count)` per strand, for the per-strand draws.
     strands: Vec<(u32, u32)>,
+}
+
+impl StrandGeometry {
+    pub fn new(ctx: &Context, groom: &Groom, technique: Technique) -> Result<StrandGeometry> {
+        let vertices = Buffer::with_data(
+            ctx,
+            "strand vertices",
+            bytemuck::cast_slice(&strand_vertices(groom)),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let indices = match technique {
+            Technique::BrutePerStrand => None,
+            _ => {
+                let idx = strip_indices(groom);
+                let buffer = Buffer::with_data(
+                    ctx,
+                    "strand indices",
+                    bytemuck::cast_slice(&idx),
+                    vk::BufferUsageFlags::INDEX_BUFFER,
+                )?;
+                Some((buffer, idx.len() as u32))
+            }
+        };
+        let strands = (0..groom.strand_count())
+            .map(|s| {
+                let r = groom.strand_range(s);
+                (r.start as u32, r.len() as u32)
+            })
+            .collect();
+        Ok(StrandGeometry {
+            vertices,
+            indices,
+            strands,
+        })
+    }
+}
+
+pub struct BrutePass {
+    pipeline: Pipeline,
+    geometry: Arc<StrandGeometry>,
 }
 
 fn unorm8(x: f32) -> u8 {
@@ -79,38 +120,13 @@ pub fn strip_indices(groom: &Groom) -> Vec<u32> {
 }
 
 impl BrutePass {
+    /// The pipeline for `formats` over `geometry` (made once, shared between passes).
     pub fn new(
         ctx: &Context,
         formats: &TargetFormats,
         frame_set: &DescriptorSet,
-        groom: &Groom,
-        technique: Technique,
+        geometry: Arc<StrandGeometry>,
     ) -> Result<BrutePass> {
-        let vertices = Buffer::with_data(
-            ctx,
-            "strand vertices",
-            bytemuck::cast_slice(&strand_vertices(groom)),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-        )?;
-        let indices = match technique {
-            Technique::BrutePerStrand => None,
-            _ => {
-                let idx = strip_indices(groom);
-                let buffer = Buffer::with_data(
-                    ctx,
-                    "strand indices",
-                    bytemuck::cast_slice(&idx),
-                    vk::BufferUsageFlags::INDEX_BUFFER,
-                )?;
-                Some((buffer, idx.len() as u32))
-            }
-        };
-        let strands = (0..groom.strand_count())
-            .map(|s| {
-                let r = groom.strand_range(s);
-                (r.start as u32, r.len() as u32)
-            })
-            .collect();
         let mut stages = vec![(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT)];
         stages.extend(
             formats
@@ -127,29 +143,29 @@ impl BrutePass {
             ],
         };
         desc.topology = vk::PrimitiveTopology::LINE_STRIP;
-        desc.primitive_restart = indices.is_some();
+        desc.primitive_restart = geometry.indices.is_some();
         formats.configure(&mut desc, BlendMode::Alpha);
         desc.sets = std::slice::from_ref(&frame_set);
         let pipeline = Pipeline::graphics(ctx, &desc)?;
-        Ok(BrutePass {
-            pipeline,
-            vertices,
-            indices,
-            strands,
-        })
+        Ok(BrutePass { pipeline, geometry })
+    }
+
+    pub fn geometry(&self) -> Arc<StrandGeometry> {
+        self.geometry.clone()
     }
 
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
-        cmd.bind_vertex_buffers(0, &[&self.vertices]);
-        match &self.indices {
+        let g = &self.geometry;
+        cmd.bind_vertex_buffers(0, &[&g.vertices]);
+        match &g.indices {
             Some((indices, count)) => {
                 cmd.bind_index_buffer(indices);
                 cmd.draw_indexed(*count, 0, 0);
             }
             None => {
-                for &(first, count) in &self.strands {
+                for &(first, count) in &g.strands {
                     cmd.draw(count, 1, first, 0);
                 }
             }

@@ -1,6 +1,6 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::brute_pass::BrutePass;
+use super::brute_pass::{BrutePass, StrandGeometry};
 use super::frame::{FrameState, FrameUniforms};
 use super::guides_pass::GuidesPass;
 use super::head_pass::HeadPass;
@@ -15,6 +15,7 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
+use std::sync::Arc;
 
 /// Per-frame bindings every pass reads.
 pub struct Frame<'a> {
@@ -53,11 +54,25 @@ pub enum HairPass {
 }
 
 impl HairPass {
-    /// The hair pass of `settings.technique` writing `formats` (also used for the light's passes).
+    /// The hair pass of `settings.technique` writing `formats`.
     pub fn new(
         ctx: &Context,
         formats: &TargetFormats,
         frame_set: &DescriptorSet,
+        scene: &Scene,
+        guides: Option<&GuideSet>,
+        settings: &RenderSettings,
+    ) -> Result<HairPass> {
+        Self::sharing(ctx, formats, frame_set, None, scene, guides, settings)
+    }
+
+    /// Like [`HairPass::new`], reusing `main`'s groom buffers where the technique allows (the
+    /// light's passes draw the same brute-force geometry as the main pass).
+    pub fn sharing(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        main: Option<&HairPass>,
         scene: &Scene,
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
@@ -71,13 +86,13 @@ impl HairPass {
             })
         };
         Ok(match settings.technique {
-            Technique::Brute | Technique::BrutePerStrand => HairPass::Brute(BrutePass::new(
-                ctx,
-                formats,
-                frame_set,
-                &scene.groom,
-                settings.technique,
-            )?),
+            Technique::Brute | Technique::BrutePerStrand => {
+                let geometry = match main {
+                    Some(HairPass::Brute(b)) => b.geometry(),
+                    _ => Arc::new(StrandGeometry::new(ctx, &scene.groom, settings.technique)?),
+                };
+                HairPass::Brute(BrutePass::new(ctx, formats, frame_set, geometry)?)
+            }
             Technique::Guides => HairPass::Guides(GuidesPass::new(
                 ctx,
                 formats,
@@ -149,7 +164,14 @@ impl Renderer {
         let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings)?;
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
-            _ => Some(ShadowPass::new(ctx, &shadow_maps, scene, guides, settings)?),
+            _ => Some(ShadowPass::new(
+                ctx,
+                &shadow_maps,
+                &hair,
+                scene,
+                guides,
+                settings,
+            )?),
         };
         let (lo, hi) = scene.bounds();
         Ok(Renderer {

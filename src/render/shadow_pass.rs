@@ -83,6 +83,7 @@ impl ShadowPass {
     pub fn new(
         ctx: &Context,
         maps: &ShadowMaps,
+        main_hair: &HairPass,
         scene: &Scene,
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
@@ -106,7 +107,16 @@ impl ShadowPass {
         let mut light_settings = settings.clone();
         light_settings.tess.strands = shadows.strands.unwrap_or(settings.tess.strands);
         light_settings.tess.segments = shadows.segments;
-        let hair = HairPass::new(ctx, &depth, &light_set, scene, guides, &light_settings)?;
+        let main = Some(main_hair);
+        let hair = HairPass::sharing(
+            ctx,
+            &depth,
+            &light_set,
+            main,
+            scene,
+            guides,
+            &light_settings,
+        )?;
         let moments = if shadows.mode == ShadowMode::Vsm {
             let pipeline = fullscreen(
                 ctx,
@@ -148,10 +158,11 @@ impl ShadowPass {
             None
         };
         let opacity = if shadows.mode == ShadowMode::Dom {
-            Some(HairPass::new(
+            Some(HairPass::sharing(
                 ctx,
                 &TargetFormats::opacity(),
                 &light_set,
+                main,
                 scene,
                 guides,
                 &light_settings,
