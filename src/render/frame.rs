@@ -19,20 +19,16 @@ pub struct FrameUniforms {
     pub light_color: Vec4,
     pub viewport: Vec4,
     pub time: Vec4,
-    /// Shadows (see `ShadowUniforms`).
-    pub light_view_proj: Mat4,
-    pub shadow: Vec4,
-    pub light_axis: Vec4,
-    pub light_range: Vec4,
-    pub dom_layers: Vec4,
-    pub dom_params: Vec4,
+    pub shadows: ShadowUniforms,
     /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
     pub hair_shading: HairShadingParams,
     pub hair_model: Vec4,
 }
 
-/// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame.
-#[derive(Debug, Clone, Copy, Default)]
+/// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame
+/// (field meanings in `glsl/common/frame.glsl`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
 pub struct ShadowUniforms {
     pub light_view_proj: Mat4,
     pub shadow: Vec4,
@@ -43,14 +39,11 @@ pub struct ShadowUniforms {
 }
 
 impl FrameUniforms {
-    pub fn with_shadows(mut self, s: &ShadowUniforms) -> FrameUniforms {
-        self.light_view_proj = s.light_view_proj;
-        self.shadow = s.shadow;
-        self.light_axis = s.light_axis;
-        self.light_range = s.light_range;
-        self.dom_layers = s.dom_layers;
-        self.dom_params = s.dom_params;
-        self
+    pub fn with_shadows(self, shadows: &ShadowUniforms) -> FrameUniforms {
+        FrameUniforms {
+            shadows: *shadows,
+            ..self
+        }
     }
 }
 
@@ -113,7 +106,7 @@ mod tests {
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);
         assert_eq!(std::mem::offset_of!(FrameUniforms, camera_pos), 192);
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);
-        assert_eq!(std::mem::offset_of!(FrameUniforms, light_view_proj), 272);
-        assert_eq!(std::mem::offset_of!(FrameUniforms, dom_params), 400);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, shadows), 272);
+        assert_eq!(std::mem::size_of::<ShadowUniforms>(), 64 + 5 * 16);
     }
 }
