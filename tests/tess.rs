@@ -268,3 +268,34 @@ fn tessellated_hair_matches_golden_for_each_interpolation() {
     }
     assert_validation_clean(&ctx);
 }
+
+#[test]
+fn ribbons_taper_from_root_to_tip() {
+    let ctx = context();
+    // Hair only, so coverage is the ribbons'.
+    let scene = Scene {
+        head: None,
+        ..small_scene(HairStyle::Straight, 600, 8)
+    };
+    let mut s = technique_settings(Technique::Guides);
+    s.width = 128;
+    s.height = 128;
+    s.guides = 60;
+    // Ribbons several pixels wide, so the taper shows in coverage rather than in fading.
+    s.tess.ribbon.width_scale = 60.0;
+    let coverage = |taper: f32| {
+        let mut s = s.clone();
+        s.tess.ribbon.taper = taper;
+        let img = render_offscreen(&ctx, &scene, &s).unwrap().image;
+        let bg = img.get_pixel(0, 0).0;
+        img.pixels()
+            .map(|p| (0..3).map(|c| p[c].abs_diff(bg[c]) as u64).sum::<u64>())
+            .sum::<u64>()
+    };
+    let (full, tapered) = (coverage(0.0), coverage(0.9));
+    assert!(
+        (tapered as f64) < 0.85 * full as f64,
+        "taper 0.9 covers {tapered} against {full} without"
+    );
+    assert_validation_clean(&ctx);
+}

@@ -4,7 +4,7 @@
 
 layout(set = 1, binding = 0, std140) uniform Hair {
     vec4 follow;    // x: disc radius (scene units), y: tip spread, z: length jitter, w: width scale
-    vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: unused
+    vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
     uvec4 counts;   // x: points per guide, y: segments per patch, z, w: unused
 } hair;
 

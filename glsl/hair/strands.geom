@@ -30,7 +30,9 @@ void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
     float w = max((frame.view_proj * vec4(p, 1.0)).w, 1e-6);
     // World size of one pixel at this depth (vertical field of view).
     float pixel = 2.0 * w / (frame.proj[1][1] * frame.viewport.y);
-    float width = diameter * hair.follow.w;
+    // Root-to-tip taper on top of the fiber's own diameter: s = 0 keeps it, s = 1 narrows it by
+    // the taper fraction.
+    float width = diameter * hair.follow.w * (1.0 - hair.ribbon.w * clamp(s, 0.0, 1.0));
     float min_width = hair.ribbon.x * pixel;
     float alpha = hair.ribbon.z * min(width / max(min_width, 1e-12), 1.0);
     width = max(width, min_width);

@@ -14,7 +14,7 @@ use glam::{UVec4, Vec4};
 pub struct HairUniforms {
     /// x: disc radius, y: tip spread, z: length jitter, w: width scale.
     pub follow: Vec4,
-    /// x: minimum ribbon width (pixels), y: color jitter, z: opacity.
+    /// x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper.
     pub ribbon: Vec4,
     /// x: points per guide, y: segments per patch.
     pub counts: UVec4,
@@ -30,6 +30,9 @@ pub struct RibbonParams {
     /// Relative per-strand brightness variation.
     pub color_jitter: f32,
     pub opacity: f32,
+    /// Fraction of the width the ribbon loses from root (s = 0) to tip (s = 1), on top of the
+    /// groom's own thickness taper.
+    pub taper: f32,
 }
 
 impl Default for RibbonParams {
@@ -39,6 +42,7 @@ impl Default for RibbonParams {
             min_pixels: 1.0,
             color_jitter: 0.3,
             opacity: 1.0,
+            taper: 0.5,
         }
     }
 }
@@ -57,7 +61,12 @@ impl HairUniforms {
                 follow.length_jitter,
                 ribbon.width_scale,
             ),
-            ribbon: Vec4::new(ribbon.min_pixels, ribbon.color_jitter, ribbon.opacity, 0.0),
+            ribbon: Vec4::new(
+                ribbon.min_pixels,
+                ribbon.color_jitter,
+                ribbon.opacity,
+                ribbon.taper.clamp(0.0, 1.0),
+            ),
             counts: UVec4::new(guides.points_per_guide as u32, segments_per_patch, 0, 0),
         }
     }
