@@ -33,6 +33,29 @@ fn committed_assets_match_the_generator() {
     let (lo, hi) = head.bounds();
     let (elo, ehi) = expected_head.bounds();
     assert!(lo.distance(elo) < 1e-3 && hi.distance(ehi) < 1e-3);
+    // The head carries its albedo: skin, and a darker scalp under the hair.
+    assert_eq!(head.colors.len(), head.positions.len());
+    let crown = head
+        .positions
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.y.total_cmp(&b.1.y))
+        .unwrap()
+        .0;
+    let chin = head
+        .positions
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.z > 5.0)
+        .min_by(|a, b| a.1.y.total_cmp(&b.1.y))
+        .unwrap()
+        .0;
+    assert!(
+        head.colors[crown].length() < 0.5 * head.colors[chin].length(),
+        "scalp {} vs skin {}",
+        head.colors[crown],
+        head.colors[chin]
+    );
     let size = std::fs::metadata(dir.join(scene::DEFAULT_HAIR))
         .unwrap()
         .len()

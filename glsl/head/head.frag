@@ -5,12 +5,12 @@
 #include "shadows.glsl"
 
 layout(push_constant) uniform HeadPush {
-    vec4 albedo;      // rgb: diffuse color, a: unused
     vec4 specular;    // rgb: specular color, a: shininess exponent
 } material;
 
 layout(location = 0) in vec3 world_pos;
 layout(location = 1) in vec3 world_normal;
+layout(location = 2) in vec3 albedo;      // per vertex: skin, darker under the hair
 layout(location = 0) out vec4 out_color;
 
 void main() {
@@ -26,7 +26,7 @@ void main() {
     float slope = clamp(sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0)) / max(abs(n_dot_l), 1e-3), 0.0, 8.0);
     float visibility = n_dot_l > 0.0 ? shadow_visibility(world_pos, 1.0 + slope) : 1.0;
     vec3 light = frame.light_color.rgb * frame.light_pos.w * visibility;
-    vec3 color = material.albedo.rgb * (frame.light_color.a * frame.light_color.rgb + diffuse * light)
+    vec3 color = albedo * (frame.light_color.a * frame.light_color.rgb + diffuse * light)
                + material.specular.rgb * spec * light;
     out_color = vec4(color, 1.0);
 }

@@ -6,16 +6,16 @@ use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
+use crate::scene::head::SKIN_ALBEDO;
 use crate::scene::mesh::Mesh;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
-/// Mirrors `HeadPush` in `glsl/head/head.frag`.
+/// Mirrors `HeadPush` in `glsl/head/head.frag`. The diffuse albedo is per vertex (the mesh's
+/// colors, or skin when it has none).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct HeadMaterial {
-    /// rgb: diffuse albedo (linear).
-    pub albedo: Vec4,
     /// rgb: specular color, a: Blinn-Phong exponent.
     pub specular: Vec4,
 }
@@ -23,7 +23,6 @@ pub struct HeadMaterial {
 impl Default for HeadMaterial {
     fn default() -> Self {
         HeadMaterial {
-            albedo: Vec4::new(0.62, 0.44, 0.36, 1.0),
             specular: Vec4::new(0.12, 0.12, 0.12, 32.0),
         }
     }
@@ -45,11 +44,16 @@ impl HeadPass {
         frame_set: &DescriptorSet,
         mesh: &Mesh,
     ) -> Result<HeadPass> {
-        let interleaved: Vec<[f32; 6]> = mesh
+        let albedo = |i: usize| mesh.colors.get(i).copied().unwrap_or(SKIN_ALBEDO);
+        let interleaved: Vec<[f32; 9]> = mesh
             .positions
             .iter()
             .zip(&mesh.normals)
-            .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
+            .enumerate()
+            .map(|(i, (p, n))| {
+                let c = albedo(i);
+                [p.x, p.y, p.z, n.x, n.y, n.z, c.x, c.y, c.z]
+            })
             .collect();
         let vertices = Buffer::with_data(
             ctx,
@@ -71,10 +75,11 @@ impl HeadPass {
         );
         let mut desc = GraphicsPipelineDesc::new("head", &stages);
         desc.vertex = VertexLayout {
-            bindings: vec![24],
+            bindings: vec![36],
             attributes: vec![
                 (0, 0, vk::Format::R32G32B32_SFLOAT, 0),
                 (1, 0, vk::Format::R32G32B32_SFLOAT, 12),
+                (2, 0, vk::Format::R32G32B32_SFLOAT, 24),
             ],
         };
         desc.cull_mode = vk::CullModeFlags::BACK;
@@ -112,6 +117,6 @@ impl HeadPass {
 mod tests {
     #[test]
     fn head_material_matches_glsl_push_block() {
-        assert_eq!(std::mem::size_of::<super::HeadMaterial>(), 32);
+        assert_eq!(std::mem::size_of::<super::HeadMaterial>(), 16);
     }
 }

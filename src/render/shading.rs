@@ -39,14 +39,16 @@ impl Default for HairShadingParams {
     /// deg), eta = 1.55, all three lobes, and a diffuse albedo of 0.05 so that a white fiber
     /// scatters at most ~1.02 of what it intercepts (raise it for a brighter body color at the
     /// cost of energy). Kajiya-Kay: Scheuermann-style highlights, the secondary shifted the other
-    /// way and wider (exponents 80 and 20), full diffuse, highlights at 0.4; ambient 0.1.
+    /// way and wider (exponents 80 and 20), full diffuse, highlights at 0.15 (white) and 0.25
+    /// (tinted), so the white primary does not wash out strands standing off the scalp; ambient
+    /// 0.1.
     fn default() -> Self {
         HairShadingParams {
             base_color: Vec4::new(0.42, 0.26, 0.14, 1.0),
             lobes: Vec4::new(-7f32.to_radians(), 7.5f32.to_radians(), 0.0, 1.55),
             weights: Vec4::new(1.0, 1.0, 1.0, 0.05),
             kajiya: Vec4::new(0.1, -0.15, 80.0, 20.0),
-            extra: Vec4::new(0.1, 1.0, 0.4, 0.4),
+            extra: Vec4::new(0.1, 1.0, 0.15, 0.25),
         }
     }
 }

@@ -17,6 +17,9 @@ use glam::Vec3;
 pub struct Mesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
+    /// Optional per-vertex linear RGB albedo (`v x y z r g b` in OBJ); empty = the renderer's
+    /// default skin. When present, one per position.
+    pub colors: Vec<Vec3>,
     /// Triangle list: `indices[3 * t..3 * t + 3]` are the corners of triangle `t`, CCW from outside.
     pub indices: Vec<u32>,
 }
@@ -89,6 +92,11 @@ impl Mesh {
             let count = m.positions.len() / 3;
             mesh.positions
                 .extend(m.positions.chunks_exact(3).map(Vec3::from_slice));
+            // Vertex colors are kept only when every model has them (else none are).
+            if m.vertex_color.len() == m.positions.len() {
+                mesh.colors
+                    .extend(m.vertex_color.chunks_exact(3).map(Vec3::from_slice));
+            }
             if m.normals.len() == m.positions.len() {
                 mesh.normals
                     .extend(m.normals.chunks_exact(3).map(Vec3::from_slice));
@@ -118,6 +126,9 @@ impl Mesh {
             path: path.to_owned(),
             vertex: v,
         };
+        if mesh.colors.len() != mesh.positions.len() {
+            mesh.colors.clear();
+        }
         if let Some(v) = mesh.positions.iter().position(|p| !p.is_finite()) {
             return Err(bad(v));
         }
@@ -150,8 +161,19 @@ impl Mesh {
             self.vertex_count(),
             self.triangle_count()
         );
-        for p in &self.positions {
-            let _ = writeln!(text, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+        for (i, p) in self.positions.iter().enumerate() {
+            match self.colors.get(i) {
+                Some(c) => {
+                    let _ = writeln!(
+                        text,
+                        "v {:.6} {:.6} {:.6} {:.4} {:.4} {:.4}",
+                        p.x, p.y, p.z, c.x, c.y, c.z
+                    );
+                }
+                None => {
+                    let _ = writeln!(text, "v {:.6} {:.6} {:.6}", p.x, p.y, p.z);
+                }
+            }
         }
         for n in &self.normals {
             let _ = writeln!(text, "vn {:.6} {:.6} {:.6}", n.x, n.y, n.z);
@@ -210,6 +232,7 @@ mod tests {
                 Vec3::new(-1.0, -1.0, 1.0),
             ],
             normals: vec![],
+            colors: vec![],
             // CCW seen from outside.
             indices: vec![0, 2, 3, 0, 3, 1, 0, 1, 2, 1, 3, 2],
         };
@@ -230,7 +253,8 @@ mod tests {
     fn obj_round_trip_and_errors() {
         let dir = std::env::temp_dir().join(format!("vkhair-mesh-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let m = tetrahedron();
+        let mut m = tetrahedron();
+        m.colors = vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE];
         let path = dir.join("tet.obj");
         m.write_obj(&path).unwrap();
         let back = Mesh::load_obj(&path).unwrap();
@@ -240,6 +264,10 @@ mod tests {
             let (i, j) = (i as usize, j as usize);
             assert!(back.positions[i].distance(m.positions[j]) < 1e-5);
             assert!(back.normals[i].distance(m.normals[j]) < 1e-5);
+            assert!(
+                back.colors[i].distance(m.colors[j]) < 1e-4,
+                "vertex colors survive"
+            );
         }
         assert_eq!(m.bounds(), (Vec3::splat(-1.0), Vec3::splat(1.0)));
 

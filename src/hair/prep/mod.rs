@@ -132,6 +132,7 @@ impl GrowthMesh {
         Mesh {
             positions: self.positions.clone(),
             normals: self.normals.clone(),
+            colors: Vec::new(),
             indices: self.triangles.iter().flatten().copied().collect(),
         }
     }
