@@ -17,6 +17,7 @@ mod memory;
 mod pipeline;
 mod present;
 mod query;
+mod submit;
 mod surface;
 mod swapchain;
 
