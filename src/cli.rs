@@ -57,6 +57,18 @@ pub struct HairArgs {
     /// Follow strands in the light's pass (default: as the main pass).
     #[arg(long)]
     pub shadow_strands: Option<u32>,
+    /// Distance LOD for tess: fewer, wider follow strands and fewer segments far away.
+    #[arg(long)]
+    pub lod: bool,
+    /// Distance of full detail for --lod, scene units (default: the framed camera's).
+    #[arg(long)]
+    pub lod_distance: Option<f32>,
+    /// Keep tessellated patches outside the view frustum (culling is on by default).
+    #[arg(long)]
+    pub no_cull: bool,
+    /// Move the framed camera this many times as far (render and bench).
+    #[arg(long, default_value_t = 1.0)]
+    pub camera_distance: f32,
     /// Segments per follow strand in the light's pass.
     #[arg(long, default_value_t = 10)]
     pub shadow_segments: u32,
@@ -98,6 +110,14 @@ impl HairArgs {
         {
             return Err("--shadow-size must be 16..=8192, --pcf-radius at most 8, --shadow-segments 1..=4096".into());
         }
+        let positive = |x: f32| x.is_finite() && x > 0.0;
+        if !positive(self.camera_distance) || self.lod_distance.is_some_and(|d| !positive(d)) {
+            return Err("--camera-distance and --lod-distance must be positive".into());
+        }
+        settings.camera_distance = self.camera_distance;
+        settings.tess.lod.enabled = self.lod;
+        settings.tess.lod.full_detail_distance = self.lod_distance.unwrap_or(0.0);
+        settings.tess.lod.cull = !self.no_cull;
         settings.shadows.mode = self.shadows;
         settings.shadows.size = self.shadow_size;
         settings.shadows.pcf_radius = self.pcf_radius;

@@ -299,3 +299,124 @@ fn ribbons_taper_from_root_to_tip() {
     );
     assert_validation_clean(&ctx);
 }
+
+#[test]
+fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
+    use vkhair::render::tess_pass::lod_levels;
+    use vkhair::render::{default_frame_state, LodParams};
+    let ctx = context();
+    if !ctx.info().pipeline_statistics {
+        eprintln!("skipping: the device has no pipeline-statistics queries");
+        return;
+    }
+    let (scene, guides) = scene_and_guides();
+    let mut s = RenderSettings {
+        width: 128,
+        height: 128,
+        technique: Technique::Tess,
+        guides: 80,
+        tess: params(Interpolation::Mix, 2000, 30),
+        ..RenderSettings::default()
+    };
+    s.camera_distance = 4.0;
+    let far_full = render_offscreen(&ctx, &scene, &s)
+        .unwrap()
+        .statistics
+        .unwrap();
+    s.tess.lod = LodParams {
+        enabled: true,
+        ..LodParams::default()
+    };
+    let far_lod = render_offscreen(&ctx, &scene, &s)
+        .unwrap()
+        .statistics
+        .unwrap();
+
+    // Expected counts from the CPU mirror: full detail at the framed camera's distance.
+    let (lo, hi) = scene.bounds();
+    let framed = vkhair::scene::camera::Camera::frame_bounds(lo, hi, 1.0);
+    let lod = LodParams {
+        full_detail_distance: (framed.eye - framed.target).length(),
+        ..s.tess.lod
+    };
+    let eye = default_frame_state(&scene, &s).camera.eye;
+    let spp = s.tess.segments_per_patch(guides.points_per_guide);
+    let (single, multi) = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
+    let (mut tes, mut gs) = (0u64, 0u64);
+    for (table, is_multi) in [(&single, false), (&multi, true)] {
+        for p in &table.patches {
+            let owner_guide = if is_multi {
+                guides.triangles[p[0] as usize][0]
+            } else {
+                p[0]
+            };
+            let d = eye.distance(guides.root(owner_guide as usize));
+            let (lines, segments) = lod_levels(p[3], spp, d, &lod);
+            tes += lines as u64 * (segments as u64 + 1);
+            gs += lines as u64 * segments as u64;
+        }
+    }
+    assert_eq!(far_lod.tess_evaluation_invocations, tes);
+    assert_eq!(far_lod.geometry_invocations, gs);
+    assert_eq!(far_lod.tess_control_patches, far_full.tess_control_patches);
+    assert!(
+        tes * 4 < far_full.tess_evaluation_invocations,
+        "at 4x the distance LOD must cut the work: {tes} vs {}",
+        far_full.tess_evaluation_invocations
+    );
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn frustum_culling_drops_patches_out_of_view_only() {
+    use vkhair::bench::FrameProbe;
+    use vkhair::render::{default_frame_state, RenderTargets, Renderer, TargetFormats};
+    let ctx = context();
+    if !ctx.info().pipeline_statistics {
+        eprintln!("skipping: the device has no pipeline-statistics queries");
+        return;
+    }
+    let (scene, guides) = scene_and_guides();
+    let mut s = RenderSettings {
+        width: 96,
+        height: 96,
+        technique: Technique::Tess,
+        guides: 80,
+        tess: params(Interpolation::Single, 1000, 15),
+        ..RenderSettings::default()
+    };
+    let stats = |s: &RenderSettings, look_away: bool| {
+        let formats = TargetFormats::new(1);
+        let renderer = Renderer::new(&ctx, formats, &scene, Some(&guides), s).unwrap();
+        let targets = RenderTargets::new(&ctx, s.width, s.height, formats).unwrap();
+        let mut state = default_frame_state(&scene, s);
+        if look_away {
+            let c = &mut state.camera;
+            c.target = c.eye + (c.eye - c.target);
+        }
+        renderer.update(&state).unwrap();
+        let probe = FrameProbe::new(&ctx).unwrap();
+        ctx.submit_and_wait(|cmd| {
+            probe.record(cmd, &renderer, &targets, &state);
+            Ok(())
+        })
+        .unwrap();
+        probe.sample(&ctx, 0.0).unwrap().statistics.unwrap()
+    };
+    let visible = stats(&s, false);
+    let away = stats(&s, true);
+    s.tess.lod.cull = false;
+    let away_uncul = stats(&s, true);
+    let visible_uncul = stats(&s, false);
+    assert_eq!(
+        visible.tess_evaluation_invocations, visible_uncul.tess_evaluation_invocations,
+        "culling must keep every patch in view"
+    );
+    assert_eq!(away.tess_control_patches, away_uncul.tess_control_patches);
+    assert_eq!(
+        away.tess_evaluation_invocations, 0,
+        "looking away, every patch is culled"
+    );
+    assert!(away_uncul.tess_evaluation_invocations > 0);
+    assert_validation_clean(&ctx);
+}

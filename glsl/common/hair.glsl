@@ -6,6 +6,7 @@ layout(set = 1, binding = 0, std140) uniform Hair {
     vec4 follow;    // x: disc radius (scene units), y: tip spread, z: length jitter, w: width scale
     vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
     uvec4 counts;   // x: points per guide, y: segments per patch, z, w: unused
+    vec4 lod;       // x: 1 = distance LOD, y: full-detail distance, z: minimum fraction, w: 1 = frustum culling
 } hair;
 
 // Padded guide control points: points_per_guide + 2 per guide; xyz position, w fiber diameter.

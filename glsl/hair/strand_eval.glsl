@@ -62,7 +62,9 @@ struct StrandVertex {
 
 StrandVertex evaluate_strand_vertex() {
     uvec4 p = patches[patch_index];
-    uint line = p.z + uint(round(gl_TessCoord.y * float(p.w)));
+    // The patch's own line count: the table's, or fewer under distance LOD.
+    float lines = gl_TessLevelOuter[0];
+    uint line = p.z + uint(round(gl_TessCoord.y * lines));
     float t = gl_TessCoord.x;
     StrandVertex v;
     v.s = (float(p.y) + t) / float(hair.counts.x - 1u);
@@ -91,6 +93,8 @@ StrandVertex evaluate_strand_vertex() {
         }
     }
     v.keep = length_fraction(v.seed, hair.follow.z);
+    // Fewer strands under LOD: widen them so the hair keeps its coverage.
+    v.thickness *= float(p.w) / max(lines, 1.0);
     // Per-strand brightness variation so neighbouring strands read as separate fibers.
     v.color *= 1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5);
     return v;

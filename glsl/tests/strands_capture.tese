@@ -10,8 +10,8 @@ layout(set = 2, binding = 0, std430) writeonly buffer Capture { vec4 captured[];
 void main() {
     StrandVertex v = evaluate_strand_vertex();
     uvec4 p = patches[patch_index];
-    uint line_in_patch = uint(round(gl_TessCoord.y * float(p.w)));
-    uint vertex = uint(round(gl_TessCoord.x * float(hair.counts.y)));
+    uint line_in_patch = uint(round(gl_TessCoord.y * gl_TessLevelOuter[0]));
+    uint vertex = uint(round(gl_TessCoord.x * gl_TessLevelOuter[1]));
     uint slot = (patch_index * 64u + line_in_patch) * (hair.counts.y + 1u) + vertex;
     captured[2u * slot] = vec4(v.position, v.s);
     captured[2u * slot + 1u] = vec4(uintBitsToFloat(v.line), v.keep, v.thickness, 1.0);

@@ -13,6 +13,8 @@ pub enum Sweep {
     Resolution(Vec<(u32, u32)>),
     Shadows(Vec<ShadowMode>),
     Shading(Vec<ShadingModel>),
+    /// Distance LOD off or on (tess).
+    Lod(Vec<bool>),
 }
 
 impl Sweep {
@@ -47,6 +49,15 @@ impl Sweep {
             "shadows" => Ok(Sweep::Shadows(
                 list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
             )),
+            "lod" => Ok(Sweep::Lod(
+                list.iter()
+                    .map(|v| match *v {
+                        "off" => Ok(false),
+                        "on" => Ok(true),
+                        _ => Err(format!("--sweep lod: `{v}` is not on or off")),
+                    })
+                    .collect::<Result<_, _>>()?,
+            )),
             "shading" => Ok(Sweep::Shading(
                 list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
             )),
@@ -70,8 +81,8 @@ impl Sweep {
                     .collect::<Result<_, _>>()?,
             )),
             _ => Err(format!(
-                "--sweep: unknown variable `{name}` (strands, segments, technique, resolution, shadows \
-                 or shading)"
+                "--sweep: unknown variable `{name}` (strands, segments, technique, resolution, shadows, \
+                 shading or lod)"
             )),
         }
     }
@@ -84,6 +95,7 @@ impl Sweep {
             Sweep::Resolution(_) => "resolution",
             Sweep::Shadows(_) => "shadows",
             Sweep::Shading(_) => "shading",
+            Sweep::Lod(_) => "lod",
         }
     }
 }
@@ -201,6 +213,25 @@ pub fn plan(
                 }
             }
         }
+        Some(Sweep::Lod(values)) => {
+            for &on in values {
+                for &t in techniques {
+                    let mut settings = RenderSettings {
+                        technique: t,
+                        ..base.clone()
+                    };
+                    settings.tess.lod.enabled = on;
+                    let v = if on { "on" } else { "off" };
+                    out.push(config(
+                        format!("{t} lod={v}"),
+                        "lod",
+                        v.to_string(),
+                        settings,
+                        0,
+                    ));
+                }
+            }
+        }
         Some(Sweep::Resolution(values)) => {
             for &(w, h) in values {
                 for &t in techniques {
@@ -259,6 +290,7 @@ mod tests {
             "technique=magic",
             "fps=1",
             "shadows=soft",
+            "lod=maybe",
         ] {
             assert!(Sweep::parse(bad).is_err(), "{bad}");
         }

@@ -5,7 +5,7 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_pass::ribbon_pipeline;
+use super::tess_pass::{ribbon_pipeline, LodParams};
 use crate::gpu::{
     shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
 };
@@ -73,7 +73,8 @@ impl GuidesPass {
         let buffers = GuideBuffers::new(ctx, guides)?;
         // The ribbon shader reads the ribbon settings from the hair uniforms; guides are drawn as
         // they are, so the follow-strand settings do not apply.
-        let uniforms = HairUniforms::new(guides, &FollowParams::default(), ribbon, 1);
+        let uniforms =
+            HairUniforms::new(guides, &FollowParams::default(), ribbon, 1, &LodParams::OFF);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_GUIDES_VERT),

@@ -1,6 +1,7 @@
 //! GPU copies of the guide strands and the uniforms of the hair passes (descriptor set 1,
 //! `glsl/common/hair.glsl`).
 
+use super::tess_pass::LodParams;
 use crate::gpu::{
     vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Result,
 };
@@ -18,6 +19,8 @@ pub struct HairUniforms {
     pub ribbon: Vec4,
     /// x: points per guide, y: segments per patch.
     pub counts: UVec4,
+    /// x: distance LOD on, y: full-detail distance, z: minimum fraction, w: frustum culling on.
+    pub lod: Vec4,
 }
 
 /// How ribbons look.
@@ -53,6 +56,7 @@ impl HairUniforms {
         follow: &FollowParams,
         ribbon: &RibbonParams,
         segments_per_patch: u32,
+        lod: &LodParams,
     ) -> Self {
         HairUniforms {
             follow: Vec4::new(
@@ -68,6 +72,7 @@ impl HairUniforms {
                 ribbon.taper.clamp(0.0, 1.0),
             ),
             counts: UVec4::new(guides.points_per_guide as u32, segments_per_patch, 0, 0),
+            lod: lod.uniform(),
         }
     }
 }
@@ -198,6 +203,6 @@ impl HairBindings {
 mod tests {
     #[test]
     fn hair_uniforms_match_glsl() {
-        assert_eq!(std::mem::size_of::<super::HairUniforms>(), 48);
+        assert_eq!(std::mem::size_of::<super::HairUniforms>(), 64);
     }
 }

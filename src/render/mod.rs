@@ -25,7 +25,7 @@ pub use renderer::{HairPass, Mark, Renderer};
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadow_maps::{ShadowMode, ShadowSettings};
 pub use targets::{RenderTargets, TargetFormats};
-pub use tess_pass::{Interpolation, TessParams};
+pub use tess_pass::{Interpolation, LodParams, TessParams};
 
 use crate::gpu::GpuError;
 use std::fmt;
@@ -125,6 +125,8 @@ pub struct RenderSettings {
     pub shadows: ShadowSettings,
     /// Head and hair ribbons as wireframe (devices with `fillModeNonSolid`).
     pub wireframe: bool,
+    /// The framed camera moved this many times as far from the scene (LOD studies).
+    pub camera_distance: f32,
 }
 
 impl RenderSettings {
@@ -163,6 +165,7 @@ impl Default for RenderSettings {
             hair_color: None,
             shadows: ShadowSettings::default(),
             wireframe: false,
+            camera_distance: 1.0,
         }
     }
 }

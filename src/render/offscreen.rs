@@ -23,7 +23,8 @@ pub fn default_frame_state(scene: &Scene, settings: &RenderSettings) -> FrameSta
     let aspect = settings.width as f32 / settings.height.max(1) as f32;
     let center = (min + max) * 0.5;
     FrameState {
-        camera: Camera::frame_bounds(min, max, aspect),
+        camera: Camera::frame_bounds(min, max, aspect)
+            .moved_away(settings.camera_distance.max(1e-3)),
         light: OrbitLight::around(center, (max - min).length() * 0.5),
         time: settings.time,
         width: settings.width,

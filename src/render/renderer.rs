@@ -143,6 +143,15 @@ impl Renderer {
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
     ) -> Result<Renderer> {
+        // Distance LOD at "auto": full detail at the automatically framed camera's distance.
+        let mut resolved = settings.clone();
+        if resolved.tess.lod.full_detail_distance <= 0.0 {
+            let (lo, hi) = scene.bounds();
+            let aspect = settings.width as f32 / settings.height.max(1) as f32;
+            let framed = crate::scene::camera::Camera::frame_bounds(lo, hi, aspect);
+            resolved.tess.lod.full_detail_distance = (framed.eye - framed.target).length();
+        }
+        let settings = &resolved;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",

@@ -4,7 +4,7 @@
 
 use super::frame::FrameUniforms;
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
-use super::tess_pass::{max_tes_vertices, tess_tables};
+use super::tess_pass::{max_tes_vertices, tess_tables, LodParams};
 use super::{RenderError, Result, TessParams};
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet,
@@ -43,7 +43,8 @@ pub fn capture_tess_vertices(
     }
     let buffers = GuideBuffers::new(ctx, guides)?;
     let spp = params.segments_per_patch(guides.points_per_guide);
-    let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
+    // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
+    let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp, &LodParams::OFF);
     let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
     let frame_ubo = Buffer::new(
         ctx,

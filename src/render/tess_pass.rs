@@ -58,6 +58,68 @@ impl FromStr for Interpolation {
     }
 }
 
+/// Dynamic level of detail and culling of tessellated hair (thesis chapter 9, future work).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LodParams {
+    /// Thin strands and segments with distance: an owner whose root is `d` away keeps
+    /// `clamp(full_detail_distance / d, min_fraction, 1)` of them (widening the rest).
+    pub enabled: bool,
+    /// Scene units; 0 = the distance of the automatically framed camera.
+    pub full_detail_distance: f32,
+    pub min_fraction: f32,
+    /// Drop patches outside the view frustum (never changes what is visible).
+    pub cull: bool,
+}
+
+impl Default for LodParams {
+    fn default() -> Self {
+        LodParams {
+            enabled: false,
+            full_detail_distance: 0.0,
+            min_fraction: 0.1,
+            cull: true,
+        }
+    }
+}
+
+impl LodParams {
+    /// Neither LOD nor culling (the capture of every vertex).
+    pub const OFF: LodParams = LodParams {
+        enabled: false,
+        full_detail_distance: 0.0,
+        min_fraction: 1.0,
+        cull: false,
+    };
+
+    /// `Hair::lod` in `glsl/common/hair.glsl`.
+    pub fn uniform(&self) -> glam::Vec4 {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        glam::Vec4::new(
+            flag(self.enabled),
+            self.full_detail_distance,
+            self.min_fraction,
+            flag(self.cull),
+        )
+    }
+}
+
+/// CPU mirror of the control shader's LOD: `(lines, segments)` of a patch whose owner root is
+/// `distance` away (same f32 arithmetic as `glsl/hair/tess_control.glsl`).
+pub fn lod_levels(
+    lines: u32,
+    segments_per_patch: u32,
+    distance: f32,
+    lod: &LodParams,
+) -> (u32, u32) {
+    if !lod.enabled {
+        return (lines, segments_per_patch);
+    }
+    let f = (lod.full_detail_distance / distance.max(1e-6)).clamp(lod.min_fraction, 1.0);
+    let lines = (lines as f32 * f).ceil().max(1.0) as u32;
+    let segments = (segments_per_patch as f32 * f).round().max(1.0) as u32;
+    (lines, segments)
+}
+
 /// Everything that shapes the generated hair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TessParams {
@@ -70,6 +132,7 @@ pub struct TessParams {
     pub mix_fraction: f32,
     pub follow: FollowParams,
     pub ribbon: RibbonParams,
+    pub lod: LodParams,
 }
 
 impl Default for TessParams {
@@ -82,6 +145,7 @@ impl Default for TessParams {
             mix_fraction: 0.5,
             follow: FollowParams::default(),
             ribbon: RibbonParams::default(),
+            lod: LodParams::default(),
         }
     }
 }
@@ -201,7 +265,7 @@ impl TessPass {
     ) -> Result<TessPass> {
         let buffers = GuideBuffers::new(ctx, guides)?;
         let spp = params.segments_per_patch(guides.points_per_guide);
-        let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp);
+        let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp, &params.lod);
         let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
         let mut draws = Vec::new();
         for (table, tesc, patch_vertices) in [

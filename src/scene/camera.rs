@@ -38,6 +38,18 @@ impl Camera {
         }
     }
 
+    /// The same view from `factor` times as far (near and far planes follow).
+    pub fn moved_away(&self, factor: f32) -> Camera {
+        let d = (self.eye - self.target).length();
+        let extra = d * (factor - 1.0);
+        Camera {
+            eye: self.target + (self.eye - self.target) * factor,
+            near: (self.near + extra).max(d * factor * 0.01),
+            far: self.far + extra,
+            ..*self
+        }
+    }
+
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
     }

@@ -26,6 +26,7 @@ pub enum Action {
     FewerSegments,
     MoreSegments,
     Wireframe,
+    Lod,
     Help,
     Overlay,
     Screenshot,
@@ -125,6 +126,11 @@ pub const BINDINGS: &[Binding] = &[
         help: "wireframe on / off",
     },
     Binding {
+        keys: &[(KeyCode::KeyL, Action::Lod)],
+        label: "L",
+        help: "distance LOD on / off (tess)",
+    },
+    Binding {
         keys: &[(KeyCode::F1, Action::Help)],
         label: "F1",
         help: "this help",
@@ -210,6 +216,7 @@ mod tests {
             Action::FewerSegments,
             Action::MoreSegments,
             Action::Wireframe,
+            Action::Lod,
             Action::Help,
             Action::Overlay,
             Action::Screenshot,

@@ -89,6 +89,11 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             s.shadows.mode = cycle(&ShadowMode::ALL, s.shadows.mode, step);
             Change::Applied(format!("shadows: {}", s.shadows.mode))
         }
+        Action::Lod => {
+            s.tess.lod.enabled = !s.tess.lod.enabled;
+            let on = if s.tess.lod.enabled { "on" } else { "off" };
+            Change::Applied(format!("distance LOD: {on}{}", uses_tess(s)))
+        }
         Action::Wireframe => {
             s.wireframe = !s.wireframe;
             Change::Applied(format!(

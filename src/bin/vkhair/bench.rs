@@ -37,7 +37,7 @@ pub(crate) struct BenchArgs {
     #[arg(long, default_value_t = 3)]
     warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | technique=brute,tess | resolution=640x360,1280x720
-    /// | shadows=none,pcf,vsm,dom | shading=flat,kajiya-kay,marschner
+    /// | shadows=none,pcf,vsm,dom | shading=flat,kajiya-kay,marschner | lod=off,on
     #[arg(long)]
     sweep: Option<String>,
     /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments,
