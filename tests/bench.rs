@@ -66,12 +66,7 @@ fn bench_counts_timestamps_and_reports() {
             Technique::Tess => {
                 let (single, multi) = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
                 let spp = s.tess.segments_per_patch(guides.points_per_guide) as u64;
-                let lines: u64 = single
-                    .patches
-                    .iter()
-                    .chain(&multi.patches)
-                    .map(|p| p[3] as u64)
-                    .sum();
+                let lines = single.lines() + multi.lines();
                 assert_eq!(
                     stats.tess_evaluation_invocations,
                     lines * (spp + 1),

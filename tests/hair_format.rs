@@ -612,13 +612,7 @@ fn invalid_grooms_are_refused_by_the_writer() {
     groom.strand_offsets[1] = 1; // a one-point strand
     let e = HairFile::from_groom(&groom, "").unwrap_err();
     assert!(matches!(e, HairError::InvalidGroom { .. }), "{e}");
-    let empty = Groom {
-        points: vec![],
-        strand_offsets: vec![0],
-        thickness: vec![],
-        transparency: vec![],
-        colors: vec![],
-    };
+    let empty = Groom::new();
     assert!(matches!(
         HairFile::from_groom(&empty, ""),
         Err(HairError::ZeroStrands { .. })

@@ -15,13 +15,7 @@ use vkhair::hair::{read_hair_file, Groom};
 
 /// `lens[i]` points for strand i, distinct values everywhere (including a -0.0).
 fn groom(lens: &[usize]) -> Groom {
-    let mut g = Groom {
-        points: Vec::new(),
-        strand_offsets: vec![0],
-        thickness: Vec::new(),
-        transparency: Vec::new(),
-        colors: Vec::new(),
-    };
+    let mut g = Groom::new();
     for (s, &n) in lens.iter().enumerate() {
         for j in 0..n {
             let k = g.points.len() as f32;
@@ -32,7 +26,7 @@ fn groom(lens: &[usize]) -> Groom {
             g.transparency.push(if j == n - 1 { 1.0 } else { 0.0 });
             g.colors.push(Vec3::new(0.1, 0.2 + 0.01 * k, 0.9));
         }
-        g.strand_offsets.push(g.points.len() as u32);
+        g.end_strand();
     }
     g.validate().unwrap();
     g

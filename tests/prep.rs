@@ -16,16 +16,10 @@ use vkhair::scene::mesh::Mesh;
 
 /// A groom from explicit strands (root first); thickness 0.5, opaque, brown.
 fn groom_from_strands(strands: &[Vec<Vec3>]) -> Groom {
-    let mut g = Groom {
-        points: Vec::new(),
-        strand_offsets: vec![0],
-        thickness: Vec::new(),
-        transparency: Vec::new(),
-        colors: Vec::new(),
-    };
+    let mut g = Groom::new();
     for s in strands {
         g.points.extend_from_slice(s);
-        g.strand_offsets.push(g.points.len() as u32);
+        g.end_strand();
     }
     let n = g.points.len();
     g.thickness = vec![0.5; n];

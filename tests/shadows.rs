@@ -33,13 +33,7 @@ fn settings(mode: ShadowMode, technique: Technique) -> RenderSettings {
 
 /// A 10 x 10 x 4 cm slab of straight strands along x: a controlled hair volume.
 fn hair_slab() -> Scene {
-    let mut g = Groom {
-        points: vec![],
-        strand_offsets: vec![0],
-        thickness: vec![],
-        transparency: vec![],
-        colors: vec![],
-    };
+    let mut g = Groom::new();
     for iy in 0..=40 {
         for iz in 0..=16 {
             for ix in 0..=10 {
@@ -52,7 +46,7 @@ fn hair_slab() -> Scene {
                 g.transparency.push(0.0);
                 g.colors.push(Vec3::new(0.3, 0.2, 0.1));
             }
-            g.strand_offsets.push(g.points.len() as u32);
+            g.end_strand();
         }
     }
     Scene {

@@ -190,11 +190,9 @@ fn generated_roots_lie_on_the_growth_mesh() {
 
 #[test]
 fn pipeline_statistics_match_the_patch_layout() {
-    let ctx = context();
-    if !ctx.info().pipeline_statistics {
-        eprintln!("skipping: the device has no pipeline-statistics queries");
+    let Some(ctx) = statistics_context() else {
         return;
-    }
+    };
     let (scene, guides) = scene_and_guides();
     for interpolation in Interpolation::ALL {
         let settings = RenderSettings {
@@ -210,12 +208,7 @@ fn pipeline_statistics_match_the_patch_layout() {
         let (single, multi) = tess_tables(&guides, &settings.tess, max_tes_vertices(&ctx));
         let spp = settings.tess.segments_per_patch(guides.points_per_guide) as u64;
         let patches = (single.patches.len() + multi.patches.len()) as u64;
-        let lines: u64 = single
-            .patches
-            .iter()
-            .chain(&multi.patches)
-            .map(|p| p[3] as u64)
-            .sum();
+        let lines = single.lines() + multi.lines();
         assert_eq!(stats.tess_control_patches, patches, "{interpolation}");
         assert_eq!(
             stats.tess_evaluation_invocations,
@@ -304,11 +297,9 @@ fn ribbons_taper_from_root_to_tip() {
 fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
     use vkhair::render::tess_pass::lod_levels;
     use vkhair::render::{default_frame_state, LodParams};
-    let ctx = context();
-    if !ctx.info().pipeline_statistics {
-        eprintln!("skipping: the device has no pipeline-statistics queries");
+    let Some(ctx) = statistics_context() else {
         return;
-    }
+    };
     let (scene, guides) = scene_and_guides();
     let mut s = RenderSettings {
         width: 128,
@@ -371,11 +362,9 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
 fn frustum_culling_drops_patches_out_of_view_only() {
     use vkhair::bench::FrameProbe;
     use vkhair::render::{default_frame_state, RenderTargets, Renderer, TargetFormats};
-    let ctx = context();
-    if !ctx.info().pipeline_statistics {
-        eprintln!("skipping: the device has no pipeline-statistics queries");
+    let Some(ctx) = statistics_context() else {
         return;
-    }
+    };
     let (scene, guides) = scene_and_guides();
     let mut s = RenderSettings {
         width: 96,

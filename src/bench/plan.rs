@@ -100,6 +100,54 @@ impl Sweep {
     }
 }
 
+/// How one swept value changes the base settings.
+type Apply = Box<dyn Fn(&mut RenderSettings)>;
+
+/// Each value of a sweep as its label and the change it makes.
+fn each<T: Copy + 'static>(
+    values: &[T],
+    label: impl Fn(T) -> String,
+    apply: fn(&mut RenderSettings, T),
+) -> Vec<(String, Apply)> {
+    values
+        .iter()
+        .map(|&v| {
+            (
+                label(v),
+                Box::new(move |s: &mut RenderSettings| apply(s, v)) as Apply,
+            )
+        })
+        .collect()
+}
+
+/// The values of a sweep (none for a technique sweep: the techniques are the values).
+fn points(sweep: &Sweep) -> Vec<(String, Apply)> {
+    match sweep {
+        Sweep::Technique(_) => Vec::new(),
+        Sweep::Strands(v) => each(v, |n| n.to_string(), |s, n| s.tess.strands = n),
+        Sweep::Segments(v) => each(v, |n| n.to_string(), |s, n| s.tess.segments = n),
+        Sweep::Resolution(v) => each(
+            v,
+            |(w, h)| format!("{w}x{h}"),
+            |s, (w, h)| (s.width, s.height) = (w, h),
+        ),
+        Sweep::Shadows(v) => each(v, |m| m.to_string(), |s, m| s.shadows.mode = m),
+        Sweep::Shading(v) => each(
+            v,
+            |m| m.to_string(),
+            |s, m| {
+                s.shading = m;
+                s.hair_light_gain = m.default_light_gain();
+            },
+        ),
+        Sweep::Lod(v) => each(
+            v,
+            |on| if on { "on" } else { "off" }.to_string(),
+            |s, on| s.tess.lod.enabled = on,
+        ),
+    }
+}
+
 /// The configurations of a run: every technique at every swept value (or once, unswept).
 /// `scene_for_strands(n)` returns the scene index to use for a brute-force configuration
 /// sweeping the groom to `n` strands (or 0 to keep the base scene).
@@ -109,147 +157,47 @@ pub fn plan(
     sweep: Option<&Sweep>,
     scene_for_strands: &mut dyn FnMut(u32) -> usize,
 ) -> Vec<BenchConfig> {
+    let with = |t: Technique| RenderSettings {
+        technique: t,
+        ..base.clone()
+    };
+    let (techniques, values) = match sweep {
+        None => (techniques.to_vec(), Vec::new()),
+        Some(Sweep::Technique(list)) => (list.clone(), Vec::new()),
+        Some(s) => (techniques.to_vec(), points(s)),
+    };
+    if values.is_empty() {
+        let config = |t: Technique| BenchConfig {
+            label: t.to_string(),
+            variable: "technique".into(),
+            value: t.to_string(),
+            settings: with(t),
+            scene: 0,
+        };
+        return techniques.into_iter().map(config).collect();
+    }
+    let variable = sweep.map_or("technique", Sweep::name);
     let mut out = Vec::new();
-    let config =
-        |label: String, variable: &str, value: String, settings: RenderSettings, scene: usize| {
-            BenchConfig {
-                label,
+    for (i, (value, apply)) in values.iter().enumerate() {
+        for &t in &techniques {
+            let mut settings = with(t);
+            apply(&mut settings);
+            // Brute force draws the groom itself: a strand sweep regenerates it.
+            let scene = match sweep {
+                Some(Sweep::Strands(n))
+                    if matches!(t, Technique::Brute | Technique::BrutePerStrand) =>
+                {
+                    scene_for_strands(n[i])
+                }
+                _ => 0,
+            };
+            out.push(BenchConfig {
+                label: format!("{t} {variable}={value}"),
                 variable: variable.into(),
-                value,
+                value: value.clone(),
                 settings,
                 scene,
-            }
-        };
-    match sweep {
-        None => {
-            for &t in techniques {
-                out.push(config(
-                    t.to_string(),
-                    "technique",
-                    t.to_string(),
-                    RenderSettings {
-                        technique: t,
-                        ..base.clone()
-                    },
-                    0,
-                ));
-            }
-        }
-        Some(Sweep::Technique(list)) => {
-            for &t in list {
-                out.push(config(
-                    t.to_string(),
-                    "technique",
-                    t.to_string(),
-                    RenderSettings {
-                        technique: t,
-                        ..base.clone()
-                    },
-                    0,
-                ));
-            }
-        }
-        Some(s @ Sweep::Strands(values)) | Some(s @ Sweep::Segments(values)) => {
-            for &v in values {
-                for &t in techniques {
-                    let mut settings = RenderSettings {
-                        technique: t,
-                        ..base.clone()
-                    };
-                    let mut scene = 0;
-                    match s {
-                        Sweep::Strands(_) => {
-                            settings.tess.strands = v;
-                            if matches!(t, Technique::Brute | Technique::BrutePerStrand) {
-                                scene = scene_for_strands(v);
-                            }
-                        }
-                        _ => settings.tess.segments = v,
-                    }
-                    out.push(config(
-                        format!("{t} {}={v}", s.name()),
-                        s.name(),
-                        v.to_string(),
-                        settings,
-                        scene,
-                    ));
-                }
-            }
-        }
-        Some(Sweep::Shadows(modes)) => {
-            for &m in modes {
-                for &t in techniques {
-                    let mut settings = RenderSettings {
-                        technique: t,
-                        ..base.clone()
-                    };
-                    settings.shadows.mode = m;
-                    out.push(config(
-                        format!("{t} shadows={m}"),
-                        "shadows",
-                        m.to_string(),
-                        settings,
-                        0,
-                    ));
-                }
-            }
-        }
-        Some(Sweep::Shading(models)) => {
-            for &m in models {
-                for &t in techniques {
-                    let mut settings = RenderSettings {
-                        technique: t,
-                        shading: m,
-                        ..base.clone()
-                    };
-                    settings.hair_light_gain = m.default_light_gain();
-                    out.push(config(
-                        format!("{t} shading={m}"),
-                        "shading",
-                        m.to_string(),
-                        settings,
-                        0,
-                    ));
-                }
-            }
-        }
-        Some(Sweep::Lod(values)) => {
-            for &on in values {
-                for &t in techniques {
-                    let mut settings = RenderSettings {
-                        technique: t,
-                        ..base.clone()
-                    };
-                    settings.tess.lod.enabled = on;
-                    let v = if on { "on" } else { "off" };
-                    out.push(config(
-                        format!("{t} lod={v}"),
-                        "lod",
-                        v.to_string(),
-                        settings,
-                        0,
-                    ));
-                }
-            }
-        }
-        Some(Sweep::Resolution(values)) => {
-            for &(w, h) in values {
-                for &t in techniques {
-                    let settings = RenderSettings {
-                        technique: t,
-                        width: w,
-                        height: h,
-                        ..base.clone()
-                    };
-                    out.push(config(
-                        format!("{t} {w}x{h}"),
-                        "resolution",
-                        format!("{w}x{h}"),
-                        settings,
-                        0,
-                    ));
-                }
-            }
+            });
         }
     }
     out
@@ -314,6 +262,43 @@ mod tests {
         assert_eq!(
             (configs[0].scene, configs[2].scene, configs[1].scene),
             (1, 2, 0)
+        );
+    }
+
+    #[test]
+    fn every_sweep_changes_its_setting() {
+        let base = RenderSettings::default();
+        let one = |spec: &str| {
+            let sweep = Sweep::parse(spec).unwrap();
+            let c = plan(&base, &[Technique::Tess], Some(&sweep), &mut |_| 0);
+            assert_eq!(c.len(), 1);
+            assert_eq!(c[0].label, format!("tess {spec}"));
+            c[0].settings.clone()
+        };
+        assert_eq!(one("segments=8").tess.segments, 8);
+        assert_eq!(
+            (
+                one("resolution=320x200").width,
+                one("resolution=320x200").height
+            ),
+            (320, 200)
+        );
+        assert_eq!(one("shadows=vsm").shadows.mode, ShadowMode::Vsm);
+        let m = one("shading=marschner");
+        assert_eq!(
+            (m.shading, m.hair_light_gain),
+            (ShadingModel::Marschner, 4.0)
+        );
+        assert!(one("lod=on").tess.lod.enabled);
+        let t = plan(
+            &base,
+            &[],
+            Some(&Sweep::parse("technique=guides,brute").unwrap()),
+            &mut |_| 0,
+        );
+        assert_eq!(
+            t.iter().map(|c| c.settings.technique).collect::<Vec<_>>(),
+            [Technique::Guides, Technique::Brute]
         );
     }
 }

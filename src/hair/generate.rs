@@ -184,7 +184,7 @@ pub fn generate_groom(head: &HeadShape, params: &GroomParams) -> Groom {
                 .colors
                 .push((params.color * tint).clamp(Vec3::ZERO, Vec3::ONE));
         }
-        groom.strand_offsets.push(groom.points.len() as u32);
+        groom.end_strand();
     }
     groom
 }

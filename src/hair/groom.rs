@@ -25,6 +25,12 @@ pub struct Groom {
     pub colors: Vec<Vec3>,
 }
 
+impl Default for Groom {
+    fn default() -> Self {
+        Groom::new()
+    }
+}
+
 /// Summary figures of a groom, for `vkhair info` and tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroomStats {
@@ -40,6 +46,23 @@ pub struct GroomStats {
 }
 
 impl Groom {
+    /// A groom with no strands (`strand_offsets == [0]`), to fill point by point: push a
+    /// strand's points and attributes, then call [`Groom::end_strand`].
+    pub fn new() -> Groom {
+        Groom {
+            points: Vec::new(),
+            strand_offsets: vec![0],
+            thickness: Vec::new(),
+            transparency: Vec::new(),
+            colors: Vec::new(),
+        }
+    }
+
+    /// Closes the strand made of the points pushed since the previous one.
+    pub fn end_strand(&mut self) {
+        self.strand_offsets.push(self.points.len() as u32);
+    }
+
     pub fn strand_count(&self) -> usize {
         self.strand_offsets.len().saturating_sub(1)
     }

@@ -156,41 +156,25 @@ impl HairBindings {
             vk::BufferUsageFlags::STORAGE_BUFFER,
         )?;
         let stages = vk::ShaderStageFlags::ALL_GRAPHICS;
-        let set = DescriptorSet::new(
-            ctx,
-            &[
-                Binding {
-                    binding: 0,
-                    stages,
-                    resource: BindingResource::UniformBuffer(&ubo),
-                },
-                Binding {
-                    binding: 1,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&guides.control_points),
-                },
-                Binding {
-                    binding: 2,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&patches),
-                },
-                Binding {
-                    binding: 3,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&guides.guide_data),
-                },
-                Binding {
-                    binding: 4,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&guides.triangles),
-                },
-                Binding {
-                    binding: 5,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&guides.fans),
-                },
-            ],
-        )?;
+        // Binding order of `glsl/common/hair.glsl`: the uniforms, then the storage buffers.
+        let storage = [
+            &guides.control_points,
+            &patches,
+            &guides.guide_data,
+            &guides.triangles,
+            &guides.fans,
+        ];
+        let mut bindings = vec![Binding {
+            binding: 0,
+            stages,
+            resource: BindingResource::UniformBuffer(&ubo),
+        }];
+        bindings.extend(storage.iter().zip(1..).map(|(b, binding)| Binding {
+            binding,
+            stages,
+            resource: BindingResource::StorageBuffer(b),
+        }));
+        let set = DescriptorSet::new(ctx, &bindings)?;
         Ok(HairBindings {
             set,
             _uniforms: ubo,

@@ -24,6 +24,12 @@ pub struct PatchTable {
 }
 
 impl PatchTable {
+    /// Isolines over all patches (each follow strand once per patch it spans): an evaluation
+    /// shader runs `segments + 1` times and the geometry shader `segments` times per line.
+    pub fn lines(&self) -> u64 {
+        self.patches.iter().map(|p| p[3] as u64).sum()
+    }
+
     /// Evaluation-shader invocations of one draw at `segments_per_patch`.
     pub fn tes_vertices(&self, draw: usize, segments_per_patch: u32) -> u64 {
         let (first, count) = self.draws[draw];

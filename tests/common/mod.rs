@@ -18,6 +18,18 @@ pub fn context() -> Context {
     Context::new(&options).unwrap_or_else(|e| panic!("creating the Vulkan context failed: {e}"))
 }
 
+/// A validated context for tests that read pipeline statistics; `None`, with the reason
+/// printed, on a device without `pipelineStatisticsQuery`.
+pub fn statistics_context() -> Option<Context> {
+    let ctx = context();
+    if ctx.info().pipeline_statistics {
+        Some(ctx)
+    } else {
+        eprintln!("skipping: the device has no pipeline-statistics queries");
+        None
+    }
+}
+
 /// Panics with every message if the validation layer reported anything.
 pub fn assert_validation_clean(ctx: &Context) {
     let messages = ctx.validation().messages();

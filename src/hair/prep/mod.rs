@@ -151,19 +151,13 @@ pub struct Prepared {
 impl Prepared {
     /// The guides as a [`Groom`] (for `guides.hair`).
     pub fn guides_groom(&self) -> Groom {
-        let mut g = Groom {
-            points: Vec::new(),
-            strand_offsets: vec![0],
-            thickness: Vec::new(),
-            transparency: Vec::new(),
-            colors: Vec::new(),
-        };
+        let mut g = Groom::new();
         for guide in &self.guides {
             g.points.extend_from_slice(&guide.points);
             g.thickness.extend_from_slice(&guide.thickness);
             g.transparency.extend_from_slice(&guide.transparency);
             g.colors.extend_from_slice(&guide.colors);
-            g.strand_offsets.push(g.points.len() as u32);
+            g.end_strand();
         }
         g
     }
