@@ -3,6 +3,8 @@
 
 mod common;
 
+use vkhair::scene::GuideSource;
+
 use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
@@ -16,9 +18,9 @@ fn bench_counts_timestamps_and_reports() {
     let base = RenderSettings {
         width: 96,
         height: 64,
-        guides: 40,
+        guides: GuideSource::Auto(Some(40)),
         tess: TessParams {
-            strands: 900,
+            strands: Some(900),
             segments: 14,
             ..TessParams::default()
         },
@@ -64,9 +66,9 @@ fn bench_counts_timestamps_and_reports() {
         };
         match s.technique {
             Technique::Tess => {
-                let (single, multi) = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
+                let tables = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
                 let spp = s.tess.segments_per_patch(guides.points_per_guide) as u64;
-                let lines = single.lines() + multi.lines();
+                let lines: u64 = tables.each().iter().map(|(_, t)| t.lines()).sum();
                 assert_eq!(
                     stats.tess_evaluation_invocations,
                     lines * (spp + 1),
@@ -75,7 +77,11 @@ fn bench_counts_timestamps_and_reports() {
                 );
                 assert_eq!(
                     stats.tess_control_patches,
-                    (single.patches.len() + multi.patches.len()) as u64
+                    tables
+                        .each()
+                        .iter()
+                        .map(|(_, t)| t.patches.len() as u64)
+                        .sum::<u64>()
                 );
                 assert_eq!(r.strands_drawn, 900);
             }

@@ -600,6 +600,7 @@ fn up_axis_and_scale_apply_after_reading() {
         let options = ImportOptions {
             scale: 2.0,
             up: UpAxis::Z,
+            ..ImportOptions::default()
         };
         let h = decode(&bytes, Path::new("z"), f, &options).unwrap();
         for (a, b) in g.points.iter().zip(&h.points) {
@@ -617,6 +618,7 @@ fn up_axis_and_scale_apply_after_reading() {
         let options = ImportOptions {
             scale,
             up: UpAxis::Y,
+            ..ImportOptions::default()
         };
         let e = decode(&bytes, Path::new("s.hair"), GroomFormat::Hair, &options).unwrap_err();
         assert_contains(&e.to_string(), &["s.hair: bad import option: scale"]);
@@ -624,6 +626,7 @@ fn up_axis_and_scale_apply_after_reading() {
     let options = ImportOptions {
         scale: 1e38,
         up: UpAxis::Y,
+        ..ImportOptions::default()
     };
     let e = decode(&bytes, Path::new("big.hair"), GroomFormat::Hair, &options).unwrap_err();
     assert_contains(

@@ -3,6 +3,8 @@
 
 mod common;
 
+use vkhair::scene::GuideSource;
+
 use common::*;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::{render_offscreen, RenderSettings, Technique};
@@ -110,8 +112,8 @@ fn each_shading_model_matches_golden() {
     let scene = small_scene(HairStyle::Straight, 2000, 16);
     for model in ShadingModel::ALL {
         let mut s = settings(Technique::Tess);
-        s.guides = 120;
-        s.tess.strands = 3000;
+        s.guides = GuideSource::Auto(Some(120));
+        s.tess.strands = Some(3000);
         s.shading = model;
         s.hair_light_gain = model.default_light_gain();
         let frame = render_offscreen(&ctx, &scene, &s).unwrap();

@@ -3,6 +3,8 @@
 
 mod common;
 
+use vkhair::scene::GuideSource;
+
 use common::*;
 use glam::Vec3;
 use vkhair::hair::generate::HairStyle;
@@ -19,10 +21,10 @@ fn settings(mode: ShadowMode, technique: Technique) -> RenderSettings {
         height: 256,
         time: 2.0,
         technique,
-        guides: 120,
+        guides: GuideSource::Auto(Some(120)),
         ..RenderSettings::default()
     };
-    s.tess.strands = 3000;
+    s.tess.strands = Some(3000);
     s.shadows = ShadowSettings {
         mode,
         size: 512,
@@ -59,7 +61,7 @@ fn renderer(ctx: &vkhair::gpu::Context, scene: &Scene, s: &RenderSettings) -> Re
     let guides = s
         .technique
         .uses_guides()
-        .then(|| scene.guides(s.guides).unwrap());
+        .then(|| scene.guides_from(&s.guides).unwrap());
     Renderer::new(ctx, TargetFormats::new(1), scene, guides.as_ref(), s).unwrap()
 }
 

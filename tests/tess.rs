@@ -3,12 +3,15 @@
 
 mod common;
 
+use vkhair::scene::GuideSource;
+
 use common::*;
 use glam::Vec3;
 use vkhair::hair::follow::{multi_strand_point, single_strand_point, GuideSet, FAN_SIZE};
+use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::tess_capture::{capture_tess_vertices, CapturedVertex};
-use vkhair::render::tess_pass::{max_tes_vertices, tess_tables};
+use vkhair::render::tess_pass::{max_tes_vertices, tess_tables, FollowKind, TessTables};
 use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique, TessParams};
 use vkhair::scene::Scene;
 
@@ -20,7 +23,7 @@ fn scene_and_guides() -> (Scene, GuideSet) {
 
 fn params(interpolation: Interpolation, strands: u32, segments: u32) -> TessParams {
     TessParams {
-        strands,
+        strands: Some(strands),
         segments,
         interpolation,
         ..TessParams::default()
@@ -35,22 +38,33 @@ fn scene_size(scene: &Scene) -> f32 {
 
 fn reference(
     guides: &GuideSet,
+    tables: &TessTables,
     fans: &[[u32; FAN_SIZE + 1]],
     p: &TessParams,
     v: &CapturedVertex,
 ) -> Vec3 {
-    if v.multi {
-        multi_strand_point(guides, v.owner as usize, v.line, v.s)
-    } else {
-        single_strand_point(
+    match v.kind {
+        FollowKind::Multi => multi_strand_point(guides, v.owner as usize, v.line, v.s),
+        FollowKind::Single => single_strand_point(
             guides,
             &p.follow,
             &fans[v.owner as usize],
             v.owner as usize,
             v.line,
             v.s,
-        )
+        ),
+        FollowKind::Groom => {
+            assert_eq!(tables.follow.owner(v.line as usize), v.owner as usize);
+            groom_strand_point(guides, &tables.follow, v.line as usize, v.s)
+        }
     }
+}
+
+/// Patches and isolines over every table.
+fn totals(tables: &TessTables) -> (u64, u64) {
+    tables.each().iter().fold((0, 0), |(p, l), (_, t)| {
+        (p + t.patches.len() as u64, l + t.lines())
+    })
 }
 
 fn check_against_reference(interpolation: Interpolation) {
@@ -67,12 +81,10 @@ fn check_against_reference(interpolation: Interpolation) {
         3000 * 15 * 3,
         "every strand, patch and vertex is generated once"
     );
-    let (single, multi) = tess_tables(&guides, &p, max_tes_vertices(&ctx));
+    let tables = tess_tables(&guides, &p, max_tes_vertices(&ctx));
     if max_tes_vertices(&ctx) < u64::MAX {
-        assert!(
-            single.draws.len() + multi.draws.len() > 1,
-            "the test must cover split draws"
-        );
+        let draws: usize = tables.each().iter().map(|(_, t)| t.draws.len()).sum();
+        assert!(draws > 1, "the test must cover split draws");
     }
     let size = scene_size(&scene);
     let fans = guides.fans();
@@ -81,7 +93,10 @@ fn check_against_reference(interpolation: Interpolation) {
         let expected_s = (v.segment as f32 + v.vertex as f32 / spp as f32)
             / (guides.points_per_guide - 1) as f32;
         assert!((v.s - expected_s).abs() < 1e-6, "{v:?}");
-        let err = v.position.distance(reference(&guides, &fans, &p, v)) / size;
+        let err = v
+            .position
+            .distance(reference(&guides, &tables, &fans, &p, v))
+            / size;
         worst = worst.max(err);
         assert!(v.position.is_finite() && v.thickness.is_finite() && v.thickness >= 0.0);
         assert!((1.0 - p.follow.length_jitter..=1.0).contains(&v.keep));
@@ -92,6 +107,11 @@ fn check_against_reference(interpolation: Interpolation) {
         "GPU positions differ from the CPU reference by {worst:.2e} of the scene size"
     );
     assert_validation_clean(&ctx);
+}
+
+#[test]
+fn groom_strands_match_cpu_reference() {
+    check_against_reference(Interpolation::Groom);
 }
 
 #[test]
@@ -112,8 +132,8 @@ fn mixed_generation_matches_cpu_reference_and_splits_strands() {
         mix_fraction: 0.25,
         ..params(Interpolation::Mix, 4000, 30)
     };
-    let (single, multi) = tess_tables(&guides, &p, u64::MAX);
-    assert_eq!((single.strands, multi.strands), (3000, 1000));
+    let t = tess_tables(&guides, &p, u64::MAX);
+    assert_eq!((t.single.strands, t.multi.strands), (3000, 1000));
 }
 
 #[test]
@@ -123,7 +143,7 @@ fn strands_do_not_break_at_patch_boundaries() {
     let p = params(Interpolation::Mix, 1500, 45);
     let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
     let spp = p.segments_per_patch(guides.points_per_guide);
-    let key = |v: &CapturedVertex| (v.multi, v.owner, v.line, v.segment, v.vertex);
+    let key = |v: &CapturedVertex| (v.kind, v.owner, v.line, v.segment, v.vertex);
     let index: std::collections::HashMap<_, _> =
         captured.iter().map(|v| (key(v), v.position)).collect();
     let mut joints = 0;
@@ -131,7 +151,7 @@ fn strands_do_not_break_at_patch_boundaries() {
         .iter()
         .filter(|v| v.vertex == spp && (v.segment as usize) < guides.points_per_guide - 2)
     {
-        let next = index[&(v.multi, v.owner, v.line, v.segment + 1, 0)];
+        let next = index[&(v.kind, v.owner, v.line, v.segment + 1, 0)];
         assert!(
             v.position.distance(next) <= 1e-5 * scene_size(&scene),
             "strand breaks at a patch boundary: {v:?} vs {next}"
@@ -199,16 +219,15 @@ fn pipeline_statistics_match_the_patch_layout() {
             width: 128,
             height: 128,
             technique: Technique::Tess,
-            guides: 80,
+            guides: GuideSource::Auto(Some(80)),
             tess: params(interpolation, 2000, 30),
             ..RenderSettings::default()
         };
         let frame = render_offscreen(&ctx, &scene, &settings).unwrap();
         let stats = frame.statistics.unwrap();
-        let (single, multi) = tess_tables(&guides, &settings.tess, max_tes_vertices(&ctx));
+        let tables = tess_tables(&guides, &settings.tess, max_tes_vertices(&ctx));
         let spp = settings.tess.segments_per_patch(guides.points_per_guide) as u64;
-        let patches = (single.patches.len() + multi.patches.len()) as u64;
-        let lines = single.lines() + multi.lines();
+        let (patches, lines) = totals(&tables);
         assert_eq!(stats.tess_control_patches, patches, "{interpolation}");
         assert_eq!(
             stats.tess_evaluation_invocations,
@@ -230,7 +249,7 @@ fn technique_settings(technique: Technique) -> RenderSettings {
         height: 256,
         time: 1.5,
         technique,
-        guides: 120,
+        guides: GuideSource::Auto(Some(120)),
         tess: params(Interpolation::Single, 3000, 30),
         ..RenderSettings::default()
     }
@@ -273,9 +292,9 @@ fn ribbons_taper_from_root_to_tip() {
     let mut s = technique_settings(Technique::Guides);
     s.width = 128;
     s.height = 128;
-    s.guides = 60;
+    s.guides = GuideSource::Auto(Some(60));
     // Ribbons several pixels wide, so the taper shows in coverage rather than in fading.
-    s.tess.ribbon.width_scale = 60.0;
+    s.tess.ribbon.width_scale = 150.0;
     let coverage = |taper: f32| {
         let mut s = s.clone();
         s.tess.ribbon.taper = taper;
@@ -305,7 +324,7 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
         width: 128,
         height: 128,
         technique: Technique::Tess,
-        guides: 80,
+        guides: GuideSource::Auto(Some(80)),
         tess: params(Interpolation::Mix, 2000, 30),
         ..RenderSettings::default()
     };
@@ -332,11 +351,11 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
     };
     let eye = default_frame_state(&scene, &s).camera.eye;
     let spp = s.tess.segments_per_patch(guides.points_per_guide);
-    let (single, multi) = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
+    let tables = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx));
     let (mut tes, mut gs) = (0u64, 0u64);
-    for (table, is_multi) in [(&single, false), (&multi, true)] {
+    for (kind, table) in tables.each() {
         for p in &table.patches {
-            let owner_guide = if is_multi {
+            let owner_guide = if kind == FollowKind::Multi {
                 guides.triangles[p[0] as usize][0]
             } else {
                 p[0]
@@ -370,7 +389,7 @@ fn frustum_culling_drops_patches_out_of_view_only() {
         width: 96,
         height: 96,
         technique: Technique::Tess,
-        guides: 80,
+        guides: GuideSource::Auto(Some(80)),
         tess: params(Interpolation::Single, 1000, 15),
         ..RenderSettings::default()
     };

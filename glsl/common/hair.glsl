@@ -3,21 +3,33 @@
 #define HAIR_GLSL
 
 layout(set = 1, binding = 0, std140) uniform Hair {
-    vec4 follow;    // x: disc radius (scene units), y: tip spread, z: length jitter, w: width scale
+    vec4 follow;    // x: disc radius (scene units; < 0: each guide's own), y: tip spread, z: length jitter, w: width scale
     vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
-    uvec4 counts;   // x: points per guide, y: segments per patch, z, w: unused
+    uvec4 counts;   // x: points per guide, y: segments per patch, z: FOLLOW_* kind of the patch table, w: unused
     vec4 lod;       // x: 1 = distance LOD, y: full-detail distance, z: minimum fraction, w: 1 = frustum culling
+    vec4 coverage;  // x: least opacity of a ribbon widened to the minimum width
 } hair;
 
 // Padded guide control points: points_per_guide + 2 per guide; xyz position, w fiber diameter.
 layout(set = 1, binding = 1, std430) readonly buffer ControlPoints { vec4 control_points[]; };
 // One entry per patch: x owner (guide or triangle), y segment, z first line id, w line count.
 layout(set = 1, binding = 2, std430) readonly buffer Patches { uvec4 patches[]; };
-// Per guide: [2g] growth-mesh normal, [2g + 1] linear RGB color.
+// Per guide: [2g] growth-mesh normal and (w) culling margin, [2g + 1] linear RGB color and (w)
+// single-strand disc radius, scene units.
 layout(set = 1, binding = 3, std430) readonly buffer Guides { vec4 guide_data[]; };
 // Growth-mesh triangles: xyz guide indices.
 layout(set = 1, binding = 4, std430) readonly buffer Triangles { uvec4 triangles[]; };
 // Per guide, two uvec4: up to 7 triangles around its root, the count in the 8th slot.
 layout(set = 1, binding = 5, std430) readonly buffer Fans { uvec4 fans[]; };
+// The groom interpolation's strands: per strand, points per guide + 2 control points, each the
+// half-float offset (x, y), (z, fiber diameter) from its guide's control point.
+layout(set = 1, binding = 6, std430) readonly buffer FollowOffsets { uvec2 follow_offsets[]; };
+// Per strand: packUnorm4x8 of its linear RGB and opacity.
+layout(set = 1, binding = 7, std430) readonly buffer FollowColors { uint follow_colors[]; };
+
+// Hair::counts.z, mirrored by `render::tess_pass::FollowKind`.
+const uint FOLLOW_SINGLE = 0u;
+const uint FOLLOW_MULTI = 1u;
+const uint FOLLOW_GROOM = 2u;
 
 #endif

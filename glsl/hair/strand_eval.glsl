@@ -1,5 +1,6 @@
 // Shared body of strands.tese and the capture variant in glsl/tests: evaluates one follow-strand
-// vertex. 4 control points: single-strand (offset in a disc around the guide); 12: multi-strand
+// vertex. 4 control points: the groom's strand `line` (its stored offsets added to the guide's
+// control points) or single-strand (offset in a disc around the guide); 12: multi-strand
 // (barycentric blend of 3 guides).
 #include "hair.glsl"
 #include "strand.glsl"
@@ -69,11 +70,26 @@ StrandVertex evaluate_strand_vertex() {
     StrandVertex v;
     v.s = (float(p.y) + t) / float(hair.counts.x - 1u);
     v.line = line;
-    if (gl_PatchVerticesIn == 4) {
+    if (hair.counts.z == FOLLOW_GROOM) {
+        // `line` is the global strand id; its control points are the guide's plus its offsets.
+        uint base = line * (hair.counts.x + 2u) + p.y;
+        vec4 c[4];
+        for (uint k = 0u; k < 4u; ++k) {
+            uvec2 o = follow_offsets[base + k];
+            vec2 xy = unpackHalf2x16(o.x);
+            vec2 zw = unpackHalf2x16(o.y);
+            c[k] = vec4(control[k].xyz + vec3(xy, zw.x), zw.y);
+        }
+        v.seed = pcg_hash(line);
+        v.position = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
+        v.thickness = mix(c[1].w, c[2].w, t);
+        v.color = unpackUnorm4x8(follow_colors[line]).rgb;
+    } else if (gl_PatchVerticesIn == 4) {
         uint g = p.x;
         v.seed = strand_seed(g, line);
         vec3 normal = guide_data[2u * g].xyz;
-        vec3 offset = offset_on_mesh(g, normal, disc_offset(v.seed, normal, hair.follow.x));
+        float radius = hair.follow.x >= 0.0 ? hair.follow.x : guide_data[2u * g + 1u].w;
+        vec3 offset = offset_on_mesh(g, normal, disc_offset(v.seed, normal, radius));
         float spread = 1.0 + (hair.follow.y - 1.0) * v.s;
         v.position = bspline(control[0].xyz, control[1].xyz, control[2].xyz, control[3].xyz, t) + offset * spread;
         v.thickness = mix(control[1].w, control[2].w, t);
@@ -92,7 +108,7 @@ StrandVertex evaluate_strand_vertex() {
             v.color += w[k] * guide_data[2u * tri[k] + 1u].rgb;
         }
     }
-    v.keep = length_fraction(v.seed, hair.follow.z);
+    v.keep = hair.counts.z == FOLLOW_GROOM ? 1.0 : length_fraction(v.seed, hair.follow.z);
     // Fewer strands under LOD: widen them so the hair keeps its coverage.
     v.thickness *= float(p.w) / max(lines, 1.0);
     // Per-strand brightness variation so neighbouring strands read as separate fibers.

@@ -1,7 +1,8 @@
 #version 450
 // Camera-facing ribbons (thesis chapter 5): each strand segment becomes a 4-vertex triangle
 // strip whose width is the fiber diameter, at least `hair.ribbon.x` pixels wide. Ribbons
-// narrower than that are widened and made proportionally transparent, keeping the covered area.
+// narrower than that are widened and made proportionally transparent, keeping the covered area,
+// down to the opacity `hair.coverage.x` (1: pixel-wide opaque lines, as brute force draws).
 #include "frame.glsl"
 #include "hair.glsl"
 
@@ -29,12 +30,13 @@ void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
     side = len > 1e-8 ? side / len : normalize(cross(tangent, abs(tangent.y) < 0.9 ? vec3(0, 1, 0) : vec3(1, 0, 0)));
     float w = max((frame.view_proj * vec4(p, 1.0)).w, 1e-6);
     // World size of one pixel at this depth (vertical field of view).
-    float pixel = 2.0 * w / (frame.proj[1][1] * frame.viewport.y);
+    // (The projection flips y for Vulkan: proj[1][1] is negative.)
+    float pixel = 2.0 * w / (abs(frame.proj[1][1]) * frame.viewport.y);
     // Root-to-tip taper on top of the fiber's own diameter: s = 0 keeps it, s = 1 narrows it by
     // the taper fraction.
     float width = diameter * hair.follow.w * (1.0 - hair.ribbon.w * clamp(s, 0.0, 1.0));
     float min_width = hair.ribbon.x * pixel;
-    float alpha = hair.ribbon.z * min(width / max(min_width, 1e-12), 1.0);
+    float alpha = hair.ribbon.z * clamp(width / max(min_width, 1e-12), hair.coverage.x, 1.0);
     width = max(width, min_width);
     for (int k = 0; k < 2; ++k) {
         vec3 q = p + side * (k == 0 ? -0.5 : 0.5) * width;

@@ -44,8 +44,13 @@ void main() {
             lines = max(1.0, ceil(lines * f));
             segments = max(1.0, round(segments * f));
         }
-        // Follow strands reach up to radius x tip spread from their guide, ribbons a little more.
-        float margin = hair.follow.x * max(hair.follow.y, 1.0) + 1.0;
+        // How far this owner's follow strands and ribbons reach beyond its guide (computed on
+        // the CPU from the stored offsets or the disc and tip spread).
+        uint margin_guide = gl_PatchVerticesIn == 4 ? p.x : triangles[p.x].x;
+        float margin = guide_data[2u * margin_guide].w;
+        if (gl_PatchVerticesIn != 4) {
+            margin = max(margin, max(guide_data[2u * triangles[p.x].y].w, guide_data[2u * triangles[p.x].z].w));
+        }
         if (hair.lod.w > 0.5 && outside_frustum(margin)) {
             lines = 0.0;  // an outer level of 0 discards the patch
         }

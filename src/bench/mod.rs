@@ -191,28 +191,27 @@ pub struct Live {
 pub fn prepare(
     ctx: &Context,
     scenes: &[Scene],
-    guides: &mut [Option<GuideSet>],
+    guides: &mut [Option<(crate::scene::GuideSource, GuideSet)>],
     config: &BenchConfig,
 ) -> Result<Live, RenderError> {
     let s = &config.settings;
     let scene = &scenes[config.scene];
     if s.technique.uses_guides()
-        && guides[config.scene].as_ref().map_or(true, |g| {
-            g.guide_count() != s.guides.min(scene.groom.strand_count())
-        })
+        && guides[config.scene]
+            .as_ref()
+            .map_or(true, |(source, _)| *source != s.guides)
     {
-        guides[config.scene] = Some(scene.guides(s.guides)?);
+        guides[config.scene] = Some((s.guides.clone(), scene.guides_from(&s.guides)?));
     }
+    let guide_set = guides[config.scene].as_ref().map(|(_, g)| g);
     let (b0, i0, u0) = ctx.memory_stats();
     let formats = TargetFormats::new(if ctx.info().msaa4 { s.samples } else { 1 });
-    let renderer = Renderer::new(ctx, formats, scene, guides[config.scene].as_ref(), s)?;
+    let renderer = Renderer::new(ctx, formats, scene, guide_set, s)?;
     let targets = RenderTargets::new(ctx, s.width, s.height, formats)?;
     let (b1, i1, u1) = ctx.memory_stats();
     let strands_drawn = match renderer.hair_pass() {
         crate::render::HairPass::Tess(t) => t.counts().0,
-        crate::render::HairPass::Guides(_) => guides[config.scene]
-            .as_ref()
-            .map_or(0, |g| g.guide_count() as u64),
+        crate::render::HairPass::Guides(_) => guide_set.map_or(0, |g| g.guide_count() as u64),
         crate::render::HairPass::Brute(_) => scene.groom.strand_count() as u64,
     };
     Ok(Live {
@@ -266,7 +265,7 @@ pub fn run(
     options: &BenchOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<ConfigResult>, RenderError> {
-    let mut guides: Vec<Option<GuideSet>> = vec![None; scenes.len()];
+    let mut guides: Vec<Option<(crate::scene::GuideSource, GuideSet)>> = vec![None; scenes.len()];
     let total = configs.len() * (options.frames + options.warmup);
     let mut done = 0;
     let n = options.frames + options.warmup;

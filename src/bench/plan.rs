@@ -124,7 +124,7 @@ fn each<T: Copy + 'static>(
 fn points(sweep: &Sweep) -> Vec<(String, Apply)> {
     match sweep {
         Sweep::Technique(_) => Vec::new(),
-        Sweep::Strands(v) => each(v, |n| n.to_string(), |s, n| s.tess.strands = n),
+        Sweep::Strands(v) => each(v, |n| n.to_string(), |s, n| s.tess.strands = Some(n)),
         Sweep::Segments(v) => each(v, |n| n.to_string(), |s, n| s.tess.segments = n),
         Sweep::Resolution(v) => each(
             v,
@@ -258,7 +258,7 @@ mod tests {
             },
         );
         assert_eq!(configs.len(), 4);
-        assert_eq!(configs[1].settings.tess.strands, 100);
+        assert_eq!(configs[1].settings.tess.strands, Some(100));
         assert_eq!(
             (configs[0].scene, configs[2].scene, configs[1].scene),
             (1, 2, 0)

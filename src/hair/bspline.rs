@@ -47,6 +47,39 @@ pub fn padded_control_points(points: &[Vec3]) -> Vec<Vec3> {
     out
 }
 
+/// Padded control points (`n + 2`) whose B-spline passes *through* every point of `points`
+/// (not only the ends): the interior control points solve `(c[i−1] + 4·c[i] + c[i+1]) / 6 =
+/// p[i]` (a diagonally dominant tridiagonal system, Thomas algorithm) with `c[0] = p[0]` and
+/// `c[n−1] = p[n−1]`, then get the phantoms of [`padded_control_points`]. The curve is the
+/// groom's own shape at every input point instead of a smoothed approximation that shrinks
+/// curls.
+pub fn interpolating_control_points(points: &[Vec3]) -> Vec<Vec3> {
+    let n = points.len();
+    if n < 3 {
+        return padded_control_points(points);
+    }
+    // Unknowns c[1..n-1]; row i: c[i-1] + 4 c[i] + c[i+1] = 6 p[i].
+    let m = n - 2;
+    let mut rhs: Vec<Vec3> = (1..n - 1).map(|i| 6.0 * points[i]).collect();
+    rhs[0] -= points[0];
+    rhs[m - 1] -= points[n - 1];
+    let mut diag = vec![4.0f32; m];
+    for i in 1..m {
+        let w = 1.0 / diag[i - 1];
+        diag[i] -= w;
+        let prev = rhs[i - 1];
+        rhs[i] -= w * prev;
+    }
+    let mut c = vec![Vec3::ZERO; n];
+    c[0] = points[0];
+    c[n - 1] = points[n - 1];
+    c[m] = rhs[m - 1] / diag[m - 1];
+    for i in (0..m - 1).rev() {
+        c[i + 1] = (rhs[i] - c[i + 2]) / diag[i];
+    }
+    padded_control_points(&c)
+}
+
 /// Evaluates the whole strand at global parameter `s` in [0, 1] (root to tip), given its padded
 /// control points (`n + 2` for `n` points). Segment `i = floor(s · (n − 1))`.
 pub fn eval_strand(padded: &[Vec3], s: f32) -> Vec3 {
@@ -148,6 +181,20 @@ mod tests {
         let padded = padded_control_points(&pts);
         let d = (eval_strand(&padded, 1e-3) - pts[0]).normalize();
         assert!(d.dot((pts[1] - pts[0]).normalize()) > 0.999);
+    }
+
+    #[test]
+    fn interpolating_control_points_pass_through_every_point() {
+        let pts = strand();
+        let padded = interpolating_control_points(&pts);
+        assert_eq!(padded.len(), pts.len() + 2);
+        for (i, p) in pts.iter().enumerate() {
+            let s = i as f32 / (pts.len() - 1) as f32;
+            assert!(eval_strand(&padded, s).distance(*p) < 1e-5, "point {i}");
+        }
+        // The approximating control points miss the interior points.
+        let plain = padded_control_points(&pts);
+        assert!(eval_strand(&plain, 0.25).distance(pts[1]) > 1e-2);
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //! per-draw state, so a strand is the same in every patch of its owner and never breaks at patch
 //! boundaries.
 
-use super::bspline::{eval_strand, padded_control_points, resample};
+use super::bspline::{eval_strand, interpolating_control_points, resample};
+use super::follow_groom::FollowStrands;
 use super::rng::{pcg_hash, unit_float};
 use glam::{Vec2, Vec3};
 
@@ -27,6 +28,12 @@ pub struct GuideSet {
     pub normals: Vec<Vec3>,
     /// Growth-mesh triangles, as indices of their 3 guides.
     pub triangles: Vec<[u32; 3]>,
+    /// The groom's strands relative to these guides (empty until [`GuideSet::attach_groom`]).
+    pub follow: FollowStrands,
+    /// Per guide, the radius of the disc its single-strand follow strands fill: that of the
+    /// input strands it stands for (`√2 ×` their RMS root distance, the radius of a uniform
+    /// disc with that RMS); empty without a groom.
+    pub follow_radius: Vec<f32>,
 }
 
 impl GuideSet {
@@ -56,6 +63,8 @@ impl GuideSet {
             colors: vec![],
             normals: vec![],
             triangles,
+            follow: FollowStrands::default(),
+            follow_radius: vec![],
         };
         for (pts, th, color, normal) in guides {
             let (p, t) = resample(pts, th, n);
@@ -91,13 +100,36 @@ impl GuideSet {
         GuideSet::from_polylines(&guides, prepared.growth_mesh.triangles.clone(), points)
     }
 
+    /// Expresses `groom`'s strands relative to these guides (the `groom` interpolation) and
+    /// measures each guide's follow radius from the strands it stands for.
+    pub fn attach_groom(&mut self, groom: &super::Groom) {
+        self.follow = super::follow_groom::from_groom(groom, self);
+        self.follow_radius = (0..self.guide_count())
+            .map(|g| {
+                let range = self.follow.first[g] as usize..self.follow.first[g + 1] as usize;
+                let n = range.len().max(1) as f32;
+                let mean_sq: f32 = range
+                    .map(|i| self.follow.decoded(i)[1].0.length_squared())
+                    .sum::<f32>()
+                    / n;
+                (2.0 * mean_sq).sqrt()
+            })
+            .collect();
+    }
+
+    /// The padded B-spline control points of guide `g` (`points_per_guide + 2`): the curve
+    /// passes through every point of the guide.
+    pub fn control_points_of(&self, g: usize) -> Vec<Vec3> {
+        interpolating_control_points(self.guide(g))
+    }
+
     /// Padded control points of every guide, `points_per_guide + 2` each, with thickness in w.
     pub fn control_points(&self) -> Vec<[f32; 4]> {
         let n = self.points_per_guide;
         let mut out = Vec::with_capacity(self.guide_count() * (n + 2));
         for g in 0..self.guide_count() {
             let th = &self.thickness[g * n..(g + 1) * n];
-            let padded = padded_control_points(self.guide(g));
+            let padded = self.control_points_of(g);
             for (k, p) in padded.iter().enumerate() {
                 let t = th[k.saturating_sub(1).min(n - 1)];
                 out.push([p.x, p.y, p.z, t]);
@@ -138,23 +170,48 @@ impl GuideSet {
     }
 }
 
-/// How follow strands are placed.
+/// How follow strands are placed (single-strand interpolation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FollowParams {
-    /// Radius of the disc around the guide root (single-strand), scene units.
-    pub radius: f32,
+    /// Radius of the disc around every guide root, scene units; `None`: each guide's own
+    /// [`GuideSet::follow_radius`], measured from the strands it stands for.
+    pub radius: Option<f32>,
     /// Offset scale at the tip relative to the root: > 1 spreads, < 1 clumps (single-strand).
     pub tip_spread: f32,
-    /// Strands are shortened by up to this fraction (0 = all full length).
+    /// Strands are shortened by up to this fraction (0 = all full length, the default: the
+    /// guides are input strands, so their lengths are the groom's).
     pub length_jitter: f32,
 }
 
 impl Default for FollowParams {
     fn default() -> Self {
         FollowParams {
-            radius: 0.6,
+            radius: None,
             tip_spread: 1.3,
-            length_jitter: 0.15,
+            length_jitter: 0.0,
+        }
+    }
+}
+
+impl GuideSet {
+    /// The single-strand disc radius of guide `g` under `params`; without a measured radius
+    /// (no groom attached), half the distance to the nearest other guide root.
+    pub fn radius(&self, g: usize, params: &FollowParams) -> f32 {
+        if let Some(r) = params.radius {
+            return r;
+        }
+        if let Some(&r) = self.follow_radius.get(g) {
+            return r;
+        }
+        let root = self.root(g);
+        let nearest = (0..self.guide_count())
+            .filter(|&h| h != g)
+            .map(|h| self.root(h).distance(root))
+            .fold(f32::INFINITY, f32::min);
+        if nearest.is_finite() {
+            0.5 * nearest
+        } else {
+            0.0
         }
     }
 }
@@ -261,10 +318,10 @@ pub fn single_strand_point(
         set,
         fan,
         g,
-        disc_offset(seed, set.normals[g], params.radius),
+        disc_offset(seed, set.normals[g], set.radius(g, params)),
     );
     let spread = 1.0 + (params.tip_spread - 1.0) * s;
-    eval_strand(&padded_control_points(set.guide(g)), s) + offset * spread
+    eval_strand(&set.control_points_of(g), s) + offset * spread
 }
 
 /// CPU reference: point at `s` of multi-strand follow strand `line` of triangle `t`
@@ -273,7 +330,7 @@ pub fn multi_strand_point(set: &GuideSet, t: usize, line: u32, s: f32) -> Vec3 {
     let w = barycentric(strand_seed(t as u32 | MULTI_SALT, line));
     let tri = set.triangles[t];
     (0..3)
-        .map(|k| w[k] * eval_strand(&padded_control_points(set.guide(tri[k] as usize)), s))
+        .map(|k| w[k] * eval_strand(&set.control_points_of(tri[k] as usize), s))
         .sum()
 }
 
@@ -318,7 +375,7 @@ mod tests {
         for line in 0..200 {
             let root = single_strand_point(&s, &p, &fan, 0, line, 0.0);
             let d = root - s.root(0);
-            assert!(d.length() <= p.radius * 1.0001);
+            assert!(d.length() <= s.radius(0, &p) * 1.0001);
             // The guides' roots span the plane y = 0: projected roots stay in it.
             assert!(d.dot(s.normals[0]).abs() < 1e-5);
             assert!(root.x >= -1e-5 && root.x <= 1.0 + 1e-5);

@@ -5,10 +5,12 @@
 
 pub mod bspline;
 pub mod follow;
+pub mod follow_groom;
 pub mod format;
 pub mod generate;
 mod groom;
 pub mod import;
+pub mod orient;
 pub mod prep;
 pub mod rng;
 

@@ -5,11 +5,12 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_pass::{ribbon_pipeline, LodParams};
+use super::tess_pass::{ribbon_pipeline, FollowKind, LodParams, TessParams};
 use crate::gpu::{
     shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
 };
-use crate::hair::follow::{FollowParams, GuideSet};
+use crate::hair::follow::GuideSet;
+use crate::hair::follow_groom::FollowStrands;
 use bytemuck::{Pod, Zeroable};
 
 /// One guide point (24 bytes), as `glsl/hair/guides.vert` reads it.
@@ -70,11 +71,14 @@ impl GuidesPass {
             bytemuck::cast_slice(&indices),
             vk::BufferUsageFlags::INDEX_BUFFER,
         )?;
-        let buffers = GuideBuffers::new(ctx, guides)?;
         // The ribbon shader reads the ribbon settings from the hair uniforms; guides are drawn as
         // they are, so the follow-strand settings do not apply.
-        let uniforms =
-            HairUniforms::new(guides, &FollowParams::default(), ribbon, 1, &LodParams::OFF);
+        let params = TessParams {
+            ribbon: *ribbon,
+            ..TessParams::default()
+        };
+        let buffers = GuideBuffers::new(ctx, guides, &FollowStrands::default(), &params)?;
+        let uniforms = HairUniforms::new(guides, &params, 1, &LodParams::OFF, FollowKind::Single);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_GUIDES_VERT),

@@ -1,11 +1,12 @@
 //! GPU copies of the guide strands and the uniforms of the hair passes (descriptor set 1,
 //! `glsl/common/hair.glsl`).
 
-use super::tess_pass::LodParams;
+use super::tess_pass::{FollowKind, LodParams, TessParams};
 use crate::gpu::{
     vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Result,
 };
-use crate::hair::follow::{FollowParams, GuideSet};
+use crate::hair::follow::GuideSet;
+use crate::hair::follow_groom::FollowStrands;
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec4};
 
@@ -13,14 +14,16 @@ use glam::{UVec4, Vec4};
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct HairUniforms {
-    /// x: disc radius, y: tip spread, z: length jitter, w: width scale.
+    /// x: disc radius (< 0: each guide's own), y: tip spread, z: length jitter, w: width scale.
     pub follow: Vec4,
     /// x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper.
     pub ribbon: Vec4,
-    /// x: points per guide, y: segments per patch.
+    /// x: points per guide, y: segments per patch, z: [`FollowKind`] of the patch table.
     pub counts: UVec4,
     /// x: distance LOD on, y: full-detail distance, z: minimum fraction, w: frustum culling on.
     pub lod: Vec4,
+    /// x: the least opacity of a ribbon widened to the minimum width; y, z, w: unused.
+    pub coverage: Vec4,
 }
 
 /// How ribbons look.
@@ -28,8 +31,12 @@ pub struct HairUniforms {
 pub struct RibbonParams {
     /// Multiplies the fiber diameter.
     pub width_scale: f32,
-    /// Ribbons are at least this wide, in pixels (narrower ones fade instead).
+    /// Ribbons are at least this wide, in pixels (narrower ones are widened and fade).
     pub min_pixels: f32,
+    /// The fade of a widened ribbon stops at this opacity. 1 (the default) draws every strand
+    /// at least a pixel wide and opaque, as brute-force lines are, so the tessellated hair
+    /// covers what the input covers; 0 fades in proportion to the true width.
+    pub min_opacity: f32,
     /// Relative per-strand brightness variation.
     pub color_jitter: f32,
     pub opacity: f32,
@@ -43,6 +50,7 @@ impl Default for RibbonParams {
         RibbonParams {
             width_scale: 2.5,
             min_pixels: 1.0,
+            min_opacity: 1.0,
             color_jitter: 0.3,
             opacity: 1.0,
             taper: 0.5,
@@ -53,14 +61,15 @@ impl Default for RibbonParams {
 impl HairUniforms {
     pub fn new(
         guides: &GuideSet,
-        follow: &FollowParams,
-        ribbon: &RibbonParams,
+        params: &TessParams,
         segments_per_patch: u32,
         lod: &LodParams,
+        kind: FollowKind,
     ) -> Self {
+        let (follow, ribbon) = (&params.follow, &params.ribbon);
         HairUniforms {
             follow: Vec4::new(
-                follow.radius,
+                follow.radius.unwrap_or(-1.0),
                 follow.tip_spread,
                 follow.length_jitter,
                 ribbon.width_scale,
@@ -71,10 +80,37 @@ impl HairUniforms {
                 ribbon.opacity,
                 ribbon.taper.clamp(0.0, 1.0),
             ),
-            counts: UVec4::new(guides.points_per_guide as u32, segments_per_patch, 0, 0),
+            counts: UVec4::new(
+                guides.points_per_guide as u32,
+                segments_per_patch,
+                kind as u32,
+                0,
+            ),
             lod: lod.uniform(),
+            coverage: Vec4::new(ribbon.min_opacity.clamp(0.0, 1.0), 0.0, 0.0, 0.0),
         }
     }
+}
+
+/// How far outside the frustum a patch of guide `g` may start and still show: its follow
+/// strands' reach (stored offsets, or the disc grown by the tip spread) plus a ribbon's width
+/// (its widest fiber) and a hundredth of the guide's length for pixel-wide ribbons.
+fn cull_margin(guides: &GuideSet, follow: &FollowStrands, params: &TessParams, g: usize) -> f32 {
+    let reach = if follow.strand_count() > 0 {
+        follow.reach(g)
+    } else {
+        guides.radius(g, &params.follow) * params.follow.tip_spread.max(1.0)
+    };
+    let n = guides.points_per_guide;
+    let widest = guides.thickness[g * n..(g + 1) * n]
+        .iter()
+        .fold(0.0f32, |a, &b| a.max(b));
+    let length: f32 = guides
+        .guide(g)
+        .windows(2)
+        .map(|w| w[0].distance(w[1]))
+        .sum();
+    reach + widest * params.ribbon.width_scale.max(1.0) + 0.01 * length
 }
 
 /// Guide buffers shared by every patch table: control points, per-guide normal and color, and
@@ -84,10 +120,18 @@ pub struct GuideBuffers {
     pub guide_data: Buffer,
     pub triangles: Buffer,
     pub fans: Buffer,
+    pub follow_offsets: Buffer,
+    pub follow_colors: Buffer,
 }
 
 impl GuideBuffers {
-    pub fn new(ctx: &Context, guides: &GuideSet) -> Result<GuideBuffers> {
+    /// `follow`: the groom interpolation's strands (empty for the other modes).
+    pub fn new(
+        ctx: &Context,
+        guides: &GuideSet,
+        follow: &FollowStrands,
+        params: &TessParams,
+    ) -> Result<GuideBuffers> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let control_points = Buffer::with_data(
             ctx,
@@ -96,7 +140,12 @@ impl GuideBuffers {
             storage,
         )?;
         let data: Vec<Vec4> = (0..guides.guide_count())
-            .flat_map(|g| [guides.normals[g].extend(0.0), guides.colors[g].extend(1.0)])
+            .flat_map(|g| {
+                [
+                    guides.normals[g].extend(cull_margin(guides, follow, params, g)),
+                    guides.colors[g].extend(guides.radius(g, &params.follow)),
+                ]
+            })
             .collect();
         let guide_data =
             Buffer::with_data(ctx, "guide data", bytemuck::cast_slice(&data), storage)?;
@@ -117,11 +166,25 @@ impl GuideBuffers {
             bytemuck::cast_slice(&guides.fans()),
             storage,
         )?;
+        let follow_offsets = Buffer::with_data(
+            ctx,
+            "follow strand offsets",
+            bytemuck::cast_slice(&follow.offsets),
+            storage,
+        )?;
+        let follow_colors = Buffer::with_data(
+            ctx,
+            "follow strand colors",
+            bytemuck::cast_slice(&follow.colors),
+            storage,
+        )?;
         Ok(GuideBuffers {
             control_points,
             guide_data,
             triangles,
             fans,
+            follow_offsets,
+            follow_colors,
         })
     }
 }
@@ -163,6 +226,8 @@ impl HairBindings {
             &guides.guide_data,
             &guides.triangles,
             &guides.fans,
+            &guides.follow_offsets,
+            &guides.follow_colors,
         ];
         let mut bindings = vec![Binding {
             binding: 0,
@@ -187,6 +252,6 @@ impl HairBindings {
 mod tests {
     #[test]
     fn hair_uniforms_match_glsl() {
-        assert_eq!(std::mem::size_of::<super::HairUniforms>(), 64);
+        assert_eq!(std::mem::size_of::<super::HairUniforms>(), 80);
     }
 }

@@ -1,6 +1,7 @@
 //! Render passes built from safe `gpu` types, and the frame that strings them together.
 
 mod brute_pass;
+pub mod fidelity;
 mod frame;
 mod guides_pass;
 mod hair_data;
@@ -37,6 +38,8 @@ pub enum RenderError {
     Gpu(#[from] GpuError),
     #[error(transparent)]
     Prep(#[from] crate::hair::prep::PrepError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
     #[error("{0}")]
     Invalid(String),
 }
@@ -112,8 +115,8 @@ pub struct RenderSettings {
     pub technique: Technique,
     /// MSAA samples: 1 or 4.
     pub samples: u32,
-    /// Guide strands picked from the groom (guides and tess techniques).
-    pub guides: usize,
+    /// Where the guide strands come from (guides and tess techniques).
+    pub guides: crate::scene::GuideSource,
     /// Follow-strand generation (tess technique).
     pub tess: TessParams,
     pub shading: ShadingModel,
@@ -157,7 +160,7 @@ impl Default for RenderSettings {
             time: 0.0,
             technique: Technique::Brute,
             samples: 4,
-            guides: 418,
+            guides: crate::scene::GuideSource::default(),
             tess: TessParams::default(),
             shading: ShadingModel::default(),
             shading_params: HairShadingParams::default(),

@@ -45,7 +45,7 @@ pub fn render_offscreen(
     };
     let formats = TargetFormats::new(samples);
     let guides = if settings.technique.uses_guides() {
-        Some(scene.guides(settings.guides)?)
+        Some(scene.guides_from(&settings.guides)?)
     } else {
         None
     };

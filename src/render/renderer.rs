@@ -42,7 +42,7 @@ impl Mark {
 }
 
 /// Background: a dark blue-grey, linear RGB.
-const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
+pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 /// The hair pass of the chosen technique.
 // One per renderer, never in a collection: the size difference between variants is harmless.

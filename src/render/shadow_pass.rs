@@ -105,7 +105,7 @@ impl ShadowPass {
             .transpose()?;
         // The light's hair: same technique, its own density and segments (thesis chapter 9).
         let mut light_settings = settings.clone();
-        light_settings.tess.strands = shadows.strands.unwrap_or(settings.tess.strands);
+        light_settings.tess.strands = shadows.strands.or(settings.tess.strands);
         light_settings.tess.segments = shadows.segments;
         let main = Some(main_hair);
         let hair = HairPass::sharing(

@@ -4,7 +4,7 @@
 
 use super::frame::FrameUniforms;
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
-use super::tess_pass::{max_tes_vertices, tess_tables, LodParams};
+use super::tess_pass::{max_tes_vertices, tess_tables, FollowKind, LodParams};
 use super::{RenderError, Result, TessParams};
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet,
@@ -17,9 +17,10 @@ use glam::Vec3;
 /// One generated follow-strand vertex.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CapturedVertex {
-    /// `true` for multi-strand patches (owner is a triangle), else single-strand (a guide).
-    pub multi: bool,
+    /// Multi-strand patches have a triangle as owner, the others a guide.
+    pub kind: FollowKind,
     pub owner: u32,
+    /// The line id: within the owner (single, multi) or the global strand id (groom).
     pub line: u32,
     /// Vertex index along the patch, 0..=segments per patch.
     pub segment: u32,
@@ -41,11 +42,9 @@ pub fn capture_tess_vertices(
             "capturing needs vertexPipelineStoresAndAtomics".into(),
         ));
     }
-    let buffers = GuideBuffers::new(ctx, guides)?;
     let spp = params.segments_per_patch(guides.points_per_guide);
-    // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
-    let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp, &LodParams::OFF);
-    let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
+    let tables = tess_tables(guides, params, max_tes_vertices(ctx));
+    let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params)?;
     let frame_ubo = Buffer::new(
         ctx,
         "capture frame",
@@ -73,13 +72,16 @@ pub fn capture_tess_vertices(
         ),
     )?;
     let mut out = Vec::new();
-    for (table, tesc, patch_vertices, multi) in [
-        (single, shaders::HAIR_STRANDS_TESC, 4u32, false),
-        (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12, true),
-    ] {
+    for (kind, table) in tables.each() {
         if table.patches.is_empty() {
             continue;
         }
+        let (tesc, patch_vertices) = match kind {
+            FollowKind::Multi => (shaders::HAIR_STRANDS_MULTI_TESC, 12u32),
+            _ => (shaders::HAIR_STRANDS_TESC, 4),
+        };
+        // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
+        let uniforms = HairUniforms::new(guides, params, spp, &LodParams::OFF, kind);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
         let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * (spp as u64 + 1);
         let capture = Buffer::new(
@@ -149,7 +151,7 @@ pub fn capture_tess_vertices(
                         + k as u64) as usize;
                     let (a, b) = (data[2 * slot], data[2 * slot + 1]);
                     out.push(CapturedVertex {
-                        multi,
+                        kind,
                         owner: p[0],
                         line: b[0].to_bits(),
                         segment: p[1],

@@ -13,12 +13,16 @@ use crate::gpu::{
     ShaderStage,
 };
 use crate::hair::follow::{FollowParams, GuideSet};
+use crate::hair::follow_groom::FollowStrands;
 use std::fmt;
 use std::str::FromStr;
 
 /// How follow strands are interpolated from guides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interpolation {
+    /// The groom's own strands, stored relative to their nearest guide (the default: the rest
+    /// pose is the input; see `hair::follow_groom`).
+    Groom,
     /// Around one guide, offset in a disc at its root.
     Single,
     /// Barycentric blend of a growth-mesh triangle's three guides (Tariq & Bavoil 2008).
@@ -28,13 +32,15 @@ pub enum Interpolation {
 }
 
 impl Interpolation {
-    pub const ALL: [Interpolation; 3] = [
+    pub const ALL: [Interpolation; 4] = [
+        Interpolation::Groom,
         Interpolation::Single,
         Interpolation::Multi,
         Interpolation::Mix,
     ];
     pub fn name(self) -> &'static str {
         match self {
+            Interpolation::Groom => "groom",
             Interpolation::Single => "single",
             Interpolation::Multi => "multi",
             Interpolation::Mix => "mix",
@@ -54,7 +60,9 @@ impl FromStr for Interpolation {
         Interpolation::ALL
             .into_iter()
             .find(|i| i.name() == s)
-            .ok_or_else(|| format!("unknown interpolation `{s}` (expected single, multi or mix)"))
+            .ok_or_else(|| {
+                format!("unknown interpolation `{s}` (expected groom, single, multi or mix)")
+            })
     }
 }
 
@@ -123,8 +131,8 @@ pub fn lod_levels(
 /// Everything that shapes the generated hair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TessParams {
-    /// Follow strands in total.
-    pub strands: u32,
+    /// Follow strands in total; `None`: as many as the groom has.
+    pub strands: Option<u32>,
     /// Segments per follow strand (rounded to a whole number per patch).
     pub segments: u32,
     pub interpolation: Interpolation,
@@ -137,11 +145,11 @@ pub struct TessParams {
 
 impl Default for TessParams {
     fn default() -> Self {
-        // The thesis scene: ~12.5k generated strands of 30 segments.
+        // The groom's own strands, 30 segments each (the thesis's segment count).
         TessParams {
-            strands: 12_500,
+            strands: None,
             segments: 30,
-            interpolation: Interpolation::Single,
+            interpolation: Interpolation::Groom,
             mix_fraction: 0.5,
             follow: FollowParams::default(),
             ribbon: RibbonParams::default(),
@@ -157,10 +165,16 @@ impl TessParams {
         ((self.segments as f32 / patches).round() as u32).clamp(1, MAX_LINES_PER_PATCH)
     }
 
-    /// Strands drawn single-strand and multi-strand.
-    pub fn split(&self, has_triangles: bool) -> (u64, u64) {
-        let total = self.strands as u64;
+    /// Follow strands drawn for a groom of `input` strands.
+    pub fn strand_count(&self, input: usize) -> u64 {
+        self.strands.map_or(input as u64, u64::from)
+    }
+
+    /// Strands drawn single-strand and multi-strand (the groom interpolation draws neither).
+    pub fn split(&self, has_triangles: bool, input: usize) -> (u64, u64) {
+        let total = self.strand_count(input);
         let multi = match (self.interpolation, has_triangles) {
+            (Interpolation::Groom, _) => return (0, 0),
             (_, false) | (Interpolation::Single, _) => 0,
             (Interpolation::Multi, true) => total,
             (Interpolation::Mix, true) => {
@@ -171,38 +185,95 @@ impl TessParams {
     }
 }
 
-/// The patch tables of both interpolation modes (pure CPU; also used by tests and benchmarks).
-pub fn tess_tables(
-    guides: &GuideSet,
-    params: &TessParams,
-    max_tes_vertices: u64,
-) -> (PatchTable, PatchTable) {
-    let (single, multi) = params.split(!guides.triangles.is_empty());
+/// What a patch table's owners and lines are (`Hair::counts.z` in `glsl/common/hair.glsl`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FollowKind {
+    /// Owner: a guide; lines: disc offsets around it.
+    Single = 0,
+    /// Owner: a growth-mesh triangle; lines: barycentric blends of its guides.
+    Multi = 1,
+    /// Owner: a guide; lines: the stored strands `first line id + i` (global strand ids).
+    Groom = 2,
+}
+
+/// The patch tables of every interpolation, and the groom's follow strands they draw.
+#[derive(Debug, Clone, Default)]
+pub struct TessTables {
+    pub single: PatchTable,
+    pub multi: PatchTable,
+    pub groom: PatchTable,
+    /// The strands the groom table draws (resized to the requested count).
+    pub follow: FollowStrands,
+}
+
+impl TessTables {
+    /// `(kind, table)` of each table, in draw order.
+    pub fn each(&self) -> [(FollowKind, &PatchTable); 3] {
+        [
+            (FollowKind::Groom, &self.groom),
+            (FollowKind::Single, &self.single),
+            (FollowKind::Multi, &self.multi),
+        ]
+    }
+
+    /// Follow strands of every table.
+    pub fn strands(&self) -> u64 {
+        self.each().iter().map(|(_, t)| t.strands).sum()
+    }
+}
+
+/// The patch tables of every interpolation mode (pure CPU; also used by tests and benchmarks).
+pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64) -> TessTables {
+    let input = guides.follow.strand_count();
+    let (single, multi) = params.split(!guides.triangles.is_empty(), input);
     let segments_per_owner = guides.points_per_guide.saturating_sub(1) as u32;
     let spp = params.segments_per_patch(guides.points_per_guide);
-    // Strands per guide in proportion to the scalp area around it (a third of each adjacent
-    // triangle), so density is even. Guides outside every triangle are isolated (their
-    // neighbourhood was cut as bald): they grow no follow strands, unless there is no growth
-    // mesh at all, when every guide gets the same share.
-    let mut weights = vec![0.0f32; guides.guide_count()];
-    for (t, tri) in guides.triangles.iter().enumerate() {
-        let a = guides.triangle_area(t) / 3.0;
-        for &g in tri {
-            weights[g as usize] += a;
+    let mut tables = TessTables::default();
+    if params.interpolation == Interpolation::Groom {
+        tables.follow = guides
+            .follow
+            .resized(guides, params.strand_count(input) as usize);
+        let mut groom = patch_table(
+            &tables.follow.per_guide(),
+            segments_per_owner,
+            spp,
+            max_tes_vertices,
+        );
+        // Line ids of the groom table are global strand ids.
+        for p in &mut groom.patches {
+            p[2] += tables.follow.first[p[0] as usize];
         }
+        tables.groom = groom;
+        return tables;
     }
-    if guides.triangles.is_empty() {
-        weights.iter_mut().for_each(|w| *w = 1.0);
+    // Single-strand: strands per guide in proportion to the input strands it stands for, or
+    // without a groom to the scalp area around it (a third of each adjacent triangle). Guides
+    // outside every triangle are isolated (their neighbourhood was cut as bald): they grow no
+    // follow strands, unless there is no growth mesh at all, when every guide gets the same.
+    let mut weights = vec![0.0f32; guides.guide_count()];
+    if input > 0 {
+        for (w, n) in weights.iter_mut().zip(guides.follow.per_guide()) {
+            *w = n as f32;
+        }
+    } else {
+        for (t, tri) in guides.triangles.iter().enumerate() {
+            let a = guides.triangle_area(t) / 3.0;
+            for &g in tri {
+                weights[g as usize] += a;
+            }
+        }
+        if guides.triangles.is_empty() {
+            weights.iter_mut().for_each(|w| *w = 1.0);
+        }
     }
     let single_lines = distribute(single, &weights);
     let areas: Vec<f32> = (0..guides.triangles.len())
         .map(|t| guides.triangle_area(t))
         .collect();
     let multi_lines = distribute(multi, &areas);
-    (
-        patch_table(&single_lines, segments_per_owner, spp, max_tes_vertices),
-        patch_table(&multi_lines, segments_per_owner, spp, max_tes_vertices),
-    )
+    tables.single = patch_table(&single_lines, segments_per_owner, spp, max_tes_vertices);
+    tables.multi = patch_table(&multi_lines, segments_per_owner, spp, max_tes_vertices);
+    tables
 }
 
 /// The largest tessellated draw the device renders correctly.
@@ -263,18 +334,24 @@ impl TessPass {
         guides: &GuideSet,
         params: &TessParams,
     ) -> Result<TessPass> {
-        let buffers = GuideBuffers::new(ctx, guides)?;
         let spp = params.segments_per_patch(guides.points_per_guide);
-        let uniforms = HairUniforms::new(guides, &params.follow, &params.ribbon, spp, &params.lod);
-        let (single, multi) = tess_tables(guides, params, max_tes_vertices(ctx));
+        let tables = tess_tables(guides, params, max_tes_vertices(ctx));
+        if params.interpolation == Interpolation::Groom && guides.follow.strand_count() == 0 {
+            return Err(crate::gpu::GpuError::Invalid(
+                "the groom interpolation needs the groom's strands attached to the guides".into(),
+            ));
+        }
+        let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params)?;
         let mut draws = Vec::new();
-        for (table, tesc, patch_vertices) in [
-            (single, shaders::HAIR_STRANDS_TESC, 4u32),
-            (multi, shaders::HAIR_STRANDS_MULTI_TESC, 12),
-        ] {
+        for (kind, table) in tables.each() {
             if table.patches.is_empty() {
                 continue;
             }
+            let (tesc, patch_vertices) = match kind {
+                FollowKind::Multi => (shaders::HAIR_STRANDS_MULTI_TESC, 12u32),
+                _ => (shaders::HAIR_STRANDS_TESC, 4),
+            };
+            let uniforms = HairUniforms::new(guides, params, spp, &params.lod, kind);
             let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
             let stages = [
                 (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
@@ -298,7 +375,7 @@ impl TessPass {
             draws.push(TessDraws {
                 pipeline,
                 bindings,
-                table,
+                table: table.clone(),
                 patch_vertices,
             });
         }

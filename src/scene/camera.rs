@@ -18,6 +18,12 @@ impl Camera {
     /// Frames the box `[min, max]` from the front (+z), slightly above, so the whole bounding
     /// sphere fits the smaller of the two fields of view at `aspect` (width / height).
     pub fn frame_bounds(min: Vec3, max: Vec3, aspect: f32) -> Camera {
+        Camera::frame_bounds_along(min, max, aspect, Vec3::new(0.0, 0.25, 1.0), Vec3::Y)
+    }
+
+    /// Frames the box `[min, max]` from direction `dir` (from the center toward the eye) with
+    /// `up` as the image's up (it must not be parallel to `dir`); the whole bounding sphere fits.
+    pub fn frame_bounds_along(min: Vec3, max: Vec3, aspect: f32, dir: Vec3, up: Vec3) -> Camera {
         let center = (min + max) * 0.5;
         let radius = ((max - min).length() * 0.5).max(1e-3);
         let fov_y = 35f32.to_radians();
@@ -27,11 +33,11 @@ impl Camera {
         // Distance at which the bounding sphere is tangent to the narrower frustum planes,
         // with a small margin.
         let distance = radius / half.sin() * 1.02;
-        let dir = Vec3::new(0.0, 0.25, 1.0).normalize();
+        let dir = dir.normalize_or(Vec3::Z);
         Camera {
             eye: center + dir * distance,
             target: center,
-            up: Vec3::Y,
+            up,
             fov_y,
             near: (distance - radius * 1.5).max(distance * 0.01),
             far: distance + radius * 1.5,

@@ -16,12 +16,56 @@ pub struct Scene {
     pub groom: Groom,
 }
 
+/// Where the guide strands and growth mesh come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GuideSource {
+    /// Automatic preprocessing with this many guides; `None`: as many as cover the groom
+    /// (the thesis's 418 first, doubled while less than [`AUTO_COVERAGE`] of the roots lie
+    /// under the growth mesh, up to one guide per [`MIN_STRANDS_PER_GUIDE`] strands).
+    Auto(Option<usize>),
+    /// A user growth mesh (.obj; quads and n-gons are triangulated): each vertex takes its
+    /// nearest unused strand.
+    GrowthMesh(std::path::PathBuf),
+    /// A `vkhair prep` output folder: its `growth_mesh.obj` drives the guides.
+    Prepared(std::path::PathBuf),
+}
+
+impl Default for GuideSource {
+    fn default() -> Self {
+        GuideSource::Auto(None)
+    }
+}
+
+/// Growth-mesh coverage the automatic guide count aims for.
+pub const AUTO_COVERAGE: f32 = 0.95;
+/// The automatic guide count never goes below this many input strands per guide.
+pub const MIN_STRANDS_PER_GUIDE: usize = 8;
+
+impl std::fmt::Display for GuideSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            GuideSource::Auto(Some(n)) => write!(f, "{n} guides"),
+            GuideSource::Auto(None) => f.write_str("automatic guides"),
+            GuideSource::GrowthMesh(p) => write!(f, "growth mesh {}", p.display()),
+            GuideSource::Prepared(p) => write!(f, "prep folder {}", p.display()),
+        }
+    }
+}
+
 impl Scene {
-    /// `count` guide strands picked from the groom, with their growth mesh (see `hair::prep`).
+    /// `count` guide strands picked from the groom, with their growth mesh (see `hair::prep`)
+    /// and the groom's strands attached as follow strands.
     pub fn guides(
         &self,
         count: usize,
     ) -> Result<crate::hair::follow::GuideSet, crate::hair::prep::PrepError> {
+        Ok(self.guide_set(&self.prepare(count)?))
+    }
+
+    fn prepare(
+        &self,
+        count: usize,
+    ) -> Result<crate::hair::prep::Prepared, crate::hair::prep::PrepError> {
         // Keep the groom's own thickness: the renderer's ribbons fade with their width, and a
         // taper to zero would make the lower half of every follow strand vanish.
         let params = crate::hair::prep::PrepParams {
@@ -29,8 +73,55 @@ impl Scene {
             taper_start: 1.0,
             ..Default::default()
         };
-        let prepared = crate::hair::prep::prep(&self.groom, &params, None)?;
-        Ok(crate::hair::follow::GuideSet::from_prepared(&prepared))
+        crate::hair::prep::prep(&self.groom, &params, None)
+    }
+
+    fn guide_set(&self, prepared: &crate::hair::prep::Prepared) -> crate::hair::follow::GuideSet {
+        let mut set = crate::hair::follow::GuideSet::from_prepared(prepared);
+        set.attach_groom(&self.groom);
+        set
+    }
+
+    /// The guide strands `source` asks for, with the groom attached.
+    pub fn guides_from(
+        &self,
+        source: &GuideSource,
+    ) -> Result<crate::hair::follow::GuideSet, SceneError> {
+        let prepared = match source {
+            GuideSource::Auto(Some(n)) => self.prepare(*n)?,
+            GuideSource::Auto(None) => {
+                let strands = self.groom.strand_count();
+                let most = (strands / MIN_STRANDS_PER_GUIDE).max(3);
+                let mut count = 418.min(most);
+                loop {
+                    let p = self.prepare(count)?;
+                    if p.summary.coverage >= AUTO_COVERAGE || count >= most {
+                        break p;
+                    }
+                    count = (count * 2).min(most);
+                }
+            }
+            GuideSource::GrowthMesh(path) => self.prepare_with_mesh(path)?,
+            GuideSource::Prepared(dir) => self.prepare_with_mesh(&dir.join("growth_mesh.obj"))?,
+        };
+        Ok(self.guide_set(&prepared))
+    }
+
+    fn prepare_with_mesh(
+        &self,
+        path: &std::path::Path,
+    ) -> Result<crate::hair::prep::Prepared, SceneError> {
+        let mesh = mesh::Mesh::load_obj(path)?;
+        let params = crate::hair::prep::PrepParams {
+            taper_start: 1.0,
+            ..Default::default()
+        };
+        Ok(crate::hair::prep::guides_from_mesh(
+            &self.groom,
+            &mesh,
+            &params,
+            None,
+        )?)
     }
 
     /// Bounds of the head and the groom together; a unit box around the origin when empty.
@@ -66,6 +157,8 @@ pub enum SceneError {
     Import(#[from] crate::hair::import::ImportError),
     #[error(transparent)]
     Mesh(#[from] mesh::MeshError),
+    #[error(transparent)]
+    Prep(#[from] crate::hair::prep::PrepError),
 }
 
 /// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or

@@ -115,7 +115,7 @@ struct Run {
     /// After the context: the surface holds its own reference anyway.
     window: Arc<Window>,
     /// Guide strands per scene, shared by the configurations that use the same count.
-    guides: Vec<Option<GuideSet>>,
+    guides: Vec<Option<(crate::scene::GuideSource, GuideSet)>>,
     /// Per configuration, once its last frame is done.
     results: Vec<Option<ConfigResult>>,
     /// Frames done (measured and warmup), over all configurations.

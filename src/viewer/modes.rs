@@ -65,11 +65,13 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             ))
         }
         Action::MoreStrands | Action::FewerStrands => {
-            let next = scale(s.tess.strands, action == Action::MoreStrands, STRANDS);
-            if next == s.tess.strands {
+            // The session resolves "as many as the groom" to a number before the first key.
+            let current = s.tess.strands.unwrap_or(STRANDS.0.max(1));
+            let next = scale(current, action == Action::MoreStrands, STRANDS);
+            if next == current {
                 return Change::Unavailable(format!("strands: already {next}"));
             }
-            s.tess.strands = next;
+            s.tess.strands = Some(next);
             Change::Applied(format!("strands: {next}{}", uses_tess(s)))
         }
         Action::MoreSegments | Action::FewerSegments => {
@@ -115,12 +117,16 @@ pub fn describe(s: &RenderSettings) -> String {
         line += "  wireframe";
     }
     if s.technique.uses_guides() {
-        line += &format!("  {} guides", s.guides);
+        line += &format!("  {}", s.guides);
     }
     if s.technique == Technique::Tess {
         line += &format!(
             "  {} strands x {} seg  {}",
-            s.tess.strands, s.tess.segments, s.tess.interpolation
+            s.tess
+                .strands
+                .map_or("groom's".to_string(), |n| n.to_string()),
+            s.tess.segments,
+            s.tess.interpolation
         );
     }
     line

@@ -51,7 +51,7 @@ pub(super) struct Session {
     args: ViewArgs,
     scene: Scene,
     /// Guide strands picked for `RenderSettings::guides`, made on first use.
-    guides: Option<(usize, GuideSet)>,
+    guides: Option<(crate::scene::GuideSource, GuideSet)>,
     formats: TargetFormats,
     settings: RenderSettings,
     camera: FlyCamera,
@@ -83,14 +83,14 @@ fn build_renderer(
     ctx: &Context,
     formats: TargetFormats,
     scene: &Scene,
-    guides: &mut Option<(usize, GuideSet)>,
+    guides: &mut Option<(crate::scene::GuideSource, GuideSet)>,
     settings: &RenderSettings,
 ) -> Result<Renderer, ViewerError> {
-    if settings.technique.uses_guides() && guides.as_ref().map(|g| g.0) != Some(settings.guides) {
+    if settings.technique.uses_guides() && guides.as_ref().map(|g| &g.0) != Some(&settings.guides) {
         *guides = Some((
-            settings.guides,
+            settings.guides.clone(),
             scene
-                .guides(settings.guides)
+                .guides_from(&settings.guides)
                 .map_err(crate::render::RenderError::from)?,
         ));
     }
@@ -145,6 +145,13 @@ impl Session {
         (settings.width, settings.height) = (extent.width.max(1), extent.height.max(1));
         let framed = default_frame_state(&scene, &settings);
         let (min, max) = scene.bounds();
+        // A number the +/- keys can scale.
+        settings.tess.strands = Some(
+            settings
+                .tess
+                .strands
+                .unwrap_or(scene.groom.strand_count() as u32),
+        );
         let mut guides = None;
         let renderer = build_renderer(&ctx, formats, &scene, &mut guides, &settings)?;
         let overlay = OverlayPass::new(&ctx, formats.color)?;

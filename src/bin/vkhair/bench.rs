@@ -66,7 +66,9 @@ fn present_mode_parser() -> impl clap::builder::TypedValueParser<Value = Present
         .try_map(|s| s.parse::<PresentMode>())
 }
 
-pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
+/// `explicit(id)`: whether the option with clap id `id` was given on the command line (the
+/// preset leaves those alone).
+pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result<()> {
     use vkhair::bench::{self, BenchOptions, Sweep};
     let mut base = RenderSettings {
         width: args.width,
@@ -80,14 +82,32 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
         None => {}
         Some("thesis") => {
             // The thesis's final setup (chapters 6-8): Marschner shading with PCF shadows.
-            base.width = 1366;
-            base.height = 768;
-            base.guides = 418;
-            base.tess.strands = 12_500;
-            base.tess.segments = 30;
-            base.shading = vkhair::render::ShadingModel::Marschner;
-            base.hair_light_gain = base.shading.default_light_gain();
-            base.shadows.mode = vkhair::render::ShadowMode::Pcf;
+            // Options given on the command line win over the preset.
+            let preset = |id: &str| !explicit(id);
+            if preset("width") {
+                base.width = 1366;
+            }
+            if preset("height") {
+                base.height = 768;
+            }
+            if preset("guides") && preset("growth_mesh") && preset("prep") {
+                base.guides = vkhair::scene::GuideSource::Auto(Some(418));
+            }
+            if preset("strands") {
+                base.tess.strands = Some(12_500);
+            }
+            if preset("segments") {
+                base.tess.segments = 30;
+            }
+            if preset("shading") {
+                base.shading = vkhair::render::ShadingModel::Marschner;
+            }
+            if preset("hair_gain") {
+                base.hair_light_gain = base.shading.default_light_gain();
+            }
+            if preset("shadows") {
+                base.shadows.mode = vkhair::render::ShadowMode::Pcf;
+            }
         }
         Some(p) => bail!("unknown preset `{p}` (expected: thesis)"),
     }
@@ -134,9 +154,18 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
         interleave: args.compare,
     };
     let mut last = std::time::Instant::now();
+    // A redrawn line on a terminal; whole lines in a log.
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut progress = |done: usize, total: usize| {
         if last.elapsed().as_secs_f32() > 2.0 || done == total {
-            eprint!("\rbench: {done}/{total} frames");
+            if tty {
+                eprint!("\rbench: {done}/{total} frames");
+                if done == total {
+                    eprintln!();
+                }
+            } else {
+                eprintln!("bench: {done}/{total} frames");
+            }
             last = std::time::Instant::now();
         }
     };
@@ -161,7 +190,6 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
         let results = bench::run(&ctx, &scenes, &configs, &options, &mut progress)?;
         (ctx.info().clone(), results, None, ctx.validation().count())
     };
-    eprintln!();
     let report = bench::Report {
         device: &device,
         results: &results,

@@ -2,12 +2,13 @@
 //! `convert`, `generate`, `prep`) in their modules.
 
 use anyhow::{bail, Context as _, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use vkhair::cli::{HairArgs, ImportArgs};
 
 mod bench;
+mod fidelity;
 mod grooms;
 
 use bench::BenchArgs;
@@ -44,6 +45,9 @@ enum Command {
     /// Pick guide strands and build the growth mesh (thesis chapters 4-5), automatically or
     /// from a user-made growth mesh.
     Prep(PrepArgs),
+    /// Compare a technique with the brute-force render of the groom from several views:
+    /// silhouette IoU (pixels and 8x8 blocks), coverage and hair-density difference.
+    Fidelity(fidelity::FidelityArgs),
 }
 
 #[derive(Args)]
@@ -99,8 +103,11 @@ fn parse_msaa(s: &str) -> Result<u32, String> {
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
+    let parsed = Cli::command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let (cli, matches) = match parsed {
+        Ok(x) => x,
         Err(e) if !e.use_stderr() => {
             // --help and --version
             let _ = e.print();
@@ -116,7 +123,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    match run(cli) {
+    match run(cli, &matches) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
@@ -125,13 +132,21 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli, matches: &clap::ArgMatches) -> Result<()> {
+    // Whether option `id` of the subcommand was given on the command line.
+    let explicit = |id: &str| {
+        matches.subcommand().is_some_and(|(_, m)| {
+            m.try_get_raw(id).is_ok_and(|v| v.is_some())
+                && m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+        })
+    };
     match cli.command {
         Some(Command::Render(args)) => render(&args),
         Some(Command::Info { file }) => grooms::info(&file),
         Some(Command::Convert(args)) => grooms::convert(&args),
         Some(Command::Generate(args)) => grooms::generate(&args),
-        Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Bench(args)) => bench::bench(&args, &explicit),
+        Some(Command::Fidelity(args)) => fidelity::fidelity(&args),
         Some(Command::Prep(args)) => grooms::prep(&args),
         Some(Command::View(args)) => view(&args),
         None => {

@@ -85,6 +85,8 @@ impl fmt::Display for GroomFormat {
 /// Which axis of the file points up. The renderer is y-up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum UpAxis {
+    /// Detected from the strands (`hair::orient::detect_up`): y or z.
+    Auto,
     #[default]
     Y,
     /// Converted to y-up by a rotation about x: `(x, y, z) -> (x, z, -y)`.
@@ -94,6 +96,7 @@ pub enum UpAxis {
 impl fmt::Display for UpAxis {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(match self {
+            UpAxis::Auto => "auto",
             UpAxis::Y => "y",
             UpAxis::Z => "z",
         })
@@ -105,21 +108,28 @@ impl FromStr for UpAxis {
     /// `y` or `z`, case-insensitive.
     fn from_str(s: &str) -> Result<Self, String> {
         match s.trim().to_ascii_lowercase().as_str() {
+            "auto" => Ok(UpAxis::Auto),
             "y" => Ok(UpAxis::Y),
             "z" => Ok(UpAxis::Z),
-            _ => Err(format!("unknown up axis `{s}` (expected y or z)")),
+            _ => Err(format!("unknown up axis `{s}` (expected auto, y or z)")),
         }
     }
 }
 
 /// What is applied to a groom after reading it, in this order: the up-axis rotation, then the
-/// scale (points and thickness, both lengths).
+/// scale (points and thickness, both lengths), then the thickness override or placeholder fix.
+/// The default applies nothing (a bit-exact read).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImportOptions {
     /// Multiplies every point and thickness: file units -> scene units (e.g. 100 for metres to
     /// the default scene's centimetres). Must be finite and > 0.
     pub scale: f32,
     pub up: UpAxis,
+    /// Fiber diameter of every point, scene units, replacing the file's.
+    pub thickness: Option<f32>,
+    /// Replace a uniform thickness implausible for the groom's size
+    /// (`hair::orient::placeholder_thickness`).
+    pub fix_placeholder_thickness: bool,
 }
 
 impl Default for ImportOptions {
@@ -127,6 +137,20 @@ impl Default for ImportOptions {
         ImportOptions {
             scale: 1.0,
             up: UpAxis::Y,
+            thickness: None,
+            fix_placeholder_thickness: false,
+        }
+    }
+}
+
+impl ImportOptions {
+    /// What the command line applies by default: auto up axis, placeholder thickness fixed.
+    pub fn automatic() -> ImportOptions {
+        ImportOptions {
+            scale: 1.0,
+            up: UpAxis::Auto,
+            thickness: None,
+            fix_placeholder_thickness: true,
         }
     }
 }
@@ -225,9 +249,39 @@ impl Imported {
                 problem,
             });
         }
-        let up = |p: Vec3| match options.up {
-            UpAxis::Y => p,
-            UpAxis::Z => Vec3::new(p.x, p.z, -p.y),
+        if let Some(t) = options.thickness.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            let problem = format!("thickness {t} must be finite and > 0");
+            return Err(ImportError::BadOption {
+                path: path.into(),
+                problem,
+            });
+        }
+        let z_up = match options.up {
+            UpAxis::Y => false,
+            UpAxis::Z => true,
+            UpAxis::Auto => {
+                let detection = crate::hair::orient::detect_up(&Groom {
+                    points: self.points.clone(),
+                    strand_offsets: self.strand_offsets.clone(),
+                    thickness: vec![0.0; self.points.len()],
+                    transparency: vec![],
+                    colors: vec![],
+                });
+                log::info!(
+                    "{}: up axis {}: {}",
+                    path.display(),
+                    if detection.z_up { "z" } else { "y" },
+                    detection.reason
+                );
+                detection.z_up
+            }
+        };
+        let up = |p: Vec3| {
+            if z_up {
+                crate::hair::orient::z_up_to_y_up(p)
+            } else {
+                p
+            }
         };
         // Multiplying by 1.0 is exact, so an import without options is bit-exact.
         let points = self.points.into_iter().map(|p| up(p) * s).collect();
@@ -235,13 +289,21 @@ impl Imported {
         let thickness = thickness
             .map(|t| t.map_or(DEFAULT_THICKNESS, |t| t * s))
             .collect();
-        let groom = Groom {
+        let mut groom = Groom {
             points,
             strand_offsets: self.strand_offsets,
             thickness,
             transparency: self.transparency,
             colors: self.colors,
         };
+        if let Some(t) = options.thickness {
+            groom.thickness.iter_mut().for_each(|x| *x = t);
+        } else if options.fix_placeholder_thickness {
+            if let Some((t, why)) = crate::hair::orient::placeholder_thickness(&groom) {
+                log::info!("{}: {why}", path.display());
+                groom.thickness.iter_mut().for_each(|x| *x = t);
+            }
+        }
         // Readers uphold the invariants; what can still break them is a scale that overflows.
         groom
             .validate()

@@ -32,12 +32,12 @@ use std::time::Instant;
 use glam::Vec3;
 
 pub use error::PrepError;
+pub(crate) use kdtree::KdTree;
 pub use quality::PrepSummary;
 pub use user_mesh::{guides_from_growth_mesh, guides_from_mesh};
 
 use crate::hair::Groom;
 use crate::scene::mesh::Mesh;
-use kdtree::KdTree;
 use quality::summarize;
 
 /// Tuning of the preprocessing. `Default` gives the thesis' 418 guides.

@@ -1,0 +1,95 @@
+//! `vkhair fidelity`: how faithfully a technique draws a groom, against brute force.
+
+use super::{context, SceneArgs};
+use anyhow::{bail, Context as _, Result};
+use clap::Args;
+use std::path::PathBuf;
+use vkhair::cli::{HairArgs, ImportArgs};
+use vkhair::render::fidelity::{measure_fidelity, View, VIEWS};
+use vkhair::render::{RenderSettings, Technique};
+use vkhair::scene;
+
+#[derive(Args)]
+pub(crate) struct FidelityArgs {
+    /// Groom file (.hair, .tfx, .data, .usda). Default: the built-in groom.
+    groom: Option<PathBuf>,
+    #[command(flatten)]
+    import: ImportArgs,
+    /// Technique compared with the brute-force render of the input.
+    #[arg(long, default_value = "tess")]
+    technique: Technique,
+    #[command(flatten)]
+    hair: HairArgs,
+    #[arg(long, default_value_t = 640)]
+    width: u32,
+    #[arg(long, default_value_t = 360)]
+    height: u32,
+    /// Views, comma separated: front, side, back, top.
+    #[arg(long, value_delimiter = ',', default_values_t = VIEWS.map(|v| v.name.to_string()))]
+    views: Vec<String>,
+    /// Folder for `<view>.png`: the input (left) and the technique (right) side by side.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Vulkan device: index or name substring (also VKHAIR_DEVICE).
+    #[arg(long)]
+    device: Option<String>,
+    /// Load the Khronos validation layer.
+    #[arg(long)]
+    validation: bool,
+}
+
+pub(crate) fn fidelity(args: &FidelityArgs) -> Result<()> {
+    let views: Vec<View> = args
+        .views
+        .iter()
+        .map(|name| {
+            VIEWS
+                .iter()
+                .find(|v| v.name == name)
+                .copied()
+                .with_context(|| format!("unknown view `{name}` (expected front, side, back, top)"))
+        })
+        .collect::<Result<_>>()?;
+    let scene_args = SceneArgs {
+        hair: args.groom.clone(),
+        import: args.import,
+        head: None,
+        device: args.device.clone(),
+        validation: args.validation,
+    };
+    let mut settings = RenderSettings {
+        width: args.width,
+        height: args.height,
+        technique: args.technique,
+        ..RenderSettings::default()
+    };
+    let scene = scene::load_scene_with(args.groom.as_deref(), None, &args.import.options())?;
+    args.hair.apply(&mut settings).map_err(anyhow::Error::msg)?;
+    settings.validate()?;
+    let ctx = context(&scene_args)?;
+    let guides = settings
+        .technique
+        .uses_guides()
+        .then(|| scene.guides_from(&settings.guides))
+        .transpose()?;
+    let (report, images) = measure_fidelity(&ctx, &scene, guides.as_ref(), &settings, &views)?;
+    print!("{report}");
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create folder", dir.display()))?;
+        for (view, (a, b)) in views.iter().zip(&images) {
+            let (w, h) = a.dimensions();
+            let mut pair = image::RgbaImage::new(2 * w, h);
+            image::imageops::replace(&mut pair, a, 0, 0);
+            image::imageops::replace(&mut pair, b, w as i64, 0);
+            let path = dir.join(format!("{}.png", view.name));
+            pair.save(&path)
+                .with_context(|| format!("{}: writing the PNG failed", path.display()))?;
+        }
+    }
+    let warnings = ctx.validation().count();
+    if warnings > 0 {
+        bail!("{warnings} validation message(s) (see the log above)");
+    }
+    Ok(())
+}
