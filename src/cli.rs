@@ -53,7 +53,7 @@ pub struct HairArgs {
     #[arg(long)]
     pub hair_gain: Option<f32>,
     /// none | pcf | vsm | dom
-    #[arg(long, default_value = "none")]
+    #[arg(long, default_value = "pcf")]
     pub shadows: ShadowMode,
     /// Shadow-map size, texels.
     #[arg(long, default_value_t = 1024)]

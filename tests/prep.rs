@@ -321,16 +321,18 @@ fn user_mesh_takes_nearest_unused_strands() {
         p.growth_mesh.triangles.len(),
         auto.growth_mesh.triangles.len()
     );
-    for g in &p.guides {
-        // The root sits exactly on its vertex; the shape is the source strand's, translated.
-        assert!(verts.contains(&g.root));
+    for (g, v) in p.guides.iter().zip(&p.growth_mesh.positions) {
+        // The vertex floated 0.3 spacings off the scalp, within the tolerance: it moved onto
+        // the root of its strand, which is one of the nearest, and the guide is that strand.
         let src = groom.strand(g.source_strand);
-        assert_eq!(g.points.len(), src.len());
-        for (q, s) in g.points.iter().zip(src) {
-            assert!((*q - g.root - (*s - src[0])).length() < 1e-4);
-        }
-        // Its strand is one of the nearest (the jitter moved the vertex off its own root).
-        assert!(src[0].distance(g.root) < 0.5 * spacing);
+        assert_eq!(*v, src[0]);
+        assert_eq!(g.root, src[0]);
+        assert_eq!(g.points, src);
+        let jittered = verts
+            .iter()
+            .map(|w| w.distance(*v))
+            .fold(f32::INFINITY, f32::min);
+        assert!(jittered < 0.5 * spacing);
     }
     let s = &p.summary;
     assert!(s.coverage > 0.9, "{s}");

@@ -115,11 +115,11 @@ pub fn detect_up(groom: &Groom) -> UpDetection {
     UpDetection {
         z_up,
         reason: format!(
-            "roots cap toward {} (strength {:.2}), strands hang from {} (strength {:.2}); \
+            "roots cap toward {} (strength {:.2}), strands run toward {} (strength {:.2}); \
              score +y {y:.2}, +z {z:.2}",
             axis(cap.0),
             cap.1,
-            axis(fall.0),
+            axis(-fall.0),
             fall.1
         ),
     }
@@ -146,7 +146,7 @@ pub fn placeholder_thickness(groom: &Groom) -> Option<(f32, String)> {
         t,
         format!(
             "every point has thickness {first}, {relative:.1e} of the groom's {diag:.4} diagonal \
-             (plausible: {:.0e} to {:.0e}): a placeholder, replaced by {t:.4}",
+             (plausible: {:.0e} to {:.0e}): a placeholder, replaced by {t:.3e}",
             PLAUSIBLE_THICKNESS.0, PLAUSIBLE_THICKNESS.1
         ),
     ))

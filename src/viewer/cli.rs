@@ -26,7 +26,7 @@ pub struct ViewArgs {
     #[arg(long, default_value_t = 720)]
     pub height: u32,
     /// Hair technique at start (T cycles through all of them).
-    #[arg(long, default_value = "brute", value_parser = technique_parser())]
+    #[arg(long, default_value = "tess", value_parser = technique_parser())]
     pub technique: Technique,
     /// MSAA samples (1 or 4).
     #[arg(long, default_value_t = 4, value_parser = msaa_parser())]
@@ -228,10 +228,13 @@ mod tests {
     fn defaults_match_the_render_defaults_and_time_steps_are_fixed() {
         let a = ViewArgs::default();
         let s = a.settings();
+        // The thesis technique, shaded and shadowed, as `vkhair render` draws by default.
         assert_eq!(
             (s.width, s.height, s.technique, s.samples),
-            (1280, 720, Technique::Brute, 4)
+            (1280, 720, Technique::Tess, 4)
         );
+        assert_eq!(s.shadows.mode, crate::render::ShadowMode::Pcf);
+        assert_eq!(s.shading, crate::render::ShadingModel::KajiyaKay);
         let a = ViewArgs {
             time: 1.5,
             ..ViewArgs::default()

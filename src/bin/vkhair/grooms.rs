@@ -35,8 +35,55 @@ pub(crate) struct GenerateArgs {
     out_dir: PathBuf,
 }
 
-pub(crate) fn info(file: &Path) -> Result<()> {
-    let (groom, format) = vkhair::hair::import::read_groom(file)?;
+#[derive(Args)]
+pub(crate) struct InfoArgs {
+    /// Groom file (.hair, .tfx, .data, .usda).
+    file: PathBuf,
+    #[command(flatten)]
+    import: ImportArgs,
+}
+
+/// What `render` and the other commands will do with the file: its up axis and thickness.
+fn import_decisions(file: &Path, import: &ImportArgs) -> Result<()> {
+    use vkhair::hair::import::UpAxis;
+    use vkhair::hair::orient;
+    let raw = vkhair::hair::import::read_groom(file)?.0;
+    match import.up {
+        UpAxis::Auto => {
+            let d = orient::detect_up(&raw);
+            let chosen = if d.z_up { "z (converted to y-up)" } else { "y" };
+            println!("up axis:      {chosen}, detected: {}", d.reason);
+        }
+        UpAxis::Y => println!("up axis:      y (--up y)"),
+        UpAxis::Z => println!("up axis:      z, converted to y-up (--up z)"),
+    }
+    let options = import.options();
+    let groom = vkhair::hair::import::read_groom_with(
+        file,
+        &vkhair::hair::import::ImportOptions {
+            thickness: None,
+            fix_placeholder_thickness: false,
+            ..options
+        },
+    )?
+    .0;
+    match (options.thickness, orient::placeholder_thickness(&groom)) {
+        (Some(t), _) => println!("thickness:    {t} at every point (--thickness)"),
+        (None, Some((_, why))) => println!("thickness:    {why}"),
+        (None, None) => {
+            let (lo, hi) = groom
+                .thickness
+                .iter()
+                .fold((f32::INFINITY, 0.0f32), |(a, b), &t| (a.min(t), b.max(t)));
+            println!("thickness:    the file's, {lo} to {hi}");
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn info(args: &InfoArgs) -> Result<()> {
+    let file = args.file.as_path();
+    let (groom, format) = vkhair::hair::import::read_groom_with(file, &args.import.options())?;
     // The stored arrays and the info text exist only in .hair files.
     let raw = match format {
         GroomFormat::Hair => Some(vkhair::hair::format::read_hair_file_raw(file)?),
@@ -67,7 +114,7 @@ pub(crate) fn info(file: &Path) -> Result<()> {
     if let Some(info) = raw.as_ref().map(|r| &r.info).filter(|i| !i.is_empty()) {
         println!("info:         {info}");
     }
-    Ok(())
+    import_decisions(file, &args.import)
 }
 
 pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {
@@ -138,6 +185,8 @@ pub(crate) fn generate(args: &GenerateArgs) -> Result<()> {
 pub(crate) struct PrepArgs {
     /// Groom to prepare.
     input: PathBuf,
+    #[command(flatten)]
+    import: ImportArgs,
     /// Guide strands to pick (ignored with --growth-mesh, whose vertices are the guides).
     #[arg(long, default_value_t = 418)]
     guides: usize,
@@ -151,7 +200,7 @@ pub(crate) struct PrepArgs {
 
 pub(crate) fn prep(args: &PrepArgs) -> Result<()> {
     use vkhair::hair::prep;
-    let groom = scene::load_scene(Some(&args.input), None)?.groom;
+    let groom = scene::load_scene_with(Some(&args.input), None, &args.import.options())?.groom;
     let params = prep::PrepParams {
         guides: args.guides,
         ..Default::default()

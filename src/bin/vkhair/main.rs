@@ -33,7 +33,7 @@ enum Command {
     /// Render one frame offscreen to a PNG.
     Render(RenderArgs),
     /// Print the detected format, counts, bounds, arrays and segment statistics of a groom.
-    Info { file: PathBuf },
+    Info(grooms::InfoArgs),
     /// Convert a groom (.hair, .tfx, .data, .usda) to .hair.
     Convert(ConvertArgs),
     /// Write the procedural default scene (head mesh + groom).
@@ -80,7 +80,7 @@ struct RenderArgs {
     #[arg(long, default_value_t = 0.0)]
     time: f32,
     /// brute | brute-per-strand | guides | tess
-    #[arg(long, default_value = "brute")]
+    #[arg(long, default_value = "tess")]
     technique: Technique,
     #[command(flatten)]
     hair: HairArgs,
@@ -142,7 +142,7 @@ fn run(cli: Cli, matches: &clap::ArgMatches) -> Result<()> {
     };
     match cli.command {
         Some(Command::Render(args)) => render(&args),
-        Some(Command::Info { file }) => grooms::info(&file),
+        Some(Command::Info(args)) => grooms::info(&args),
         Some(Command::Convert(args)) => grooms::convert(&args),
         Some(Command::Generate(args)) => grooms::generate(&args),
         Some(Command::Bench(args)) => bench::bench(&args, &explicit),

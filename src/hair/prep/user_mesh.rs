@@ -14,10 +14,15 @@ use crate::scene::mesh::Mesh;
 
 /// The thesis workflow: guides for a user-made growth mesh (e.g. an OBJ edited in Blender).
 ///
-/// Vertices closer than `params.weld_epsilon` × the mesh diagonal are merged (OBJ loaders repeat
-/// vertices), triangles are remapped and collapsed ones dropped. Each distinct vertex, in order,
-/// takes its nearest strand not taken by an earlier vertex (kd-tree search that skips taken
-/// strands), translated so its root sits on the vertex. Strands may have any segment count.
+/// The mesh is used as written or turned between z-up and y-up (Blender's OBJ export turns a
+/// z-up scene y-up; the groom may have been turned on import), whichever puts its vertices
+/// nearest the roots. Vertices closer than `params.weld_epsilon` × the mesh diagonal are merged
+/// (OBJ loaders repeat vertices), triangles are remapped and collapsed ones dropped. Each
+/// distinct vertex, in order, takes its nearest strand not taken by an earlier vertex (kd-tree
+/// search that skips taken strands). A hand-made mesh floats a little off the scalp, so a
+/// vertex within the tolerance (`params.max_root_distance` × the groom diagonal) of its strand
+/// moves onto the strand's root (the guide is the strand itself); a farther one keeps its
+/// place and gets the strand translated onto it. Strands may have any segment count.
 /// Normals are area-weighted from the triangles; if they mostly point against the hair growth
 /// the whole mesh's winding is flipped (it stays consistent). A vertex in no triangle gets its
 /// guide's growth direction.
@@ -50,20 +55,21 @@ pub fn guides_from_growth_mesh(
             mesh_positions.len()
         )));
     }
+    let roots = guides::roots(groom);
+    let tree = KdTree::new(&roots);
+    let mesh_positions = &oriented_like_roots(mesh_positions, &tree);
     let mesh_diag = bounds_diagonal(mesh_positions);
-    let (positions, triangles) = guides::weld(
+    let (mut positions, triangles) = guides::weld(
         mesh_positions,
         mesh_triangles,
         params.weld_epsilon * mesh_diag,
     );
-    let roots = guides::roots(groom);
     if positions.len() > roots.len() {
         return Err(PrepError::MoreVerticesThanStrands {
             vertices: positions.len(),
             strands: roots.len(),
         });
     }
-    let tree = KdTree::new(&roots);
     report(0.1);
     let mut near: Vec<f32> = positions
         .iter()
@@ -92,6 +98,11 @@ pub fn guides_from_growth_mesh(
         let w = "the growth mesh has no triangles: only single-strand interpolation is possible";
         log::warn!("{w}");
         warnings.push(w.to_string());
+    }
+    for (v, &(strand, distance)) in positions.iter_mut().zip(&matches) {
+        if distance <= tolerance {
+            *v = roots[strand];
+        }
     }
     report(0.4);
     let mut guide_list: Vec<Guide> = matches
@@ -170,6 +181,30 @@ pub fn guides_from_mesh(
         .map(|t| [t[0], t[1], t[2]])
         .collect();
     guides_from_growth_mesh(groom, &mesh.positions, &tris, params, progress)
+}
+
+/// `positions` as written, turned z-up → y-up, or y-up → z-up: whichever has the smallest
+/// median distance from a vertex to its nearest root.
+fn oriented_like_roots(positions: &[Vec3], roots: &KdTree) -> Vec<Vec3> {
+    let turns: [fn(Vec3) -> Vec3; 3] = [
+        |p| p,
+        crate::hair::orient::z_up_to_y_up,
+        |p| Vec3::new(p.x, -p.z, p.y),
+    ];
+    let median_distance = |f: fn(Vec3) -> Vec3| {
+        let mut d: Vec<f32> = positions
+            .iter()
+            .map(|&p| roots.nearest(f(p)).map_or(f32::INFINITY, |(_, d2)| d2))
+            .collect();
+        let mid = d.len() / 2;
+        *d.select_nth_unstable_by(mid, f32::total_cmp).1
+    };
+    let best = turns
+        .iter()
+        .min_by(|a, b| median_distance(**a).total_cmp(&median_distance(**b)))
+        .copied()
+        .unwrap_or(turns[0]);
+    positions.iter().map(|&p| best(p)).collect()
 }
 
 fn area_weighted_normals(mesh: &GrowthMesh) -> Vec<Vec3> {
