@@ -206,3 +206,52 @@ fn prep_writes_growth_mesh_guides_and_summary() {
         "/nonexistent.hair",
     );
 }
+
+#[test]
+fn explicit_options_win_over_the_preset_and_progress_is_whole_lines_in_a_log() {
+    let out_dir = scratch("preset");
+    let out = vkhair(&[
+        "bench",
+        "--preset",
+        "thesis",
+        "--shadows",
+        "none",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "--strands",
+        "500",
+        "--techniques",
+        "tess",
+        "--frames",
+        "2",
+        "--warmup",
+        "0",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("bench.json")).unwrap())
+            .unwrap();
+    let s = &json["results"][0]["settings"];
+    // Given on the command line: kept; not given: the preset's.
+    assert_eq!(s["shadows"].as_str(), Some("none"), "{s}");
+    assert_eq!(
+        (s["width"].as_u64(), s["height"].as_u64()),
+        (Some(64), Some(48))
+    );
+    assert_eq!(s["strands"].as_u64(), Some(500));
+    assert_eq!(s["shading"].as_str(), Some("marschner"));
+    assert_eq!(s["segments"].as_u64(), Some(30));
+    // stderr is a pipe here: every progress report is a line of its own.
+    assert!(!stderr.contains('\r'), "{stderr:?}");
+    let progress: Vec<&str> = stderr.lines().filter(|l| l.starts_with("bench:")).collect();
+    assert!(!progress.is_empty(), "{stderr}");
+    assert!(
+        progress.iter().all(|l| l.ends_with("frames")),
+        "{progress:?}"
+    );
+}

@@ -85,6 +85,24 @@ impl GuideSet {
             .map(|g| g.points.len())
             .max()
             .unwrap_or(2);
+        GuideSet::from_prepared_with(prepared, points)
+    }
+
+    /// [`GuideSet::from_prepared`] for `groom`, with its strands attached: every curve gets
+    /// the point count of the groom's longest strand (so no strand loses detail), at most
+    /// [`MAX_POINTS_PER_STRAND`].
+    pub fn for_groom(prepared: &super::prep::Prepared, groom: &super::Groom) -> GuideSet {
+        let points = (0..groom.strand_count())
+            .map(|s| groom.strand_range(s).len())
+            .max()
+            .unwrap_or(2)
+            .clamp(2, MAX_POINTS_PER_STRAND);
+        let mut set = GuideSet::from_prepared_with(prepared, points);
+        set.attach_groom(groom);
+        set
+    }
+
+    fn from_prepared_with(prepared: &super::prep::Prepared, points: usize) -> GuideSet {
         let guides: Vec<_> = prepared
             .guides
             .iter()
@@ -215,6 +233,10 @@ impl GuideSet {
         }
     }
 }
+
+/// The most B-spline points a tessellated strand keeps (longer strands are resampled): one
+/// patch per segment, and patch tables grow with it.
+pub const MAX_POINTS_PER_STRAND: usize = 64;
 
 /// Growth-mesh triangles kept per guide for projecting single-strand roots (fits a `uvec4[2]`).
 pub const FAN_SIZE: usize = 7;

@@ -77,9 +77,7 @@ impl Scene {
     }
 
     fn guide_set(&self, prepared: &crate::hair::prep::Prepared) -> crate::hair::follow::GuideSet {
-        let mut set = crate::hair::follow::GuideSet::from_prepared(prepared);
-        set.attach_groom(&self.groom);
-        set
+        crate::hair::follow::GuideSet::for_groom(prepared, &self.groom)
     }
 
     /// The guide strands `source` asks for, with the groom attached.
