@@ -5,15 +5,13 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_layout::{
-    distribute, patch_table, PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH,
-};
+pub use super::tess_layout::{tess_tables, FollowKind, TessTables};
+use super::tess_layout::{PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result,
     ShaderStage,
 };
 use crate::hair::follow::{FollowParams, GuideSet};
-use crate::hair::follow_groom::FollowStrands;
 use std::fmt;
 use std::str::FromStr;
 
@@ -183,97 +181,6 @@ impl TessParams {
         };
         (total - multi, multi)
     }
-}
-
-/// What a patch table's owners and lines are (`Hair::counts.z` in `glsl/common/hair.glsl`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FollowKind {
-    /// Owner: a guide; lines: disc offsets around it.
-    Single = 0,
-    /// Owner: a growth-mesh triangle; lines: barycentric blends of its guides.
-    Multi = 1,
-    /// Owner: a guide; lines: the stored strands `first line id + i` (global strand ids).
-    Groom = 2,
-}
-
-/// The patch tables of every interpolation, and the groom's follow strands they draw.
-#[derive(Debug, Clone, Default)]
-pub struct TessTables {
-    pub single: PatchTable,
-    pub multi: PatchTable,
-    pub groom: PatchTable,
-    /// The strands the groom table draws (resized to the requested count).
-    pub follow: FollowStrands,
-}
-
-impl TessTables {
-    /// `(kind, table)` of each table, in draw order.
-    pub fn each(&self) -> [(FollowKind, &PatchTable); 3] {
-        [
-            (FollowKind::Groom, &self.groom),
-            (FollowKind::Single, &self.single),
-            (FollowKind::Multi, &self.multi),
-        ]
-    }
-
-    /// Follow strands of every table.
-    pub fn strands(&self) -> u64 {
-        self.each().iter().map(|(_, t)| t.strands).sum()
-    }
-}
-
-/// The patch tables of every interpolation mode (pure CPU; also used by tests and benchmarks).
-pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64) -> TessTables {
-    let input = guides.follow.strand_count();
-    let (single, multi) = params.split(!guides.triangles.is_empty(), input);
-    let segments_per_owner = guides.points_per_guide.saturating_sub(1) as u32;
-    let spp = params.segments_per_patch(guides.points_per_guide);
-    let mut tables = TessTables::default();
-    if params.interpolation == Interpolation::Groom {
-        tables.follow = guides
-            .follow
-            .resized(guides, params.strand_count(input) as usize);
-        let mut groom = patch_table(
-            &tables.follow.per_guide(),
-            segments_per_owner,
-            spp,
-            max_tes_vertices,
-        );
-        // Line ids of the groom table are global strand ids.
-        for p in &mut groom.patches {
-            p[2] += tables.follow.first[p[0] as usize];
-        }
-        tables.groom = groom;
-        return tables;
-    }
-    // Single-strand: strands per guide in proportion to the input strands it stands for, or
-    // without a groom to the scalp area around it (a third of each adjacent triangle). Guides
-    // outside every triangle are isolated (their neighbourhood was cut as bald): they grow no
-    // follow strands, unless there is no growth mesh at all, when every guide gets the same.
-    let mut weights = vec![0.0f32; guides.guide_count()];
-    if input > 0 {
-        for (w, n) in weights.iter_mut().zip(guides.follow.per_guide()) {
-            *w = n as f32;
-        }
-    } else {
-        for (t, tri) in guides.triangles.iter().enumerate() {
-            let a = guides.triangle_area(t) / 3.0;
-            for &g in tri {
-                weights[g as usize] += a;
-            }
-        }
-        if guides.triangles.is_empty() {
-            weights.iter_mut().for_each(|w| *w = 1.0);
-        }
-    }
-    let single_lines = distribute(single, &weights);
-    let areas: Vec<f32> = (0..guides.triangles.len())
-        .map(|t| guides.triangle_area(t))
-        .collect();
-    let multi_lines = distribute(multi, &areas);
-    tables.single = patch_table(&single_lines, segments_per_owner, spp, max_tes_vertices);
-    tables.multi = patch_table(&multi_lines, segments_per_owner, spp, max_tes_vertices);
-    tables
 }
 
 /// The largest tessellated draw the device renders correctly.
