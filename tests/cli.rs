@@ -255,3 +255,37 @@ fn explicit_options_win_over_the_preset_and_progress_is_whole_lines_in_a_log() {
         "{progress:?}"
     );
 }
+
+#[test]
+fn info_says_which_way_is_up_and_what_the_thickness_is() {
+    // The built-in groom written z-up with a placeholder thickness of 1 cm at every point.
+    let mut groom = common::small_scene(vkhair::hair::generate::HairStyle::Straight, 300, 6).groom;
+    for p in &mut groom.points {
+        *p = glam::Vec3::new(p.x, -p.z, p.y);
+    }
+    groom.thickness.iter_mut().for_each(|t| *t = 1.0);
+    let path = scratch("z_up.hair");
+    vkhair::hair::write_hair_file(&path, &groom, "z-up").unwrap();
+    let out = vkhair(&["info", path.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("up axis:      z (converted to y-up), detected: roots cap toward +z"),
+        "{text}"
+    );
+    assert!(text.contains("a placeholder, replaced by"), "{text}");
+    let out = vkhair(&[
+        "info",
+        path.to_str().unwrap(),
+        "--up",
+        "y",
+        "--thickness",
+        "0.01",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("up axis:      y (--up y)"), "{text}");
+    assert!(
+        text.contains("thickness:    0.01 at every point (--thickness)"),
+        "{text}"
+    );
+}

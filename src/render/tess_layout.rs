@@ -178,10 +178,10 @@ pub fn tess_tables(guides: &GuideSet, params: &TessParams, max_tes_vertices: u64
         tables.groom = groom;
         return tables;
     }
-    // Single-strand: strands per guide in proportion to the input strands it stands for, or
-    // without a groom to the scalp area around it (a third of each adjacent triangle). Guides
-    // outside every triangle are isolated (their neighbourhood was cut as bald): they grow no
-    // follow strands, unless there is no growth mesh at all, when every guide gets the same.
+    // Single-strand: strands per guide in proportion to the input strands it stands for.
+    // Without a groom, in proportion to the scalp area around it (a third of each adjacent
+    // triangle): guides outside every triangle are isolated (their neighbourhood was cut as
+    // bald) and grow none, unless there is no growth mesh at all, when all get the same.
     let mut weights = vec![0.0f32; guides.guide_count()];
     if input > 0 {
         for (w, n) in weights.iter_mut().zip(guides.follow.per_guide()) {
