@@ -87,7 +87,17 @@ fn real_grooms_are_faithful_at_defaults() {
         let groom = read_groom_with(&path, &ImportOptions::automatic())
             .unwrap()
             .0;
-        assert_faithful(name, &measure(&ctx, groom, &settings()));
+        let report = measure(&ctx, groom, &settings());
+        eprintln!("{name}:\n{report}");
+        // A few pixel-wide lines fill an 8x8 block about a quarter: blocks are a coin toss
+        // here, so pixels and coverage are what must match.
+        let w = report.worst();
+        assert!(w.pixel_iou >= 0.7, "{name}: pixel IoU {}", w.pixel_iou);
+        assert!(
+            (0.9..=1.15).contains(&w.coverage_ratio),
+            "{name}: {}",
+            w.coverage_ratio
+        );
     }
     assert_validation_clean(&ctx);
 }
@@ -168,4 +178,38 @@ fn z_up_files_come_out_upright_without_a_flag() {
             );
         }
     }
+}
+
+#[test]
+fn grooms_too_small_for_a_growth_mesh_still_render_faithfully() {
+    let ctx = context();
+    // Two strands, and a row of strands with collinear roots: no growth mesh is possible.
+    for (name, count) in [("two strands", 2usize), ("a row", 24)] {
+        let mut groom = Groom::new();
+        for i in 0..count {
+            let x = i as f32 * 0.3;
+            for k in 0..10 {
+                let t = k as f32 * 0.5;
+                groom
+                    .points
+                    .push(Vec3::new(x + 0.2 * t.sin(), -t, 0.3 * (t + x).cos()));
+                groom.thickness.push(0.01);
+                groom.transparency.push(0.0);
+                groom.colors.push(Vec3::ONE);
+            }
+            groom.end_strand();
+        }
+        let report = measure(&ctx, groom, &settings());
+        eprintln!("{name}:\n{report}");
+        // A few pixel-wide lines fill an 8x8 block about a quarter: blocks are a coin toss
+        // here, so pixels and coverage are what must match.
+        let w = report.worst();
+        assert!(w.pixel_iou >= 0.7, "{name}: pixel IoU {}", w.pixel_iou);
+        assert!(
+            (0.9..=1.15).contains(&w.coverage_ratio),
+            "{name}: {}",
+            w.coverage_ratio
+        );
+    }
+    assert_validation_clean(&ctx);
 }

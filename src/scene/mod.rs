@@ -85,6 +85,61 @@ impl Scene {
         &self,
         source: &GuideSource,
     ) -> Result<crate::hair::follow::GuideSet, SceneError> {
+        use crate::hair::prep::PrepError;
+        match self.guides_prepared(source) {
+            // Too few or collinear roots for a growth mesh (a strand or two, a row of strands):
+            // guides without one still carry the groom's strands.
+            Err(SceneError::Prep(
+                e @ (PrepError::TooFewRoots { .. }
+                | PrepError::CollinearRoots { .. }
+                | PrepError::NoTriangles { .. }),
+            )) if matches!(source, GuideSource::Auto(_)) => {
+                log::warn!("{e}: guides without a growth mesh");
+                Ok(self.guides_without_mesh(match source {
+                    GuideSource::Auto(Some(n)) => *n,
+                    _ => 418,
+                }))
+            }
+            other => other,
+        }
+    }
+
+    /// Every `strands / count`-th strand as a guide, no growth mesh, the groom attached.
+    fn guides_without_mesh(&self, count: usize) -> crate::hair::follow::GuideSet {
+        let groom = &self.groom;
+        let n = groom.strand_count();
+        let step = n.div_ceil(count.max(1)).max(1);
+        let polylines: Vec<_> = (0..n)
+            .step_by(step)
+            .map(|s| {
+                let r = groom.strand_range(s);
+                let p = &groom.points[r.clone()];
+                let normal = (p[1] - p[0]).normalize_or(Vec3::Y);
+                (
+                    p.to_vec(),
+                    groom.thickness[r.clone()].to_vec(),
+                    groom.colors[r.start],
+                    normal,
+                )
+            })
+            .collect();
+        let points = (0..n)
+            .map(|s| groom.strand_range(s).len())
+            .max()
+            .unwrap_or(2);
+        let mut set = crate::hair::follow::GuideSet::from_polylines(
+            &polylines,
+            Vec::new(),
+            points.clamp(2, crate::hair::follow::MAX_POINTS_PER_STRAND),
+        );
+        set.attach_groom(groom);
+        set
+    }
+
+    fn guides_prepared(
+        &self,
+        source: &GuideSource,
+    ) -> Result<crate::hair::follow::GuideSet, SceneError> {
         let prepared = match source {
             GuideSource::Auto(Some(n)) => self.prepare(*n)?,
             GuideSource::Auto(None) => {
