@@ -1,5 +1,6 @@
 //! Groom import: every format round-trips, AMD's TressFX files match their `.hair` conversions,
 //! malformed files give clear errors (never a panic), `.usda` curves are evaluated, options apply.
+//! USD files written by Pixar's own library are checked in `import_usd.rs`.
 
 mod common;
 
@@ -345,6 +346,8 @@ fn every_truncated_binary_file_is_an_error() {
         (enc(&uniform, GroomFormat::Tfx4), "t.tfx"),
         (enc(&ragged, GroomFormat::UscData), "t.data"),
         (enc(&ragged, GroomFormat::Hair), "t.hair"),
+        (enc(&ragged, GroomFormat::Usdc), "t.usdc"),
+        (enc(&ragged, GroomFormat::Usdz), "t.usdz"),
     ];
     for (bytes, name) in &files {
         assert!(dec(bytes, name).is_ok());
@@ -410,17 +413,18 @@ def Xform "Hair" (
     // Non-periodic B-splines of 5 and 4 vertices: the knots, 3 and 2 points.
     assert_eq!(g.strand_offsets, [0, 3, 5]);
     // Knots (P[i-1] + 4 P[i] + P[i+1]) / 6: y = 1, 2, 3 on the straight first curve; (0 + 24 + 0)
-    // / 6 = 4 and (6 + 0 + 6) / 6 = 2 on the zigzag second one.
+    // / 6 = 4 and (6 + 0 + 6) / 6 = 2 on the zigzag second one; metres (metersPerUnit = 1)
+    // become centimetres.
     let expect = [(0.0, 1.0), (0.0, 2.0), (0.0, 3.0), (1.0, 4.0), (1.0, 2.0)];
     for (p, (x, y)) in g.points.iter().zip(expect) {
         assert!(
-            (*p - Vec3::new(x, y, 0.0)).length() < 1e-6,
+            (*p - Vec3::new(x, y, 0.0) * 100.0).length() < 1e-4,
             "{:?}",
             g.points
         );
     }
-    assert!(g.thickness[..3].iter().all(|&t| (t - 0.1).abs() < 1e-6));
-    assert!(g.thickness[3..].iter().all(|&t| (t - 0.2).abs() < 1e-6));
+    assert!(g.thickness[..3].iter().all(|&t| (t - 10.0).abs() < 1e-5));
+    assert!(g.thickness[3..].iter().all(|&t| (t - 20.0).abs() < 1e-5));
     assert!(g.colors.iter().all(|&c| c == DEFAULT_COLOR));
 }
 
@@ -506,34 +510,41 @@ fn malformed_usda_reports_the_line() {
     let counts = "int[] curveVertexCounts = [2]";
     let points = "point3f[] points = [(0, 0, 0), (0, 1, 0)]";
     let linear = "uniform token type = \"linear\"";
-    // (body, line of the error in the file (the body starts on line 5), expected words)
-    let cases: Vec<(String, usize, Vec<&str>)> = vec![
-        (format!("{linear}\n{counts}\n$"), 7, vec!["unexpected character '$'"]),
-        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, nan, 0)]"), 7, vec!["non-finite value `nan`"]),
-        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, 1.2.3, 0)]"), 7, vec!["expected a number, found number `1.2.3`"]),
-        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, 1)]"), 7, vec!["expected `,`, found `)`"]),
-        (format!("{linear}\nint[] curveVertexCounts = [3]\n{points}"), 6, vec!["add up to 3 but points has 2"]),
-        (format!("{linear}\nint[] curveVertexCounts = [-2, 4]\n{points}"), 6, vec!["curve 0", "negative vertex count -2"]),
-        (format!("{linear}\nint[] curveVertexCounts = [2147483647]\n{points}"), 6, vec!["add up to 2147483647"]),
-        (format!("{linear}\nint[] curveVertexCounts = [1, 1]\n{points}"), 6, vec!["curve 0 has 1 vertices", "needs at least 2"]),
-        (format!("uniform token basis = \"hermite\"\n{counts}\n{points}"), 5, vec!["unsupported basis \"hermite\""]),
-        (format!("{counts}\n{points}"), 5, vec!["curve 0 has 2 vertices", "cubic bezier nonperiodic", "3k + 1"]),
-        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [1, 2, 3]"), 8, vec!["widths: 3 values: neither"]),
-        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [1] (interpolation = \"vertex\")"), 8, vec!["1 values, but vertex interpolation needs 2"]),
-        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [-1, 1]"), 8, vec!["negative width -1"]),
-        (format!("{linear}\n{counts}\npoint3f[] points.timeSamples = {{ 0: [(0, 0, 0), (0, 1, 0)] }}"), 7, vec!["only timeSamples"]),
-        (format!("{linear}\n{points}"), 3, vec!["BasisCurves \"C\" has no curveVertexCounts"]),
-        (format!("{linear}\nstring s = \"open\n"), 6, vec!["newline in a string"]),
-        (format!("{linear}\nfloat[] x = [1, (2]\n"), 6, vec!["expected `)`", "opened on line 6", "found `]`"]),
-        (format!("{linear}\n{counts}\nint[] curveVertexCounts = [2.5]"), 7, vec!["expected an integer, found number `2.5`"]),
-        (format!("{linear}\n= 3"), 6, vec!["expected a property or a prim, found `=`"]),
+    // (body, line of the error in the file (the body starts on line 5) where the text itself is
+    // wrong, None where the values are (the prim is named instead), expected words)
+    let cases: Vec<(String, Option<usize>, Vec<&str>)> = vec![
+        (format!("{linear}\n{counts}\n$"), Some(7), vec!["unexpected character '$'"]),
+        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, nan, 0)]"), None, vec!["BasisCurves </C>: points: point 1 is not finite"]),
+        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, 1.2.3, 0)]"), Some(7), vec!["cannot parse"]),
+        (format!("{linear}\n{counts}\npoint3f[] points = [(0, 0, 0), (0, 1)]"), Some(7), vec!["a tuple of 2 elements where the type needs 3"]),
+        (format!("{linear}\n{counts}\nfloat3 x = (0, 1)\n{points}"), Some(7), vec!["a tuple of 2 elements where the type needs 3"]),
+        (format!("{linear}\n{counts}\nmatrix4d m = ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0))\n{points}"), Some(7), vec!["a tuple of 3 elements where the type needs 4"]),
+        (format!("{linear}\nint[] curveVertexCounts = [3]\n{points}"), None, vec!["add up to 3 but points has 2"]),
+        (format!("{linear}\nint[] curveVertexCounts = [-2, 4]\n{points}"), None, vec!["curve 0", "negative vertex count -2"]),
+        (format!("{linear}\nint[] curveVertexCounts = [2147483647]\n{points}"), None, vec!["add up to 2147483647"]),
+        (format!("{linear}\nint[] curveVertexCounts = [1, 1]\n{points}"), None, vec!["curve 0 has 1 vertices", "needs at least 2"]),
+        (format!("uniform token basis = \"hermite\"\n{counts}\n{points}"), None, vec!["unsupported basis \"hermite\""]),
+        (format!("{counts}\n{points}"), None, vec!["curve 0 has 2 vertices", "cubic bezier nonperiodic", "3k + 1"]),
+        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [1, 2, 3]"), None, vec!["widths: 3 values: neither"]),
+        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [1] (interpolation = \"vertex\")"), None, vec!["1 values, but vertex interpolation needs 2"]),
+        (format!("{linear}\n{counts}\n{points}\nfloat[] widths = [-1, 1]"), None, vec!["negative or non-finite width -1"]),
+        (format!("{linear}\n{counts}\npoint3f[] points.timeSamples = {{ 0: [(0, 0, 0), (0, 1, 0)] }}"), None, vec!["only timeSamples"]),
+        (format!("{linear}\n{points}"), None, vec!["BasisCurves </C> has no curveVertexCounts"]),
+        (format!("{linear}\nstring s = \"open\n"), Some(6), vec!["newline in a string"]),
+        (format!("{linear}\nfloat[] x = [1, (2]\n"), Some(6), vec!["expected `)`", "opened on line 6", "found `]`"]),
+        (format!("{linear}\n{counts}\nint[] curveVertexCounts = [2.5]"), Some(7), vec!["cannot parse", "2.5"]),
+        // The crate's parser reports the token it last accepted, here the line before the `=`.
+        (format!("{linear}\n= 3"), Some(5), vec!["cannot parse", "attribute type expected"]),
+        (format!("{linear}\n{counts}\n{points}\ndouble3 xformOp:translate = (1, 2, 3)\nuniform token[] xformOpOrder = [\"xformOp:translate\", \"xformOp:scale\"]"), None, vec!["C.xformOp:scale: xformOpOrder names no authored value"]),
     ];
     for (body, line, expect) in &cases {
         let text = err(&usda(body), "bad.usda");
+        let at = line.map(|l| format!(":{l}")).unwrap_or_default();
         assert!(
-            text.starts_with(&format!("bad.usda:{line}: USD .usda: ")),
-            "line {line}: {text}"
+            text.starts_with(&format!("bad.usda{at}: USD .usda: ")),
+            "line {line:?}: {text}"
         );
+        assert_eq!(text.lines().count(), 1, "{text}");
         assert_contains(&text, expect);
     }
     let unclosed = b"#usda 1.0\ndef Xform \"X\" {\n  def BasisCurves \"C\" {\n";
@@ -553,11 +564,22 @@ fn malformed_usda_reports_the_line() {
         &err(b"#usda 1.0\n\n\xff", "bin.usda"),
         &["bin.usda:3:", "not UTF-8"],
     );
-    let deep = format!("#usda 1.0\n{}", "def X \"a\" {\n".repeat(200));
-    assert_contains(
-        &err(deep.as_bytes(), "deep.usda"),
-        &["nested more than 128 deep"],
-    );
+    // Deep enough to overflow the stack of a recursive parser if the guard let it through.
+    for repeat in [200, 100_000] {
+        let deep = format!("#usda 1.0\n{}", "def X \"a\" {\n".repeat(repeat));
+        assert_contains(
+            &err(deep.as_bytes(), "deep.usda"),
+            &["deep.usda:130:", "nested more than 128 deep"],
+        );
+        let deep = format!(
+            "#usda 1.0\ndef X \"a\" {{ float[] x = {} }}\n",
+            "[".repeat(repeat)
+        );
+        assert_contains(
+            &err(deep.as_bytes(), "deep.usda"),
+            &["nested more than 128 deep"],
+        );
+    }
 }
 
 #[test]
@@ -571,10 +593,25 @@ fn detection_by_content_then_extension() {
         .unwrap_err()
         .to_string();
     assert_contains(&e, &["x.obj: unknown groom format", "`obj`"]);
-    let e = detect_format(Path::new("x.usd"), b"PXR-USDC\0\0\0\0")
-        .unwrap_err()
-        .to_string();
-    assert_contains(&e, &["binary USD", "usdcat"]);
+    // Binary USD by its magic whatever the name; `.usd` without it is binary too, as USD
+    // writes it, unless the text header says otherwise.
+    let crate_magic = b"PXR-USDC\0\0\0\0";
+    for name in ["x.usd", "x.bin", "x.usda"] {
+        assert_eq!(
+            detect_format(Path::new(name), crate_magic).unwrap(),
+            GroomFormat::Usdc
+        );
+    }
+    assert_eq!(
+        detect_format(Path::new("x.usd"), b"").unwrap(),
+        GroomFormat::Usdc
+    );
+    assert_eq!(
+        detect_format(Path::new("x.usd"), b"#usda 1.0\n").unwrap(),
+        GroomFormat::Usda
+    );
+    assert_contains(&err(crate_magic, "x.usd"), &["x.usd: USD .usdc: "]);
+    assert_contains(&err(b"PK\x03\x04", "x.usdz"), &["x.usdz: USD .usdz: "]);
     assert_contains(
         &err(b"", "empty.tfx"),
         &["empty.tfx: TressFX .tfx", "too short"],
@@ -595,6 +632,8 @@ fn up_axis_and_scale_apply_after_reading() {
         GroomFormat::Tfx4,
         GroomFormat::UscData,
         GroomFormat::Usda,
+        GroomFormat::Usdc,
+        GroomFormat::Usdz,
     ] {
         let bytes = enc(&g, f);
         let options = ImportOptions {
@@ -707,10 +746,10 @@ fn cli_convert_and_info_on_tfx() {
     assert_eq!(bad.status.code(), Some(1));
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert_contains(&stderr, &["error: /nonexistent/a.tfx: cannot read file"]);
-    let wrong = vkhair(&["convert", tail_s, "/tmp/x.usda"]);
+    let wrong = vkhair(&["convert", tail_s, "/tmp/x.tfx"]);
     assert_contains(
         &String::from_utf8_lossy(&wrong.stderr),
-        &["writes .hair only"],
+        &["/tmp/x.tfx: convert writes .hair, .usda, .usdc"],
     );
 }
 
@@ -723,6 +762,9 @@ fn corrupted_bytes_never_panic() {
         (enc(&uniform, GroomFormat::Tfx4), "c.tfx"),
         (enc(&ragged, GroomFormat::UscData), "c.data"),
         (enc(&ragged, GroomFormat::Usda), "c.usda"),
+        // Not .usdc/.usdz: openusd 0.6's binary reader allocates whatever count a corrupted
+        // file states before reading it, and an allocation beyond memory aborts the process
+        // (fixed in openusd 0.8, which needs a newer rustc). Truncated ones are tested above.
     ];
     // Bytes that matter to the readers: counts, float specials, usda syntax.
     let values = [

@@ -5,12 +5,13 @@
 //! | Yuksel `.hair` | [`crate::hair::format`] | everything |
 //! | TressFX 3 / 4 `.tfx` | `tfx` | guide strand positions |
 //! | USC-HairSalon `.data` | `usc_data` | strand positions; strands of < 2 vertices are skipped |
-//! | USD `.usda` | `usda` | `BasisCurves`: points, widths, displayColor, displayOpacity |
+//! | USD `.usda`, `.usdc`, `.usdz` | `usd` (the `openusd` crate) | `BasisCurves`: points, widths, displayColor, displayOpacity; xformOps, metersPerUnit, upAxis applied |
 //!
 //! Every reader is strict in the way [`crate::hair::format`] is: counts are checked against the
 //! bytes that are really there before anything is allocated (no header can make us allocate more
 //! than the file could hold), every float must be finite, arithmetic on file values is checked,
-//! and errors name the file, what is wrong and the strand (or, for `.usda`, the line).
+//! and errors name the file, what is wrong and the strand (for USD, the prim, or the line of a
+//! `.usda` syntax error).
 //!
 //! Attributes a file does not carry get the defaults of the generated groom
 //! ([`DEFAULT_THICKNESS`], [`DEFAULT_COLOR`], opaque). [`ImportOptions`] (scale, up axis) apply
@@ -18,7 +19,7 @@
 
 mod tfx;
 mod usc_data;
-mod usda;
+mod usd;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -48,15 +49,21 @@ pub enum GroomFormat {
     UscData,
     /// USD text layer with `BasisCurves` prims.
     Usda,
+    /// USD binary ("crate") layer.
+    Usdc,
+    /// USD package: a zip whose first entry is the root layer.
+    Usdz,
 }
 
 impl GroomFormat {
-    pub const ALL: [GroomFormat; 5] = [
+    pub const ALL: [GroomFormat; 7] = [
         GroomFormat::Hair,
         GroomFormat::Tfx3,
         GroomFormat::Tfx4,
         GroomFormat::UscData,
         GroomFormat::Usda,
+        GroomFormat::Usdc,
+        GroomFormat::Usdz,
     ];
 
     /// The usual file extension, without the dot.
@@ -66,7 +73,21 @@ impl GroomFormat {
             GroomFormat::Tfx3 | GroomFormat::Tfx4 => "tfx",
             GroomFormat::UscData => "data",
             GroomFormat::Usda => "usda",
+            GroomFormat::Usdc => "usdc",
+            GroomFormat::Usdz => "usdz",
         }
+    }
+
+    /// The format `vkhair convert` writes to a file named `path`, from its extension: `.hair`
+    /// or USD (`.usd` is binary, as USD itself writes it).
+    pub fn for_output(path: &Path) -> Option<GroomFormat> {
+        Some(match extension(path).as_str() {
+            "hair" => GroomFormat::Hair,
+            "usda" => GroomFormat::Usda,
+            "usdc" | "usd" => GroomFormat::Usdc,
+            "usdz" => GroomFormat::Usdz,
+            _ => return None,
+        })
     }
 }
 
@@ -78,6 +99,8 @@ impl fmt::Display for GroomFormat {
             GroomFormat::Tfx4 => "TressFX 4 .tfx",
             GroomFormat::UscData => "USC-HairSalon .data",
             GroomFormat::Usda => "USD BasisCurves .usda",
+            GroomFormat::Usdc => "USD BasisCurves .usdc",
+            GroomFormat::Usdz => "USD BasisCurves .usdz",
         })
     }
 }
@@ -181,10 +204,12 @@ pub enum ImportError {
         strand: Option<u64>,
         problem: String,
     },
-    #[error("{}:{line}: USD .usda: {problem}", .path.display())]
-    Usda {
+    /// `format` is `USD .usda`, `USD .usdc` or `USD .usdz`; `line` is known for `.usda` syntax.
+    #[error("{}{}: {format}: {problem}", .path.display(), .line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Usd {
         path: PathBuf,
-        line: usize,
+        format: &'static str,
+        line: Option<usize>,
         problem: String,
     },
     #[error("{}: bad import option: {problem}", .path.display())]
@@ -214,6 +239,9 @@ struct Imported {
     thickness: Vec<Option<f32>>,
     transparency: Vec<f32>,
     colors: Vec<Vec3>,
+    /// The file states its up axis (USD `upAxis`) and the reader already made the groom
+    /// y-up, so [`UpAxis::Auto`] does not guess.
+    declared_up: bool,
 }
 
 impl Imported {
@@ -226,6 +254,7 @@ impl Imported {
             thickness: vec![None; n],
             transparency: vec![0.0; n],
             colors: vec![DEFAULT_COLOR; n],
+            declared_up: false,
         }
     }
 
@@ -236,6 +265,7 @@ impl Imported {
             thickness: g.thickness.into_iter().map(Some).collect(),
             transparency: g.transparency,
             colors: g.colors,
+            declared_up: false,
         }
     }
 
@@ -259,6 +289,10 @@ impl Imported {
         let z_up = match options.up {
             UpAxis::Y => false,
             UpAxis::Z => true,
+            UpAxis::Auto if self.declared_up => {
+                log::info!("{}: up axis from the file's upAxis", path.display());
+                false
+            }
             UpAxis::Auto => {
                 let detection = crate::hair::orient::detect_up(&Groom {
                     points: self.points.clone(),
@@ -351,15 +385,18 @@ fn extension(path: &Path) -> String {
 }
 
 /// The format of `bytes` (the content of `path`): by content first (the `HAIR` signature, a
-/// `#usda` header, a plausible TressFX header, a USC `.data` strand walk that ends exactly at the
-/// end of the file), then by extension. Binary USD (`.usdc`, `.usdz`) is recognised only to say
-/// that it is not supported.
+/// `#usda` header, the `PXR-USDC` magic, a zip whose first entry is a USD layer, a plausible
+/// TressFX header, a USC `.data` strand walk that ends exactly at the end of the file), then by
+/// extension (`.usd` holds either USD encoding: binary unless it starts with `#usda`).
 pub fn detect_format(path: &Path, bytes: &[u8]) -> Result<GroomFormat, ImportError> {
     if bytes.starts_with(&crate::hair::format::SIGNATURE) {
         return Ok(GroomFormat::Hair);
     }
-    if usda::has_header(bytes) {
-        return Ok(GroomFormat::Usda);
+    match usd::sniff(bytes) {
+        Some(usd::Container::Usda) => return Ok(GroomFormat::Usda),
+        Some(usd::Container::Usdc) => return Ok(GroomFormat::Usdc),
+        Some(usd::Container::Usdz) => return Ok(GroomFormat::Usdz),
+        None => {}
     }
     if let Some(format) = tfx::sniff(bytes) {
         return Ok(format);
@@ -372,18 +409,16 @@ pub fn detect_format(path: &Path, bytes: &[u8]) -> Result<GroomFormat, ImportErr
         reason,
     };
     let ext = extension(path);
-    if bytes.starts_with(b"PXR-USDC") || ext == "usdc" || ext == "usdz" {
-        let reason =
-            "binary USD is not supported; save it as text, e.g. `usdcat in.usd -o out.usda`";
-        return Err(unknown(reason.into()));
-    }
     match ext.as_str() {
         "hair" => Ok(GroomFormat::Hair),
         "tfx" => tfx::layout_of(path, bytes),
         "data" => Ok(GroomFormat::UscData),
-        "usda" | "usd" => Ok(GroomFormat::Usda),
+        "usda" => Ok(GroomFormat::Usda),
+        "usdc" | "usd" => Ok(GroomFormat::Usdc),
+        "usdz" => Ok(GroomFormat::Usdz),
         _ => Err(unknown(format!(
-            "no known signature and extension `{ext}` is not one of hair, tfx, data, usda"
+            "no known signature and extension `{ext}` is not one of hair, tfx, data, usda, \
+             usdc, usd, usdz"
         ))),
     }
 }
@@ -399,7 +434,9 @@ pub fn decode(
         GroomFormat::Hair => Imported::from_groom(HairFile::parse(bytes, path)?.to_groom()),
         GroomFormat::Tfx3 | GroomFormat::Tfx4 => tfx::parse(bytes, path, format)?,
         GroomFormat::UscData => usc_data::parse(bytes, path)?,
-        GroomFormat::Usda => usda::parse(bytes, path)?,
+        GroomFormat::Usda => usd::parse(bytes, path, usd::Container::Usda)?,
+        GroomFormat::Usdc => usd::parse(bytes, path, usd::Container::Usdc)?,
+        GroomFormat::Usdz => usd::parse(bytes, path, usd::Container::Usdz)?,
     };
     imported.finish(path, options)
 }
@@ -440,11 +477,18 @@ pub fn encode(
             reason,
         });
     }
+    let unencodable = |reason| ImportError::Unencodable {
+        path: path.into(),
+        format,
+        reason,
+    };
     match format {
         GroomFormat::Hair => Ok(HairFile::from_groom(groom, info)?.to_bytes()),
         GroomFormat::Tfx3 | GroomFormat::Tfx4 => tfx::encode(groom, format, path),
         GroomFormat::UscData => usc_data::encode(groom, path),
-        GroomFormat::Usda => Ok(usda::encode(groom).into_bytes()),
+        GroomFormat::Usda => Ok(usd::encode_usda(groom).into_bytes()),
+        GroomFormat::Usdc => usd::encode_usdc(groom).map_err(unencodable),
+        GroomFormat::Usdz => usd::encode_usdz(groom).map_err(unencodable),
     }
 }
 

@@ -23,20 +23,6 @@ pub(super) enum Tok<'a> {
     Path(&'a str),
 }
 
-impl Tok<'_> {
-    /// How the token reads in an error message.
-    pub(super) fn describe(&self) -> String {
-        match self {
-            Tok::Punct(c) => format!("`{}`", *c as char),
-            Tok::Ident(s) => format!("`{s}`"),
-            Tok::Number(s) => format!("number `{s}`"),
-            Tok::Str(s) => format!("string {s:?}"),
-            Tok::Asset(s) => format!("asset path @{s}@"),
-            Tok::Path(s) => format!("path <{s}>"),
-        }
-    }
-}
-
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Token<'a> {
     pub tok: Tok<'a>,

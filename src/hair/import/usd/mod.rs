@@ -1,340 +1,221 @@
-//! USD text layers (`.usda`): every `def BasisCurves` prim, concatenated in file order.
+//! USD layers with `BasisCurves` prims, in all three containers: text `.usda`, binary
+//! `.usdc` and `.usdz` packages, decoded by the `openusd` crate (pure Rust, MIT).
 //!
-//! Read from each `BasisCurves` prim: `curveVertexCounts`, `points`, `widths` (or
-//! `primvars:widths`; diameters, as the `.hair` thickness), `primvars:displayColor`,
-//! `primvars:displayOpacity` (transparency = 1 - opacity), each primvar with its `interpolation`
-//! metadata (`constant`, `uniform`, `varying`, `vertex`; without it the count decides) and
-//! optional `:indices`; `type`, `basis` and `wrap` with USD's fallbacks (`cubic`, `bezier`,
-//! `nonperiodic`). Cubic curves become polylines on the curve (see `basis`).
+//! Read from each defined `BasisCurves` prim (see `layer` for which prims count):
+//! `curveVertexCounts`, `points`, `widths` (or `primvars:widths`; diameters, as the `.hair`
+//! thickness), `primvars:displayColor`, `primvars:displayOpacity` (transparency = 1 -
+//! opacity), each primvar with its `interpolation` metadata (`constant`, `uniform`, `varying`,
+//! `vertex`; without it the count decides) and optional `:indices`; `type`, `basis` and `wrap`
+//! with USD's fallbacks (`cubic`, `bezier`, `nonperiodic`). Cubic curves become polylines on the
+//! curve (see `basis`). The prims' `xformOp`s are applied, then the layer's `metersPerUnit`
+//! (points end up in centimetres, the default scene's unit) and `upAxis` (z-up becomes y-up).
 //!
-//! Files: `lex` (tokenizer), `values` (lookahead, groups, metadata, value lists), this module
-//! (the grammar of layers, prims and properties), `prim` (a prim's data to polylines), `basis`.
+//! Files: `guard` (a pre-pass protecting the crate's text parser), `lex` (its tokenizer),
+//! `layer` (the prims of a decoded layer), `prim` (one prim to polylines), `basis`, `write`.
 //!
-//! Not applied, by design: `xformOp`s and other prim transforms (points are taken in the prim's
-//! own space), references and payloads, variant sets (skipped whole), time samples (a prim whose
-//! `points` exist only as `timeSamples` is an error), and the layer's `upAxis` and
-//! `metersPerUnit`, which are only logged: pass `--up z` / `--scale` instead.
+//! Not followed: references, payloads, sublayers and variant sets (only the root layer's own
+//! opinions are read; a `.usdz` is read through its first layer), and time samples (a prim
+//! whose `points` exist only as `timeSamples` is an error).
 
-use std::fmt::Write as _;
+use std::io::{Cursor, Read};
 use std::path::Path;
 
-use glam::Vec3;
+use openusd::sdf::{self, AbstractData};
 
 mod basis;
+mod guard;
+mod layer;
 mod lex;
 mod prim;
-mod values;
+mod write;
 
-use lex::{Lexer, Tok, Token};
-use prim::{CurvesPrim, Primvar};
+pub(super) use write::{encode_usda, encode_usdc, encode_usdz};
 
-use super::{Groom, ImportError, Imported};
+use super::{ImportError, Imported};
 
-/// Deepest prim nesting we follow; deeper files are rejected instead of exhausting the stack.
-const MAX_DEPTH: usize = 128;
+/// The three USD containers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Container {
+    Usda,
+    Usdc,
+    Usdz,
+}
 
-pub(super) fn has_header(bytes: &[u8]) -> bool {
+impl Container {
+    fn label(self) -> &'static str {
+        match self {
+            Container::Usda => "USD .usda",
+            Container::Usdc => "USD .usdc",
+            Container::Usdz => "USD .usdz",
+        }
+    }
+}
+
+fn usda_header(bytes: &[u8]) -> bool {
     bytes
         .strip_prefix(b"\xEF\xBB\xBF")
         .unwrap_or(bytes)
         .starts_with(b"#usda")
 }
 
-struct Parser<'a> {
-    lex: Lexer<'a>,
-    path: &'a Path,
-    out: Imported,
-}
-
-enum Value {
-    Ints(Vec<i64>),
-    Floats(Vec<f32>),
-    Vec3s(Vec<Vec3>),
-    Token(String),
-}
-
-impl<'a> Parser<'a> {
-    fn err(&self, line: usize, problem: String) -> ImportError {
-        ImportError::Usda {
-            path: self.path.into(),
-            line,
-            problem,
+/// The container `bytes` are by content: the `#usda` header, the `PXR-USDC` magic, or a zip
+/// archive whose first entry is a USD layer (the USDZ rule).
+pub(super) fn sniff(bytes: &[u8]) -> Option<Container> {
+    if usda_header(bytes) {
+        return Some(Container::Usda);
+    }
+    if bytes.starts_with(openusd::usdc::MAGIC) {
+        return Some(Container::Usdc);
+    }
+    // Zip local file header: signature, then the name length at 26 and the name at 30.
+    if bytes.starts_with(b"PK\x03\x04") && bytes.len() >= 30 {
+        let n = usize::from(u16::from_le_bytes([bytes[26], bytes[27]]));
+        let name = bytes.get(30..30 + n)?;
+        let name = String::from_utf8_lossy(name).to_ascii_lowercase();
+        if [".usda", ".usdc", ".usd"].iter().any(|e| name.ends_with(e)) {
+            return Some(Container::Usdz);
         }
     }
+    None
+}
 
-    fn layer(&mut self) -> Result<(), ImportError> {
-        if self.peek_is(Tok::Punct(b'('))? {
-            for (key, value) in self.metadata()? {
-                if key == "upAxis" && value != "Y" {
-                    log::warn!(
-                        "{}: layer upAxis is {value:?}; not applied (use --up z)",
-                        self.path.display()
-                    );
-                } else if key == "metersPerUnit" {
-                    log::info!(
-                        "{}: metersPerUnit = {value}; not applied (use --scale)",
-                        self.path.display()
-                    );
-                }
-            }
-        }
-        while let Some(t) = self.lex.next().map_err(|(l, p)| self.err(l, p))? {
-            match t.tok {
-                Tok::Ident("def" | "over" | "class") => self.prim(t, 0)?,
-                Tok::Punct(b';') => {}
-                tok => {
-                    let problem = format!(
-                        "expected a prim (def, over or class), found {}",
-                        tok.describe()
-                    );
-                    return Err(self.err(t.line, problem));
-                }
-            }
-        }
-        Ok(())
+fn error(path: &Path, container: Container, line: Option<usize>, problem: String) -> ImportError {
+    // Messages from the crate may span lines (anyhow chains, source excerpts); ours are one.
+    let problem = problem.split_whitespace().collect::<Vec<_>>().join(" ");
+    ImportError::Usd {
+        path: path.into(),
+        format: container.label(),
+        line,
+        problem,
     }
+}
 
-    /// A prim after its specifier `spec` (`def`, `over`, `class`).
-    fn prim(&mut self, spec: Token<'a>, depth: usize) -> Result<(), ImportError> {
-        if depth >= MAX_DEPTH {
-            return Err(self.err(
-                spec.line,
-                format!("prims nested more than {MAX_DEPTH} deep"),
-            ));
-        }
-        let mut t = self.next("a prim type or name")?;
-        let mut type_name = "";
-        if let Tok::Ident(word) = t.tok {
-            type_name = word;
-            t = self.next("a prim name")?;
-        }
-        let Tok::Str(name) = t.tok else {
-            let problem = format!("expected a quoted prim name, found {}", t.tok.describe());
-            return Err(self.err(t.line, problem));
-        };
-        if self.peek_is(Tok::Punct(b'('))? {
-            self.metadata()?;
-        }
-        self.expect(b'{')?;
-        let curves = spec.tok == Tok::Ident("def") && type_name == "BasisCurves";
-        let mut prim = curves.then(|| CurvesPrim {
-            name: name.into_owned(),
-            line: spec.line,
-            ..CurvesPrim::default()
+/// Decodes `bytes`, a `container` file (`path` only labels errors).
+pub(super) fn parse(
+    bytes: &[u8],
+    path: &Path,
+    container: Container,
+) -> Result<Imported, ImportError> {
+    let (data, container) = match container {
+        Container::Usdz => (usdz_root(bytes, path)?, Container::Usdz),
+        c => (layer_data(bytes, path, c)?, c),
+    };
+    let fail = |problem: String| error(path, container, None, problem);
+    // The binary reader decodes values lazily, inside the walk; openusd 0.6 still has panicking
+    // paths for malformed crate files (`todo!` for old versions, unchecked indices), which
+    // must become this file's error rather than take the command down.
+    let walked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let walker = layer::Walker::new(data.as_ref())?;
+        let mut out = Imported::default();
+        walker.walk(&mut out)?;
+        out.declared_up = walker.units.declared_up;
+        Ok::<_, String>(out)
+    }));
+    let out = walked
+        .map_err(|_| fail("the USD reader (openusd) failed on malformed data".into()))?
+        .map_err(fail)?;
+    if out.points.is_empty() {
+        return Err(fail(
+            "no `def BasisCurves` prim with curves in the file".into(),
+        ));
+    }
+    Ok(out)
+}
+
+/// One layer, text or binary, decoded by the crate.
+fn layer_data(
+    bytes: &[u8],
+    path: &Path,
+    container: Container,
+) -> Result<Box<dyn AbstractData>, ImportError> {
+    let fail = |line, problem| error(path, container, line, problem);
+    if container == Container::Usdc {
+        // `true`: the crate validates its tables before anything indexes them.
+        let open = std::panic::catch_unwind(|| {
+            openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true)
         });
-        loop {
-            let t = self.next(format_args!(
-                "`}}` to close the prim opened on line {}",
-                spec.line
-            ))?;
-            match t.tok {
-                Tok::Punct(b'}') => break,
-                Tok::Punct(b';') => {}
-                Tok::Ident("def" | "over" | "class") => self.prim(t, depth + 1)?,
-                Tok::Ident("reorder") => {
-                    // `reorder nameChildren = [...]` / `reorder properties = [...]`.
-                    self.next("nameChildren or properties")?;
-                    self.expect(b'=')?;
-                    self.skip_value()?;
-                }
-                Tok::Ident("variantSet") => {
-                    self.next("a variant set name")?;
-                    self.expect(b'=')?;
-                    let open = self.expect(b'{')?;
-                    self.skip_group(Token {
-                        tok: Tok::Punct(b'{'),
-                        line: open,
-                    })?;
-                }
-                Tok::Ident(_) => self.property(t, prim.as_mut())?,
-                tok => {
-                    let problem =
-                        format!("expected a property or a prim, found {}", tok.describe());
-                    return Err(self.err(t.line, problem));
-                }
-            }
-        }
-        match prim {
-            Some(p) => self.finish(p),
-            None => Ok(()),
-        }
+        let data = open
+            .map_err(|_| {
+                fail(
+                    None,
+                    "the USD reader (openusd) failed on malformed data".into(),
+                )
+            })?
+            .map_err(|e| fail(None, format!("{e:#}")))?;
+        return Ok(Box::new(data));
     }
-
-    /// A property whose first word `first` was read: `[qualifiers] type[[]] name [= value]
-    /// [(metadata)]`. Values of the attributes a `BasisCurves` prim needs are kept in `prim`.
-    fn property(
-        &mut self,
-        first: Token<'a>,
-        prim: Option<&mut CurvesPrim>,
-    ) -> Result<(), ImportError> {
-        let qualifiers = [
-            "custom", "uniform", "varying", "config", "prepend", "append", "add", "delete",
-        ];
-        let mut word = first;
-        while matches!(word.tok, Tok::Ident(w) if qualifiers.contains(&w)) {
-            word = self.next("a property type")?;
-        }
-        if !matches!(word.tok, Tok::Ident(_)) {
-            let problem = format!("expected a property type, found {}", word.tok.describe());
-            return Err(self.err(word.line, problem));
-        }
-        if self.peek_is(Tok::Punct(b'['))? {
-            self.next("`[`")?;
-            self.expect(b']')?;
-        }
-        let t = self.next("a property name")?;
-        let Tok::Ident(name) = t.tok else {
-            let problem = format!("expected a property name, found {}", t.tok.describe());
-            return Err(self.err(t.line, problem));
-        };
-        let line = t.line;
-        let mut value = None;
-        if self.peek_is(Tok::Punct(b'='))? {
-            self.next("`=`")?;
-            value = match (&prim, name) {
-                (Some(_), "curveVertexCounts") => Some(Value::Ints(self.ints()?)),
-                (Some(_), n) if n.ends_with(":indices") && n.starts_with("primvars:") => {
-                    Some(Value::Ints(self.ints()?))
-                }
-                (Some(_), "points" | "primvars:displayColor") => Some(Value::Vec3s(self.vec3s()?)),
-                (Some(_), "widths" | "primvars:widths" | "primvars:displayOpacity") => {
-                    Some(Value::Floats(self.floats()?))
-                }
-                (Some(_), "type" | "basis" | "wrap") => Some(Value::Token(self.token()?)),
-                _ => {
-                    self.skip_value()?;
-                    None
-                }
-            };
-        }
-        let mut interpolation = None;
-        if self.peek_is(Tok::Punct(b'('))? {
-            let meta = self.metadata()?;
-            interpolation = meta
-                .into_iter()
-                .find(|(k, _)| k == "interpolation")
-                .map(|(_, v)| v);
-        }
-        let Some(prim) = prim else { return Ok(()) };
-        let primvar = |values| Primvar {
-            values,
-            interpolation: interpolation.clone(),
-            line,
-        };
-        let primvar3 = |values| Primvar {
-            values,
-            interpolation: interpolation.clone(),
-            line,
-        };
-        match (name, value) {
-            ("points.timeSamples", _) => prim.animated_points = Some(line),
-            ("curveVertexCounts", Some(Value::Ints(v))) => prim.counts = Some((v, line)),
-            ("points", Some(Value::Vec3s(v))) => prim.points = Some((v, line)),
-            ("primvars:displayColor", Some(Value::Vec3s(v))) => prim.colors = Some(primvar3(v)),
-            ("widths", Some(Value::Floats(v))) => prim.widths = Some(primvar(v)),
-            ("primvars:widths", Some(Value::Floats(v))) => prim.primvar_widths = Some(primvar(v)),
-            ("primvars:displayOpacity", Some(Value::Floats(v))) => prim.opacity = Some(primvar(v)),
-            (n, Some(Value::Ints(v))) => {
-                let base = n.trim_end_matches(":indices").to_owned();
-                prim.indices.push((base, v));
-            }
-            (n, Some(Value::Token(v))) => prim.tokens.push((n.into(), v, line)),
-            _ => {}
-        }
-        Ok(())
-    }
-}
-
-pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<Imported, ImportError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let line = 1 + bytes[..e.valid_up_to()]
             .iter()
             .filter(|&&b| b == b'\n')
             .count();
-        ImportError::Usda {
-            path: path.into(),
-            line,
-            problem: "the file is not UTF-8 text".into(),
-        }
+        fail(Some(line), "the file is not UTF-8 text".into())
     })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    if !has_header(text.as_bytes()) {
-        return Err(ImportError::Usda {
-            path: path.into(),
-            line: 1,
-            problem: "missing the `#usda 1.0` header".into(),
-        });
+    if !usda_header(text.as_bytes()) {
+        return Err(fail(Some(1), "missing the `#usda 1.0` header".into()));
     }
-    let mut parser = Parser {
-        lex: Lexer::new(text),
-        path,
-        out: Imported::default(),
+    guard::check(text).map_err(|(line, problem)| fail(Some(line), problem))?;
+    let mut parser = openusd::usda::parser::Parser::new(text);
+    let specs = parser.parse().map_err(|e| {
+        let at = parser.last_error_highlight();
+        let line = at.as_ref().map(|h| h.line);
+        let near = at
+            .map(|h| {
+                let rest: String = h
+                    .line_text
+                    .chars()
+                    .skip(h.column.saturating_sub(1))
+                    .collect();
+                format!(
+                    " (at `{}`)",
+                    rest.trim().chars().take(24).collect::<String>()
+                )
+            })
+            .unwrap_or_default();
+        fail(line, format!("cannot parse: {e:#}{near}"))
+    })?;
+    Ok(Box::new(sdf::Data::from_specs(specs)))
+}
+
+/// The first layer of a `.usdz` package, which the USDZ spec makes its root layer.
+fn usdz_root(bytes: &[u8], path: &Path) -> Result<Box<dyn AbstractData>, ImportError> {
+    let fail = |problem: String| error(path, Container::Usdz, None, problem);
+    let mut zip = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| fail(format!("{e}")))?;
+    let mut entry = zip.by_index(0).map_err(|e| fail(format!("{e}")))?;
+    let name = entry.name().to_owned();
+    // USDZ stores entries uncompressed, so an entry is never larger than the package: a
+    // compressed one could inflate without bound.
+    if entry.compression() != zip::CompressionMethod::Stored {
+        return Err(fail(format!(
+            "{name} is compressed; USDZ entries are stored"
+        )));
+    }
+    let mut layer = Vec::new();
+    let limit = bytes.len() as u64;
+    entry
+        .by_ref()
+        .take(limit)
+        .read_to_end(&mut layer)
+        .map_err(|e| fail(format!("{name}: {e}")))?;
+    let container = match sniff(&layer) {
+        Some(Container::Usdc) => Container::Usdc,
+        Some(Container::Usda) => Container::Usda,
+        _ => return Err(fail(format!("{name}, the first entry, is not a USD layer"))),
     };
-    parser.layer()?;
-    if parser.out.points.is_empty() {
-        let line = parser.lex.line();
-        return Err(parser.err(
+    // Errors inside keep the package's path and say which entry.
+    layer_data(&layer, path, container).map_err(|e| match e {
+        ImportError::Usd {
+            path,
             line,
-            "no `def BasisCurves` prim with curves in the file".into(),
-        ));
-    }
-    Ok(parser.out)
-}
-
-/// The groom as one linear `BasisCurves` prim with per-vertex widths and displayColor, and
-/// displayOpacity when some point is not opaque. Floats are written in Rust's shortest
-/// round-trip form, so reading the text back gives the same points, widths and colors bit for
-/// bit (transparency goes through `1 - opacity`, exact for 0 and 1 only).
-pub(super) fn encode(groom: &Groom) -> String {
-    let mut s = String::with_capacity(256 + groom.points.len() * 64);
-    s.push_str("#usda 1.0\n(\n    doc = \"written by vkhair: widths are fiber diameters\"\n");
-    s.push_str("    upAxis = \"Y\"\n)\n\ndef BasisCurves \"Hair\"\n{\n");
-    s.push_str("    uniform token type = \"linear\"\n    uniform token wrap = \"nonperiodic\"\n");
-    let counts = (0..groom.strand_count()).map(|i| groom.segments(i) + 1);
-    list(&mut s, "int[] curveVertexCounts", counts, |s, n| {
-        let _ = write!(s, "{n}");
-    });
-    s.push('\n');
-    let v3 = |s: &mut String, v: &Vec3| {
-        let _ = write!(s, "({:?}, {:?}, {:?})", v.x, v.y, v.z);
-    };
-    list(&mut s, "point3f[] points", groom.points.iter(), v3);
-    s.push('\n');
-    let vertex = " (\n        interpolation = \"vertex\"\n    )\n";
-    let f1 = |s: &mut String, v: f32| {
-        let _ = write!(s, "{v:?}");
-    };
-    list(
-        &mut s,
-        "float[] widths",
-        groom.thickness.iter().copied(),
-        f1,
-    );
-    s.push_str(vertex);
-    list(
-        &mut s,
-        "color3f[] primvars:displayColor",
-        groom.colors.iter(),
-        v3,
-    );
-    s.push_str(vertex);
-    if groom.transparency.iter().any(|&t| t != 0.0) {
-        let opacity = groom.transparency.iter().map(|t| 1.0 - t);
-        list(&mut s, "float[] primvars:displayOpacity", opacity, f1);
-        s.push_str(vertex);
-    }
-    s.push_str("}\n");
-    s
-}
-
-/// Appends `    decl = [a, b, …]`, each item written by `f`.
-fn list<T>(s: &mut String, decl: &str, items: impl Iterator<Item = T>, f: impl Fn(&mut String, T)) {
-    let _ = write!(s, "    {decl} = [");
-    for (i, item) in items.enumerate() {
-        if i > 0 {
-            s.push_str(", ");
-        }
-        f(s, item);
-    }
-    s.push(']');
+            problem,
+            ..
+        } => ImportError::Usd {
+            path,
+            format: Container::Usdz.label(),
+            line,
+            problem: format!("{name}: {problem}"),
+        },
+        other => other,
+    })
 }

@@ -1,56 +1,53 @@
-//! One `BasisCurves` prim as authored, and its conversion to polylines.
+//! One `BasisCurves` prim as read from the layer, and its conversion to polylines.
 
 use glam::Vec3;
 
 use super::basis::{Basis, Blend, Shape, Wrap};
-use super::Parser;
-use crate::hair::import::{ImportError, DEFAULT_COLOR};
+use crate::hair::import::{Imported, DEFAULT_COLOR};
 
 /// One primvar as authored: values and `interpolation` metadata.
 pub(super) struct Primvar<T> {
     pub(super) values: Vec<T>,
     pub(super) interpolation: Option<String>,
-    pub(super) line: usize,
 }
 
+/// The attributes of one prim that vkhair reads; points already in world space.
 #[derive(Default)]
 pub(super) struct CurvesPrim {
+    /// `BasisCurves </path>`, how errors name the prim.
     pub(super) name: String,
-    pub(super) line: usize,
-    pub(super) counts: Option<(Vec<i64>, usize)>,
-    pub(super) points: Option<(Vec<Vec3>, usize)>,
-    pub(super) animated_points: Option<usize>,
+    pub(super) counts: Option<Vec<i64>>,
+    pub(super) points: Option<Vec<Vec3>>,
+    /// `points` is authored only as time samples.
+    pub(super) animated_points: bool,
+    /// Multiplies widths: the prim's world scale times the unit conversion, so thickness stays
+    /// in proportion to the transformed points.
+    pub(super) width_scale: f32,
     pub(super) widths: Option<Primvar<f32>>,
     pub(super) primvar_widths: Option<Primvar<f32>>,
     pub(super) colors: Option<Primvar<Vec3>>,
     pub(super) opacity: Option<Primvar<f32>>,
-    /// (attribute, token, line) of `type`, `basis`, `wrap`.
-    pub(super) tokens: Vec<(String, String, usize)>,
+    /// (attribute, token) of `type`, `basis`, `wrap`.
+    pub(super) tokens: Vec<(&'static str, String)>,
     /// `primvars:<name>:indices` arrays: (`primvars:<name>`, indices), applied at the end.
     pub(super) indices: Vec<(String, Vec<i64>)>,
 }
 
-impl Parser<'_> {
-    /// Converts one prim to polylines and appends them to `out`.
-    pub(super) fn finish(&mut self, mut p: CurvesPrim) -> Result<(), ImportError> {
-        let prim = format!("BasisCurves \"{}\"", p.name);
-        let shape = shape(&p.tokens)
-            .map_err(|(line, problem)| self.err(line, format!("{prim}: {problem}")))?;
-        let (counts, points) = match (p.counts.take(), p.points.take()) {
+impl CurvesPrim {
+    /// Converts the prim to polylines appended to `out`; `Err` is the problem, naming the prim.
+    pub(super) fn append_to(mut self, out: &mut Imported) -> Result<(), String> {
+        let prim = self.name.clone();
+        let shape = shape(&self.tokens).map_err(|problem| format!("{prim}: {problem}"))?;
+        let (counts, points) = match (self.counts.take(), self.points.take()) {
             (Some(c), Some(pts)) => (c, pts),
-            (None, None) if p.animated_points.is_none() => {
-                log::warn!(
-                    "{}:{}: {prim} has no curves; skipped",
-                    self.path.display(),
-                    p.line
-                );
+            (None, None) if !self.animated_points => {
+                log::warn!("{prim} has no curves; skipped");
                 return Ok(());
             }
-            (_, None) if p.animated_points.is_some() => {
-                let problem = format!(
+            (_, None) if self.animated_points => {
+                return Err(format!(
                     "{prim}: points has only timeSamples; animated curves are not supported"
-                );
-                return Err(self.err(p.animated_points.unwrap_or(p.line), problem));
+                ));
             }
             (c, _) => {
                 let missing = if c.is_none() {
@@ -58,15 +55,13 @@ impl Parser<'_> {
                 } else {
                     "points"
                 };
-                return Err(self.err(p.line, format!("{prim} has no {missing}")));
+                return Err(format!("{prim} has no {missing}"));
             }
         };
-        let ((counts, counts_line), (points, points_line)) = (counts, points);
         let mut segments = Vec::with_capacity(counts.len());
         let mut total = 0u64;
         for (i, &n) in counts.iter().enumerate() {
-            let bad =
-                |problem: String| self.err(counts_line, format!("{prim}: curve {i} {problem}"));
+            let bad = |problem: String| format!("{prim}: curveVertexCounts: curve {i} {problem}");
             let n =
                 usize::try_from(n).map_err(|_| bad(format!("has a negative vertex count {n}")))?;
             let s = shape
@@ -76,43 +71,69 @@ impl Parser<'_> {
             total = total.saturating_add(n as u64);
         }
         if total != points.len() as u64 {
-            let problem = format!("{prim}: curveVertexCounts add up to {total} but points has {} entries (line {points_line})", points.len());
-            return Err(self.err(counts_line, problem));
+            return Err(format!(
+                "{prim}: curveVertexCounts add up to {total} but points has {} entries",
+                points.len()
+            ));
+        }
+        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
+            return Err(format!("{prim}: points: point {i} is not finite"));
         }
         let curves = Curves {
             shape,
             counts: &counts,
             segments: &segments,
         };
-        let indices = std::mem::take(&mut p.indices);
-        let err = |name: &str, (line, problem): (usize, String)| ImportError::Usda {
-            path: self.path.into(),
-            line,
-            problem: format!("{prim}: {name}: {problem}"),
-        };
-        let widths = match (p.primvar_widths.take(), p.widths.take()) {
-            (Some(w), _) => Some(curves.resolve(w, "primvars:widths", &indices)),
-            (None, Some(w)) => Some(curves.resolve(w, "widths", &indices)),
+        let indices = std::mem::take(&mut self.indices);
+        let err = |name: &str, problem: String| format!("{prim}: {name}: {problem}");
+        let widths = match (self.primvar_widths.take(), self.widths.take()) {
+            (Some(w), _) => Some(("primvars:widths", w)),
+            (None, Some(w)) => Some(("widths", w)),
             (None, None) => None,
         };
-        let widths = widths.transpose().map_err(|e| err("widths", e))?;
+        let widths = widths
+            .map(|(name, w)| curves.resolve(w, name, &indices).map_err(|e| err(name, e)))
+            .transpose()?;
         let name = "primvars:displayColor";
-        let colors = p.colors.take().map(|c| curves.resolve(c, name, &indices));
+        let colors = self
+            .colors
+            .take()
+            .map(|c| curves.resolve(c, name, &indices));
         let colors = colors.transpose().map_err(|e| err(name, e))?;
         let name = "primvars:displayOpacity";
-        let opacity = p.opacity.take().map(|o| curves.resolve(o, name, &indices));
+        let opacity = self
+            .opacity
+            .take()
+            .map(|o| curves.resolve(o, name, &indices));
         let opacity = opacity.transpose().map_err(|e| err(name, e))?;
         if let Some(w) = &widths {
-            if let Some(v) = w.values.iter().find(|v| **v < 0.0) {
-                let problem = format!("{prim}: negative width {v} (widths are diameters)");
-                return Err(self.err(w.line, problem));
+            if let Some(v) = w.values.iter().find(|v| !(**v >= 0.0 && v.is_finite())) {
+                return Err(format!(
+                    "{prim}: widths: negative or non-finite width {v} (widths are diameters)"
+                ));
             }
         }
-        let out = &mut self.out;
+        for (name, values) in [(
+            "primvars:displayOpacity",
+            opacity.as_ref().map(|o| &o.values),
+        )] {
+            if values.is_some_and(|v| v.iter().any(|x| !x.is_finite())) {
+                return Err(format!("{prim}: {name}: a value is not finite"));
+            }
+        }
+        if colors
+            .as_ref()
+            .is_some_and(|c| c.values.iter().any(|c| !c.is_finite()))
+        {
+            return Err(format!(
+                "{prim}: primvars:displayColor: a value is not finite"
+            ));
+        }
         if out.strand_offsets.is_empty() {
             out.strand_offsets.push(0);
         }
         let (mut start, mut varying_start) = (0usize, 0usize);
+        let width_scale = self.width_scale;
         for (curve, (&n, &segs)) in counts.iter().zip(&segments).enumerate() {
             let n = n as usize;
             let at = Position {
@@ -127,7 +148,7 @@ impl Parser<'_> {
                 out.thickness.push(
                     widths
                         .as_ref()
-                        .map(|w| curves.sample(w, &at, s, t).max(0.0)),
+                        .map(|w| curves.sample(w, &at, s, t).max(0.0) * width_scale),
                 );
                 out.colors.push(
                     colors
@@ -140,11 +161,8 @@ impl Parser<'_> {
                         .map_or(0.0, |o| 1.0 - curves.sample(o, &at, s, t)),
                 );
             }
-            let end = u32::try_from(out.points.len()).map_err(|_| ImportError::Usda {
-                path: self.path.into(),
-                line: p.line,
-                problem: format!("{prim}: more than 2^32 - 1 points in the file"),
-            })?;
+            let end = u32::try_from(out.points.len())
+                .map_err(|_| format!("{prim}: more than 2^32 - 1 points in the file"))?;
             out.strand_offsets.push(end);
             start += n;
             varying_start += shape.varying(segs);
@@ -174,7 +192,6 @@ enum Interp {
 struct Resolved<T> {
     values: Vec<T>,
     interp: Interp,
-    line: usize,
 }
 
 struct Curves<'c> {
@@ -191,16 +208,14 @@ impl Curves<'_> {
         pv: Primvar<T>,
         name: &str,
         indices: &[(String, Vec<i64>)],
-    ) -> Result<Resolved<T>, (usize, String)> {
-        let line = pv.line;
+    ) -> Result<Resolved<T>, String> {
         let mut values = pv.values;
         if let Some((_, idx)) = indices.iter().rev().find(|(n, _)| n == name) {
             let lookup = |&i: &i64| usize::try_from(i).ok().and_then(|i| values.get(i).copied());
             let Some(expanded) = idx.iter().map(lookup).collect::<Option<Vec<T>>>() else {
                 let len = values.len();
-                return Err((
-                    line,
-                    format!("an entry of {name}:indices is out of range for {len} values"),
+                return Err(format!(
+                    "an entry of {name}:indices is out of range for {len} values"
                 ));
             };
             values = expanded;
@@ -228,11 +243,11 @@ impl Curves<'_> {
                     name
                 };
                 let Some(&(interp, count, _)) = needs.iter().find(|(_, _, n)| *n == name) else {
-                    return Err((line, format!("unknown interpolation {name:?}")));
+                    return Err(format!("unknown interpolation {name:?}"));
                 };
                 if len != count {
                     let problem = format!("{len} values, but {name} interpolation needs {count}");
-                    return Err((line, problem));
+                    return Err(problem);
                 }
                 interp
             }
@@ -243,15 +258,11 @@ impl Curves<'_> {
                         "{len} values: neither 1, one per curve ({curves}), one per segment end \
                          ({varying}) nor one per vertex ({vertex})"
                     );
-                    return Err((line, problem));
+                    return Err(problem);
                 }
             },
         };
-        Ok(Resolved {
-            values,
-            interp,
-            line,
-        })
+        Ok(Resolved { values, interp })
     }
 
     fn sample<T: Blend>(&self, r: &Resolved<T>, at: &Position, s: usize, t: f32) -> T {
@@ -269,34 +280,34 @@ impl Curves<'_> {
 }
 
 /// The curve shape from `type`, `basis`, `wrap` (USD fallbacks: cubic, bezier, nonperiodic).
-fn shape(tokens: &[(String, String, usize)]) -> Result<Shape, (usize, String)> {
+fn shape(tokens: &[(&str, String)]) -> Result<Shape, String> {
     let get = |name: &str| {
         tokens
             .iter()
             .rev()
-            .find(|(n, _, _)| n == name)
-            .map(|(_, v, l)| (v.as_str(), *l))
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_str())
     };
-    let bad = |name: &str, (v, l): (&str, usize), known: &str| {
-        Err((l, format!("unsupported {name} {v:?} (expected {known})")))
+    let bad = |name: &str, v: &str, known: &str| {
+        Err(format!("unsupported {name} {v:?} (expected {known})"))
     };
     let cubic = match get("type") {
         None => true,
-        Some(("cubic", _)) => true,
-        Some(("linear", _)) => false,
+        Some("cubic") => true,
+        Some("linear") => false,
         Some(other) => return bad("type", other, "linear or cubic"),
     };
     let basis = match get("basis") {
         _ if !cubic => Basis::Linear,
-        None | Some(("bezier", _)) => Basis::Bezier,
-        Some(("bspline", _)) => Basis::BSpline,
-        Some(("catmullRom", _)) => Basis::CatmullRom,
+        None | Some("bezier") => Basis::Bezier,
+        Some("bspline") => Basis::BSpline,
+        Some("catmullRom") => Basis::CatmullRom,
         Some(other) => return bad("basis", other, "bezier, bspline or catmullRom"),
     };
     let wrap = match get("wrap") {
-        None | Some(("nonperiodic", _)) => Wrap::NonPeriodic,
-        Some(("periodic", _)) => Wrap::Periodic,
-        Some(("pinned", _)) => Wrap::Pinned,
+        None | Some("nonperiodic") => Wrap::NonPeriodic,
+        Some("periodic") => Wrap::Periodic,
+        Some("pinned") => Wrap::Pinned,
         Some(other) => return bad("wrap", other, "nonperiodic, periodic or pinned"),
     };
     Ok(Shape { basis, wrap })
