@@ -12,7 +12,8 @@ use vkhair::scene;
 pub(crate) struct ConvertArgs {
     /// Groom to read; the format is detected from the content, then the extension.
     input: PathBuf,
-    /// .hair file to write.
+    /// File to write: .hair, or USD for Blender, Houdini and Maya (.usda text, .usdc or .usd
+    /// binary, .usdz package; y-up, centimetres, one linear BasisCurves prim).
     output: PathBuf,
     #[command(flatten)]
     import: ImportArgs,
@@ -71,18 +72,12 @@ pub(crate) fn info(file: &Path) -> Result<()> {
 }
 
 pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {
-    let ext = args
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ["tfx", "data", "usda", "usd"].contains(&ext.as_str()) {
+    let Some(out_format) = GroomFormat::for_output(&args.output) else {
         bail!(
-            "{}: convert writes .hair only (the output would be a .hair file named .{ext})",
+            "{}: convert writes .hair, .usda, .usdc (or .usd, binary) or .usdz; the extension says which",
             args.output.display()
         );
-    }
+    };
     let (groom, format) =
         vkhair::hair::import::read_groom_with(&args.input, &args.import.options())?;
     let name = args
@@ -91,9 +86,9 @@ pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {
         .map(|n| n.to_string_lossy())
         .unwrap_or_default();
     let info = format!("vkhair convert from {format}: {name}");
-    vkhair::hair::write_hair_file(&args.output, &groom, &info)?;
+    vkhair::hair::import::write_groom(&args.output, &groom, out_format, &info)?;
     println!(
-        "wrote {} ({} strands, {} points) from {} ({format})",
+        "wrote {} ({out_format}, {} strands, {} points) from {} ({format})",
         args.output.display(),
         groom.strand_count(),
         groom.point_count(),
