@@ -124,6 +124,12 @@ fn every_format_round_trips() {
             &ragged
         };
         let path = dir.join(format!("g{f:?}.{}", f.extension()));
+        if f == GroomFormat::Usdc {
+            // Read only (see `encode`): the refusal is one line naming the file.
+            let e = vkhair::hair::import::write_groom(&path, g, f, "info").unwrap_err();
+            assert_contains(&e.to_string(), &["gUsdc.usdc: cannot write", "openusd 0.8"]);
+            continue;
+        }
         vkhair::hair::import::write_groom(&path, g, f, "info").unwrap();
         let (back, format) = read_groom(&path).unwrap();
         assert_eq!(format, f);
@@ -346,8 +352,10 @@ fn every_truncated_binary_file_is_an_error() {
         (enc(&uniform, GroomFormat::Tfx4), "t.tfx"),
         (enc(&ragged, GroomFormat::UscData), "t.data"),
         (enc(&ragged, GroomFormat::Hair), "t.hair"),
-        (enc(&ragged, GroomFormat::Usdc), "t.usdc"),
         (enc(&ragged, GroomFormat::Usdz), "t.usdz"),
+        // Binary USD as Pixar's library writes it (vkhair writes none, see `encode`).
+        (usd_fixture("groom.usdc"), "t.usdc"),
+        (usd_fixture("groom.usdz"), "t.usdz"),
     ];
     for (bytes, name) in &files {
         assert!(dec(bytes, name).is_ok());
@@ -364,6 +372,10 @@ fn every_truncated_binary_file_is_an_error() {
         let r = dec(&text[..len], "t.usda");
         assert!(len > end || r.is_err(), "prefix of {len} bytes loaded");
     }
+}
+
+fn usd_fixture(name: &str) -> Vec<u8> {
+    std::fs::read(common::manifest_dir().join("tests/fixtures/usd").join(name)).unwrap()
 }
 
 /// A `.usda` layer with one BasisCurves prim whose body is `body`.
@@ -632,7 +644,6 @@ fn up_axis_and_scale_apply_after_reading() {
         GroomFormat::Tfx4,
         GroomFormat::UscData,
         GroomFormat::Usda,
-        GroomFormat::Usdc,
         GroomFormat::Usdz,
     ] {
         let bytes = enc(&g, f);
@@ -749,7 +760,7 @@ fn cli_convert_and_info_on_tfx() {
     let wrong = vkhair(&["convert", tail_s, "/tmp/x.tfx"]);
     assert_contains(
         &String::from_utf8_lossy(&wrong.stderr),
-        &["/tmp/x.tfx: convert writes .hair, .usda, .usdc"],
+        &["/tmp/x.tfx: convert writes .hair, .usda, .usd"],
     );
 }
 

@@ -1,7 +1,7 @@
 //! USD written by Pixar's reference implementation (`tests/fixtures/usd/make_fixtures.py`,
 //! `usd-core` from PyPI) loads in all three containers with its transforms, units and up axis
-//! applied as Pixar computes them (`expected.json`); grooms written by vkhair as USD read back
-//! losslessly, through the library and through `vkhair convert`.
+//! applied as Pixar computes them (`expected.json`); grooms written by vkhair as USD (`.usda`,
+//! `.usdz`) read back losslessly, through the library and through `vkhair convert`.
 
 mod common;
 
@@ -226,7 +226,7 @@ fn hair_to_usd_to_hair_is_lossless() {
     let dir = scratch("round-trip");
     let hair = dir.join("in.hair");
     write_groom(&hair, &g, GroomFormat::Hair, "").unwrap();
-    for ext in ["usda", "usdc", "usd", "usdz"] {
+    for ext in ["usda", "usd", "usdz"] {
         let usd = dir.join(format!("g.{ext}"));
         let back = dir.join(format!("back-{ext}.hair"));
         let up = Path::new("--up");
@@ -242,11 +242,22 @@ fn hair_to_usd_to_hair_is_lossless() {
         assert_eq!(h.thickness, g.thickness, "{ext}");
         assert_eq!(h.colors, g.colors, "{ext}");
         assert_eq!(h.transparency, g.transparency, "{ext}");
-        // `.usd` is written binary, as USD writes it.
+        // `.usd` is written as text (USD reads either encoding by content).
         let (_, read_as) = read_groom(&usd).unwrap();
-        let want = if ext == "usd" { "usdc" } else { ext };
+        let want = if ext == "usd" { "usda" } else { ext };
         assert_eq!(read_as.extension(), want);
     }
+    let out = Command::new(env!("CARGO_BIN_EXE_vkhair"))
+        .args([Path::new("convert"), &hair, &dir.join("g.usdc")])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("g.usdc: cannot write the groom as USD BasisCurves .usdc"),
+        "{stderr}"
+    );
 }
 
 #[test]

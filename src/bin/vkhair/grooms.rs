@@ -12,8 +12,8 @@ use vkhair::scene;
 pub(crate) struct ConvertArgs {
     /// Groom to read; the format is detected from the content, then the extension.
     input: PathBuf,
-    /// File to write: .hair, or USD for Blender, Houdini and Maya (.usda text, .usdc or .usd
-    /// binary, .usdz package; y-up, centimetres, one linear BasisCurves prim).
+    /// File to write: .hair, or USD for Blender, Houdini and Maya (.usda or .usd text, .usdz
+    /// package; y-up, centimetres, one linear BasisCurves prim). .usdc is read, not written.
     output: PathBuf,
     #[command(flatten)]
     import: ImportArgs,
@@ -74,7 +74,7 @@ pub(crate) fn info(file: &Path) -> Result<()> {
 pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {
     let Some(out_format) = GroomFormat::for_output(&args.output) else {
         bail!(
-            "{}: convert writes .hair, .usda, .usdc (or .usd, binary) or .usdz; the extension says which",
+            "{}: convert writes .hair, .usda, .usd (text) or .usdz; the extension says which",
             args.output.display()
         );
     };

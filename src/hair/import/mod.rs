@@ -79,12 +79,13 @@ impl GroomFormat {
     }
 
     /// The format `vkhair convert` writes to a file named `path`, from its extension: `.hair`
-    /// or USD (`.usd` is binary, as USD itself writes it).
+    /// or USD (`.usd` is written as text, which USD reads by content; `.usdc` is refused by
+    /// [`encode`]).
     pub fn for_output(path: &Path) -> Option<GroomFormat> {
         Some(match extension(path).as_str() {
             "hair" => GroomFormat::Hair,
-            "usda" => GroomFormat::Usda,
-            "usdc" | "usd" => GroomFormat::Usdc,
+            "usda" | "usd" => GroomFormat::Usda,
+            "usdc" => GroomFormat::Usdc,
             "usdz" => GroomFormat::Usdz,
             _ => return None,
         })
@@ -461,6 +462,7 @@ pub fn read_groom_with(
 }
 
 /// Serializes `groom` as `format`. `.tfx` needs every strand to have the same point count;
+/// `.usdc` is refused (see `usd::NO_USDC`);
 /// `.hair` stores `info` in its header, the others ignore it. `path` only labels errors.
 pub fn encode(
     groom: &Groom,
@@ -487,7 +489,7 @@ pub fn encode(
         GroomFormat::Tfx3 | GroomFormat::Tfx4 => tfx::encode(groom, format, path),
         GroomFormat::UscData => usc_data::encode(groom, path),
         GroomFormat::Usda => Ok(usd::encode_usda(groom).into_bytes()),
-        GroomFormat::Usdc => usd::encode_usdc(groom).map_err(unencodable),
+        GroomFormat::Usdc => Err(unencodable(usd::NO_USDC.into())),
         GroomFormat::Usdz => usd::encode_usdz(groom).map_err(unencodable),
     }
 }

@@ -29,7 +29,7 @@ mod lex;
 mod prim;
 mod write;
 
-pub(super) use write::{encode_usda, encode_usdc, encode_usdz};
+pub(super) use write::{encode_usda, encode_usdz, NO_USDC};
 
 use super::{ImportError, Imported};
 
