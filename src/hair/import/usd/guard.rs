@@ -131,3 +131,22 @@ fn arity(ty: &str) -> Option<usize> {
         .and_then(|c| c.to_digit(10))
         .map(|n| n as usize)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tuples_must_fit_their_type_and_metadata_is_not_a_tuple() {
+        let ok = "#usda 1.0\ndef X \"a\" {\n  color3f[] c = [(1, 2, 3)] (interpolation = \"uniform\")\n  \
+                  matrix4d m = ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1))\n  \
+                  float2 f = (1, 2)\n  string s = \"(1, 2)\"\n}\n";
+        assert_eq!(check(ok), Ok(()));
+        let short = "#usda 1.0\ndef X \"a\" {\n  quatf q = (1, 0, 0)\n}\n";
+        assert_eq!(check(short).unwrap_err().0, 3);
+        let long = "#usda 1.0\ndef X \"a\" {\n  float2[] f = [(1, 2),\n (1, 2, 3)]\n}\n";
+        assert_eq!(check(long).unwrap_err().0, 4);
+        assert_eq!(arity("texCoord2f[]"), Some(2));
+        assert_eq!(arity("token"), None);
+    }
+}

@@ -1,4 +1,4 @@
-//! Tokenizer for USD's text format (`.usda`), enough to walk any layer and read `BasisCurves`.
+//! Tokenizer for USD's text format (`.usda`), used by `guard` to check a layer before the crate parses it.
 //!
 //! Streaming, one token of lookahead: a layer of millions of points is never held as tokens.
 //! Recognised: punctuation `( ) [ ] { } = , ; :`, strings (`"…"`, `'…'` and their triple-quoted
@@ -267,12 +267,11 @@ mod tests {
     fn tokens_and_lines() {
         let text = "#usda 1.0\n/* a\n */ // b\n( doc = \"\"\"a\nb\"\"\" )\ndef X \"n\" { # c\n float[] w = [-1, 2.5e-3, -inf] }\n";
         let toks = all(text).unwrap();
-        let words: Vec<_> = toks.iter().map(|(t, l)| (t.describe(), *l)).collect();
-        assert_eq!(words[0], ("`(`".into(), 4));
-        assert_eq!(words[3], ("string \"a\\nb\"".into(), 4));
-        assert_eq!(words[5], ("`def`".into(), 6));
-        assert!(words.contains(&("number `2.5e-3`".into(), 7)));
-        assert!(words.contains(&("number `-inf`".into(), 7)));
+        assert_eq!(toks[0], (Tok::Punct(b'('), 4));
+        assert_eq!(toks[3], (Tok::Str(Cow::Owned("a\nb".into())), 4));
+        assert_eq!(toks[5], (Tok::Ident("def"), 6));
+        assert!(toks.contains(&(Tok::Number("2.5e-3"), 7)));
+        assert!(toks.contains(&(Tok::Number("-inf"), 7)));
         assert_eq!(
             all("rel r = </a/b> @x.usd@ 'q\\'s'").unwrap()[3].0,
             Tok::Path("/a/b")
