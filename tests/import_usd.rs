@@ -261,7 +261,8 @@ fn hair_to_usd_to_hair_is_lossless() {
 }
 
 #[test]
-fn info_reads_every_reference_container() {
+fn every_command_reads_reference_usd() {
+    let dir = scratch("commands");
     for name in ["groom.usda", "groom.usdc", "groom.usdz"] {
         let path = fixtures().join(name);
         let text = vkhair(&[Path::new("info"), &path]);
@@ -272,6 +273,28 @@ fn info_reads_every_reference_container() {
         ] {
             assert!(text.contains(&want), "{name}: {text}");
         }
+        let prep = dir.join(format!("prep-{ext}"));
+        let a = ["prep", "--guides", "3", "--out"].map(Path::new);
+        let text = vkhair(&[a[0], &path, a[1], a[2], a[3], &prep]);
+        assert!(text.contains("guides.hair"), "{text}");
+        let (guides, _) = read_groom(&prep.join("guides.hair")).unwrap();
+        assert_eq!(guides.strand_count(), 3, "{name}");
+        // Offscreen on whatever Vulkan device the suite uses (lavapipe here).
+        let png = dir.join(format!("{ext}.png"));
+        let a = [
+            "render",
+            "--hair",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--validation",
+            "--out",
+        ]
+        .map(Path::new);
+        let text = vkhair(&[a[0], a[1], &path, a[2], a[3], a[4], a[5], a[6], a[7], &png]);
+        assert!(text.contains("3 strands, 10 points"), "{name}: {text}");
+        assert!(png.exists());
     }
     // Explicit flags still apply after the stage's own units and axis.
     let path = fixtures().join("groom.usdc");
