@@ -151,8 +151,9 @@ pub struct ImportArgs {
     /// for metres to the default scene's centimetres).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f32,
-    /// Up axis of the groom file: auto (detected from the groom, see `vkhair info`), y, or z
-    /// (converted to y-up: (x, y, z) -> (x, z, -y)).
+    /// Up axis of the groom file: auto (detected from the groom, see `vkhair info`; a USD
+    /// stage's own upAxis is applied when reading, and auto then keeps it), y, or z (converted to
+    /// y-up: (x, y, z) -> (x, z, -y), on top of what the file declares).
     #[arg(long, default_value_t = UpAxis::Auto)]
     pub up: UpAxis,
     /// Fiber diameter in scene units for every point, replacing the file's (default: the
