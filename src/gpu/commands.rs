@@ -36,10 +36,12 @@ impl ImageUse {
                 S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
                 A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ),
+            // SHADER_READ rather than the narrower SHADER_SAMPLED_READ: the same reads, and what
+            // best-practices validation expects for this layout.
             ImageUse::ShaderRead => (
                 L::SHADER_READ_ONLY_OPTIMAL,
                 S::FRAGMENT_SHADER | S::COMPUTE_SHADER,
-                A::SHADER_SAMPLED_READ,
+                A::SHADER_READ,
             ),
             ImageUse::TransferSrc => (L::TRANSFER_SRC_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_READ),
             ImageUse::TransferDst => (L::TRANSFER_DST_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_WRITE),
@@ -76,8 +78,41 @@ pub struct Cmd<'a> {
 }
 
 impl Cmd<'_> {
+    /// Moves `image` from its `from` use to `to`, keeping its contents. The barrier waits for
+    /// the accesses of `from` (also those of earlier submissions on the queue), so `from` must
+    /// be the image's real previous use: `Undefined` only for an image never used yet.
     pub fn transition(&self, image: &Image, from: ImageUse, to: ImageUse) {
-        let (old_layout, src_stage, src_access) = from.sync();
+        self.image_barrier(image, from.layout(), &[from], to);
+    }
+
+    /// Like [`Cmd::transition`] but the contents are discarded (old layout UNDEFINED), for an
+    /// image about to be cleared or overwritten. It still waits for `previous` use's accesses:
+    /// discarding is a layout transition, a write, and without that wait it would race the
+    /// previous reads (SYNC-HAZARD-WRITE-AFTER-READ on a GPU that overlaps the passes).
+    pub fn discard(&self, image: &Image, previous: ImageUse, to: ImageUse) {
+        self.discard_after(image, &[previous], to);
+    }
+
+    /// [`Cmd::discard`] for an image whose previous use is one of `previous` (e.g. a render
+    /// target that the caller either drew over or copied from): waits for all of them.
+    pub fn discard_after(&self, image: &Image, previous: &[ImageUse], to: ImageUse) {
+        self.image_barrier(image, vk::ImageLayout::UNDEFINED, previous, to);
+    }
+
+    fn image_barrier(
+        &self,
+        image: &Image,
+        old_layout: vk::ImageLayout,
+        from: &[ImageUse],
+        to: ImageUse,
+    ) {
+        let (src_stage, src_access) = from.iter().fold(
+            (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+            |(stage, access), u| {
+                let (_, s, a) = u.sync();
+                (stage | s, access | a)
+            },
+        );
         let (new_layout, dst_stage, dst_access) = to.sync();
         let barrier = [vk::ImageMemoryBarrier2::default()
             .image(image.raw)
@@ -106,6 +141,19 @@ impl Cmd<'_> {
             .src_access_mask(vk::AccessFlags2::MEMORY_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
             .dst_access_mask(vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE)];
+        let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
+        // SAFETY: recording state.
+        unsafe { self.dev.raw.cmd_pipeline_barrier2(self.raw, &dep) };
+    }
+
+    /// Makes transfer writes (readback copies) visible to the host: a fence wait alone does not
+    /// (the spec's availability rules; hidden on coherent memory of a CPU driver).
+    pub fn host_read_barrier(&self) {
+        let barrier = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
         let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
         // SAFETY: recording state.
         unsafe { self.dev.raw.cmd_pipeline_barrier2(self.raw, &dep) };

@@ -2,6 +2,7 @@
 
 use super::debug::{messenger_info, ValidationReport};
 use super::error::{GpuError, VkContext};
+use super::features::{validation_features, FeatureMask, Optional};
 use super::Result;
 use ash::{ext, khr, vk};
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
@@ -59,6 +60,9 @@ pub struct ContextOptions {
     pub instance_extensions: Vec<&'static CStr>,
     /// Enable `VK_KHR_swapchain` on the device.
     pub swapchain: bool,
+    /// Features to hide from the device (tests of degraded devices); `VKHAIR_MASK_FEATURES`
+    /// adds to it.
+    pub mask: FeatureMask,
 }
 
 impl Default for ContextOptions {
@@ -72,6 +76,7 @@ impl Default for ContextOptions {
             device: DeviceSelector::from_arg_or_env(None),
             instance_extensions: Vec::new(),
             swapchain: false,
+            mask: FeatureMask::default(),
         }
     }
 }
@@ -87,6 +92,12 @@ pub struct DeviceInfo {
     /// Nanoseconds per timestamp tick.
     pub timestamp_period_ns: f32,
     pub max_tessellation_level: u32,
+    /// `tessellationShader` (the `tess` technique), after the mask.
+    pub tessellation: bool,
+    /// `geometryShader` (the `guides` and `tess` techniques), after the mask.
+    pub geometry_shader: bool,
+    /// `VK_EXT_line_rasterization` is available (after the mask); vkhair does not need it.
+    pub line_rasterization: bool,
     pub pipeline_statistics: bool,
     pub fill_mode_non_solid: bool,
     pub vertex_stores: bool,
@@ -177,8 +188,30 @@ impl Context {
             .map(|e| e.as_ptr())
             .collect();
         let layer_ptrs = [VALIDATION_LAYER.as_ptr()];
+        // Synchronization validation (and best practices on request) through
+        // VK_EXT_validation_features, which the Khronos layer itself provides.
+        let enables = validation_features();
+        let mut features_ci =
+            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+        let mut sync_validation = false;
         if validate {
             extensions.push(ext::debug_utils::NAME.as_ptr());
+            // SAFETY: plain enumeration call on a loaded entry, for a layer that is installed.
+            let layer_exts =
+                unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
+                    .vk("vkEnumerateInstanceExtensionProperties")?;
+            sync_validation = layer_exts
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(ext::validation_features::NAME));
+            if sync_validation {
+                extensions.push(ext::validation_features::NAME.as_ptr());
+            } else if options.validation == Validation::Required {
+                return Err(GpuError::NoSyncValidation);
+            } else {
+                log::warn!(
+                    "the validation layer lacks VK_EXT_validation_features: core validation only"
+                );
+            }
         }
         let app = vk::ApplicationInfo::default()
             .application_name(c"vkhair")
@@ -192,6 +225,9 @@ impl Context {
             instance_ci = instance_ci
                 .enabled_layer_names(&layer_ptrs)
                 .push_next(&mut messenger_ci);
+        }
+        if sync_validation {
+            instance_ci = instance_ci.push_next(&mut features_ci);
         }
         // SAFETY: the create info and everything it points to live until the call returns.
         let instance = unsafe { entry.create_instance(&instance_ci, None) }.map_err(|r| {
@@ -349,9 +385,23 @@ impl Context {
             p_next: std::ptr::null_mut(),
             ..f13
         };
+        // Tessellation and geometry shaders are optional: techniques that need them say so
+        // when chosen (`render::Renderer::new`), the others run without them.
+        let mask = options.mask.with_env()?;
+        // SAFETY: valid physical device.
+        let device_extensions = unsafe { instance.enumerate_device_extension_properties(physical) }
+            .vk("vkEnumerateDeviceExtensionProperties")?;
+        let optional = Optional::new(&f, &device_extensions, &mask);
+        if mask.any() {
+            log::info!("hiding device features: {mask:?}");
+        }
+        if let Some(missing) = optional.missing_summary() {
+            log::warn!("{name}: {missing}");
+        }
+        if !optional.line_rasterization {
+            log::info!("{name}: no VK_EXT_line_rasterization (not needed)");
+        }
         for (have, feature) in [
-            (f.tessellation_shader, "tessellationShader"),
-            (f.geometry_shader, "geometryShader"),
             (dynamic_rendering, "dynamicRendering"),
             (synchronization2, "synchronization2"),
         ] {
@@ -376,10 +426,10 @@ impl Context {
             })? as u32;
 
         let enabled = vk::PhysicalDeviceFeatures::default()
-            .tessellation_shader(true)
-            .geometry_shader(true)
+            .tessellation_shader(optional.tessellation)
+            .geometry_shader(optional.geometry)
             .fill_mode_non_solid(f.fill_mode_non_solid == vk::TRUE)
-            .pipeline_statistics_query(f.pipeline_statistics_query == vk::TRUE)
+            .pipeline_statistics_query(optional.pipeline_statistics)
             .vertex_pipeline_stores_and_atomics(f.vertex_pipeline_stores_and_atomics == vk::TRUE)
             .fragment_stores_and_atomics(f.fragment_stores_and_atomics == vk::TRUE);
         // maintenance4 (core in 1.3, optional) relaxes stage interface matching, so a shading
@@ -429,7 +479,10 @@ impl Context {
             driver_info: cstr(driver.driver_info_as_c_str()),
             timestamp_period_ns: limits.timestamp_period,
             max_tessellation_level: limits.max_tessellation_generation_level,
-            pipeline_statistics: f.pipeline_statistics_query == vk::TRUE,
+            tessellation: optional.tessellation,
+            geometry_shader: optional.geometry,
+            line_rasterization: optional.line_rasterization,
+            pipeline_statistics: optional.pipeline_statistics,
             fill_mode_non_solid: f.fill_mode_non_solid == vk::TRUE,
             vertex_stores: f.vertex_pipeline_stores_and_atomics == vk::TRUE,
             msaa4: limits
@@ -463,6 +516,18 @@ impl Context {
             s.buffer_bytes.load(Ordering::Relaxed),
             s.image_bytes.load(Ordering::Relaxed),
             s.uploaded_bytes.load(Ordering::Relaxed),
+        )
+    }
+
+    /// gpu-allocator's view of this device's memory now: (live allocations, their bytes,
+    /// bytes of memory blocks held). Zero allocations once every resource is dropped.
+    pub fn allocator_report(&self) -> (usize, u64, u64) {
+        let allocator = self.dev.allocator.lock().unwrap_or_else(|e| e.into_inner());
+        let r = allocator.generate_report();
+        (
+            r.allocations.len(),
+            r.total_allocated_bytes,
+            r.total_capacity_bytes,
         )
     }
 

@@ -35,6 +35,20 @@ pub enum GpuError {
     )]
     NoValidationLayers,
 
+    #[error(
+        "the installed validation layer lacks VK_EXT_validation_features, so synchronization \
+         validation cannot be enabled; install vulkan-validationlayers 1.2.131 or newer"
+    )]
+    NoSyncValidation,
+
+    #[error("Vulkan device `{device}` lacks {feature}, which {what} needs; {alternative}")]
+    Unsupported {
+        device: String,
+        feature: &'static str,
+        what: String,
+        alternative: &'static str,
+    },
+
     #[error("{call} failed: {result}")]
     Vk {
         call: &'static str,

@@ -13,6 +13,7 @@ mod context;
 mod debug;
 mod descriptors;
 mod error;
+mod features;
 mod memory;
 mod pipeline;
 mod present;
@@ -27,6 +28,7 @@ pub use context::{Context, ContextOptions, DeviceInfo, DeviceSelector, Validatio
 pub use debug::ValidationReport;
 pub use descriptors::{Binding, BindingResource, DescriptorSet};
 pub use error::GpuError;
+pub use features::{FeatureMask, Optional, MASK_ENV};
 pub use gpu_allocator::MemoryLocation;
 pub use memory::{Buffer, Image, ImageDesc, Sampler};
 pub use pipeline::{BlendMode, GraphicsPipelineDesc, Pipeline, ShaderStage, VertexLayout};

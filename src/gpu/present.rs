@@ -142,6 +142,7 @@ impl Swapchain {
             // SAFETY: recording; the image is in TRANSFER_SRC_OPTIMAL and the buffer holds a
             // tightly packed copy of it (4 bytes per pixel).
             unsafe { raw.cmd_copy_image_to_buffer(f.cmd, image.raw, layout, buffer.raw, &region) };
+            cmd.host_read_barrier();
         }
         // After a capture the last access was a read: only an execution dependency is needed.
         let last_write = if readback.is_some() {

@@ -77,6 +77,7 @@ impl Context {
         self.submit_and_wait(|cmd| {
             cmd.transition(image, current, ImageUse::TransferSrc);
             cmd.copy_image_to_buffer(image, &buffer);
+            cmd.host_read_barrier();
             Ok(())
         })?;
         let mut bytes = buffer.read()?;

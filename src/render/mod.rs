@@ -23,7 +23,7 @@ pub use offscreen::default_frame_state;
 pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::{HairPass, Mark, Renderer};
 pub use shading::{HairShadingParams, ShadingModel};
-pub use shadow_maps::{ShadowMode, ShadowSettings};
+pub use shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use targets::{RenderTargets, TargetFormats};
 pub use tess_pass::{Interpolation, LodParams, TessParams};
 
@@ -61,6 +61,35 @@ impl Technique {
     /// Whether the technique draws guide strands (and so needs `Scene::guides`).
     pub fn uses_guides(self) -> bool {
         matches!(self, Technique::Guides | Technique::Tess)
+    }
+
+    /// The optional device feature the technique cannot run without, if any, and what runs
+    /// instead.
+    pub fn required_feature(self, info: &crate::gpu::DeviceInfo) -> Option<&'static str> {
+        match self {
+            Technique::Brute | Technique::BrutePerStrand => None,
+            Technique::Guides => (!info.geometry_shader).then_some("geometryShader"),
+            Technique::Tess if !info.tessellation => Some("tessellationShader"),
+            Technique::Tess => (!info.geometry_shader).then_some("geometryShader"),
+        }
+    }
+
+    /// An error naming the missing feature when this device cannot run the technique.
+    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> Result<()> {
+        match self.required_feature(info) {
+            None => Ok(()),
+            Some(feature) => Err(GpuError::Unsupported {
+                device: info.name.clone(),
+                feature,
+                what: format!("the `{self}` technique"),
+                alternative: if info.geometry_shader {
+                    "`--technique brute`, `brute-per-strand` or `guides` run without it"
+                } else {
+                    "`--technique brute` and `brute-per-strand` run without it"
+                },
+            }
+            .into()),
+        }
     }
 
     pub const ALL: [Technique; 4] = [

@@ -77,6 +77,7 @@ impl HairPass {
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
     ) -> Result<HairPass> {
+        settings.technique.check_device(ctx.info())?;
         let need_guides = || {
             guides.ok_or_else(|| {
                 super::RenderError::Invalid(format!(
@@ -283,22 +284,35 @@ impl Renderer {
         }
     }
 
+    /// The light's maps (in `ShaderRead` use between frames).
+    pub fn shadow_maps(&self) -> &ShadowMaps {
+        &self.shadow_maps
+    }
+
     pub(super) fn frame_set(&self) -> &DescriptorSet {
         &self.frame_set
     }
 
     fn begin_main_pass(&self, cmd: &Cmd, targets: &RenderTargets) {
-        cmd.transition(
-            &targets.color,
-            ImageUse::Undefined,
-            ImageUse::ColorAttachment,
-        );
-        if let Some(resolve) = &targets.resolve {
-            cmd.transition(resolve, ImageUse::Undefined, ImageUse::ColorAttachment);
+        // The targets are cleared, but the previous frame's accesses must finish first (a GPU
+        // may still be drawing or copying them): the output was drawn into (overlay) or copied
+        // from (readback, blit to the swapchain), the MSAA color and the depth only drawn into.
+        // A fresh target's first discard waits for nothing, which is harmless.
+        let output_uses = [ImageUse::ColorAttachment, ImageUse::TransferSrc];
+        match &targets.resolve {
+            Some(resolve) => {
+                cmd.discard(
+                    &targets.color,
+                    ImageUse::ColorAttachment,
+                    ImageUse::ColorAttachment,
+                );
+                cmd.discard_after(resolve, &output_uses, ImageUse::ColorAttachment);
+            }
+            None => cmd.discard_after(&targets.color, &output_uses, ImageUse::ColorAttachment),
         }
-        cmd.transition(
+        cmd.discard(
             &targets.depth,
-            ImageUse::Undefined,
+            ImageUse::DepthAttachment,
             ImageUse::DepthAttachment,
         );
         let clear_color = vk::ClearValue {

@@ -1,7 +1,7 @@
 //! Shadow settings, the light's projection, and the shadow-map images every main pass samples.
 
 use super::frame::{FrameUniforms, ShadowUniforms};
-use crate::gpu::{vk, Context, Image, ImageDesc, ImageUse, Result, Sampler};
+use crate::gpu::{vk, Attachment, Context, Image, ImageDesc, ImageUse, Load, Result, Sampler};
 use glam::{Mat4, Vec3, Vec4};
 use std::fmt;
 use std::str::FromStr;
@@ -219,9 +219,38 @@ impl ShadowMaps {
             nearest: Sampler::new(ctx, false)?,
             linear: Sampler::new(ctx, true)?,
         };
+        // Cleared once, so maps a mode binds but never renders (and every map before the first
+        // light pass) hold defined values: depth 1 (lit) and zero moments and opacity. A plain
+        // UNDEFINED -> read-only transition would leave them undefined.
         ctx.submit_and_wait(|cmd| {
+            let depth = vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            };
+            let color = vk::ClearValue {
+                color: vk::ClearColorValue { float32: [0.0; 4] },
+            };
             for image in maps.images() {
-                cmd.transition(image, ImageUse::Undefined, ImageUse::ShaderRead);
+                let attachment = |clear| Attachment {
+                    image,
+                    load: Load::Clear(clear),
+                    store: true,
+                    resolve: None,
+                };
+                let is_depth = image.desc().format == vk::Format::D32_SFLOAT;
+                let used = if is_depth {
+                    cmd.transition(image, ImageUse::Undefined, ImageUse::DepthAttachment);
+                    cmd.begin_rendering(&[], Some(&attachment(depth)));
+                    ImageUse::DepthAttachment
+                } else {
+                    cmd.transition(image, ImageUse::Undefined, ImageUse::ColorAttachment);
+                    cmd.begin_rendering(&[attachment(color)], None);
+                    ImageUse::ColorAttachment
+                };
+                cmd.end_rendering();
+                cmd.transition(image, used, ImageUse::ShaderRead);
             }
             Ok(())
         })?;

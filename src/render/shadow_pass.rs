@@ -202,8 +202,11 @@ impl ShadowPass {
         let clear_color = vk::ClearValue {
             color: vk::ClearColorValue { float32: [0.0; 4] },
         };
+        // Every map is in `ShaderRead` use between passes: sampled by the previous frame's main
+        // pass or, within this one, by the blur that reads it. Its old contents are cleared,
+        // but the discard must still wait for those reads.
         let depth_scope = |image: &Image, draw: &dyn Fn()| {
-            cmd.transition(image, ImageUse::Undefined, ImageUse::DepthAttachment);
+            cmd.discard(image, ImageUse::ShaderRead, ImageUse::DepthAttachment);
             cmd.begin_rendering(
                 &[],
                 Some(&Attachment {
@@ -218,7 +221,7 @@ impl ShadowPass {
             cmd.transition(image, ImageUse::DepthAttachment, ImageUse::ShaderRead);
         };
         let color_scope = |image: &Image, draw: &dyn Fn()| {
-            cmd.transition(image, ImageUse::Undefined, ImageUse::ColorAttachment);
+            cmd.discard(image, ImageUse::ShaderRead, ImageUse::ColorAttachment);
             cmd.begin_rendering(
                 &[Attachment {
                     image,

@@ -6,6 +6,7 @@ use super::hud::{self, Hud, Status};
 use super::input::Input;
 use super::keys::Action;
 use super::modes::{self, Change};
+use super::storm::{Storm, StormStep};
 use super::{Summary, ViewerError};
 use crate::gpu::{
     surface_instance_extensions, Context, ContextOptions, FrameOutcome, ImageUse, Surface,
@@ -64,6 +65,8 @@ pub(super) struct Session {
     /// Frames presented so far.
     frames: u32,
     resize_requested: bool,
+    /// `--script-storm`; its frames are not counted in `frames`.
+    storm: Option<Storm>,
     last_frame: Option<Instant>,
     last_present: Option<Instant>,
     last_title: Option<Instant>,
@@ -120,6 +123,7 @@ impl Session {
             device: args.device(),
             instance_extensions: surface_instance_extensions(&*window)?,
             swapchain: true,
+            ..ContextOptions::default()
         };
         let ctx = Context::new(&options)?;
         let surface = Surface::new(&ctx, window.clone())?;
@@ -172,6 +176,9 @@ impl Session {
             time: args.time,
             frames: 0,
             resize_requested: false,
+            storm: args
+                .script_storm
+                .map(|n| Storm::new(n, (args.width, args.height))),
             last_frame: None,
             last_present: None,
             last_title: None,
@@ -267,6 +274,29 @@ impl Session {
         } else if !self.light_paused {
             self.time += dt;
         }
+        let storming = self.storm.as_ref().is_some_and(|s| !s.done());
+        if let Some(storm) = &mut self.storm {
+            let e = gpu.swapchain.extent();
+            match storm.next_step((e.width, e.height)) {
+                StormStep::Resize(w, h) => {
+                    if let Some(size) = self.window.request_inner_size(PhysicalSize::new(w, h)) {
+                        gpu.swapchain.resize(size.width, size.height);
+                    }
+                }
+                // X servers without a window manager ignore minimizing; a zero-size surface is
+                // what a minimized window gives the swapchain, so the storm says so itself.
+                StormStep::Minimize => {
+                    self.window.set_minimized(true);
+                    gpu.swapchain.resize(0, 0);
+                }
+                StormStep::Restore => {
+                    self.window.set_minimized(false);
+                    let size = self.window.inner_size();
+                    gpu.swapchain.resize(size.width, size.height);
+                }
+                StormStep::Wait | StormStep::Done => {}
+            }
+        }
         if let Some(r) = self
             .args
             .script_resize
@@ -280,7 +310,7 @@ impl Session {
                 gpu.swapchain.resize(size.width, size.height); // applied at once: no Resized event
             }
         }
-        let last_scripted = self.args.frames.is_some_and(|n| self.frames + 1 >= n);
+        let last_scripted = !storming && self.args.frames.is_some_and(|n| self.frames + 1 >= n);
         let capture = if last_scripted {
             self.args.screenshot.clone()
         } else {
@@ -357,7 +387,9 @@ impl Session {
             self.hud.timer.push((now - t).as_secs_f32());
         }
         self.last_present = Some(now);
-        self.frames += 1;
+        if !storming {
+            self.frames += 1;
+        }
         if let Some(path) = capture {
             // Without TRANSFER_SRC swapchain images, read the blit's source instead (the same
             // pixels); the blit left it in TransferSrc use.
@@ -412,8 +444,10 @@ impl Session {
             .as_ref()
             .map(|g| g.swapchain.present_mode().to_string())
             .unwrap_or_default();
+        let swapchains = self.gpu.as_ref().map_or(0, |g| g.swapchain.created());
         self.gpu = None;
         Summary {
+            swapchains,
             frames: self.frames,
             width: extent.width,
             height: extent.height,
@@ -423,6 +457,10 @@ impl Session {
             mean_ms: self.hud.timer.ms(),
             screenshot: self.saved.take(),
             validation: self.ctx.validation().count(),
+            storm: self
+                .storm
+                .as_ref()
+                .map(|s| (s.resizes, s.reached, s.minimizes)),
         }
     }
 }

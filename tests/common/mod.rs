@@ -14,6 +14,7 @@ pub fn context() -> Context {
         device: DeviceSelector::from_arg_or_env(None),
         instance_extensions: Vec::new(),
         swapchain: false,
+        mask: Default::default(),
     };
     Context::new(&options).unwrap_or_else(|e| panic!("creating the Vulkan context failed: {e}"))
 }
