@@ -201,6 +201,85 @@ fn scripted_run_with_a_resize_matches_vkhair_render() {
 }
 
 #[test]
+fn a_resize_and_minimize_storm_leaves_the_viewer_rendering_correctly() {
+    if !on_path("xvfb-run") {
+        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+        return;
+    }
+    let dir = scratch("storm");
+    let scene = small_scene(&dir);
+    let shot = dir.join("shot.png");
+    let _ = std::fs::remove_file(&shot);
+    let (cycles, frames) = (100, 3);
+    // VSM shadows: the most passes sharing images between frames; the synchronization
+    // validation the context enables reports any hazard on stderr (and fails the run).
+    let started = std::time::Instant::now();
+    let out = view_under_xvfb(&[
+        "--hair",
+        &scene.0,
+        "--head",
+        &scene.1,
+        "--shadows",
+        "vsm",
+        "--shadow-size",
+        "128",
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--msaa",
+        "1",
+        "--frames",
+        &frames.to_string(),
+        "--script-storm",
+        &cycles.to_string(),
+        "--screenshot",
+        shot.to_str().unwrap(),
+        "--no-overlay",
+    ]);
+    let stdout = text(&out.stdout);
+    eprintln!("{} s: {stdout}", started.elapsed().as_secs());
+    for expect in [
+        format!("{frames} frames at 160x120"),
+        format!("storm: {cycles} resizes ({cycles} reached), {cycles} minimize/restore cycles"),
+    ] {
+        assert!(stdout.contains(&expect), "`{expect}` not in {stdout}");
+    }
+    // Each resize and each restore makes a new swapchain (a minimized window has none).
+    let swapchains: u32 = stdout
+        .split(" swapchains")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no swapchain count in {stdout}"));
+    assert!(
+        swapchains > 2 * cycles,
+        "{swapchains} swapchains for {cycles} cycles"
+    );
+    // After the storm the viewer still draws what `vkhair render` does.
+    let out_png = dir.join("render.png");
+    let out = vkhair()
+        .args([
+            "render",
+            "--validation",
+            "--hair",
+            &scene.0,
+            "--head",
+            &scene.1,
+        ])
+        .args(["--shadows", "vsm", "--shadow-size", "128", "--msaa", "1"])
+        .args(["--width", "160", "--height", "120", "--time"])
+        .arg(script_time(0.0, frames - 1).to_string())
+        .arg("--out")
+        .arg(&out_png)
+        .output()
+        .unwrap();
+    check(&out, "vkhair render");
+    let reference = image::open(&out_png).unwrap().to_rgba8();
+    assert_same_frame(&shot, &reference, "brute with VSM after the storm");
+}
+
+#[test]
 fn every_technique_in_the_viewer_matches_vkhair_render() {
     if !on_path("xvfb-run") {
         eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");

@@ -50,6 +50,8 @@ pub struct Swapchain {
     pub(super) transfer_src: bool,
     /// Recreate before the next acquire.
     pub(super) dirty: bool,
+    /// Swapchains created so far (the first included), for resize tests.
+    pub(super) created: u32,
     pub(super) surface: Surface,
 }
 
@@ -125,6 +127,7 @@ impl Swapchain {
             window_size: vk::Extent2D { width, height },
             transfer_src: false,
             dirty: true,
+            created: 0,
             surface,
         };
         // From here on `sc`'s Drop cleans up whatever was made if a step fails.
@@ -167,6 +170,11 @@ impl Swapchain {
                 in_flight,
             })
         }
+    }
+
+    /// How many swapchains were created so far, the first included.
+    pub fn created(&self) -> u32 {
+        self.created
     }
 
     pub fn extent(&self) -> vk::Extent2D {
@@ -298,6 +306,7 @@ impl Swapchain {
             self.render_finished.push(s);
         }
         self.extent = extent;
+        self.created += 1;
         self.dirty = false;
         log::info!(
             "swapchain {}x{} {:?} {:?}, {} images",

@@ -46,6 +46,10 @@ pub struct ViewArgs {
     /// With --frames: resize the window to WxH before frame F, e.g. 320x200@10.
     #[arg(long)]
     pub script_resize: Option<ScriptResize>,
+    /// With --frames: a resize storm of N cycles first (resize to varying sizes, 1x1 included,
+    /// then minimize and restore), ending at --width x --height; --frames count after it.
+    #[arg(long)]
+    pub script_storm: Option<u32>,
     /// Start without the text overlay (O toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -124,8 +128,18 @@ impl ViewArgs {
         self.hair_options.apply(&mut RenderSettings::default())?;
         match (self.frames, self.script_resize) {
             (Some(0), _) => Err("--frames must be at least 1".into()),
-            (None, _) if self.screenshot.is_some() || self.script_resize.is_some() => {
-                Err("--screenshot and --script-resize need --frames N (a scripted run)".into())
+            (None, _)
+                if self.screenshot.is_some()
+                    || self.script_resize.is_some()
+                    || self.script_storm.is_some() =>
+            {
+                Err(
+                    "--screenshot, --script-resize and --script-storm need --frames N (a scripted run)"
+                        .into(),
+                )
+            }
+            (_, Some(_)) if self.script_storm.is_some() => {
+                Err("--script-resize and --script-storm exclude each other".into())
             }
             (Some(n), Some(r)) if r.at_frame >= n => Err(format!(
                 "--script-resize at frame {} never happens in a run of {n} frames",

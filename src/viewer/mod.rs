@@ -12,6 +12,7 @@ pub mod input;
 pub mod keys;
 pub mod modes;
 mod session;
+mod storm;
 
 pub use cli::{ScriptResize, ViewArgs, SCRIPT_TIME_STEP};
 
@@ -78,6 +79,10 @@ pub struct Summary {
     pub screenshot: Option<PathBuf>,
     /// Validation messages of the run (before the device was destroyed).
     pub validation: usize,
+    /// `--script-storm`: (resizes, of them reached, minimize/restore cycles) done.
+    pub storm: Option<(u32, u32, u32)>,
+    /// Swapchains created during the run, the first included.
+    pub swapchains: u32,
 }
 
 impl fmt::Display for Summary {
@@ -95,6 +100,14 @@ impl fmt::Display for Summary {
         )?;
         if let Some(p) = &self.screenshot {
             write!(f, "; screenshot {}", p.display())?;
+        }
+        if let Some((resizes, reached, minimizes)) = self.storm {
+            write!(
+                f,
+                "; storm: {resizes} resizes ({reached} reached), {minimizes} minimize/restore \
+                 cycles, {} swapchains",
+                self.swapchains
+            )?;
         }
         Ok(())
     }
@@ -259,7 +272,20 @@ mod tests {
             mean_ms: 4.3,
             screenshot: Some(PathBuf::from("shot.png")),
             validation: 0,
+            storm: None,
+            swapchains: 2,
         };
         assert_eq!(s.to_string(), "30 frames at 320x200 (brute  4x MSAA, fifo) on llvmpipe, 4.3 ms/frame; screenshot shot.png");
+        let storm = Summary {
+            storm: Some((100, 99, 100)),
+            screenshot: None,
+            ..s
+        };
+        assert!(
+            storm.to_string().ends_with(
+                "; storm: 100 resizes (99 reached), 100 minimize/restore cycles, 2 swapchains"
+            ),
+            "{storm}"
+        );
     }
 }
