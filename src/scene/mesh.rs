@@ -41,12 +41,61 @@ pub enum MeshError {
     NoTriangles { path: PathBuf },
     #[error("{path}: vertex {vertex} has a non-finite position or normal")]
     NonFinite { path: PathBuf, vertex: usize },
+    #[error("{path}:{line}: face index {index} refers to no vertex, texture coordinate or normal")]
+    ImpossibleIndex {
+        path: PathBuf,
+        line: usize,
+        index: i128,
+    },
     #[error("{path}: index {index} is out of range ({vertex_count} vertices)")]
     IndexOutOfRange {
         path: PathBuf,
         index: u32,
         vertex_count: usize,
     },
+}
+
+/// Rejects face and line indices that refer to no element: 0, a relative (negative) index
+/// reaching before the first element defined so far, or one larger than the file could hold
+/// elements for. tobj 4 turns those into indices near `usize::MAX` and checks them with
+/// unchecked `index * 3 + 2` arithmetic, which overflows (a panic in debug builds, a wrapped
+/// bounds check in release). Valid files are unaffected. Found by `fuzz/run.sh obj`.
+fn check_face_indices(bytes: &[u8], path: &Path) -> Result<(), MeshError> {
+    // Elements defined so far: positions, texture coordinates, normals (tobj's relative base).
+    let mut defined = [0u128; 3];
+    for (n, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        // tobj reads lines as UTF-8 and fails on anything else by itself.
+        let Ok(line) = std::str::from_utf8(line) else {
+            continue;
+        };
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => defined[0] += 1,
+            Some("vt") => defined[1] += 1,
+            Some("vn") => defined[2] += 1,
+            Some("f" | "l") => {
+                for word in words {
+                    for (kind, part) in word.split('/').enumerate().take(3) {
+                        let Ok(index) = part.parse::<i128>() else {
+                            continue; // empty (`1//3`) or not a number: tobj's own error
+                        };
+                        let impossible = index == 0
+                            || (index < 0 && index.unsigned_abs() > defined[kind])
+                            || index.unsigned_abs() > bytes.len() as u128;
+                        if impossible {
+                            return Err(MeshError::ImpossibleIndex {
+                                path: path.to_owned(),
+                                line: n + 1,
+                                index,
+                            });
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 impl Mesh {
@@ -69,6 +118,12 @@ impl Mesh {
             path: path.to_owned(),
             source,
         })?;
+        Self::parse_obj(&bytes, path)
+    }
+
+    /// Parses the OBJ text in `bytes` as [`Mesh::load_obj`] does; `path` only labels errors.
+    pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
+        check_face_indices(bytes, path)?;
         let options = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
@@ -76,7 +131,7 @@ impl Mesh {
         };
         // Materials are irrelevant to the head mesh: answer every `mtllib` with an error, which
         // tobj records in the (ignored) material result instead of failing the load.
-        let (models, _materials) = tobj::load_obj_buf(&mut bytes.as_slice(), &options, |_| {
+        let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
             Err(tobj::LoadError::OpenFileFailed)
         })
         .map_err(|source| MeshError::Parse {

@@ -31,8 +31,9 @@ impl Tok<'_> {
             Tok::Ident(s) => format!("`{s}`"),
             Tok::Number(s) => format!("number `{s}`"),
             Tok::Str(s) => format!("string {s:?}"),
-            Tok::Asset(s) => format!("asset path @{s}@"),
-            Tok::Path(s) => format!("path <{s}>"),
+            // Escaped like strings: asset paths and paths may span lines, and an error is one.
+            Tok::Asset(s) => format!("asset path @{}@", s.escape_debug()),
+            Tok::Path(s) => format!("path <{}>", s.escape_debug()),
         }
     }
 }

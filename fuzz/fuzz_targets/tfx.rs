@@ -1,0 +1,12 @@
+//! The TressFX 3 and 4 readers: no panic, bounded allocation, one-line errors.
+#![no_main]
+
+use vkhair::hair::import::GroomFormat;
+
+#[global_allocator]
+static ALLOC: vkhair_fuzz::Counting = vkhair_fuzz::Counting;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    vkhair_fuzz::groom(data, GroomFormat::Tfx3);
+    vkhair_fuzz::groom(data, GroomFormat::Tfx4);
+});

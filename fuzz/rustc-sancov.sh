@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# RUSTC_WRAPPER for stable Rust: adds the SanitizerCoverage instrumentation `cargo fuzz` adds
+# (what libFuzzer needs for coverage guidance), only to artifacts built for the target (cargo
+# passes `--target` to rustc for those alone when `cargo build --target` is given), never to build
+# scripts and proc macros, which run on the host without libFuzzer's runtime. No AddressSanitizer:
+# `-Zsanitizer` is nightly-only, and safe Rust does not need it to find panics and overflows.
+rustc="$1"
+shift
+# With `--target`, cargo gives host artifacts (build scripts) none of the project's rustflags,
+# yet vkhair's build script needs the static glslang libraries they link (see
+# ../.cargo/config.toml, the single place they are listed): pass them to host builds here.
+host_flags=()
+while read -r arg; do
+  host_flags+=("-C" "$arg")
+done < <(grep -o 'link-arg=[^"]*' "$(dirname "$0")/../.cargo/config.toml")
+for arg in "$@"; do
+  if [ "$arg" = "--target" ]; then
+    exec "$rustc" "$@" \
+      -Cpasses=sancov-module \
+      -Cllvm-args=-sanitizer-coverage-level=4 \
+      -Cllvm-args=-sanitizer-coverage-inline-8bit-counters \
+      -Cllvm-args=-sanitizer-coverage-pc-table \
+      -Cllvm-args=-sanitizer-coverage-trace-compares \
+      -Cllvm-args=-sanitizer-coverage-stack-depth \
+      --cfg fuzzing
+  fi
+done
+exec "$rustc" "$@" "${host_flags[@]}"
