@@ -8,7 +8,8 @@
 # The corpus grows in fuzz/corpus/<target> (kept between runs, not committed) from the seeds in
 # fuzz/seeds/<target> (committed; `VKHAIR_UPDATE_SEEDS=1 cargo test --test fuzz_seeds` rewrites them). A crash, a panic, an
 # allocation beyond the bound or a multi-line error stops the run, saves the input under
-# fuzz/artifacts/<target>/ and makes the exit status 1. One summary line per target is printed:
+# fuzz/artifacts/<target>/ and makes the exit status 1 (copy it to fuzz/regressions/<target>/ once
+# fixed: every run replays those first). One summary line per target is printed:
 #   fuzz <target>: <seconds> s, <executions> executions, <corpus entries> corpus entries, <crashes> crashes
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -26,6 +27,14 @@ for t in "${targets[@]}"; do
   mkdir -p "corpus/$t" "artifacts/$t"
   log="artifacts/$t/last-run.log"
   set +e
+  # Past crashes first: libFuzzer runs the given files once each.
+  if [ -d "regressions/$t" ]; then
+    if ! "$bin/$t" regressions/$t/* > "$log" 2>&1; then
+      echo "fuzz $t: a past crash in regressions/$t is back; see $log" >&2
+      status=1
+      continue
+    fi
+  fi
   # -rss_limit_mb and -malloc_limit_mb back up the per-input bound the targets assert.
   "$bin/$t" "corpus/$t" "seeds/$t" -max_total_time="$seconds" -max_len=65536 \
     -rss_limit_mb=2048 -malloc_limit_mb=512 -timeout=10 -print_final_stats=1 \

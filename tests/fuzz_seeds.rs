@@ -168,3 +168,29 @@ fn committed_fuzz_seeds_are_current_and_load() {
         }
     }
 }
+
+/// Inputs the fuzzers once crashed on (`fuzz/regressions/<target>/`): each must now give an
+/// error of one line, never a panic. Add a file here for every crash fixed.
+#[test]
+fn fuzz_regressions_stay_fixed() {
+    let dir = common::manifest_dir().join("fuzz/regressions");
+    let mut replayed = 0;
+    for target in std::fs::read_dir(&dir).unwrap() {
+        let target = target.unwrap().path();
+        for file in std::fs::read_dir(&target).unwrap() {
+            let path = file.unwrap().path();
+            let bytes = std::fs::read(&path).unwrap();
+            let message = match target.file_name().and_then(|n| n.to_str()) {
+                Some("obj") => Mesh::parse_obj(&bytes, &path).err().map(|e| e.to_string()),
+                _ => vkhair::hair::import::detect_format(&path, &bytes)
+                    .and_then(|f| decode(&bytes, &path, f, &ImportOptions::default()))
+                    .err()
+                    .map(|e| e.to_string()),
+            };
+            let message = message.unwrap_or_else(|| panic!("{} loads", path.display()));
+            assert!(!message.contains('\n'), "{}: {message:?}", path.display());
+            replayed += 1;
+        }
+    }
+    assert!(replayed >= 5, "only {replayed} regression inputs");
+}

@@ -33,7 +33,8 @@ pub(super) struct CurvesPrim {
 impl Parser<'_> {
     /// Converts one prim to polylines and appends them to `out`.
     pub(super) fn finish(&mut self, mut p: CurvesPrim) -> Result<(), ImportError> {
-        let prim = format!("BasisCurves \"{}\"", p.name);
+        // Debug-quoted: a name may be a multi-line """string""", and an error is one line.
+        let prim = format!("BasisCurves {:?}", p.name);
         let shape = shape(&p.tokens)
             .map_err(|(line, problem)| self.err(line, format!("{prim}: {problem}")))?;
         let (counts, points) = match (p.counts.take(), p.points.take()) {
