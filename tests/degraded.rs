@@ -171,3 +171,29 @@ fn the_cli_names_the_missing_feature_and_runs_what_it_can() {
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(stderr.contains("unknown feature `tesselation`"), "{stderr}");
 }
+
+#[test]
+fn a_frame_too_large_for_the_device_is_a_clear_error() {
+    let ctx = context();
+    let mut s = settings(Technique::Brute);
+    (s.width, s.height, s.samples) = (16384, 16384, 4);
+    if !ctx.info().msaa4 {
+        eprintln!("skipping: the device has no 4x MSAA");
+        return;
+    }
+    let e = match render_offscreen(&ctx, &scene(), &s) {
+        Ok(_) => {
+            eprintln!("skipping: the device allows a 16384x16384 4x MSAA image");
+            return;
+        }
+        Err(e) => e.to_string(),
+    };
+    eprintln!("{e}");
+    assert!(
+        (e.contains("more than") && e.contains("fewer MSAA samples")) || e.contains("memory"),
+        "{e}"
+    );
+    assert!(!e.contains('\n'), "{e}");
+    // Refused before vkCreateImage, so the layer has nothing to say.
+    assert_validation_clean(&ctx);
+}

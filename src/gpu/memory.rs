@@ -243,9 +243,59 @@ pub(crate) fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
     }
 }
 
+/// Bytes per texel of the formats vkhair makes images of (`None`: not checked).
+fn texel_bytes(format: vk::Format) -> Option<u64> {
+    use vk::Format as F;
+    match format {
+        F::R8G8B8A8_UNORM | F::R8G8B8A8_SRGB | F::B8G8R8A8_UNORM | F::B8G8R8A8_SRGB => Some(4),
+        F::D32_SFLOAT | F::R32_SFLOAT | F::R16G16_SFLOAT => Some(4),
+        F::R32G32_SFLOAT | F::R16G16B16A16_SFLOAT => Some(8),
+        F::R32G32B32A32_SFLOAT => Some(16),
+        _ => None,
+    }
+}
+
+/// A clear error for an image larger than the device allows for one resource (e.g. a huge
+/// `--width`/`--height` with MSAA), instead of a validation warning and an allocation failure.
+fn check_resource_size(ctx: &Context, name: &str, desc: &ImageDesc) -> Result<()> {
+    let Some(texel) = texel_bytes(desc.format) else {
+        return Ok(());
+    };
+    // SAFETY: valid physical device; a plain query.
+    let props = unsafe {
+        ctx.instance().get_physical_device_image_format_properties(
+            ctx.physical(),
+            desc.format,
+            vk::ImageType::TYPE_2D,
+            vk::ImageTiling::OPTIMAL,
+            desc.usage,
+            vk::ImageCreateFlags::empty(),
+        )
+    };
+    // An unsupported combination is for vkCreateImage to report.
+    let Ok(props) = props else { return Ok(()) };
+    let bytes = desc.width.max(1) as u64
+        * desc.height.max(1) as u64
+        * desc.layers.max(1) as u64
+        * desc.samples.as_raw().max(1) as u64
+        * texel;
+    if bytes > props.max_resource_size {
+        return Err(GpuError::Invalid(format!(
+            "image `{name}` ({}x{}, {} sample(s)) needs {bytes} bytes, more than the {} this \
+             device allows for one image; use a smaller size or fewer MSAA samples",
+            desc.width,
+            desc.height,
+            desc.samples.as_raw(),
+            props.max_resource_size
+        )));
+    }
+    Ok(())
+}
+
 impl Image {
     pub fn new(ctx: &Context, name: &str, desc: ImageDesc) -> Result<Image> {
         let dev = &ctx.dev;
+        check_resource_size(ctx, name, &desc)?;
         let ci = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
