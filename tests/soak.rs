@@ -124,6 +124,10 @@ fn memory_stays_flat_over_many_frames_and_nothing_leaks() {
                 rss as f64 / 1e6
             );
         }
+        // Steps say more than totals: when, and how much.
+        if frame >= WARMUP && rss > last + (64 << 10) {
+            eprintln!("soak: frame {}: resident +{} bytes", frame + 1, rss - last);
+        }
         peak = peak.max(rss);
         last = rss;
     });
