@@ -3,8 +3,10 @@
 #   fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]      (default 600 s; targets hair tfx usc_data usda obj)
 # e.g. `fuzz/run.sh 5` is the CI smoke, `nice -n 19 fuzz/run.sh 600` the maintained 10-minute run.
 # libFuzzer (from the libfuzzer-sys crate) guides the search by coverage; `rustc-sancov.sh` adds
-# the instrumentation that `cargo fuzz` would add, so no nightly toolchain is needed (where
-# cargo-fuzz and a nightly are at hand, `cargo fuzz run <target>` in fuzz/ works as well).
+# the instrumentation that `cargo fuzz` would add, so no nightly toolchain is needed. With
+# cargo-fuzz installed, `RUSTC_BOOTSTRAP=1 RUSTC_WRAPPER=$PWD/rustc-sancov.sh cargo fuzz run <target>`
+# in fuzz/ works too (with AddressSanitizer); without the wrapper vkhair's build script fails to
+# link, since cargo-fuzz's RUSTFLAGS replace the link flags of ../.cargo/config.toml.
 # The corpus grows in fuzz/corpus/<target> (kept between runs, not committed) from the seeds in
 # fuzz/seeds/<target> (committed; `VKHAIR_UPDATE_SEEDS=1 cargo test --test fuzz_seeds` rewrites them). A crash, a panic, an
 # allocation beyond the bound or a multi-line error stops the run, saves the input under

@@ -13,6 +13,11 @@ host_flags=()
 while read -r arg; do
   host_flags+=("-C" "$arg")
 done < <(grep -o 'link-arg=[^"]*' "$(dirname "$0")/../.cargo/config.toml")
+# Under `cargo fuzz` (which instruments target artifacts itself) only the host flags are added:
+#   RUSTC_BOOTSTRAP=1 RUSTC_WRAPPER=$PWD/rustc-sancov.sh cargo fuzz run <target>
+for arg in "$@"; do
+  case "$arg" in *sancov*) exec "$rustc" "$@" ;; esac
+done
 for arg in "$@"; do
   if [ "$arg" = "--target" ]; then
     exec "$rustc" "$@" \
