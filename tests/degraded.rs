@@ -27,10 +27,10 @@ fn settings(technique: Technique) -> RenderSettings {
         height: 40,
         time: 1.0,
         technique,
-        guides: 30,
+        guides: vkhair::scene::GuideSource::Auto(Some(30)),
         ..RenderSettings::default()
     };
-    s.tess.strands = 300;
+    s.tess.strands = Some(300);
     s.shadows.mode = ShadowMode::Pcf;
     s.shadows.size = 64;
     s

@@ -38,10 +38,10 @@ fn settings() -> RenderSettings {
         width: 64,
         height: 48,
         technique: Technique::Tess,
-        guides: 30,
+        guides: vkhair::scene::GuideSource::Auto(Some(30)),
         ..RenderSettings::default()
     };
-    settings.tess.strands = 400;
+    settings.tess.strands = Some(400);
     // VSM: the most passes per frame (depth, moments, two blurs, main).
     settings.shadows = ShadowSettings {
         mode: ShadowMode::Vsm,
@@ -55,7 +55,7 @@ fn settings() -> RenderSettings {
 /// requires gpu-allocator to hold no allocation.
 fn run(ctx: &Context, scene: &Scene, frames: u32, mut each: impl FnMut(u32)) {
     let settings = settings();
-    let guides = scene.guides(settings.guides).unwrap();
+    let guides = scene.guides_from(&settings.guides).unwrap();
     let formats = TargetFormats::new(1);
     let renderer = Renderer::new(ctx, formats, scene, Some(&guides), &settings).unwrap();
     let targets = RenderTargets::new(ctx, settings.width, settings.height, formats).unwrap();

@@ -98,10 +98,10 @@ fn every_technique_and_shadow_mode_is_free_of_hazards_across_frames() {
                 height: 40,
                 time: 1.0,
                 technique,
-                guides: 30,
+                guides: vkhair::scene::GuideSource::Auto(Some(30)),
                 ..RenderSettings::default()
             };
-            settings.tess.strands = 300;
+            settings.tess.strands = Some(300);
             settings.shadows = ShadowSettings {
                 mode,
                 size: 64,
