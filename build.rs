@@ -7,6 +7,8 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+// Through the helper crate, whose build script links what shaderc lacks on Debian/Ubuntu.
+use vkhair_shaderc_link::shaderc;
 
 const STAGES: &[(&str, shaderc::ShaderKind)] = &[
     ("vert", shaderc::ShaderKind::Vertex),
