@@ -117,6 +117,10 @@ fn main() {
             }
             // glslang and SPIRV-Tools are C++; this must follow them.
             println!("cargo:rustc-link-lib=dylib=stdc++");
+            // When shaderc-sys asks pkg-config, it also passes on pkg-config's `-lshaderc`, Debian's
+            // unlinkable shared library. rustc links with --as-needed, and the static combined
+            // archive has already defined every symbol that library offers, so it is dropped
+            // (checked with ldd on the build script).
         }
         Ok(Plan::FromSource { requested }) => {
             let why = if requested {

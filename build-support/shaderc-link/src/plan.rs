@@ -250,7 +250,7 @@ pub fn install_hint(target: &Target, inputs: &Inputs) -> String {
                     and set SHADERC_LIB_DIR=\"$(brew --prefix shaderc)/lib\"."
             .to_string(),
         "linux" if is("debian") || is("ubuntu") => {
-            "Install them: sudo apt-get install libshaderc-dev glslang-dev spirv-tools \
+            "Install the Debian/Ubuntu packages: sudo apt-get install libshaderc-dev glslang-dev spirv-tools \
              (or run `bash .ci/setup`)."
                 .to_string()
         }
