@@ -140,9 +140,23 @@ impl Scene {
     }
 }
 
-/// Where the committed default scene lives (made by `vkhair generate`).
+/// Where the committed default scene lives (made by `vkhair generate`): `assets/` in the current
+/// folder, else next to one of the executable's parent folders (`target/<profile>/vkhair` and
+/// `target/<profile>/deps/<test>` inside the repository), else `assets/` (absent: the scene is then
+/// generated in memory). Looked up at run time: a path of the build machine compiled into the
+/// binary would point nowhere on any other.
 pub fn default_asset_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+    let has_scene = |dir: &std::path::Path| dir.join(DEFAULT_HAIR).is_file();
+    let here = std::path::PathBuf::from("assets");
+    if has_scene(&here) {
+        return here;
+    }
+    let exe = std::env::current_exe().ok();
+    let above_exe = exe.iter().flat_map(|e| e.ancestors().skip(1).take(4));
+    above_exe
+        .map(|dir| dir.join("assets"))
+        .find(|dir| has_scene(dir))
+        .unwrap_or(here)
 }
 
 /// File names of the default scene inside [`default_asset_dir`].
