@@ -5,8 +5,7 @@
 # libFuzzer (from the libfuzzer-sys crate) guides the search by coverage; `rustc-sancov.sh` adds
 # the instrumentation that `cargo fuzz` would add, so no nightly toolchain is needed. With
 # cargo-fuzz installed, `RUSTC_BOOTSTRAP=1 RUSTC_WRAPPER=$PWD/rustc-sancov.sh cargo fuzz run <target>`
-# in fuzz/ works too (with AddressSanitizer); without the wrapper vkhair's build script fails to
-# link, since cargo-fuzz's RUSTFLAGS replace the link flags of ../.cargo/config.toml.
+# in fuzz/ works too (with AddressSanitizer).
 # The corpus grows in fuzz/corpus/<target> (kept between runs, not committed) from the seeds in
 # fuzz/seeds/<target> (committed; `VKHAIR_UPDATE_SEEDS=1 cargo test --test fuzz_seeds` rewrites them). A crash, a panic, an
 # allocation beyond the bound or a multi-line error stops the run, saves the input under

@@ -6,14 +6,9 @@
 # `-Zsanitizer` is nightly-only, and safe Rust does not need it to find panics and overflows.
 rustc="$1"
 shift
-# With `--target`, cargo gives host artifacts (build scripts) none of the project's rustflags,
-# yet vkhair's build script needs the static glslang libraries they link (see
-# ../.cargo/config.toml, the single place they are listed): pass them to host builds here.
-host_flags=()
-while read -r arg; do
-  host_flags+=("-C" "$arg")
-done < <(grep -o 'link-arg=[^"]*' "$(dirname "$0")/../.cargo/config.toml")
-# Under `cargo fuzz` (which instruments target artifacts itself) only the host flags are added:
+# Host artifacts (build scripts) get no extra flags: the static shader-compiler libraries that
+# vkhair's build script links come from build-support/shaderc-link's own link lines.
+# Under `cargo fuzz` (which instruments target artifacts itself) nothing is added:
 #   RUSTC_BOOTSTRAP=1 RUSTC_WRAPPER=$PWD/rustc-sancov.sh cargo fuzz run <target>
 for arg in "$@"; do
   case "$arg" in *sancov*) exec "$rustc" "$@" ;; esac
@@ -30,4 +25,4 @@ for arg in "$@"; do
       --cfg fuzzing
   fi
 done
-exec "$rustc" "$@" "${host_flags[@]}"
+exec "$rustc" "$@"
