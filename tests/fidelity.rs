@@ -87,17 +87,7 @@ fn real_grooms_are_faithful_at_defaults() {
         let groom = read_groom_with(&path, &ImportOptions::automatic())
             .unwrap()
             .0;
-        let report = measure(&ctx, groom, &settings());
-        eprintln!("{name}:\n{report}");
-        // A few pixel-wide lines fill an 8x8 block about a quarter: blocks are a coin toss
-        // here, so pixels and coverage are what must match.
-        let w = report.worst();
-        assert!(w.pixel_iou >= 0.7, "{name}: pixel IoU {}", w.pixel_iou);
-        assert!(
-            (0.9..=1.15).contains(&w.coverage_ratio),
-            "{name}: {}",
-            w.coverage_ratio
-        );
+        assert_faithful(name, &measure(&ctx, groom, &settings()));
     }
     assert_validation_clean(&ctx);
 }
