@@ -173,12 +173,20 @@ fn encode(
 }
 
 impl FollowStrands {
-    fn controls(&self, guides: &GuideSet, i: usize, g: usize) -> Controls {
-        let base = guides.control_points_of(g);
+    /// Strand `i`'s absolute control points, given its guide's (`base`).
+    fn absolute_points(&self, base: &[Vec3], i: usize) -> Vec<Vec3> {
+        self.decoded(i)
+            .iter()
+            .zip(base)
+            .map(|((o, _), b)| *b + *o)
+            .collect()
+    }
+
+    fn controls(&self, base: &[Vec3], i: usize) -> Controls {
         let d = self.decoded(i);
         let c = self.colors[i];
         Controls {
-            points: d.iter().zip(&base).map(|((o, _), b)| *b + *o).collect(),
+            points: self.absolute_points(base, i),
             thickness: d[1..d.len() - 1].iter().map(|(_, t)| *t).collect(),
             color: std::array::from_fn(|k| ((c >> (8 * k)) & 0xff) as f32 / 255.0),
         }
@@ -198,20 +206,25 @@ impl FollowStrands {
             .map(|i| guides.root(self.owner(i)) + self.decoded(i)[1].0)
             .collect();
         let tree = KdTree::new(&roots);
+        // Each guide's control points once, not once per strand.
+        let bases: Vec<Vec<Vec3>> = (0..guides.guide_count())
+            .map(|g| guides.control_points_of(g))
+            .collect();
         let (mut strands, mut owners) = (Vec::with_capacity(count), Vec::with_capacity(count));
         let mut near = Vec::new();
         for (g, (&m, &n)) in shares.iter().zip(&per_guide).enumerate() {
             let first = self.first[g] as usize;
             for j in 0..m as usize {
                 let a = first + j % n as usize;
-                let mut c = self.controls(guides, a, g);
+                let mut c = self.controls(&bases[g], a);
                 if j >= n as usize {
                     // A generated strand between `a` and one of its nearest input neighbours.
                     let seed = pcg_hash(pcg_hash(a as u32) ^ j as u32);
                     tree.k_nearest(roots[a], 4, &mut near);
                     let pick = 1 + (seed as usize % near.len().saturating_sub(1).max(1));
                     if let Some(&(b, _)) = near.get(pick.min(near.len() - 1)) {
-                        let other = self.controls(guides, b as usize, self.owner(b as usize));
+                        let b = b as usize;
+                        let other = self.controls(&bases[self.owner(b)], b);
                         let w = 0.25 + 0.5 * unit_float(pcg_hash(seed));
                         for (p, q) in c.points.iter_mut().zip(&other.points) {
                             *p = p.lerp(*q, w);
@@ -241,15 +254,8 @@ impl FollowStrands {
 
 /// CPU reference of the evaluation shader: point at `s` (0 root … 1 tip) of follow strand `i`.
 pub fn groom_strand_point(guides: &GuideSet, follow: &FollowStrands, i: usize, s: f32) -> Vec3 {
-    let g = follow.owner(i);
-    let base = guides.control_points_of(g);
-    let controls: Vec<Vec3> = follow
-        .decoded(i)
-        .iter()
-        .zip(&base)
-        .map(|((o, _), b)| *b + *o)
-        .collect();
-    eval_strand(&controls, s)
+    let base = guides.control_points_of(follow.owner(i));
+    eval_strand(&follow.absolute_points(&base, i), s)
 }
 
 #[cfg(test)]
