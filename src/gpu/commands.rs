@@ -307,6 +307,35 @@ impl Cmd<'_> {
         if src_use != ImageUse::TransferSrc {
             self.transition(src, src_use, ImageUse::TransferSrc);
         }
+        // `dst` is in TRANSFER_DST_OPTIMAL and its format supports BLIT_DST (checked when the
+        // swapchain chose it), as `blit_whole` needs.
+        self.blit_whole(src, dst.raw, dst.extent);
+    }
+
+    /// Scales layer 0 of `src` onto the whole of `dst` (both color images made with the
+    /// TRANSFER usages), e.g. a frame drawn at a lower resolution onto the window-sized one.
+    /// `src` goes from `src_use` to `TransferSrc`; `dst`'s contents are replaced after its
+    /// `dst_previous` uses finish, and it is left in `dst_use`.
+    pub fn blit(
+        &self,
+        src: &Image,
+        src_use: ImageUse,
+        dst: &Image,
+        dst_previous: &[ImageUse],
+        dst_use: ImageUse,
+    ) {
+        if src_use != ImageUse::TransferSrc {
+            self.transition(src, src_use, ImageUse::TransferSrc);
+        }
+        self.discard_after(dst, dst_previous, ImageUse::TransferDst);
+        self.blit_whole(src, dst.raw, dst.extent());
+        self.transition(dst, ImageUse::TransferDst, dst_use);
+    }
+
+    /// The whole of `src` (in TRANSFER_SRC_OPTIMAL) onto the whole of `dst` (a live color
+    /// image with BLIT_DST support in TRANSFER_DST_OPTIMAL): nearest filtering when the sizes
+    /// are equal, linear otherwise.
+    fn blit_whole(&self, src: &Image, dst: vk::Image, dst_extent: vk::Extent2D) {
         let layers = vk::ImageSubresourceLayers {
             aspect_mask: vk::ImageAspectFlags::COLOR,
             mip_level: 0,
@@ -322,22 +351,23 @@ impl Cmd<'_> {
             src_subresource: layers,
             src_offsets: [vk::Offset3D::default(), corner(src.extent())],
             dst_subresource: layers,
-            dst_offsets: [vk::Offset3D::default(), corner(dst.extent)],
+            dst_offsets: [vk::Offset3D::default(), corner(dst_extent)],
         }];
-        let filter = if src.extent() == dst.extent {
+        let filter = if src.extent() == dst_extent {
             vk::Filter::NEAREST
         } else {
             vk::Filter::LINEAR
         };
         // SAFETY: recording outside rendering; `src` was made with TRANSFER_SRC usage and is
-        // now in TRANSFER_SRC_OPTIMAL, `dst` is a live swapchain image in TRANSFER_DST_OPTIMAL
-        // whose format supports BLIT_DST (checked when the swapchain chose it).
+        // in TRANSFER_SRC_OPTIMAL, `dst` is as this function's contract says (both callers
+        // transition or receive it so), and the sRGB color formats vkhair renders support
+        // linear blits (a required format feature for R8G8B8A8_SRGB).
         unsafe {
             self.dev.raw.cmd_blit_image(
                 self.raw,
                 src.raw,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                dst.raw,
+                dst,
                 vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                 &region,
                 filter,

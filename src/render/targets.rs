@@ -132,7 +132,10 @@ impl RenderTargets {
         height: u32,
         formats: TargetFormats,
     ) -> Result<RenderTargets> {
-        let usage_out = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+        // TRANSFER_DST: the viewer scales a cheaper frame onto the window-sized output.
+        let usage_out = vk::ImageUsageFlags::COLOR_ATTACHMENT
+            | vk::ImageUsageFlags::TRANSFER_SRC
+            | vk::ImageUsageFlags::TRANSFER_DST;
         let (color, resolve) = if formats.multisampled() {
             let mut msaa = ImageDesc::new(
                 width,

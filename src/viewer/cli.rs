@@ -50,6 +50,15 @@ pub struct ViewArgs {
     /// then minimize and restore), ending at --width x --height; --frames count after it.
     #[arg(long)]
     pub script_storm: Option<u32>,
+    /// Frame-time budget while the camera moves, milliseconds: moving frames drop MSAA, then
+    /// resolution, then follow strands and segments, to the first setting measured to fit;
+    /// the full frame is drawn again once the camera stops. 0 turns it off.
+    #[arg(long, default_value_t = super::budget::DEFAULT_BUDGET_MS, value_parser = budget_parser)]
+    pub budget_ms: f32,
+    /// With --frames: the camera flies forward during the first N frames (at the fixed time
+    /// step, so the run is reproducible), which counts as moving for --budget-ms.
+    #[arg(long, default_value_t = 0)]
+    pub script_fly: u32,
     /// Start without the text overlay (O toggles it).
     #[arg(long)]
     pub no_overlay: bool,
@@ -73,6 +82,15 @@ pub struct ViewArgs {
 fn technique_parser() -> impl TypedValueParser<Value = Technique> {
     let names: Vec<&'static str> = Technique::ALL.iter().map(|t| t.name()).collect();
     PossibleValuesParser::new(names).try_map(|s| s.parse::<Technique>())
+}
+
+fn budget_parser(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(ms) if ms.is_finite() && ms >= 0.0 => Ok(ms),
+        _ => Err(format!(
+            "`{s}` is not a frame time in milliseconds (0 turns the budget off)"
+        )),
+    }
 }
 
 fn msaa_parser() -> impl TypedValueParser<Value = u32> {
@@ -135,10 +153,11 @@ impl ViewArgs {
             (None, _)
                 if self.screenshot.is_some()
                     || self.script_resize.is_some()
-                    || self.script_storm.is_some() =>
+                    || self.script_storm.is_some()
+                    || self.script_fly > 0 =>
             {
                 Err(
-                    "--screenshot, --script-resize and --script-storm need --frames N (a scripted run)"
+                    "--screenshot, --script-resize, --script-storm and --script-fly need --frames N (a scripted run)"
                         .into(),
                 )
             }

@@ -64,6 +64,8 @@ pub struct Status<'a> {
     pub time: f32,
     pub light_paused: bool,
     pub speed: f32,
+    /// `--budget-ms`: what the frame gave up (see `Session::budget_line`).
+    pub budget: Option<&'a str>,
 }
 
 impl Hud {
@@ -99,6 +101,9 @@ impl Hud {
                 GREY,
             ),
         ];
+        if let Some(b) = s.budget {
+            lines.push(TextLine::new(b, GREY));
+        }
         if let Some(m) = self.current_message() {
             lines.push(TextLine::new(m, YELLOW));
         }
@@ -236,10 +241,15 @@ mod tests {
             time: 1.0,
             light_paused: true,
             speed: 1.0,
+            budget: Some("budget 33 ms, moving: 1x MSAA"),
         };
         let one = hud.panels(&s);
         assert_eq!(one.len(), 1);
         assert!(one[0].lines.iter().any(|l| l.text.contains("(paused)")));
+        assert!(one[0]
+            .lines
+            .iter()
+            .any(|l| l.text.contains("moving: 1x MSAA")));
         hud.show_help = true;
         hud.message("technique: tess");
         let two = hud.panels(&s);

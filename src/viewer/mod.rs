@@ -5,12 +5,14 @@
 //! a fixed time step, so its last frame can be compared with `vkhair render`.
 
 pub mod bench_window;
+pub mod budget;
 mod cli;
 pub mod fly_camera;
 pub mod hud;
 pub mod input;
 pub mod keys;
 pub mod modes;
+mod rungs;
 mod session;
 mod storm;
 
@@ -83,6 +85,8 @@ pub struct Summary {
     pub storm: Option<(u32, u32, u32)>,
     /// Swapchains created during the run, the first included.
     pub swapchains: u32,
+    /// `--budget-ms` (none when off) and the rung of each scripted frame (0: full quality).
+    pub budget: Option<(f32, Vec<usize>)>,
 }
 
 impl fmt::Display for Summary {
@@ -108,6 +112,10 @@ impl fmt::Display for Summary {
                  cycles, {} swapchains",
                 self.swapchains
             )?;
+        }
+        if let Some((ms, rungs)) = self.budget.as_ref().filter(|b| !b.1.is_empty()) {
+            let rungs: Vec<String> = rungs.iter().map(|r| r.to_string()).collect();
+            write!(f, "; budget {ms} ms, rung per frame: {}", rungs.join(" "))?;
         }
         Ok(())
     }
@@ -274,6 +282,7 @@ mod tests {
             validation: 0,
             storm: None,
             swapchains: 2,
+            budget: None,
         };
         assert_eq!(s.to_string(), "30 frames at 320x200 (brute  4x MSAA, fifo) on llvmpipe, 4.3 ms/frame; screenshot shot.png");
         let storm = Summary {

@@ -6,6 +6,7 @@ use super::hud::{self, Hud, Status};
 use super::input::Input;
 use super::keys::Action;
 use super::modes::{self, Change};
+use super::rungs::Rungs;
 use super::storm::{Storm, StormStep};
 use super::{Summary, ViewerError};
 use crate::gpu::{
@@ -43,6 +44,8 @@ struct Gpu {
 pub(super) struct Session {
     /// `None` only after `finish`.
     gpu: Option<Gpu>,
+    /// `--budget-ms` (none when 0); holds GPU objects too, so it goes before the context.
+    budget: Option<Rungs>,
     /// Dropped after the GPU objects (the device itself lives until the last of them is gone).
     ctx: Context,
     /// Dropped after the context: the surface (inside the swapchain) is gone by then, and it
@@ -161,7 +164,9 @@ impl Session {
         let renderer = build_renderer(&ctx, formats, &scene, &mut guides, &settings)?;
         let overlay = OverlayPass::new(&ctx, formats.color)?;
         let targets = RenderTargets::new(&ctx, settings.width, settings.height, formats)?;
+        let budget = (args.budget_ms > 0.0).then(|| Rungs::new(args.budget_ms, &settings));
         Ok(Session {
+            budget,
             gpu: Some(Gpu {
                 renderer,
                 overlay,
@@ -249,6 +254,9 @@ impl Session {
                 ) {
                     Ok(r) => {
                         gpu.renderer = r;
+                        if let Some(b) = &mut self.budget {
+                            b.reset(&next); // the cheaper rungs were made from the old settings
+                        }
                         self.settings = next;
                         format!(
                             "{m} ({:.0} ms to rebuild)",
@@ -264,9 +272,9 @@ impl Session {
 
     /// Renders and presents one frame. `Ok(false)`: a scripted run is complete.
     pub fn redraw(&mut self) -> Result<bool, ViewerError> {
-        let Some(gpu) = self.gpu.as_mut() else {
+        if self.gpu.is_none() {
             return Ok(false);
-        };
+        }
         let now = Instant::now();
         let dt = self
             .last_frame
@@ -275,8 +283,23 @@ impl Session {
         self.last_frame = Some(now);
         let (dx, dy) = self.input.take_look();
         self.camera.look(dx, dy);
-        self.camera.scroll(self.input.take_scroll());
-        self.camera.fly(self.input.movement(), dt);
+        let scroll = self.input.take_scroll();
+        self.camera.scroll(scroll);
+        // --script-fly: the first frames of a scripted run fly forward at the fixed time step.
+        let scripted = self.args.frames.is_some();
+        let script_fly = scripted && self.frames < self.args.script_fly;
+        let (movement, fly_dt) = if script_fly {
+            (glam::Vec3::Z, super::SCRIPT_TIME_STEP)
+        } else {
+            (self.input.movement(), dt)
+        };
+        self.camera.fly(movement, fly_dt);
+        let moved = dx != 0.0 || dy != 0.0 || scroll != 0.0 || movement != glam::Vec3::ZERO;
+        self.begin_budget(moved, scripted.then_some(script_fly));
+        let budget_line = self.budget.as_ref().map(|b| b.line(self.settings.samples));
+        let Some(gpu) = self.gpu.as_mut() else {
+            return Ok(false);
+        };
         if self.args.frames.is_some() {
             self.time = self.args.script_time(self.frames);
         } else if !self.light_paused {
@@ -336,6 +359,7 @@ impl Session {
                 time: self.time,
                 light_paused: self.light_paused,
                 speed: self.camera.speed(),
+                budget: budget_line.as_deref(),
             })
         } else {
             Vec::new()
@@ -350,10 +374,15 @@ impl Session {
         let (ctx, scene, formats, light, time) =
             (&self.ctx, &self.scene, self.formats, self.light, self.time);
         let (camera, settings) = (&mut self.camera, &mut self.settings);
+        let mut cheaper = self.budget.as_mut().filter(|b| b.cheaper());
+        let mut started = None;
         let outcome = swapchain.frame(
             ctx,
             capture.is_some(),
             |cmd, image| -> Result<(), ViewerError> {
+                // The previous frame has completed: from here to the next frame's start is
+                // this frame's cost, as the budget measures it.
+                started = Some(Instant::now());
                 let e = image.extent;
                 if targets.output().extent() != e {
                     // The previous frame has completed (see `Swapchain::frame`): the old targets
@@ -369,8 +398,13 @@ impl Session {
                     width: e.width,
                     height: e.height,
                 };
-                renderer.update(&state)?;
-                renderer.render_frame(cmd, targets, &state);
+                match &mut cheaper {
+                    Some(rungs) => rungs.record(ctx, cmd, &state, targets.output())?,
+                    None => {
+                        renderer.update(&state)?;
+                        renderer.render_frame(cmd, targets, &state);
+                    }
+                }
                 if !panels.is_empty() {
                     overlay.set_panels(&panels)?;
                     overlay.record(cmd, targets.output());
@@ -381,6 +415,9 @@ impl Session {
         )?;
         let captured = match outcome {
             FrameOutcome::Skipped => {
+                if let Some(b) = &mut self.budget {
+                    b.skipped();
+                }
                 if !last_scripted {
                     self.screenshot = self.screenshot.take().or(capture);
                 }
@@ -393,6 +430,9 @@ impl Session {
         };
         if let Some(t) = self.last_present {
             self.hud.timer.push((now - t).as_secs_f32());
+        }
+        if let (Some(b), Some(started)) = (&mut self.budget, started) {
+            b.presented(started, scripted && !storming);
         }
         self.last_present = Some(now);
         if !storming {
@@ -438,6 +478,27 @@ impl Session {
         }
     }
 
+    /// Picks the budget's rung for this frame, building it if needed. A rung that fails to
+    /// build turns the budget off: full quality from then on, and a message says why.
+    fn begin_budget(&mut self, moved: bool, scripted: Option<bool>) {
+        let Some(b) = &mut self.budget else { return };
+        let (ctx, scene, guides) = (&self.ctx, &self.scene, &mut self.guides);
+        let strands = scene.groom.strand_count() as u32;
+        let begun = b.begin(
+            ctx,
+            moved,
+            scripted,
+            &self.settings,
+            strands,
+            |s, formats| build_renderer(ctx, formats, scene, guides, s),
+        );
+        if let Err(e) = begun {
+            self.hud
+                .message(format!("budget off: a cheaper frame failed to build: {e}"));
+            self.budget = None;
+        }
+    }
+
     /// Destroys every GPU object (device idle first), then counts the validation messages
     /// of the whole run; the context and window go when `self` drops.
     pub fn finish(mut self) -> Summary {
@@ -453,6 +514,7 @@ impl Session {
             .map(|g| g.swapchain.present_mode().to_string())
             .unwrap_or_default();
         let swapchains = self.gpu.as_ref().map_or(0, |g| g.swapchain.created());
+        let budget = self.budget.as_mut().map(Rungs::finish);
         self.gpu = None;
         Summary {
             swapchains,
@@ -469,6 +531,7 @@ impl Session {
                 .storm
                 .as_ref()
                 .map(|s| (s.resizes, s.reached, s.minimizes)),
+            budget,
         }
     }
 }
