@@ -87,6 +87,23 @@ pub struct HairArgs {
     /// Lines and ribbons: shade every fragment instead of every strand vertex.
     #[arg(long)]
     pub shade_per_fragment: bool,
+    /// Simulate the guide strands on the GPU (TressFX model; fixed 60 Hz steps: `render --time
+    /// T` shows step round(60 T) of a run from rest). Follow strands of tess, tess-lines, lines
+    /// and ribbons follow; brute force and guides draw the rest pose.
+    #[arg(long)]
+    pub simulate: bool,
+    /// Scripted head motion (implies --simulate): none | nod | turn | shake
+    #[arg(long, default_value = "none")]
+    pub motion: crate::hair::sim::Motion,
+    /// Wind strength with --simulate: 0 calm, 1 a breeze (4 m/s^2 across the strands).
+    #[arg(long, default_value_t = 0.0)]
+    pub wind: f32,
+    /// Simulation substeps per 60 Hz step (default 2).
+    #[arg(long)]
+    pub sim_substeps: Option<u32>,
+    /// Local shape constraint iterations per substep (default 2).
+    #[arg(long)]
+    pub sim_iterations: Option<u32>,
 }
 
 impl HairArgs {
@@ -149,6 +166,22 @@ impl HairArgs {
         settings.shadows.pcf_radius = self.pcf_radius;
         settings.shadows.strands = self.shadow_strands;
         settings.shadows.segments = self.shadow_segments;
+        if !(self.wind.is_finite() && (0.0..=10.0).contains(&self.wind))
+            || self.sim_substeps.is_some_and(|s| !(1..=16).contains(&s))
+            || self.sim_iterations.is_some_and(|i| i > 16)
+        {
+            return Err(
+                "--wind must be in [0, 10], --sim-substeps 1..=16 and --sim-iterations at most 16"
+                    .into(),
+            );
+        }
+        let simulate = self.simulate || self.motion != crate::hair::sim::Motion::None;
+        settings.sim = simulate.then_some(crate::hair::sim::SimSettings {
+            motion: self.motion,
+            wind: self.wind,
+            substeps: self.sim_substeps,
+            local_iterations: self.sim_iterations,
+        });
         Ok(())
     }
 }

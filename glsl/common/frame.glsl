@@ -23,6 +23,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     HairShadingParams hair_shading;
     vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift,
                        // w: 1 to use hair_shading.base_color instead of the groom's colors
+    mat4 head_model;   // the head's rigid transform (simulation's head pose; identity at rest)
 } frame;
 
 #endif

@@ -26,6 +26,9 @@ layout(set = 1, binding = 5, std430) readonly buffer Fans { uvec4 fans[]; };
 layout(set = 1, binding = 6, std430) readonly buffer FollowOffsets { uvec2 follow_offsets[]; };
 // Per strand: packUnorm4x8 of its linear RGB and opacity.
 layout(set = 1, binding = 7, std430) readonly buffer FollowColors { uint follow_colors[]; };
+// Per guide control point: the rotation (quaternion xyzw) from the rest pose that its follow
+// strands' offsets turn by; identity unless the guides are simulated (`glsl/sim/step.comp`).
+layout(set = 1, binding = 8, std430) readonly buffer GuideFrames { vec4 guide_frames[]; };
 
 // Hair::counts.z, mirrored by `render::tess_pass::FollowKind`.
 const uint FOLLOW_SINGLE = 0u;

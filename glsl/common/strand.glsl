@@ -3,6 +3,7 @@
 #ifndef STRAND_GLSL
 #define STRAND_GLSL
 #include "hash.glsl"
+#include "quat.glsl"
 
 const uint MULTI_SALT = 0x80000000u;
 const float TAU = 6.28318530718;
@@ -61,11 +62,12 @@ vec3 barycentric(uint seed) {
 }
 
 // A groom follow strand's control point: its guide's control point moved by the strand's
-// stored half-float offset (x, y), (z, fiber diameter); w is the strand's own diameter.
-vec4 follow_control_point(vec4 guide_point, uvec2 offset) {
+// stored half-float offset (x, y), (z, fiber diameter), turned by the guide's frame there (the
+// identity at rest, which leaves the offset exact); w is the strand's own diameter.
+vec4 follow_control_point(vec4 guide_point, vec4 frame, uvec2 offset) {
     vec2 xy = unpackHalf2x16(offset.x);
     vec2 zw = unpackHalf2x16(offset.y);
-    return vec4(guide_point.xyz + vec3(xy, zw.x), zw.y);
+    return vec4(guide_point.xyz + quat_rotate(frame, vec3(xy, zw.x)), zw.y);
 }
 
 float length_fraction(uint seed, float jitter) {

@@ -29,7 +29,7 @@ void main() {
     uint offsets = line * (points + 2u) + segment;
     vec4 c[4];
     for (uint j = 0u; j < 4u; ++j) {
-        c[j] = follow_control_point(control_points[control + j], follow_offsets[offsets + j]);
+        c[j] = follow_control_point(control_points[control + j], guide_frames[control + j], follow_offsets[offsets + j]);
     }
     vec3 p = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
     vec3 d = bspline_tangent(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);

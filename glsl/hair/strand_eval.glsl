@@ -74,9 +74,10 @@ StrandVertex evaluate_strand_vertex() {
     if (hair.counts.z == FOLLOW_GROOM) {
         // `line` is the global strand id; its control points are the guide's plus its offsets.
         uint base = line * (hair.counts.x + 2u) + p.y;
+        uint frame = p.x * (hair.counts.x + 2u) + p.y;
         vec4 c[4];
         for (uint k = 0u; k < 4u; ++k) {
-            c[k] = follow_control_point(control[k], follow_offsets[base + k]);
+            c[k] = follow_control_point(control[k], guide_frames[frame + k], follow_offsets[base + k]);
         }
         v.seed = pcg_hash(line);
         v.position = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);

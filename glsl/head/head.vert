@@ -11,8 +11,9 @@ layout(location = 1) out vec3 world_normal;
 layout(location = 2) out vec3 albedo;
 
 void main() {
-    world_pos = in_position;
-    world_normal = in_normal;
+    // Rigid: the upper 3x3 rotates normals as it rotates positions.
+    world_pos = (frame.head_model * vec4(in_position, 1.0)).xyz;
+    world_normal = mat3(frame.head_model) * in_normal;
     albedo = in_albedo;
-    gl_Position = frame.view_proj * vec4(in_position, 1.0);
+    gl_Position = frame.view_proj * vec4(world_pos, 1.0);
 }

@@ -242,6 +242,10 @@ fn measure(
 ) -> Result<(), RenderError> {
     let state = frame_state(scene, &live.result.config.settings, i, n);
     let (_, _, up0) = ctx.memory_stats();
+    // A moving groom: one 60 Hz step per frame, the simulate pass's time.
+    if let Some(sim) = live.renderer.simulation() {
+        sim.advance_steps(1);
+    }
     live.renderer.update(&state)?;
     let t0 = Instant::now();
     ctx.submit_and_wait(|cmd| {

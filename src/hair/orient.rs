@@ -43,7 +43,7 @@ fn cue(v: DVec3, strength: f64) -> (DVec3, f64) {
 
 /// Least-squares sphere through `points` (centered and scaled for conditioning): `(center,
 /// radius)`, or `None` when the points are (nearly) coplanar or too few.
-fn fit_sphere(points: &[DVec3]) -> Option<(DVec3, f64)> {
+pub(crate) fn fit_sphere(points: &[DVec3]) -> Option<(DVec3, f64)> {
     let n = points.len() as f64;
     let mean = points.iter().copied().sum::<DVec3>() / n;
     let scale = (points.iter().map(|p| p.distance_squared(mean)).sum::<f64>() / n).sqrt();

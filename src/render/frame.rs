@@ -23,6 +23,8 @@ pub struct FrameUniforms {
     /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
     pub hair_shading: HairShadingParams,
     pub hair_model: Vec4,
+    /// The head's rigid transform (the simulation's head pose; identity at rest).
+    pub head_model: Mat4,
 }
 
 /// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame
@@ -70,6 +72,7 @@ impl FrameUniforms {
             light_color: Vec4::ONE,
             viewport: Vec4::ONE,
             time: Vec4::ZERO,
+            head_model: Mat4::IDENTITY,
             ..FrameUniforms::zeroed()
         }
     }
@@ -90,6 +93,7 @@ impl FrameState {
             light_color: self.light.color.extend(self.light.ambient),
             viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
             time: Vec4::new(self.time, 0.0, 0.0, 0.0),
+            head_model: Mat4::IDENTITY,
             ..FrameUniforms::zeroed()
         }
     }
@@ -101,8 +105,9 @@ mod tests {
 
     #[test]
     fn frame_uniforms_match_the_glsl_std140_size() {
-        // 4 mat4 (64 B each) + 16 vec4 (16 B each), see glsl/common/frame.glsl.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 4 * 64 + 16 * 16);
+        // 5 mat4 (64 B each) + 16 vec4 (16 B each), see glsl/common/frame.glsl.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 5 * 64 + 16 * 16);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, head_model), 512);
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);
         assert_eq!(std::mem::offset_of!(FrameUniforms, camera_pos), 192);
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);

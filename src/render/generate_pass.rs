@@ -6,7 +6,7 @@
 //! then shaded once per vertex, after the light's pass (`shade`), so the draws' fragments only
 //! interpolate colors.
 
-use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
+use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
 use super::tess_pass::{FollowKind, Interpolation, TessParams};
 use super::{RenderError, Result};
 use crate::gpu::{
@@ -45,7 +45,7 @@ pub struct GeneratedStrands {
     /// Set 2 (`glsl/common/strand_vertices.glsl`): strand owners, the generated vertices, their
     /// lit colors and tangents.
     pub(super) set: DescriptorSet,
-    _guides: GuideBuffers,
+    guides: GuideBuffers,
     _strand_guides: Buffer,
     vertices: Buffer,
     _lit: Buffer,
@@ -65,6 +65,19 @@ impl GeneratedStrands {
         params: &TessParams,
         readable: bool,
         shade_with: Option<&DescriptorSet>,
+    ) -> Result<GeneratedStrands> {
+        Self::with_points(ctx, guides, params, readable, shade_with, None)
+    }
+
+    /// [`GeneratedStrands::new`] over `points` (the simulation's control points; `None`: the
+    /// rest pose).
+    pub fn with_points(
+        ctx: &Context,
+        guides: &GuideSet,
+        params: &TessParams,
+        readable: bool,
+        shade_with: Option<&DescriptorSet>,
+        points: Option<&GuidePoints>,
     ) -> Result<GeneratedStrands> {
         if params.interpolation != Interpolation::Groom {
             return Err(RenderError::Invalid(format!(
@@ -101,7 +114,7 @@ impl GeneratedStrands {
                  indices; use fewer --strands or --segments"
             )));
         }
-        let buffers = GuideBuffers::new(ctx, guides, &follow, params)?;
+        let buffers = GuideBuffers::new(ctx, guides, &follow, params, points)?;
         let uniforms = HairUniforms::new(guides, params, spp, &params.lod, FollowKind::Groom);
         // The set's patch table is unused by these techniques; a single zero entry binds it.
         let hair = HairBindings::new(ctx, &buffers, &uniforms, &[[0; 4]])?;
@@ -176,7 +189,7 @@ impl GeneratedStrands {
             shade,
             hair,
             set,
-            _guides: buffers,
+            guides: buffers,
             _strand_guides: strand_guides,
             vertices,
             _lit: lit,
@@ -194,6 +207,11 @@ impl GeneratedStrands {
             width_scale,
             lit: lit as u32,
         }
+    }
+
+    /// The guide control points the generation reads.
+    pub fn points(&self) -> &GuidePoints {
+        &self.guides.points
     }
 
     /// Whether the strands are shaded per vertex.

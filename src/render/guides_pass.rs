@@ -77,7 +77,7 @@ impl GuidesPass {
             ribbon: *ribbon,
             ..TessParams::default()
         };
-        let buffers = GuideBuffers::new(ctx, guides, &FollowStrands::default(), &params)?;
+        let buffers = GuideBuffers::new(ctx, guides, &FollowStrands::default(), &params, None)?;
         let uniforms = HairUniforms::new(guides, &params, 1, &LodParams::OFF, FollowKind::Single);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [

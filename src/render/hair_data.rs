@@ -9,6 +9,7 @@ use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec4};
+use std::sync::Arc;
 
 /// Mirrors `Hair` in `glsl/common/hair.glsl` (std140, vec4s only).
 #[repr(C)]
@@ -113,10 +114,42 @@ fn cull_margin(guides: &GuideSet, follow: &FollowStrands, params: &TessParams, g
     reach + widest * params.ribbon.width_scale.max(1.0) + 0.01 * length
 }
 
+/// The guide control points every hair pass reads and, per control point, the rotation from
+/// the rest pose that follow strands' offsets turn by: uploaded once in the rest pose
+/// ([`GuidePoints::rest`], identity frames), or written every frame by the simulation
+/// (`render::sim_pass`), which every pass of a renderer then shares.
+#[derive(Clone)]
+pub struct GuidePoints {
+    pub control_points: Arc<Buffer>,
+    pub frames: Arc<Buffer>,
+}
+
+impl GuidePoints {
+    pub fn rest(ctx: &Context, guides: &GuideSet) -> Result<GuidePoints> {
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let control_points = guides.control_points();
+        let frames = vec![Vec4::W; control_points.len()];
+        Ok(GuidePoints {
+            control_points: Arc::new(Buffer::with_data(
+                ctx,
+                "guide control points",
+                bytemuck::cast_slice(&control_points),
+                storage,
+            )?),
+            frames: Arc::new(Buffer::with_data(
+                ctx,
+                "guide frames",
+                bytemuck::cast_slice(&frames),
+                storage,
+            )?),
+        })
+    }
+}
+
 /// Guide buffers shared by every patch table: control points, per-guide normal and color, and
 /// the growth-mesh triangles.
 pub struct GuideBuffers {
-    pub control_points: Buffer,
+    pub points: GuidePoints,
     pub guide_data: Buffer,
     pub triangles: Buffer,
     pub fans: Buffer,
@@ -125,20 +158,20 @@ pub struct GuideBuffers {
 }
 
 impl GuideBuffers {
-    /// `follow`: the groom interpolation's strands (empty for the other modes).
+    /// `follow`: the groom interpolation's strands (empty for the other modes); `points`: the
+    /// simulation's control points (`None`: the rest pose, uploaded here).
     pub fn new(
         ctx: &Context,
         guides: &GuideSet,
         follow: &FollowStrands,
         params: &TessParams,
+        points: Option<&GuidePoints>,
     ) -> Result<GuideBuffers> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let control_points = Buffer::with_data(
-            ctx,
-            "guide control points",
-            bytemuck::cast_slice(&guides.control_points()),
-            storage,
-        )?;
+        let points = match points {
+            Some(p) => p.clone(),
+            None => GuidePoints::rest(ctx, guides)?,
+        };
         let data: Vec<Vec4> = (0..guides.guide_count())
             .flat_map(|g| {
                 [
@@ -179,7 +212,7 @@ impl GuideBuffers {
             storage,
         )?;
         Ok(GuideBuffers {
-            control_points,
+            points,
             guide_data,
             triangles,
             fans,
@@ -222,13 +255,14 @@ impl HairBindings {
         let stages = vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE;
         // Binding order of `glsl/common/hair.glsl`: the uniforms, then the storage buffers.
         let storage = [
-            &guides.control_points,
+            &*guides.points.control_points,
             &patches,
             &guides.guide_data,
             &guides.triangles,
             &guides.fans,
             &guides.follow_offsets,
             &guides.follow_colors,
+            &*guides.points.frames,
         ];
         let mut bindings = vec![Binding {
             binding: 0,

@@ -15,6 +15,8 @@ pub mod shading;
 mod shadow_maps;
 mod shadow_pass;
 mod shadow_probe;
+pub mod sim_pass;
+pub mod simulation;
 mod targets;
 pub mod tess_budget;
 pub mod tess_capture;
@@ -22,7 +24,7 @@ pub mod tess_layout;
 pub mod tess_pass;
 
 pub use frame::{FrameState, FrameUniforms};
-pub use hair_data::{HairUniforms, RibbonParams};
+pub use hair_data::{GuidePoints, HairUniforms, RibbonParams};
 pub use offscreen::default_frame_state;
 pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::{HairPass, Mark, Renderer};
@@ -196,6 +198,9 @@ pub struct RenderSettings {
     /// Lines and ribbons: shade once per strand vertex after the light's pass (the default)
     /// rather than once per fragment. The other techniques shade per fragment.
     pub shade_per_vertex: bool,
+    /// Simulate the guide strands (`--simulate`, `--motion`): frame time `t` shows 60 Hz step
+    /// `round(t · 60)` of a run from rest.
+    pub sim: Option<crate::hair::sim::SimSettings>,
 }
 
 impl RenderSettings {
@@ -236,6 +241,7 @@ impl Default for RenderSettings {
             wireframe: false,
             camera_distance: 1.0,
             shade_per_vertex: true,
+            sim: None,
         }
     }
 }

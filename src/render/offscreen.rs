@@ -52,6 +52,9 @@ pub fn render_offscreen(
     let renderer = Renderer::new(ctx, formats, scene, guides.as_ref(), settings)?;
     let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
     let state = default_frame_state(scene, settings);
+    if let Some(sim) = renderer.simulation() {
+        sim.advance_to(settings.time, None);
+    }
     renderer.update(&state)?;
     let queries = QueryPool::statistics(ctx, 1)?;
     ctx.submit_and_wait(|cmd| {

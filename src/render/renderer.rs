@@ -5,9 +5,11 @@ use super::frame::{FrameState, FrameUniforms};
 use super::generate_pass::{Detail, GeneratedStrands};
 use super::generated_pass::{GeneratedPass, StrandPrimitive};
 use super::guides_pass::GuidesPass;
+use super::hair_data::GuidePoints;
 use super::head_pass::HeadPass;
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
+use super::simulation::Simulation;
 use super::targets::{RenderTargets, TargetFormats};
 use super::tess_pass::TessPass;
 use super::{RenderSettings, Result, Technique};
@@ -30,6 +32,8 @@ pub struct Frame<'a> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mark {
     Start,
+    /// After the guide simulation's steps (nothing without `--simulate`).
+    Simulate,
     /// After the compute generation of follow strands (nothing for the other techniques).
     Generate,
     Shadow,
@@ -42,10 +46,11 @@ pub enum Mark {
 }
 
 impl Mark {
-    pub const COUNT: u32 = 7;
+    pub const COUNT: u32 = 8;
     /// Pass names between consecutive marks.
-    pub const PASSES: [&'static str; 6] =
-        ["generate", "shadow", "shade", "head", "hair", "resolve"];
+    pub const PASSES: [&'static str; 7] = [
+        "simulate", "generate", "shadow", "shade", "head", "hair", "resolve",
+    ];
 }
 
 /// Background: a dark blue-grey, linear RGB.
@@ -62,7 +67,8 @@ pub enum HairPass {
 }
 
 impl HairPass {
-    /// The hair pass of `settings.technique` writing `formats`.
+    /// The hair pass of `settings.technique` writing `formats`; `points`: the simulated guide
+    /// control points (`None`: the rest pose).
     pub fn new(
         ctx: &Context,
         formats: &TargetFormats,
@@ -70,12 +76,16 @@ impl HairPass {
         scene: &Scene,
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
+        points: Option<&GuidePoints>,
     ) -> Result<HairPass> {
-        Self::sharing(ctx, formats, frame_set, None, scene, guides, settings)
+        Self::build(
+            ctx, formats, frame_set, None, scene, guides, settings, points,
+        )
     }
 
     /// Like [`HairPass::new`], reusing `main`'s groom buffers where the technique allows (the
-    /// light's passes draw the same brute-force geometry as the main pass).
+    /// light's passes draw the same brute-force geometry as the main pass) and its guide
+    /// control points (simulated or not).
     pub fn sharing(
         ctx: &Context,
         formats: &TargetFormats,
@@ -84,6 +94,34 @@ impl HairPass {
         scene: &Scene,
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
+    ) -> Result<HairPass> {
+        let points = main.and_then(HairPass::points).cloned();
+        let points = points.as_ref();
+        Self::build(
+            ctx, formats, frame_set, main, scene, guides, settings, points,
+        )
+    }
+
+    /// The guide control points the pass reads (the tessellated and compute-generated
+    /// techniques).
+    pub fn points(&self) -> Option<&GuidePoints> {
+        match self {
+            HairPass::Tess(p) => Some(p.points()),
+            HairPass::Generated(p) => Some(p.strands().points()),
+            HairPass::Brute(_) | HairPass::Guides(_) => None,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        main: Option<&HairPass>,
+        scene: &Scene,
+        guides: Option<&GuideSet>,
+        settings: &RenderSettings,
+        points: Option<&GuidePoints>,
     ) -> Result<HairPass> {
         settings.technique.check_device(ctx.info())?;
         let need_guides = || {
@@ -116,6 +154,7 @@ impl HairPass {
                 need_guides()?,
                 &settings.tess,
                 settings.technique == Technique::Tess,
+                points,
             )?),
             Technique::Lines | Technique::Ribbons => {
                 let guides = need_guides()?;
@@ -129,8 +168,14 @@ impl HairPass {
                     }
                     _ => {
                         let shade = settings.shade_per_vertex.then_some(frame_set);
-                        let strands =
-                            GeneratedStrands::new(ctx, guides, &settings.tess, false, shade)?;
+                        let strands = GeneratedStrands::with_points(
+                            ctx,
+                            guides,
+                            &settings.tess,
+                            false,
+                            shade,
+                            points,
+                        )?;
                         (Arc::new(strands), Detail::FULL)
                     }
                 };
@@ -179,6 +224,7 @@ pub struct Renderer {
     head: Option<HeadPass>,
     hair: HairPass,
     shadow: Option<ShadowPass>,
+    sim: Option<Simulation>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -221,7 +267,22 @@ impl Renderer {
             .as_ref()
             .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
             .transpose()?;
-        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings)?;
+        let sim = match (&settings.sim, guides) {
+            (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
+                Some(Simulation::new(ctx, scene, g, s)?)
+            }
+            (Some(_), _) => {
+                log::warn!(
+                    "the {} technique draws the hair in its rest pose: only the techniques \
+                     that draw follow strands (tess, tess-lines, lines, ribbons) simulate",
+                    settings.technique
+                );
+                None
+            }
+            (None, _) => None,
+        };
+        let points = sim.as_ref().map(|s| s.pass.points());
+        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings, points)?;
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
             _ => Some(ShadowPass::new(
@@ -242,6 +303,7 @@ impl Renderer {
             head,
             hair,
             shadow,
+            sim,
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -250,6 +312,11 @@ impl Renderer {
 
     pub fn hair_pass(&self) -> &HairPass {
         &self.hair
+    }
+
+    /// The guide simulation (`RenderSettings::sim` with a technique that draws follow strands).
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
     }
 
     pub fn formats(&self) -> &TargetFormats {
@@ -272,6 +339,9 @@ impl Renderer {
             u.hair_shading.base_color = c.extend(1.0);
         }
         let override_color = if s.hair_color.is_some() { 1.0 } else { 0.0 };
+        if let Some(sim) = &self.sim {
+            u.head_model = sim.pose().matrix();
+        }
         u.hair_model = Vec4::new(
             s.shading.index() as f32,
             s.hair_light_gain,
@@ -314,6 +384,10 @@ impl Renderer {
             state,
         };
         mark(Mark::Start);
+        if let Some(sim) = &self.sim {
+            sim.record(cmd);
+        }
+        mark(Mark::Simulate);
         self.hair.generate(cmd);
         mark(Mark::Generate);
         self.record_shadows(cmd, &frame);

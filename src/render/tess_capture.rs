@@ -50,7 +50,7 @@ pub fn capture_tess_vertices(
             source,
         }
     })?;
-    let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params)?;
+    let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, None)?;
     let frame_ubo = Buffer::new(
         ctx,
         "capture frame",

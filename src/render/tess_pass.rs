@@ -3,7 +3,7 @@
 //! follow strands, and camera-facing ribbons from the geometry shader (`tess`) or the isolines
 //! rasterized as lines (`tess-lines`).
 
-use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
+use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 pub use super::tess_layout::{tess_tables, FollowKind, TessTables};
@@ -206,7 +206,7 @@ struct TessDraws {
 
 pub struct TessPass {
     draws: Vec<TessDraws>,
-    _guides: GuideBuffers,
+    guides: GuideBuffers,
     segments_per_patch: u32,
 }
 
@@ -244,6 +244,7 @@ impl TessPass {
         guides: &GuideSet,
         params: &TessParams,
         ribbons: bool,
+        points: Option<&GuidePoints>,
     ) -> Result<TessPass> {
         let spp = params.segments_per_patch(guides.points_per_guide);
         if params.interpolation == Interpolation::Groom && guides.follow.strand_count() == 0 {
@@ -260,7 +261,7 @@ impl TessPass {
                 source,
             }
         })?;
-        let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params)?;
+        let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, points)?;
         let mut draws = Vec::new();
         for (kind, table) in tables.each() {
             if table.patches.is_empty() {
@@ -319,13 +320,18 @@ impl TessPass {
         }
         Ok(TessPass {
             draws,
-            _guides: buffers,
+            guides: buffers,
             segments_per_patch: spp,
         })
     }
 
     pub fn segments_per_patch(&self) -> u32 {
         self.segments_per_patch
+    }
+
+    /// The guide control points the patches read.
+    pub fn points(&self) -> &GuidePoints {
+        &self.guides.points
     }
 
     /// Follow strands generated, and draw calls per frame.

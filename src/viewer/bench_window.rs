@@ -278,6 +278,9 @@ impl App<'_> {
         let state = frame_state(&self.scenes[config.scene], &config.settings, i, n);
         let (_, _, up0) = run.ctx.memory_stats();
         // The previous frame has completed (waited for below), so its uniforms may change.
+        if let Some(sim) = live.renderer.simulation() {
+            sim.advance_steps(1);
+        }
         live.renderer.update(&state)?;
         let t0 = Instant::now();
         let record = |cmd: &Cmd, image: &SwapchainImage| -> Result<(), ViewerError> {

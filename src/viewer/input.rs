@@ -14,6 +14,10 @@ pub struct Input {
     cursor: Option<(f64, f64)>,
     /// Cursor travel while dragging since the last `take_look`, pixels.
     look: (f64, f64),
+    /// Ctrl is down: a drag moves the simulated head instead of the camera.
+    pub ctrl: bool,
+    /// Cursor travel while Ctrl-dragging since the last `take_head_drag`, pixels.
+    head: (f64, f64),
     /// Scroll since the last `take_scroll`, in wheel notches (lines).
     scroll: f32,
 }
@@ -55,7 +59,10 @@ impl Input {
 
     pub fn cursor_moved(&mut self, x: f64, y: f64) {
         if let Some((px, py)) = self.cursor {
-            if self.buttons > 0 {
+            if self.buttons > 0 && self.ctrl {
+                self.head.0 += x - px;
+                self.head.1 += y - py;
+            } else if self.buttons > 0 {
                 self.look.0 += x - px;
                 self.look.1 += y - py;
             }
@@ -74,6 +81,12 @@ impl Input {
         (l.0 as f32, l.1 as f32)
     }
 
+    /// Ctrl-drag distance (pixels right, pixels down) since the last call.
+    pub fn take_head_drag(&mut self) -> (f32, f32) {
+        let h = std::mem::take(&mut self.head);
+        (h.0 as f32, h.1 as f32)
+    }
+
     pub fn take_scroll(&mut self) -> f32 {
         std::mem::take(&mut self.scroll)
     }
@@ -84,6 +97,8 @@ impl Input {
         self.buttons = 0;
         self.cursor = None;
         self.look = (0.0, 0.0);
+        self.head = (0.0, 0.0);
+        self.ctrl = false;
     }
 }
 
@@ -120,6 +135,15 @@ mod tests {
         i.mouse_button(false);
         i.cursor_moved(0.0, 0.0);
         assert_eq!(i.take_look(), (0.0, 0.0));
+        // With Ctrl, a drag moves the head, not the camera.
+        i.mouse_button(true);
+        i.ctrl = true;
+        i.cursor_moved(4.0, 3.0);
+        assert_eq!(
+            (i.take_look(), i.take_head_drag()),
+            ((0.0, 0.0), (4.0, 3.0))
+        );
+        i.mouse_button(false);
         i.scrolled(1.0);
         i.scrolled(2.0);
         assert_eq!(i.take_scroll(), 3.0);

@@ -27,6 +27,10 @@ pub enum Action {
     MoreSegments,
     Wireframe,
     Lod,
+    /// Wind on / off (simulation).
+    Wind,
+    /// Guide simulation back to rest.
+    ResetSimulation,
     Help,
     Overlay,
     Screenshot,
@@ -131,6 +135,16 @@ pub const BINDINGS: &[Binding] = &[
         help: "distance LOD on / off (tess)",
     },
     Binding {
+        keys: &[(KeyCode::KeyG, Action::Wind)],
+        label: "G",
+        help: "wind on / off (--simulate)",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyB, Action::ResetSimulation)],
+        label: "B",
+        help: "simulation back to rest (--simulate)",
+    },
+    Binding {
         keys: &[(KeyCode::F1, Action::Help)],
         label: "F1",
         help: "this help",
@@ -156,6 +170,7 @@ pub const BINDINGS: &[Binding] = &[
 pub const MOUSE_HELP: &[(&str, &str)] = &[
     ("drag", "look around (any mouse button)"),
     ("wheel", "fly speed"),
+    ("Ctrl+drag", "move the head (--simulate)"),
 ];
 
 /// The action bound to a physical key.
@@ -217,6 +232,8 @@ mod tests {
             Action::MoreSegments,
             Action::Wireframe,
             Action::Lod,
+            Action::Wind,
+            Action::ResetSimulation,
             Action::Help,
             Action::Overlay,
             Action::Screenshot,

@@ -188,6 +188,9 @@ impl ApplicationHandler for App<'_> {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         if let WindowEvent::ModifiersChanged(m) = &event {
             self.modifiers = m.state();
+            if let Some(s) = self.session.as_mut() {
+                s.input.ctrl = self.modifiers.control_key();
+            }
         }
         let shift = self.modifiers.shift_key();
         let Some(s) = self.session.as_mut() else {

@@ -13,6 +13,7 @@ use crate::gpu::{
     Swapchain,
 };
 use crate::hair::follow::GuideSet;
+use crate::hair::sim::STEP_HZ;
 use crate::render::overlay_pass::OverlayPass;
 use crate::render::{
     default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats,
@@ -28,6 +29,28 @@ use winit::window::Window;
 
 /// Longest frame step the camera integrates, seconds: a stall must not teleport it.
 const MAX_STEP: f32 = 0.25;
+/// The most 60 Hz simulation steps one interactive frame runs.
+const MAX_SIM_STEPS: u32 = 4;
+/// Radians the head turns per pixel of Ctrl-drag.
+const HEAD_DRAG_RADIANS: f32 = 0.005;
+
+/// Turns the simulated head by a Ctrl-drag: right/left about the up axis, up/down about the
+/// horizontal axis, around the collision shape's centre.
+fn drag_head(sim: &crate::render::simulation::Simulation, (dx, dy): (f32, f32)) {
+    if dx == 0.0 && dy == 0.0 {
+        return;
+    }
+    let s = &sim.setup;
+    let turn = glam::Quat::from_axis_angle(s.up, dx * HEAD_DRAG_RADIANS)
+        * glam::Quat::from_axis_angle(
+            crate::hair::sim::motion::horizontal_axis(s.up),
+            dy * HEAD_DRAG_RADIANS,
+        );
+    let delta = crate::hair::sim::HeadPose::about(s.pivot, turn, glam::Vec3::ZERO);
+    let pose = crate::render::simulation::compose(&delta, &sim.user_pose());
+    sim.set_user_pose(pose);
+}
+
 /// How often the window title shows a new frame time.
 const TITLE_PERIOD: Duration = Duration::from_millis(250);
 
@@ -62,6 +85,9 @@ pub(super) struct Session {
     light_paused: bool,
     /// Scene time of the last frame, seconds.
     time: f32,
+    /// The simulation's clock, seconds (runs while the light is paused; a rebuilt renderer
+    /// starts it over).
+    sim_time: f32,
     /// Frames presented so far.
     frames: u32,
     resize_requested: bool,
@@ -182,6 +208,7 @@ impl Session {
             overlay_on: !args.no_overlay,
             light_paused: false,
             time: args.time,
+            sim_time: 0.0,
             frames: 0,
             resize_requested: false,
             storm: args
@@ -218,6 +245,24 @@ impl Session {
                     "light orbiting"
                 });
             }
+            Action::Wind | Action::ResetSimulation => {
+                let sim = self.gpu.as_ref().and_then(|g| g.renderer.simulation());
+                let message = match (sim, action) {
+                    (None, _) => "no simulation: start with --simulate or --motion".into(),
+                    (Some(sim), Action::Wind) => {
+                        let wind = if sim.settings().wind > 0.0 { 0.0 } else { 1.0 };
+                        sim.set_wind(wind);
+                        format!("wind {}", if wind > 0.0 { "on" } else { "off" })
+                    }
+                    (Some(sim), _) => {
+                        sim.reset();
+                        sim.set_user_pose(crate::hair::sim::HeadPose::IDENTITY);
+                        self.sim_time = 0.0;
+                        "simulation reset".to_string()
+                    }
+                };
+                self.hud.message(message);
+            }
             Action::Help => self.hud.show_help = !self.hud.show_help,
             Action::Overlay => self.overlay_on = !self.overlay_on,
             Action::Screenshot => self.screenshot = Some(PathBuf::from(hud::screenshot_name())),
@@ -250,6 +295,7 @@ impl Session {
                     Ok(r) => {
                         gpu.renderer = r;
                         self.settings = next;
+                        self.sim_time = 0.0;
                         format!(
                             "{m} ({:.0} ms to rebuild)",
                             started.elapsed().as_secs_f64() * 1e3
@@ -281,6 +327,20 @@ impl Session {
             self.time = self.args.script_time(self.frames);
         } else if !self.light_paused {
             self.time += dt;
+        }
+        let head_drag = self.input.take_head_drag();
+        if let Some(sim) = gpu.renderer.simulation() {
+            drag_head(sim, head_drag);
+            if self.args.frames.is_some() {
+                // Scripted runs: step round(60 t) of the script's time, every step (tests).
+                sim.advance_to(self.args.script_time(self.frames), None);
+            } else {
+                // Interactive: at most MAX_SIM_STEPS a frame; a slow frame slows the hair down
+                // (the clock waits for it) rather than piling up steps.
+                self.sim_time += dt;
+                sim.advance_to(self.sim_time, Some(MAX_SIM_STEPS));
+                self.sim_time = self.sim_time.min((sim.steps() as f32 + 0.5) / STEP_HZ);
+            }
         }
         let storming = self.storm.as_ref().is_some_and(|s| !s.done());
         if let Some(storm) = &mut self.storm {

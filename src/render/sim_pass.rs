@@ -1,0 +1,276 @@
+//! Guide strands simulated on the GPU (`glsl/sim/step.comp`, the TressFX model of
+//! `hair::sim`): one dispatch per 60 Hz step, one invocation per guide, writing the control
+//! points and frames every hair pass of the renderer reads ([`GuidePoints`]), so the
+//! tessellated and compute-generated follow strands follow the simulated guides. No readback:
+//! the state stays on the GPU from frame to frame.
+
+use super::hair_data::GuidePoints;
+use crate::gpu::{
+    shaders, vk, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, MemoryLocation,
+    Pipeline, Result,
+};
+use crate::hair::follow::GuideSet;
+use crate::hair::sim::collision::MAX_SPHERES;
+use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimState, STEP_HZ};
+use bytemuck::{Pod, Zeroable};
+use glam::{UVec4, Vec3, Vec4};
+use std::sync::Arc;
+
+/// Mirrors `Sim` in `glsl/common/sim.glsl` (std140, vec4s only).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct SimUniforms {
+    /// xyz gravity (scene units / s²), w seconds per substep.
+    pub gravity: Vec4,
+    /// x global, y local shape stiffness, z damping, w collision margin.
+    pub stiffness: Vec4,
+    /// x guides, y points per guide, z substeps, w attached vertices.
+    pub counts: UVec4,
+    /// x local shape, y edge length iterations, z spheres.
+    pub iterations: UVec4,
+    pub spheres: [Vec4; MAX_SPHERES],
+}
+
+impl SimUniforms {
+    pub fn new(state: &SimState, params: &SimParams, shape: &CollisionShape) -> SimUniforms {
+        let mut spheres = [Vec4::ZERO; MAX_SPHERES];
+        let count = shape.spheres.len().min(MAX_SPHERES);
+        spheres[..count].copy_from_slice(&shape.spheres[..count]);
+        SimUniforms {
+            gravity: params.gravity.extend(params.substep_seconds()),
+            stiffness: Vec4::new(
+                params.global_stiffness,
+                params.local_stiffness,
+                params.damping,
+                shape.margin,
+            ),
+            counts: UVec4::new(
+                state.guides as u32,
+                state.points_per_guide as u32,
+                params.substeps.max(1),
+                params.pinned,
+            ),
+            iterations: UVec4::new(
+                params.local_iterations,
+                params.length_iterations,
+                count as u32,
+                0,
+            ),
+            spheres,
+        }
+    }
+}
+
+/// Mirrors `Step` in `glsl/common/sim.glsl` (push constants).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct StepPush {
+    pub from: [Vec4; 2],
+    pub to: [Vec4; 2],
+    /// xyz wind acceleration, w seconds since the start (the step's first substep).
+    pub wind: Vec4,
+}
+
+impl StepPush {
+    /// Step number `step` (0-based) with the head moving `from` → `to`.
+    pub fn new(step: u64, from: &HeadPose, to: &HeadPose, wind: Vec3) -> StepPush {
+        StepPush {
+            from: from.packed(),
+            to: to.packed(),
+            wind: wind.extend(step as f32 / STEP_HZ),
+        }
+    }
+}
+
+/// Invocations per workgroup of `glsl/sim/step.comp`.
+const WORKGROUP: u32 = 64;
+const MAX_GROUPS_X: u32 = 65_535;
+
+/// The simulation's buffers and pipeline.
+pub struct SimPass {
+    pipeline: Pipeline,
+    set: DescriptorSet,
+    _uniforms: Buffer,
+    positions: Buffer,
+    previous: Buffer,
+    _rest: Buffer,
+    /// The rest pose's positions and control points, copied back on [`SimPass::record_reset`].
+    initial_positions: Buffer,
+    initial_points: Buffer,
+    initial_frames: Buffer,
+    points: GuidePoints,
+    guides: u32,
+}
+
+impl SimPass {
+    /// `readable`: the positions and control points in host-visible memory (tests).
+    pub fn new(
+        ctx: &Context,
+        guides: &GuideSet,
+        params: &SimParams,
+        shape: &CollisionShape,
+        readable: bool,
+    ) -> Result<SimPass> {
+        let state = SimState::new(guides);
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let copy = vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST;
+        let location = if readable {
+            MemoryLocation::GpuToCpu
+        } else {
+            MemoryLocation::GpuOnly
+        };
+        let with = |name: &str, bytes: &[u8]| Buffer::with_data(ctx, name, bytes, storage | copy);
+        let empty =
+            |name: &str, bytes: u64| Buffer::new(ctx, name, bytes, storage | copy, location);
+        let positions_bytes: &[u8] = bytemuck::cast_slice(&state.positions);
+        let initial_positions = with("simulated guides at rest", positions_bytes)?;
+        let positions = empty("simulated guide positions", positions_bytes.len() as u64)?;
+        let previous = empty(
+            "simulated guide previous positions",
+            positions_bytes.len() as u64,
+        )?;
+        let rest = with("guide rest pose", bytemuck::cast_slice(&state.rest))?;
+        let (control_points, frames) = state.control_points(&HeadPose::IDENTITY);
+        let initial_points = with(
+            "guide control points at rest",
+            bytemuck::cast_slice(&control_points),
+        )?;
+        let initial_frames = with("guide frames at rest", bytemuck::cast_slice(&frames))?;
+        let points = GuidePoints {
+            control_points: Arc::new(empty(
+                "simulated guide control points",
+                initial_points.size(),
+            )?),
+            frames: Arc::new(empty("simulated guide frames", initial_frames.size())?),
+        };
+        let uniforms = Buffer::new(
+            ctx,
+            "simulation uniforms",
+            std::mem::size_of::<SimUniforms>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+        uniforms.write(
+            0,
+            bytemuck::bytes_of(&SimUniforms::new(&state, params, shape)),
+        )?;
+        let stages = vk::ShaderStageFlags::COMPUTE;
+        let mut bindings = vec![Binding {
+            binding: 0,
+            stages,
+            resource: BindingResource::UniformBuffer(&uniforms),
+        }];
+        // Binding order of `glsl/common/sim.glsl`.
+        let storage_buffers = [
+            &positions,
+            &previous,
+            &rest,
+            &*points.control_points,
+            &*points.frames,
+        ];
+        bindings.extend(storage_buffers.iter().zip(1..).map(|(b, binding)| Binding {
+            binding,
+            stages,
+            resource: BindingResource::StorageBuffer(b),
+        }));
+        let set = DescriptorSet::new(ctx, &bindings)?;
+        let pipeline = Pipeline::compute(
+            ctx,
+            shaders::SIM_STEP_COMP,
+            &[&set],
+            std::mem::size_of::<StepPush>() as u32,
+        )?;
+        let pass = SimPass {
+            pipeline,
+            set,
+            _uniforms: uniforms,
+            positions,
+            previous,
+            _rest: rest,
+            initial_positions,
+            initial_points,
+            initial_frames,
+            points,
+            guides: state.guides as u32,
+        };
+        ctx.submit_and_wait(|cmd| {
+            pass.record_reset(cmd);
+            Ok(())
+        })?;
+        Ok(pass)
+    }
+
+    /// The control points and frames the hair passes read.
+    pub fn points(&self) -> &GuidePoints {
+        &self.points
+    }
+
+    /// Puts every guide back at rest in the rest pose (before any step of a new run).
+    pub fn record_reset(&self, cmd: &Cmd) {
+        cmd.buffer_writes_barrier();
+        let size = self.initial_positions.size();
+        cmd.copy_buffer(&self.initial_positions, &self.positions, size);
+        cmd.copy_buffer(&self.initial_positions, &self.previous, size);
+        let points = &self.points;
+        cmd.copy_buffer(
+            &self.initial_points,
+            &points.control_points,
+            self.initial_points.size(),
+        );
+        cmd.copy_buffer(
+            &self.initial_frames,
+            &points.frames,
+            self.initial_frames.size(),
+        );
+        cmd.buffer_writes_barrier();
+    }
+
+    /// Records one dispatch per step. The barriers order each step after the previous one
+    /// and after the last frame's reads of the control points, and the last step before the
+    /// hair passes read them.
+    pub fn record(&self, cmd: &Cmd, steps: &[StepPush]) {
+        if steps.is_empty() {
+            return;
+        }
+        let groups = self.guides.div_ceil(WORKGROUP).max(1);
+        let (x, y) = if groups <= MAX_GROUPS_X {
+            (groups, 1)
+        } else {
+            (MAX_GROUPS_X, groups.div_ceil(MAX_GROUPS_X))
+        };
+        cmd.bind_pipeline(&self.pipeline);
+        cmd.bind_descriptor_set(&self.pipeline, 0, &self.set);
+        for step in steps {
+            cmd.buffer_writes_barrier();
+            cmd.push_constants(&self.pipeline, bytemuck::bytes_of(step));
+            cmd.dispatch(x, y, 1);
+        }
+        cmd.buffer_writes_barrier();
+    }
+
+    /// The guide positions (xyz, w diameter); needs `readable` and a finished submission.
+    pub fn read_positions(&self) -> Result<Vec<Vec4>> {
+        Ok(bytemuck::pod_collect_to_vec::<u8, Vec4>(
+            &self.positions.read()?,
+        ))
+    }
+
+    /// The control points and frames; needs `readable` and a finished submission.
+    pub fn read_points(&self) -> Result<(Vec<[f32; 4]>, Vec<Vec4>)> {
+        Ok((
+            bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&self.points.control_points.read()?),
+            bytemuck::pod_collect_to_vec::<u8, Vec4>(&self.points.frames.read()?),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_match_glsl() {
+        assert_eq!(std::mem::size_of::<SimUniforms>(), 64 + 16 * MAX_SPHERES);
+        assert_eq!(std::mem::size_of::<StepPush>(), 80);
+    }
+}
