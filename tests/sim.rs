@@ -347,3 +347,33 @@ fn the_viewer_with_a_nodding_head_matches_vkhair_render() {
         "{d:?}"
     );
 }
+
+/// The simulation on the Vulkan 1.1 path (`vkCmdPipelineBarrier`, render passes) gives the
+/// default path's frame, validation clean.
+#[test]
+fn a_nodding_frame_on_vulkan_1_1_matches_the_default_path() {
+    use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation, VulkanCap};
+    let capped = Context::new(&ContextOptions {
+        validation: Validation::Required,
+        device: DeviceSelector::from_arg_or_env(None),
+        vulkan: Some(VulkanCap::parse("1.1").unwrap()),
+        ..ContextOptions::default()
+    })
+    .unwrap();
+    let scene = small_scene(HairStyle::Straight, 600, 8);
+    let s = RenderSettings {
+        width: 96,
+        height: 96,
+        technique: Technique::Lines,
+        ..nod_settings(0.5)
+    };
+    let old = render_offscreen(&capped, &scene, &s).unwrap();
+    assert_validation_clean(&capped);
+    let ctx = context();
+    let new = render_offscreen(&ctx, &scene, &s).unwrap();
+    let (d, _) = diff_images(&old.image, &new.image);
+    assert!(
+        d.mean <= GOLDEN_TOLERANCE.mean && d.p99 <= GOLDEN_TOLERANCE.p99,
+        "{d:?}"
+    );
+}

@@ -8,7 +8,12 @@
 
 layout(local_size_x = 64) in;
 
-const uint MAX_POINTS = 64u;
+// Specialization constants (`render::sim_pass`): with the point count and the attached
+// vertices known when the pipeline is made, every loop along the strand has a constant trip
+// count, so the driver unrolls it and keeps the strand in registers instead of indexed memory
+// (on lavapipe several times faster).
+layout(constant_id = 0) const uint POINTS = 16u;
+layout(constant_id = 1) const uint PINNED = 2u;
 const float TAU = 6.28318530718;
 
 struct Pose {
@@ -42,21 +47,36 @@ vec3 push_out(vec3 p, vec4 s, float margin) {
     return p;
 }
 
-// As `collide` in strand.rs: out of every sphere, keeping the distance to a when it can.
-vec3 collide(vec3 a, vec3 b, float len, Pose pose) {
-    for (uint k = 0u; k < 2u * sim.iterations.z; ++k) {
-        uint j = k % sim.iterations.z;
-        vec4 s = vec4(apply(pose, sim.spheres[j].xyz), sim.spheres[j].w);
-        float r = s.w + sim.stiffness.w;
+// The strand, its previous positions and rest pose, in private memory for the whole step
+// (one load and one store of the storage buffers per vertex).
+vec3 P[POINTS];
+vec3 Q[POINTS];
+vec3 R[POINTS];
+float L[POINTS];
+// As `collide` in strand.rs: out of every sphere (two passes), keeping the distance to a when
+// it can. In the head's rest frame, where the spheres are (a rotation keeps distances): two
+// rotations per vertex instead of one per sphere, and the spheres read straight from the
+// uniforms (an indexed private array costs far more on lavapipe).
+vec3 collide(vec3 a_world, vec3 b_world, float len, Pose pose) {
+    vec4 inv = vec4(-pose.rotation.xyz, pose.rotation.w);
+    vec3 a = quat_rotate(inv, a_world - pose.translation);
+    vec3 b = quat_rotate(inv, b_world - pose.translation);
+    bool moved = false;
+    uint count = sim.iterations.z;
+    float margin = sim.stiffness.w;
+    for (uint k = 0u; k < 2u * count; ++k) {
+        vec4 s = sim.spheres[k < count ? k : k - count];
+        float r = s.w + margin;
         if (dot(b - s.xyz, b - s.xyz) >= r * r) {
             continue;
         }
+        moved = true;
         vec3 ac = s.xyz - a;
         float d = length(ac);
         float h = (d * d + len * len - r * r) / (2.0 * max(d, 1e-20));
         float rho2 = len * len - h * h;
         if (d <= 1e-20 || rho2 <= 0.0) {
-            b = push_out(b, s, sim.stiffness.w);
+            b = push_out(b, s, margin);
             continue;
         }
         vec3 u = ac / d;
@@ -67,7 +87,7 @@ vec3 collide(vec3 a, vec3 b, float len, Pose pose) {
         }
         b = a + u * h + perp * sqrt(rho2);
     }
-    return b;
+    return moved ? apply(pose, b) : b_world;
 }
 
 void main() {
@@ -75,104 +95,109 @@ void main() {
     if (g >= sim.counts.x) {
         return;
     }
-    uint n = sim.counts.y;
+    // Constants once specialized; PINNED is in 1..=POINTS (clamped by the host).
+    uint n = POINTS;
     uint base = g * n;
-    uint pinned = clamp(sim.counts.w, 1u, n);
+    uint pinned = PINNED;
     float dt = sim.gravity.w;
     float time = step.wind.w;
     float phase = fract(0.7 * time + fract(float(g) * 0.618034));
     vec3 wind = step.wind.xyz * (1.0 + 0.5 * sin(TAU * phase));
+    for (uint i = 0u; i < n; ++i) {
+        P[i] = positions[base + i].xyz;
+        Q[i] = previous[base + i].xyz;
+        R[i] = rest[base + i].xyz;
+        L[i] = rest[base + i].w;
+    }
     uint substeps = max(sim.counts.z, 1u);
     for (uint sub = 0u; sub < substeps; ++sub) {
         Pose pose = pose_at(float(sub + 1u) / float(substeps));
         // Verlet integration; attached vertices follow the head.
         for (uint i = 0u; i < n; ++i) {
-            vec3 cur = positions[base + i].xyz;
+            vec3 cur = P[i];
             vec3 next;
             if (i < pinned) {
-                next = apply(pose, rest[base + i].xyz);
+                next = apply(pose, R[i]);
             } else {
-                vec3 t = safe_normalize(cur - positions[base + i - 1u].xyz);
+                vec3 t = safe_normalize(cur - P[i - 1u]);
                 vec3 a = sim.gravity.xyz + (wind - t * dot(t, wind));
-                next = cur + (cur - previous[base + i].xyz) * (1.0 - sim.stiffness.z) + a * (dt * dt);
+                next = cur + (cur - Q[i]) * (1.0 - sim.stiffness.z) + a * (dt * dt);
             }
-            previous[base + i] = vec4(cur, 0.0);
-            positions[base + i].xyz = next;
+            Q[i] = cur;
+            P[i] = next;
         }
         // Global shape.
         for (uint i = pinned; i < n; ++i) {
-            vec3 target = apply(pose, rest[base + i].xyz);
-            vec3 cur = positions[base + i].xyz;
-            positions[base + i].xyz = cur + (target - cur) * sim.stiffness.x;
+            vec3 target = apply(pose, R[i]);
+            P[i] = P[i] + (target - P[i]) * sim.stiffness.x;
         }
         // Local shape.
         for (uint it = 0u; it < sim.iterations.x; ++it) {
             vec4 frame = pose.rotation;
             for (uint i = 0u; i + 1u < n; ++i) {
-                vec3 e = quat_rotate(frame, rest[base + i + 1u].xyz - rest[base + i].xyz);
-                vec3 a = positions[base + i].xyz;
-                vec3 b = positions[base + i + 1u].xyz;
+                vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
+                vec3 a = P[i];
+                vec3 b = P[i + 1u];
                 if (i + 1u >= pinned) {
                     vec3 d = (a + e - b) * sim.stiffness.y;
                     if (i >= pinned) {
-                        positions[base + i].xyz = a - d * 0.5;
-                        positions[base + i + 1u].xyz = b + d * 0.5;
+                        P[i] = a - d * 0.5;
+                        P[i + 1u] = b + d * 0.5;
                     } else {
-                        positions[base + i + 1u].xyz = b + d;
+                        P[i + 1u] = b + d;
                     }
                 }
-                vec3 edge = positions[base + i + 1u].xyz - positions[base + i].xyz;
-                frame = normalize(quat_mul(rotation_between(e, edge), frame));
+                frame = normalize(quat_mul(rotation_between(e, P[i + 1u] - P[i]), frame));
             }
         }
         // Edge lengths.
         for (uint it = 0u; it < sim.iterations.y; ++it) {
-            for (uint i = 0u; i + 1u < n; ++i) {
-                if (i + 1u < pinned) {
-                    continue;
-                }
-                vec3 a = positions[base + i].xyz;
-                vec3 b = positions[base + i + 1u].xyz;
+            for (uint i = pinned - 1u; i + 1u < n; ++i) {
+                vec3 a = P[i];
+                vec3 b = P[i + 1u];
                 vec3 d = b - a;
                 float len = length(d);
                 if (len <= 1e-20) {
                     continue;
                 }
-                vec3 c = d * (1.0 - rest[base + i].w / len);
+                vec3 c = d * (1.0 - L[i] / len);
                 if (i >= pinned) {
-                    positions[base + i].xyz = a + c * 0.5;
-                    positions[base + i + 1u].xyz = b - c * 0.5;
+                    P[i] = a + c * 0.5;
+                    P[i + 1u] = b - c * 0.5;
                 } else {
-                    positions[base + i + 1u].xyz = b - c;
+                    P[i + 1u] = b - c;
                 }
             }
         }
         // Exact lengths from the root, out of the head.
         for (uint i = pinned; i < n; ++i) {
-            vec3 a = positions[base + i - 1u].xyz;
-            float len = rest[base + i - 1u].w;
-            vec3 b = a + safe_normalize(positions[base + i].xyz - a) * len;
-            positions[base + i].xyz = collide(a, b, len, pose);
+            vec3 a = P[i - 1u];
+            vec3 b = a + safe_normalize(P[i] - a) * L[i - 1u];
+            P[i] = collide(a, b, L[i - 1u], pose);
         }
+    }
+    for (uint i = 0u; i < n; ++i) {
+        positions[base + i].xyz = P[i];
+        previous[base + i] = vec4(Q[i], 0.0);
     }
 
     // The hair passes' control points: the interpolating B-spline through the new positions
     // (Thomas algorithm, as `interpolating_control_points` in src/hair/bspline.rs).
     Pose pose = pose_at(1.0);
     uint out_base = g * (n + 2u);
-    vec3 c[MAX_POINTS];
-    c[0] = positions[base].xyz;
-    c[n - 1u] = positions[base + n - 1u].xyz;
+    vec3 c[POINTS];
+    c[0] = P[0];
+    c[n - 1u] = P[n - 1u];
     if (n >= 3u) {
         uint m = n - 2u;
-        float diag[MAX_POINTS];
-        vec3 rhs[MAX_POINTS];
+        float diag[POINTS];
+        vec3 rhs[POINTS];
         for (uint i = 0u; i < m; ++i) {
-            rhs[i] = 6.0 * positions[base + i + 1u].xyz;
+            rhs[i] = 6.0 * P[i + 1u];
             diag[i] = 4.0;
         }
-        rhs[0] -= positions[base].xyz;
-        rhs[m - 1u] -= positions[base + n - 1u].xyz;
+        rhs[0] -= P[0];
+        rhs[m - 1u] -= P[n - 1u];
         for (uint i = 1u; i < m; ++i) {
             float w = 1.0 / diag[i - 1u];
             diag[i] -= w;
@@ -193,8 +218,8 @@ void main() {
     frames[out_base] = frame;
     frames[out_base + 1u] = frame;
     for (uint i = 0u; i + 1u < n; ++i) {
-        vec3 e = quat_rotate(frame, rest[base + i + 1u].xyz - rest[base + i].xyz);
-        vec3 edge = positions[base + i + 1u].xyz - positions[base + i].xyz;
+        vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
+        vec3 edge = P[i + 1u] - P[i];
         frame = normalize(quat_mul(rotation_between(e, edge), frame));
         frames[out_base + i + 2u] = frame;
     }

@@ -328,14 +328,46 @@ impl Pipeline {
         sets: &[&DescriptorSet],
         push_constant_size: u32,
     ) -> Result<Pipeline> {
+        Self::compute_specialized(ctx, code, sets, push_constant_size, &[])
+    }
+
+    /// [`Pipeline::compute`] with 32-bit specialization constants `(constant_id, value)`: the
+    /// driver compiles the shader with them as constants (loop bounds it can unroll, array
+    /// sizes it can keep in registers).
+    pub fn compute_specialized(
+        ctx: &Context,
+        code: &[u32],
+        sets: &[&DescriptorSet],
+        push_constant_size: u32,
+        constants: &[(u32, u32)],
+    ) -> Result<Pipeline> {
         let dev = &ctx.dev;
         let stages = vk::ShaderStageFlags::COMPUTE;
         let layout = layout(dev, sets, push_constant_size, stages)?;
         let mods = modules(dev, &[(ShaderStage::Compute, code)])?;
-        let stage = vk::PipelineShaderStageCreateInfo::default()
+        let entries: Vec<vk::SpecializationMapEntry> = constants
+            .iter()
+            .zip(0u32..)
+            .map(|(&(id, _), k)| vk::SpecializationMapEntry {
+                constant_id: id,
+                offset: 4 * k,
+                size: 4,
+            })
+            .collect();
+        let data: Vec<u8> = constants
+            .iter()
+            .flat_map(|&(_, v)| v.to_ne_bytes())
+            .collect();
+        let specialization = vk::SpecializationInfo::default()
+            .map_entries(&entries)
+            .data(&data);
+        let mut stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(stages)
             .module(mods.raw[0])
             .name(c"main");
+        if !constants.is_empty() {
+            stage = stage.specialization_info(&specialization);
+        }
         let ci = vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout);

@@ -174,11 +174,14 @@ impl SimPass {
             resource: BindingResource::StorageBuffer(b),
         }));
         let set = DescriptorSet::new(ctx, &bindings)?;
-        let pipeline = Pipeline::compute(
+        // `POINTS` and `PINNED` of the shader (see there why they are constants).
+        let n = state.points_per_guide as u32;
+        let pipeline = Pipeline::compute_specialized(
             ctx,
             shaders::SIM_STEP_COMP,
             &[&set],
             std::mem::size_of::<StepPush>() as u32,
+            &[(0, n), (1, params.pinned.clamp(1, n))],
         )?;
         let pass = SimPass {
             pipeline,
