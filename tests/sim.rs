@@ -377,3 +377,67 @@ fn a_nodding_frame_on_vulkan_1_1_matches_the_default_path() {
         "{d:?}"
     );
 }
+
+/// Follow strands between the simulated guides stay out of the scalp: the compute-generated
+/// strand vertices after a shake, taken into the head's rest frame, lie inside the procedural
+/// head (its signed distance) no more often than at rest, where the groom itself decides.
+#[test]
+fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
+    use vkhair::render::generate_pass::GeneratedStrands;
+    use vkhair::render::TessParams;
+    let ctx = context();
+    let (scene, guides) = scene_and_guides();
+    let head = vkhair::scene::head::HeadShape::default();
+    let setup = SimSetup::new(&scene, &guides, &SimSettings::default());
+    let params = TessParams {
+        segments: 15,
+        ..TessParams::default()
+    };
+    // Vertices deeper inside than 0.2 % of the groom's size (the fibers' own scale), roots
+    // excluded (they sit on the scalp).
+    let deep = 0.002 * groom_size(&scene);
+    let inside_fraction = |count: u64| {
+        let pass = SimPass::new(&ctx, &guides, &setup.params, &setup.shape, false).unwrap();
+        let points = pass.points().clone();
+        let strands =
+            GeneratedStrands::with_points(&ctx, &guides, &params, true, None, Some(&points))
+                .unwrap();
+        let pushes = steps(&setup, Motion::Shake, Vec3::ZERO, count);
+        ctx.submit_and_wait(|cmd| {
+            pass.record(cmd, &pushes);
+            strands.record(cmd);
+            cmd.host_read_barrier();
+            Ok(())
+        })
+        .unwrap();
+        let pose = Motion::Shake.pose(count as f32 / STEP_HZ, setup.pivot, setup.up);
+        let per_strand = strands.vertices_per_strand as usize;
+        let vertices = strands.read_vertices().unwrap();
+        let (mut inside, mut near, mut total) = (0usize, 0usize, 0usize);
+        for (i, v) in vertices.iter().enumerate() {
+            if i % per_strand == 0 {
+                continue;
+            }
+            let local = pose.rotation.inverse() * (v.truncate() - pose.translation);
+            total += 1;
+            let d = head.sdf(local);
+            inside += (d < -deep) as usize;
+            near += (d < 15.0 * deep) as usize;
+        }
+        (inside as f64 / total as f64, near as f64 / total as f64)
+    };
+    let (at_rest, near_rest) = inside_fraction(0);
+    let (shaken, near) = inside_fraction(150);
+    eprintln!(
+        "follow-strand vertices inside the head: {:.3} % at rest, {:.3} % after 150 steps of \
+         shake; within 3 % of the groom's size of the scalp: {:.1} %, {:.1} %",
+        100.0 * at_rest,
+        100.0 * shaken,
+        100.0 * near_rest,
+        100.0 * near
+    );
+    // Not vacuous: a good part of the hair lies on the scalp, where sinking would show.
+    assert!(near > 0.05, "{near}");
+    assert!(shaken <= at_rest + 0.005, "{shaken} vs {at_rest} at rest");
+    assert_validation_clean(&ctx);
+}
