@@ -7,6 +7,7 @@ pub mod generate_pass;
 mod generated_pass;
 mod guides_pass;
 mod hair_data;
+mod hair_pass;
 mod head_pass;
 mod offscreen;
 pub mod overlay_pass;

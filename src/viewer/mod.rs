@@ -12,6 +12,7 @@ pub mod input;
 pub mod keys;
 pub mod modes;
 mod session;
+mod sim_controls;
 mod storm;
 
 pub use cli::{ScriptResize, ViewArgs, SCRIPT_TIME_STEP};

@@ -6,6 +6,7 @@ use super::hud::{self, Hud, Status};
 use super::input::Input;
 use super::keys::Action;
 use super::modes::{self, Change};
+use super::sim_controls;
 use super::storm::{Storm, StormStep};
 use super::{Summary, ViewerError};
 use crate::gpu::{
@@ -13,7 +14,6 @@ use crate::gpu::{
     Swapchain,
 };
 use crate::hair::follow::GuideSet;
-use crate::hair::sim::STEP_HZ;
 use crate::render::overlay_pass::OverlayPass;
 use crate::render::{
     default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats,
@@ -29,28 +29,6 @@ use winit::window::Window;
 
 /// Longest frame step the camera integrates, seconds: a stall must not teleport it.
 const MAX_STEP: f32 = 0.25;
-/// The most 60 Hz simulation steps one interactive frame runs.
-const MAX_SIM_STEPS: u32 = 4;
-/// Radians the head turns per pixel of Ctrl-drag.
-const HEAD_DRAG_RADIANS: f32 = 0.005;
-
-/// Turns the simulated head by a Ctrl-drag: right/left about the up axis, up/down about the
-/// horizontal axis, around the collision shape's centre.
-fn drag_head(sim: &crate::render::simulation::Simulation, (dx, dy): (f32, f32)) {
-    if dx == 0.0 && dy == 0.0 {
-        return;
-    }
-    let s = &sim.setup;
-    let turn = glam::Quat::from_axis_angle(s.up, dx * HEAD_DRAG_RADIANS)
-        * glam::Quat::from_axis_angle(
-            crate::hair::sim::motion::horizontal_axis(s.up),
-            dy * HEAD_DRAG_RADIANS,
-        );
-    let delta = crate::hair::sim::HeadPose::about(s.pivot, turn, glam::Vec3::ZERO);
-    let pose = crate::render::simulation::compose(&delta, &sim.user_pose());
-    sim.set_user_pose(pose);
-}
-
 /// How often the window title shows a new frame time.
 const TITLE_PERIOD: Duration = Duration::from_millis(250);
 
@@ -247,21 +225,10 @@ impl Session {
             }
             Action::Wind | Action::ResetSimulation => {
                 let sim = self.gpu.as_ref().and_then(|g| g.renderer.simulation());
-                let message = match (sim, action) {
-                    (None, _) => "no simulation: start with --simulate or --motion".into(),
-                    (Some(sim), Action::Wind) => {
-                        let wind = if sim.settings().wind > 0.0 { 0.0 } else { 1.0 };
-                        sim.set_wind(wind);
-                        format!("wind {}", if wind > 0.0 { "on" } else { "off" })
-                    }
-                    (Some(sim), _) => {
-                        sim.reset();
-                        sim.set_user_pose(crate::hair::sim::HeadPose::IDENTITY);
-                        self.sim_time = 0.0;
-                        "simulation reset".to_string()
-                    }
-                };
-                self.hud.message(message);
+                if action == Action::ResetSimulation && sim.is_some() {
+                    self.sim_time = 0.0;
+                }
+                self.hud.message(sim_controls::key(sim, action));
             }
             Action::Help => self.hud.show_help = !self.hud.show_help,
             Action::Overlay => self.overlay_on = !self.overlay_on,
@@ -330,17 +297,9 @@ impl Session {
         }
         let head_drag = self.input.take_head_drag();
         if let Some(sim) = gpu.renderer.simulation() {
-            drag_head(sim, head_drag);
-            if self.args.frames.is_some() {
-                // Scripted runs: step round(60 t) of the script's time, every step (tests).
-                sim.advance_to(self.args.script_time(self.frames), None);
-            } else {
-                // Interactive: at most MAX_SIM_STEPS a frame; a slow frame slows the hair down
-                // (the clock waits for it) rather than piling up steps.
-                self.sim_time += dt;
-                sim.advance_to(self.sim_time, Some(MAX_SIM_STEPS));
-                self.sim_time = self.sim_time.min((sim.steps() as f32 + 0.5) / STEP_HZ);
-            }
+            sim_controls::drag_head(sim, head_drag);
+            let script = self.args.frames.map(|_| self.args.script_time(self.frames));
+            self.sim_time = sim_controls::advance(sim, script, self.sim_time, dt);
         }
         let storming = self.storm.as_ref().is_some_and(|s| !s.done());
         if let Some(storm) = &mut self.storm {
