@@ -1,23 +1,19 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::brute_pass::{BrutePass, StrandGeometry};
 use super::frame::{FrameState, FrameUniforms};
-use super::generate_pass::{Detail, GeneratedStrands};
-use super::generated_pass::{GeneratedPass, StrandPrimitive};
-use super::guides_pass::GuidesPass;
+pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
+use super::simulation::Simulation;
 use super::targets::{RenderTargets, TargetFormats};
-use super::tess_pass::TessPass;
-use super::{RenderSettings, Result, Technique};
+use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
 use crate::hair::follow::GuideSet;
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
-use std::sync::Arc;
 
 /// Per-frame bindings every pass reads.
 pub struct Frame<'a> {
@@ -30,6 +26,8 @@ pub struct Frame<'a> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mark {
     Start,
+    /// After the guide simulation's steps (nothing without `--simulate`).
+    Simulate,
     /// After the compute generation of follow strands (nothing for the other techniques).
     Generate,
     Shadow,
@@ -42,132 +40,15 @@ pub enum Mark {
 }
 
 impl Mark {
-    pub const COUNT: u32 = 7;
+    pub const COUNT: u32 = 8;
     /// Pass names between consecutive marks.
-    pub const PASSES: [&'static str; 6] =
-        ["generate", "shadow", "shade", "head", "hair", "resolve"];
+    pub const PASSES: [&'static str; 7] = [
+        "simulate", "generate", "shadow", "shade", "head", "hair", "resolve",
+    ];
 }
 
 /// Background: a dark blue-grey, linear RGB.
 pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
-
-/// The hair pass of the chosen technique.
-// One per renderer, never in a collection: the size difference between variants is harmless.
-#[allow(clippy::large_enum_variant)]
-pub enum HairPass {
-    Brute(BrutePass),
-    Guides(GuidesPass),
-    Tess(TessPass),
-    Generated(GeneratedPass),
-}
-
-impl HairPass {
-    /// The hair pass of `settings.technique` writing `formats`.
-    pub fn new(
-        ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
-        scene: &Scene,
-        guides: Option<&GuideSet>,
-        settings: &RenderSettings,
-    ) -> Result<HairPass> {
-        Self::sharing(ctx, formats, frame_set, None, scene, guides, settings)
-    }
-
-    /// Like [`HairPass::new`], reusing `main`'s groom buffers where the technique allows (the
-    /// light's passes draw the same brute-force geometry as the main pass).
-    pub fn sharing(
-        ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
-        main: Option<&HairPass>,
-        scene: &Scene,
-        guides: Option<&GuideSet>,
-        settings: &RenderSettings,
-    ) -> Result<HairPass> {
-        settings.technique.check_device(ctx.info())?;
-        let need_guides = || {
-            guides.ok_or_else(|| {
-                super::RenderError::Invalid(format!(
-                    "the {} technique needs guide strands",
-                    settings.technique
-                ))
-            })
-        };
-        Ok(match settings.technique {
-            Technique::Brute | Technique::BrutePerStrand => {
-                let geometry = match main {
-                    Some(HairPass::Brute(b)) => b.geometry(),
-                    _ => Arc::new(StrandGeometry::new(ctx, &scene.groom, settings.technique)?),
-                };
-                HairPass::Brute(BrutePass::new(ctx, formats, frame_set, geometry)?)
-            }
-            Technique::Guides => HairPass::Guides(GuidesPass::new(
-                ctx,
-                formats,
-                frame_set,
-                need_guides()?,
-                &settings.tess.ribbon,
-            )?),
-            Technique::Tess | Technique::TessLines => HairPass::Tess(TessPass::new(
-                ctx,
-                formats,
-                frame_set,
-                need_guides()?,
-                &settings.tess,
-                settings.technique == Technique::Tess,
-            )?),
-            Technique::Lines | Technique::Ribbons => {
-                let guides = need_guides()?;
-                // The light's passes draw the main pass's strands at their own detail.
-                let (strands, detail) = match main {
-                    Some(HairPass::Generated(p)) => {
-                        let strands = p.strands().clone();
-                        let input = guides.follow.strand_count();
-                        let detail = Detail::of(&strands, input, &settings.tess);
-                        (strands, detail)
-                    }
-                    _ => {
-                        let shade = settings.shade_per_vertex.then_some(frame_set);
-                        let strands =
-                            GeneratedStrands::new(ctx, guides, &settings.tess, false, shade)?;
-                        (Arc::new(strands), Detail::FULL)
-                    }
-                };
-                let primitive = match settings.technique {
-                    Technique::Lines => StrandPrimitive::Lines,
-                    _ => StrandPrimitive::Ribbons,
-                };
-                HairPass::Generated(GeneratedPass::new(
-                    ctx, formats, frame_set, strands, primitive, detail,
-                )?)
-            }
-        })
-    }
-
-    /// Work before any pass draws the hair: the compute generation of follow strands.
-    pub(super) fn generate(&self, cmd: &Cmd) {
-        if let HairPass::Generated(p) = self {
-            p.strands().record(cmd);
-        }
-    }
-
-    /// Work between the light's passes and the main pass: per-vertex shading.
-    pub(super) fn shade(&self, cmd: &Cmd, frame: &Frame) {
-        if let HairPass::Generated(p) = self {
-            p.strands().shade(cmd, frame.set);
-        }
-    }
-
-    pub(super) fn record(&self, cmd: &Cmd, frame: &Frame) {
-        match self {
-            HairPass::Brute(p) => p.record(cmd, frame),
-            HairPass::Guides(p) => p.record(cmd, frame),
-            HairPass::Tess(p) => p.record(cmd, frame),
-            HairPass::Generated(p) => p.record(cmd, frame),
-        }
-    }
-}
 
 pub struct Renderer {
     formats: TargetFormats,
@@ -179,6 +60,7 @@ pub struct Renderer {
     head: Option<HeadPass>,
     hair: HairPass,
     shadow: Option<ShadowPass>,
+    sim: Option<Simulation>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -221,7 +103,22 @@ impl Renderer {
             .as_ref()
             .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
             .transpose()?;
-        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings)?;
+        let sim = match (&settings.sim, guides) {
+            (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
+                Some(Simulation::new(ctx, scene, g, s)?)
+            }
+            (Some(_), _) => {
+                log::warn!(
+                    "the {} technique draws the hair in its rest pose: only the techniques \
+                     that draw follow strands (tess, tess-lines, lines, ribbons) simulate",
+                    settings.technique
+                );
+                None
+            }
+            (None, _) => None,
+        };
+        let points = sim.as_ref().map(|s| s.pass.points());
+        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings, points)?;
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
             _ => Some(ShadowPass::new(
@@ -242,6 +139,7 @@ impl Renderer {
             head,
             hair,
             shadow,
+            sim,
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -250,6 +148,11 @@ impl Renderer {
 
     pub fn hair_pass(&self) -> &HairPass {
         &self.hair
+    }
+
+    /// The guide simulation (`RenderSettings::sim` with a technique that draws follow strands).
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
     }
 
     pub fn formats(&self) -> &TargetFormats {
@@ -272,6 +175,9 @@ impl Renderer {
             u.hair_shading.base_color = c.extend(1.0);
         }
         let override_color = if s.hair_color.is_some() { 1.0 } else { 0.0 };
+        if let Some(sim) = &self.sim {
+            u.head_model = sim.pose().matrix();
+        }
         u.hair_model = Vec4::new(
             s.shading.index() as f32,
             s.hair_light_gain,
@@ -314,6 +220,10 @@ impl Renderer {
             state,
         };
         mark(Mark::Start);
+        if let Some(sim) = &self.sim {
+            sim.record(cmd);
+        }
+        mark(Mark::Simulate);
         self.hair.generate(cmd);
         mark(Mark::Generate);
         self.record_shadows(cmd, &frame);

@@ -14,6 +14,7 @@ pub mod keys;
 pub mod modes;
 mod rungs;
 mod session;
+mod sim_controls;
 mod storm;
 
 pub use cli::{ScriptResize, ViewArgs, SCRIPT_TIME_STEP};
@@ -196,6 +197,9 @@ impl ApplicationHandler for App<'_> {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         if let WindowEvent::ModifiersChanged(m) = &event {
             self.modifiers = m.state();
+            if let Some(s) = self.session.as_mut() {
+                s.input.ctrl = self.modifiers.control_key();
+            }
         }
         let shift = self.modifiers.shift_key();
         let Some(s) = self.session.as_mut() else {

@@ -7,6 +7,7 @@ use super::input::Input;
 use super::keys::Action;
 use super::modes::{self, Change};
 use super::rungs::Rungs;
+use super::sim_controls;
 use super::storm::{Storm, StormStep};
 use super::{Summary, ViewerError};
 use crate::gpu::{
@@ -65,6 +66,9 @@ pub(super) struct Session {
     light_paused: bool,
     /// Scene time of the last frame, seconds.
     time: f32,
+    /// The simulation's clock, seconds (runs while the light is paused; a rebuilt renderer
+    /// starts it over).
+    sim_time: f32,
     /// Frames presented so far.
     frames: u32,
     resize_requested: bool,
@@ -187,6 +191,7 @@ impl Session {
             overlay_on: !args.no_overlay,
             light_paused: false,
             time: args.time,
+            sim_time: 0.0,
             frames: 0,
             resize_requested: false,
             storm: args
@@ -223,6 +228,13 @@ impl Session {
                     "light orbiting"
                 });
             }
+            Action::Wind | Action::ResetSimulation => {
+                let sim = self.gpu.as_ref().and_then(|g| g.renderer.simulation());
+                if action == Action::ResetSimulation && sim.is_some() {
+                    self.sim_time = 0.0;
+                }
+                self.hud.message(sim_controls::key(sim, action));
+            }
             Action::Help => self.hud.show_help = !self.hud.show_help,
             Action::Overlay => self.overlay_on = !self.overlay_on,
             Action::Screenshot => self.screenshot = Some(PathBuf::from(hud::screenshot_name())),
@@ -258,6 +270,7 @@ impl Session {
                             b.reset(&next); // the cheaper rungs were made from the old settings
                         }
                         self.settings = next;
+                        self.sim_time = 0.0;
                         format!(
                             "{m} ({:.0} ms to rebuild)",
                             started.elapsed().as_secs_f64() * 1e3
@@ -304,6 +317,12 @@ impl Session {
             self.time = self.args.script_time(self.frames);
         } else if !self.light_paused {
             self.time += dt;
+        }
+        let head_drag = self.input.take_head_drag();
+        if let Some(sim) = gpu.renderer.simulation() {
+            sim_controls::drag_head(sim, head_drag);
+            let script = self.args.frames.map(|_| self.args.script_time(self.frames));
+            self.sim_time = sim_controls::advance(sim, script, self.sim_time, dt);
         }
         let storming = self.storm.as_ref().is_some_and(|s| !s.done());
         if let Some(storm) = &mut self.storm {
