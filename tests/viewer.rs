@@ -314,7 +314,8 @@ fn every_technique_in_the_viewer_matches_vkhair_render() {
 
 /// `--budget-ms`: while the camera flies, frames drop to the ladder's cheapest rung when the
 /// budget cannot be met; once it stops, the frame is full quality again, pixel for pixel the
-/// frame of the same run without a budget.
+/// frame of the same run without a budget. With the guides simulated, the rungs are resolution
+/// only and share the still renderer's simulation, so the hair after the flight is the same.
 #[test]
 fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
     if !on_path("xvfb-run") {
@@ -324,9 +325,10 @@ fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
     let dir = scratch("budget");
     let scene = small_scene(&dir);
     let (fly, frames) = (4, 6);
-    let run = |budget: &str, shot: &Path| {
+    let run = |budget: &str, extra: &[&str], shot: &Path| {
         let _ = std::fs::remove_file(shot);
-        let out = view_under_xvfb(&[
+        let (fly, frames) = (fly.to_string(), frames.to_string());
+        let mut args = vec![
             "--hair",
             &scene.0,
             "--head",
@@ -340,44 +342,56 @@ fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
             "--height",
             "150",
             "--frames",
-            &frames.to_string(),
+            &frames,
             "--script-fly",
-            &fly.to_string(),
+            &fly,
             "--budget-ms",
             budget,
-            "--screenshot",
-            shot.to_str().unwrap(),
             "--no-overlay",
-        ]);
-        text(&out.stdout)
+            "--screenshot",
+        ];
+        args.push(shot.to_str().unwrap());
+        args.extend_from_slice(extra);
+        text(&view_under_xvfb(&args).stdout)
     };
-    let budgeted = dir.join("budget.png");
-    let stdout = run("1", &budgeted);
-    let rungs: Vec<usize> = stdout
-        .split("rung per frame: ")
-        .nth(1)
-        .unwrap_or_else(|| panic!("no rungs in the summary: {stdout}"))
-        .split_whitespace()
-        .map(|r| r.parse().unwrap())
-        .collect();
-    assert_eq!(rungs.len(), frames, "{stdout}");
     let still = vkhair::render::RenderSettings {
         technique: Technique::Tess,
         samples: 1,
         ..Default::default()
     };
-    let cheapest = vkhair::viewer::budget::ladder(&still).len() - 1;
-    // No rung meets 1 ms: once the first frame is measured, flying frames take the cheapest.
-    let flying = &rungs[..fly];
-    assert!(
-        flying.iter().filter(|&&r| r == cheapest).count() >= fly - 2,
-        "rungs {rungs:?}, cheapest {cheapest}"
-    );
-    assert!(rungs[fly..].iter().all(|&r| r == 0), "rungs {rungs:?}");
-    let unbudgeted = dir.join("no-budget.png");
-    assert!(!run("0", &unbudgeted).contains("rung per frame"));
-    let reference = image::open(&unbudgeted).unwrap().to_rgba8();
-    assert_same_frame(&budgeted, &reference, "the still frame after flying");
+    for (simulated, extra) in [(false, &[][..]), (true, &["--motion", "nod"][..])] {
+        let what = if simulated { "simulated" } else { "static" };
+        let budgeted = dir.join(format!("budget-{what}.png"));
+        let stdout = run("1", extra, &budgeted);
+        let rungs: Vec<usize> = stdout
+            .split("rung per frame: ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("no rungs in the summary: {stdout}"))
+            .split_whitespace()
+            .map(|r| r.parse().unwrap())
+            .collect();
+        assert_eq!(rungs.len(), frames, "{stdout}");
+        let cheapest = vkhair::viewer::budget::ladder(&still, simulated).len() - 1;
+        // No rung meets 1 ms: once the first frame is measured, flying frames take the
+        // cheapest.
+        let flying = &rungs[..fly];
+        assert!(
+            flying.iter().filter(|&&r| r == cheapest).count() >= fly - 2,
+            "{what}: rungs {rungs:?}, cheapest {cheapest}"
+        );
+        assert!(
+            rungs[fly..].iter().all(|&r| r == 0),
+            "{what}: rungs {rungs:?}"
+        );
+        let unbudgeted = dir.join(format!("no-budget-{what}.png"));
+        assert!(!run("0", extra, &unbudgeted).contains("rung per frame"));
+        let reference = image::open(&unbudgeted).unwrap().to_rgba8();
+        assert_same_frame(
+            &budgeted,
+            &reference,
+            &format!("{what}: the still frame after flying"),
+        );
+    }
 }
 
 /// The viewer on the Vulkan 1.1 path (render passes, `vkCmdPipelineBarrier`: a GeForce

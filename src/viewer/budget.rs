@@ -73,6 +73,13 @@ impl Quality {
         s
     }
 
+    /// Whether drawing this rung needs a renderer of its own: anything but the resolution
+    /// differs from the still frame (a resolution rung draws with the still renderer into
+    /// smaller targets, sharing its state, e.g. the guide simulation).
+    pub fn needs_renderer(&self, still_samples: u32) -> bool {
+        self.samples != still_samples || self.strands < 1.0 || self.segments < 1.0
+    }
+
     /// The rung's frame size for a window of `width` × `height` pixels.
     pub fn extent(&self, width: u32, height: u32) -> (u32, u32) {
         let scale = |v: u32| ((v as f32 * self.resolution).round() as u32).max(1);
@@ -105,8 +112,10 @@ impl Quality {
 
 /// The rungs for `still`, from full quality to the cheapest. Strands and segments are lowered
 /// only for techniques that draw follow strands (brute force draws the input as it is).
-pub fn ladder(still: &RenderSettings) -> Vec<Quality> {
-    let follow = still.technique.draws_follow_strands();
+/// `resolution_only`: only rungs the still renderer can draw (see
+/// [`Quality::needs_renderer`]), for a renderer whose state a second one would not share.
+pub fn ladder(still: &RenderSettings, resolution_only: bool) -> Vec<Quality> {
+    let follow = still.technique.draws_follow_strands() && !resolution_only;
     let mut q = Quality::full(still.samples);
     let mut rungs = vec![q];
     let mut push = |q: Quality| {
@@ -114,8 +123,10 @@ pub fn ladder(still: &RenderSettings) -> Vec<Quality> {
             rungs.push(q);
         }
     };
-    q.samples = 1;
-    push(q);
+    if !resolution_only {
+        q.samples = 1;
+        push(q);
+    }
     q.resolution = 0.75;
     push(q);
     if follow {
@@ -246,18 +257,23 @@ mod tests {
 
     #[test]
     fn the_ladder_gets_cheaper_and_skips_what_the_technique_cannot_lower() {
-        let tess = ladder(&settings(Technique::Tess, 4));
+        let tess = ladder(&settings(Technique::Tess, 4), false);
         assert_eq!(tess[0], Quality::full(4));
         assert!(
             tess.windows(2).all(|w| w[1].work() < w[0].work()),
             "{tess:?}"
         );
         assert!(tess.last().unwrap().strands < 1.0);
-        let brute = ladder(&settings(Technique::Brute, 1));
+        let brute = ladder(&settings(Technique::Brute, 1), false);
         assert!(brute.iter().all(|q| q.strands == 1.0 && q.segments == 1.0));
         assert!(brute.windows(2).all(|w| w[1].work() < w[0].work()));
         // 1x MSAA already: no rung that changes nothing.
         assert_eq!(brute[1].resolution, 0.75);
+        assert!(!brute.iter().any(|q| q.needs_renderer(1)));
+        assert!(tess.iter().skip(1).any(|q| q.needs_renderer(4)));
+        // A simulating renderer: resolution only, all drawn by the still renderer.
+        let shared = ladder(&settings(Technique::Tess, 4), true);
+        assert!(shared.len() > 2 && shared.iter().all(|q| !q.needs_renderer(4)));
     }
 
     #[test]
@@ -291,7 +307,7 @@ mod tests {
 
     #[test]
     fn moving_frames_settle_on_the_best_rung_within_budget_and_still_frames_are_full() {
-        let rungs = ladder(&settings(Technique::Tess, 4));
+        let rungs = ladder(&settings(Technique::Tess, 4), false);
         let ms_per_work = 100.0;
         let mut b = Budget::new(33.0, rungs.clone());
         // Still frames first: the full frame's cost already picks the moving rung.
@@ -306,7 +322,7 @@ mod tests {
 
     #[test]
     fn a_device_that_speeds_up_climbs_back_and_one_that_cannot_fit_takes_the_cheapest() {
-        let rungs = ladder(&settings(Technique::Lines, 4));
+        let rungs = ladder(&settings(Technique::Lines, 4), false);
         let mut b = Budget::new(33.0, rungs.clone());
         run(&mut b, 200.0, 5, true);
         let low = b.rung_for(true);
@@ -319,7 +335,7 @@ mod tests {
         assert_eq!(b.rung_for(true), 0);
         // 20 ms per work unit: 1x MSAA takes 20 ms, not "well under" 33, so the rung holds
         // there rather than probing 4x (30 ms predicted) every few frames.
-        let mut held = Budget::new(33.0, ladder(&settings(Technique::Lines, 4)));
+        let mut held = Budget::new(33.0, ladder(&settings(Technique::Lines, 4), false));
         run(&mut held, 200.0, 5, true);
         run(&mut held, 20.0, 400, true);
         assert_eq!(held.rung_for(true), 1);
@@ -330,7 +346,7 @@ mod tests {
 
     #[test]
     fn a_known_over_budget_rung_is_retried_only_after_it_is_forgotten() {
-        let rungs = ladder(&settings(Technique::Tess, 1));
+        let rungs = ladder(&settings(Technique::Tess, 1), false);
         let mut b = Budget::new(33.0, rungs);
         b.record(0, 100.0);
         let r = b.rung_for(true);

@@ -19,7 +19,8 @@ const SETTLE: Duration = Duration::from_millis(300);
 /// One built rung.
 struct Rung {
     index: usize,
-    renderer: Renderer,
+    /// `None`: a resolution rung, drawn by the still renderer.
+    renderer: Option<Renderer>,
     /// At the rung's fraction of the window size; remade when the window is resized.
     targets: RenderTargets,
 }
@@ -48,9 +49,11 @@ pub(super) struct Rungs {
 }
 
 impl Rungs {
-    pub fn new(budget_ms: f32, still: &RenderSettings) -> Rungs {
+    /// `resolution_only`: see [`ladder`] (the still renderer simulates the guides, and a
+    /// renderer of a rung's own would run a simulation of its own).
+    pub fn new(budget_ms: f32, still: &RenderSettings, resolution_only: bool) -> Rungs {
         Rungs {
-            budget: Budget::new(budget_ms, ladder(still)),
+            budget: Budget::new(budget_ms, ladder(still, resolution_only)),
             built: Vec::new(),
             last_motion: None,
             current: Current {
@@ -65,24 +68,27 @@ impl Rungs {
 
     /// The still settings changed (a mode key): the ladder and every measurement start over.
     /// The device must be idle (built rungs are dropped).
-    pub fn reset(&mut self, still: &RenderSettings) {
+    pub fn reset(&mut self, still: &RenderSettings, resolution_only: bool) {
         let log = std::mem::take(&mut self.log);
         *self = Rungs {
             log,
-            ..Rungs::new(self.budget.budget_ms(), still)
+            ..Rungs::new(self.budget.budget_ms(), still, resolution_only)
         };
     }
 
     /// Picks the rung of the next frame. `moved`: the camera moved this frame; `scripted`: in
-    /// a scripted run, whether this frame counts as moving (time plays no part there). Builds
-    /// the rung with `build` (the still settings at that rung, its target formats) if needed,
-    /// after waiting for the device (building may evict a rung the last frame drew with).
+    /// a scripted run, whether this frame counts as moving (time plays no part there). Makes
+    /// the rung's targets if needed, at `still_formats` for a resolution rung, and otherwise
+    /// its renderer too with `build` (the still settings at that rung, its target formats),
+    /// after waiting for the device (making one may evict a rung the last frame drew with).
+    #[allow(clippy::too_many_arguments)]
     pub fn begin(
         &mut self,
         ctx: &Context,
         moved: bool,
         scripted: Option<bool>,
         still: &RenderSettings,
+        still_formats: TargetFormats,
         groom_strands: u32,
         build: impl FnOnce(&RenderSettings, TargetFormats) -> Result<Renderer, ViewerError>,
     ) -> Result<(), ViewerError> {
@@ -100,10 +106,15 @@ impl Rungs {
         if rung == 0 || self.built.iter().any(|r| r.index == rung) {
             return Ok(());
         }
-        let settings = self.budget.ladder()[rung].apply(still, groom_strands);
+        let quality = self.budget.ladder()[rung];
+        let settings = quality.apply(still, groom_strands);
         ctx.wait_idle()?;
-        let formats = TargetFormats::new(settings.samples);
-        let renderer = build(&settings, formats)?;
+        let (formats, renderer) = if quality.needs_renderer(still.samples) {
+            let formats = TargetFormats::new(settings.samples);
+            (formats, Some(build(&settings, formats)?))
+        } else {
+            (still_formats, None)
+        };
         let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
         if self.built.len() >= KEPT {
             self.built.remove(0);
@@ -143,15 +154,16 @@ impl Rungs {
     }
 
     /// Records the current (cheaper) rung for a window of `state.width` × `state.height`,
-    /// scaled onto `output` (the window-sized frame, last used as a color attachment or a
-    /// transfer source), which is left in `ColorAttachment` use as
-    /// [`Renderer::render_frame`] leaves it. Remakes the rung's targets after a resize (the
-    /// previous frame has completed, see `Swapchain::frame`).
+    /// with its own renderer or `still`, scaled onto `output` (the window-sized frame, last
+    /// used as a color attachment or a transfer source), which is left in `ColorAttachment`
+    /// use as [`Renderer::render_frame`] leaves it. Remakes the rung's targets after a resize
+    /// (the previous frame has completed, see `Swapchain::frame`).
     pub fn record(
         &mut self,
         ctx: &Context,
         cmd: &Cmd,
         state: &FrameState,
+        still: &Renderer,
         output: &Image,
     ) -> Result<(), ViewerError> {
         let index = self.current.rung;
@@ -174,8 +186,9 @@ impl Rungs {
             height,
             ..*state
         };
-        rung.renderer.update(&state)?;
-        rung.renderer.render_frame(cmd, &rung.targets, &state);
+        let renderer = rung.renderer.as_ref().unwrap_or(still);
+        renderer.update(&state)?;
+        renderer.render_frame(cmd, &rung.targets, &state);
         cmd.blit(
             rung.targets.output(),
             ImageUse::ColorAttachment,

@@ -168,7 +168,9 @@ impl Session {
         let renderer = build_renderer(&ctx, formats, &scene, &mut guides, &settings)?;
         let overlay = OverlayPass::new(&ctx, formats.color)?;
         let targets = RenderTargets::new(&ctx, settings.width, settings.height, formats)?;
-        let budget = (args.budget_ms > 0.0).then(|| Rungs::new(args.budget_ms, &settings));
+        let simulating = renderer.simulation().is_some();
+        let budget =
+            (args.budget_ms > 0.0).then(|| Rungs::new(args.budget_ms, &settings, simulating));
         Ok(Session {
             budget,
             gpu: Some(Gpu {
@@ -267,7 +269,8 @@ impl Session {
                     Ok(r) => {
                         gpu.renderer = r;
                         if let Some(b) = &mut self.budget {
-                            b.reset(&next); // the cheaper rungs were made from the old settings
+                            // The cheaper rungs were made from the old settings.
+                            b.reset(&next, gpu.renderer.simulation().is_some());
                         }
                         self.settings = next;
                         self.sim_time = 0.0;
@@ -418,7 +421,7 @@ impl Session {
                     height: e.height,
                 };
                 match &mut cheaper {
-                    Some(rungs) => rungs.record(ctx, cmd, &state, targets.output())?,
+                    Some(rungs) => rungs.record(ctx, cmd, &state, renderer, targets.output())?,
                     None => {
                         renderer.update(&state)?;
                         renderer.render_frame(cmd, targets, &state);
@@ -500,7 +503,9 @@ impl Session {
     /// Picks the budget's rung for this frame, building it if needed. A rung that fails to
     /// build turns the budget off: full quality from then on, and a message says why.
     fn begin_budget(&mut self, moved: bool, scripted: Option<bool>) {
-        let Some(b) = &mut self.budget else { return };
+        let (Some(b), Some(gpu)) = (&mut self.budget, &self.gpu) else {
+            return;
+        };
         let (ctx, scene, guides) = (&self.ctx, &self.scene, &mut self.guides);
         let strands = scene.groom.strand_count() as u32;
         let begun = b.begin(
@@ -508,6 +513,7 @@ impl Session {
             moved,
             scripted,
             &self.settings,
+            *gpu.renderer.formats(),
             strands,
             |s, formats| build_renderer(ctx, formats, scene, guides, s),
         );
