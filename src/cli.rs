@@ -2,7 +2,7 @@
 //! strands, shading and shadows.
 
 use crate::hair::import::{ImportOptions, UpAxis};
-use crate::render::{Interpolation, RenderSettings, ShadingModel, ShadowMode};
+use crate::render::{Interpolation, RenderSettings, ShadingModel, ShadowMode, Transparency};
 use crate::scene::GuideSource;
 use clap::{Args, Parser};
 
@@ -87,6 +87,13 @@ pub struct HairArgs {
     /// Lines and ribbons: shade every fragment instead of every strand vertex.
     #[arg(long)]
     pub shade_per_fragment: bool,
+    /// opaque (strands at least a pixel wide, MSAA) | wboit (analytic coverage, weighted
+    /// blended order-independent transparency, one sample).
+    #[arg(long, default_value = "opaque")]
+    pub transparency: Transparency,
+    /// Marschner: single scattering only (no dual-scattering approximation).
+    #[arg(long)]
+    pub single_scattering: bool,
 }
 
 impl HairArgs {
@@ -117,6 +124,7 @@ impl HairArgs {
         settings.tess.follow.radius = self.radius;
         settings.shading = self.shading;
         settings.shade_per_vertex = !self.shade_per_fragment;
+        settings.transparency = self.transparency;
         if let Some(c) = &self.hair_color {
             if c.len() != 3 || c.iter().any(|x| !(0.0..=1.0).contains(x)) {
                 return Err("--hair-color takes three values in [0, 1]".into());
@@ -124,6 +132,7 @@ impl HairArgs {
             settings.hair_color = Some(glam::Vec3::new(c[0], c[1], c[2]));
         }
         let p = &mut settings.shading_params;
+        p.scatter.x = if self.single_scattering { 0.0 } else { 1.0 };
         p.lobes.x = self.shift.to_radians();
         p.lobes.y = self.roughness.to_radians();
         if self.lobes.len() == 3 {

@@ -23,6 +23,9 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     HairShadingParams hair_shading;
     vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift,
                        // w: 1 to use hair_shading.base_color instead of the groom's colors
+    // Transparency (common/coverage.glsl, render::Transparency).
+    vec4 oit;          // x: mode (0 opaque, 1 wboit), y: 1 = analytic strand coverage as alpha,
+                       // z: WBOIT reference distance (scene units), w: WBOIT depth exponent
 } frame;
 
 #endif

@@ -5,6 +5,7 @@
 #include "frame.glsl"
 #include "shadows.glsl"
 #include "hash.glsl"
+#include "hair_scattering.glsl"
 
 // Fibers are thin: a constant bias of two steps instead of a surface slope.
 const float HAIR_SHADOW_BIAS_SCALE = 2.0;
@@ -23,10 +24,18 @@ vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 groom_color, uint se
     vec3 vn = safe_normalize(v, vec3(0.0, 0.0, 1.0));
     vec3 n = safe_normalize(vn - dot(vn, t) * t, vec3(0.0, 0.0, 1.0));
     float shift = frame.hair_model.z * (unit_float(pcg_hash(seed ^ 0x5bd1e995u)) - 0.5);
+    vec3 light = frame.light_color.rgb * frame.light_pos.w * frame.hair_model.y;
+    vec3 ambient = hair_ambient(frame.hair_shading, color);
+    if (model == HAIR_SHADING_MARSCHNER && frame.hair_shading.scatter.x >= 0.5) {
+        // Multiple scattering takes the shadowing apart: hairs toward the light scatter
+        // forward what they do not let through directly; the head blocks all of it.
+        HairLight h = hair_light_terms(world_pos, HAIR_SHADOW_BIAS_SCALE);
+        vec3 f = marschner_scattered(frame.hair_shading, t, l, v, color, h.hairs, h.direct);
+        return f * light * h.occluder + ambient;
+    }
     vec3 f = hair_shade(model, frame.hair_shading, t, n, l, v, color, shift);
     float visibility = shadow_visibility(world_pos, HAIR_SHADOW_BIAS_SCALE);
-    vec3 light = frame.light_color.rgb * frame.light_pos.w * frame.hair_model.y;
-    return f * light * visibility + hair_ambient(frame.hair_shading, color);
+    return f * light * visibility + ambient;
 }
 
 #endif

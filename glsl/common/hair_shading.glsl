@@ -23,7 +23,7 @@
 // unlit (skip the light for it). Marschner is a physical single-fiber albedo, much darker than
 // Kajiya-Kay's unit diffuse away from its highlights: expect a brighter light or weights.w.
 //
-// Parameters (`render::shading::HairShadingParams`, std140/std430: five vec4, 80 bytes). Angles
+// Parameters (`render::shading::HairShadingParams`, std140/std430: six vec4, 96 bytes). Angles
 // are in radians.
 //   base_color  rgb: default fiber color (callers may pass a per-strand color instead); a: unused
 //   lobes       x: alpha_R, longitudinal shift of R (cuticle tilt, -10..-5 deg; TT uses
@@ -37,6 +37,9 @@
 //               z: primary exponent, w: secondary exponent
 //   extra       x: ambient fraction for hair_ambient() (the thesis's 0.1), y: Kajiya-Kay diffuse
 //                  weight, z: Kajiya-Kay primary highlight weight, w: secondary highlight weight
+//   scatter     Marschner's multiple scattering (common/hair_scattering.glsl). x: 1 = dual
+//                  scattering on, 0 = single scattering times the shadowing; y: d_f, z: d_b,
+//                  Zinke's forward and backward density factors (0.7); w: unused
 #ifndef HAIR_SHADING_GLSL
 #define HAIR_SHADING_GLSL
 
@@ -46,6 +49,7 @@ struct HairShadingParams {
     vec4 weights;
     vec4 kajiya;
     vec4 extra;
+    vec4 scatter;
 };
 
 #define HAIR_SHADING_FLAT 0
@@ -153,8 +157,19 @@ float hair_longitudinal(vec2 h, float alpha, float beta) {
 // clamped to >= 1e-4 and cos(theta_d) to >= HAIR_MIN_COS first.
 // The diffuse term stands for light scattered between fibers: a normalized Kajiya diffuse,
 // weights.w * color * cos(theta_i) / pi^2 returned, of albedo weights.w * color.
-vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
-    hair_frame(T, L, V);
+// The angles of one (T, L, V) that the Marschner lobes depend on, after hair_frame().
+struct HairAngles {
+    float cos_i;         // cos(theta_i), 0 within 1e-6 of the fiber axis
+    float cos_o;         // cos(theta_o)
+    float cos_d;         // cos(theta_d)
+    vec2 h;              // (cos, sin)(theta_h)
+    float cos_phi;       // azimuth between L and V around T
+    float cos_half_phi;  // cos(phi / 2)
+    float cos_half_lv;   // cos of half the angle between L and V
+};
+
+HairAngles hair_angles(vec3 T, vec3 L, vec3 V) {
+    HairAngles a;
     float sin_i = clamp(dot(L, T), -1.0, 1.0);
     float sin_o = clamp(dot(V, T), -1.0, 1.0);
     vec3 lp = L - sin_i * T;
@@ -162,55 +177,84 @@ vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
     // Directions within 1e-6 of the fiber axis count as along it (the threshold of
     // safe_normalize): f32 cannot resolve them, and at L = T, V = -T the result would otherwise
     // be rounding noise times 1 / HAIR_MIN_COS^2.
-    float cos_i = dot(lp, lp) > HAIR_MIN_LEN2 ? length(lp) : 0.0;
-    float cos_o = dot(vp, vp) > HAIR_MIN_LEN2 ? length(vp) : 0.0;
+    a.cos_i = dot(lp, lp) > HAIR_MIN_LEN2 ? length(lp) : 0.0;
+    a.cos_o = dot(vp, vp) > HAIR_MIN_LEN2 ? length(vp) : 0.0;
     // (cos, sin)(theta_i) + (cos, sin)(theta_o) = 2 cos(theta_d) (cos, sin)(theta_h): no inverse
     // trigonometry and no cancellation, even at theta_d = 90 deg.
-    vec2 hsum = vec2(cos_i + cos_o, sin_i + sin_o);
+    vec2 hsum = vec2(a.cos_i + a.cos_o, sin_i + sin_o);
     float hlen = length(hsum);
-    float cos_d = min(0.5 * hlen, 1.0);
-    vec2 h = hlen > 1e-6 ? hsum / hlen : vec2(1.0, 0.0);  // L = T, V = -T: theta_h = 0
+    a.cos_d = min(0.5 * hlen, 1.0);
+    a.h = hlen > 1e-6 ? hsum / hlen : vec2(1.0, 0.0);  // L = T, V = -T: theta_h = 0
 
     vec3 perp = hair_perpendicular(T);
     vec3 lpn = safe_normalize(lp, perp);
     vec3 vpn = safe_normalize(vp, perp);
-    float cos_phi = clamp(dot(lpn, vpn), -1.0, 1.0);
-    float cos_half_phi = min(0.5 * length(lpn + vpn), 1.0);
-    float cos_half_lv = min(0.5 * length(L + V), 1.0);
+    a.cos_phi = clamp(dot(lpn, vpn), -1.0, 1.0);
+    a.cos_half_phi = min(0.5 * length(lpn + vpn), 1.0);
+    a.cos_half_lv = min(0.5 * length(L + V), 1.0);
+    return a;
+}
 
-    float eta = max(p.lobes.w, 1.0);
+// The lobes' attenuation times azimuthal distribution, A_p N_p (no longitudinal lobe, no lobe
+// weight), at cos(theta_d) and azimuth phi: R is white (a float), TT and TRT are tinted.
+struct HairLobes {
+    float r;
+    vec3 tt;
+    vec3 trt;
+};
+
+// `ln_color` = log of the clamped fiber color (-4 sigma_a per radius), see marschner().
+HairLobes hair_lobes(float eta, float cos_d, float cos_phi, float cos_half_phi, float cos_half_lv,
+                     vec3 ln_color) {
     float f0 = (eta - 1.0) / (eta + 1.0);
     f0 *= f0;
-    float alpha = p.lobes.x;
-    float beta = max(p.lobes.y, 1e-3);
-    vec3 ln_color = log(clamp(color, vec3(1e-4), vec3(1.0)));  // -4 sigma_a
     float inv_cos_d = 1.0 / max(cos_d, HAIR_MIN_COS);
-
+    HairLobes l;
     // R: reflection at the cuticle.
-    float m_r = hair_longitudinal(h, alpha, beta);
-    float s_r = m_r * 0.25 * cos_half_phi * hair_fresnel(f0, cos_half_lv);
-
-    // TT: transmission through the fiber.
-    float m_tt = hair_longitudinal(h, -0.5 * alpha, 0.5 * beta);
-    // 1 / eta' = cos(theta_d) / sqrt(eta^2 - sin^2 theta_d); the floor only matters for eta = 1.
+    l.r = 0.25 * cos_half_phi * hair_fresnel(f0, cos_half_lv);
+    // TT: transmission through the fiber. 1 / eta' = cos(theta_d) / sqrt(eta^2 - sin^2
+    // theta_d); the floor only matters for eta = 1.
     float a = cos_d / sqrt(max(eta * eta - 1.0 + cos_d * cos_d, 1e-8));
     float hh = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     float f_tt = hair_fresnel(f0, cos_d * sqrt(max(1.0 - hh * hh, 0.0)));
     vec3 t_tt = exp(ln_color * (0.5 * sqrt(max(1.0 - hh * hh * a * a, 0.0)) * inv_cos_d));
-    vec3 s_tt = m_tt * exp(-3.65 * cos_phi - 3.98) * (1.0 - f_tt) * (1.0 - f_tt) * t_tt;
-
+    l.tt = exp(-3.65 * cos_phi - 3.98) * (1.0 - f_tt) * (1.0 - f_tt) * t_tt;
     // TRT: internal reflection, the tinted secondary highlight.
-    float m_trt = hair_longitudinal(h, -1.5 * alpha, 2.0 * beta);
     float f_trt = hair_fresnel(f0, 0.5 * cos_d);
     vec3 t_trt = exp(ln_color * (0.8 * inv_cos_d));
-    float a_trt = (1.0 - f_trt) * (1.0 - f_trt) * f_trt;
-    vec3 s_trt = m_trt * exp(17.0 * cos_phi - 16.78) * a_trt * t_trt;
+    l.trt = exp(17.0 * cos_phi - 16.78) * (1.0 - f_trt) * (1.0 - f_trt) * f_trt * t_trt;
+    return l;
+}
 
-    float norm = max(max(cos_d * cos_d, HAIR_MIN_COS * HAIR_MIN_COS),
-                     max(cos_i * cos_i, cos_o * cos_o));
-    vec3 f = (p.weights.x * s_r + p.weights.y * s_tt + p.weights.z * s_trt) / norm
+// The denominator of the BCSDF (see marschner()).
+float hair_norm(HairAngles a) {
+    return max(max(a.cos_d * a.cos_d, HAIR_MIN_COS * HAIR_MIN_COS),
+               max(a.cos_i * a.cos_i, a.cos_o * a.cos_o));
+}
+
+vec3 hair_ln_color(vec3 color) {
+    return log(clamp(color, vec3(1e-4), vec3(1.0)));
+}
+
+// The single-scattering BCSDF f of marschner() (without the foreshortening cos(theta_i)).
+vec3 marschner_bcsdf(HairShadingParams p, HairAngles a, vec3 color) {
+    float eta = max(p.lobes.w, 1.0);
+    float alpha = p.lobes.x;
+    float beta = max(p.lobes.y, 1e-3);
+    HairLobes l = hair_lobes(eta, a.cos_d, a.cos_phi, a.cos_half_phi, a.cos_half_lv,
+                             hair_ln_color(color));
+    float m_r = hair_longitudinal(a.h, alpha, beta);
+    float m_tt = hair_longitudinal(a.h, -0.5 * alpha, 0.5 * beta);
+    float m_trt = hair_longitudinal(a.h, -1.5 * alpha, 2.0 * beta);
+    return (p.weights.x * m_r * l.r + p.weights.y * m_tt * l.tt + p.weights.z * m_trt * l.trt)
+               / hair_norm(a)
            + p.weights.w * color / (HAIR_PI * HAIR_PI);
-    return f * cos_i;
+}
+
+vec3 marschner(HairShadingParams p, vec3 T, vec3 L, vec3 V, vec3 color) {
+    hair_frame(T, L, V);
+    HairAngles a = hair_angles(T, L, V);
+    return marschner_bcsdf(p, a, color) * a.cos_i;
 }
 
 // One entry point for a runtime model switch; flat is the unlit color.

@@ -68,7 +68,7 @@ float vsm(vec2 uv, float depth, float bias) {
 // between layer ends (monotonic in depth), turned into transmittance. Fibers are far thinner
 // than a texel, so opacity is averaged (and the first depth taken) over the PCF footprint: a
 // density estimate rather than a hit-or-miss per texel.
-float dom(vec2 uv, float depth) {
+float dom_opacity(vec2 uv, float depth) {
     ivec2 size = textureSize(shadow_hair_depth, 0);
     ivec2 center = ivec2(uv * vec2(size));
     int r = int(frame.shadow.y);
@@ -84,22 +84,23 @@ float dom(vec2 uv, float depth) {
     o /= float((2 * r + 1) * (2 * r + 1));
     float rel = depth - z0;
     if (rel <= 0.0) {
-        return 1.0;
+        return 0.0;
     }
     vec4 ends = frame.dom_layers;
-    float opacity;
     if (rel <= ends.x) {
-        opacity = o.x * rel / ends.x;
+        return o.x * rel / ends.x;
     } else if (rel <= ends.y) {
-        opacity = mix(o.x, o.y, (rel - ends.x) / (ends.y - ends.x));
+        return mix(o.x, o.y, (rel - ends.x) / (ends.y - ends.x));
     } else if (rel <= ends.z) {
-        opacity = mix(o.y, o.z, (rel - ends.y) / (ends.z - ends.y));
+        return mix(o.y, o.z, (rel - ends.y) / (ends.z - ends.y));
     } else if (rel <= ends.w) {
-        opacity = mix(o.z, o.w, (rel - ends.z) / (ends.w - ends.z));
-    } else {
-        opacity = o.w;
+        return mix(o.z, o.w, (rel - ends.z) / (ends.w - ends.z));
     }
-    return exp(-frame.dom_params.y * opacity);
+    return o.w;
+}
+
+float dom(vec2 uv, float depth) {
+    return exp(-frame.dom_params.y * dom_opacity(uv, depth));
 }
 
 // Light visibility in [0, 1] of a world point. `bias_scale` multiplies the depth bias (slope
@@ -120,6 +121,50 @@ float shadow_visibility(vec3 world, float bias_scale) {
     }
     // DOM: opaque occluders (the head) by PCF, hair as translucent attenuation.
     return pcf(shadow_head_depth, uv, depth, bias, false) * dom(uv, depth);
+}
+
+// The light reaching a hair fiber, split the way multiple scattering needs it
+// (common/hair_scattering.glsl): `occluder` the visibility past opaque occluders (the head, by
+// PCF), `direct` the fraction of the light no hair blocks, `hairs` the number of fibers between
+// the point and the light.
+struct HairLight {
+    float occluder;
+    float direct;
+    float hairs;
+};
+
+// Transmittance below which PCF and VSM visibility count as fully shadowed by hair.
+const float HAIR_FULL_SHADOW = 0.01;
+
+// Deep opacity maps count the fibers directly: each hair fragment adds dom_params.x opacity, so
+// the opacity toward the light over dom_params.x is the number of fibers (averaged over the PCF
+// footprint), and direct = exp(-dom_params.y opacity) as dom() gives. PCF and VSM only know a
+// visibility; it is read as the same transmittance exp(-dom_params.y dom_params.x n) and
+// inverted, n = -ln(max(direct, HAIR_FULL_SHADOW)) / (dom_params.x dom_params.y), so a fully
+// shadowed point is behind ln(100) / (x y) fibers (9.2 at the defaults). PCF's `direct` is the
+// hair depth map alone; VSM's moments hold head and hair together, so there the head also
+// lowers `direct` (behind the head T_f - direct then carries light the head blocks, which the
+// occluder term removes again).
+HairLight hair_light_terms(vec3 world, float bias_scale) {
+    HairLight h = HairLight(1.0, 1.0, 0.0);
+    int mode = int(frame.shadow.x);
+    vec2 uv;
+    float depth;
+    if (mode == 0 || !light_lookup(world, uv, depth)) {
+        return h;
+    }
+    float bias = frame.shadow.z * bias_scale;
+    h.occluder = pcf(shadow_head_depth, uv, depth, bias, false);
+    float per_fiber = max(frame.dom_params.x * frame.dom_params.y, 1e-6);
+    if (mode == 3) {
+        float opacity = dom_opacity(uv, depth);
+        h.direct = exp(-frame.dom_params.y * opacity);
+        h.hairs = opacity / max(frame.dom_params.x, 1e-6);
+        return h;
+    }
+    h.direct = mode == 1 ? pcf(shadow_hair_depth, uv, depth, bias, false) : vsm(uv, depth, bias);
+    h.hairs = -log(max(h.direct, HAIR_FULL_SHADOW)) / per_fiber;
+    return h;
 }
 
 #endif

@@ -1,13 +1,3 @@
 #version 450
-// Brute-force hair lines, shaded like every other technique.
-#include "hair_fragment.glsl"
-
-layout(location = 0) in vec3 world_pos;
-layout(location = 1) in vec3 tangent;
-layout(location = 2) in vec4 color;
-layout(location = 3) flat in uint seed;
-layout(location = 0) out vec4 out_color;
-
-void main() {
-    out_color = vec4(shade_hair_fragment(world_pos, tangent, color.rgb, seed), color.a);
-}
+// Brute-force hair lines, straight alpha: brute_frag.glsl.
+#include "brute_frag.glsl"

@@ -12,6 +12,7 @@ struct GeneratedVertex {
     float diameter;  // the fiber's, scene units
     float s;         // 0 at the root, 1 at the tip
     vec3 color;
+    float opacity;   // the groom's (1 - transparency), per strand
     uint seed;
 };
 
@@ -28,7 +29,9 @@ GeneratedVertex generated_vertex(uint index) {
     v.s = float(k) / float(max(per_strand - 1u, 1u));
     // As strands.tese: the strand's color and identity, a per-strand brightness jitter.
     v.seed = pcg_hash(line);
-    v.color = unpackUnorm4x8(follow_colors[line]).rgb * (1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5));
+    vec4 rgba = unpackUnorm4x8(follow_colors[line]);
+    v.color = rgba.rgb * (1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5));
+    v.opacity = rgba.a;
     return v;
 }
 

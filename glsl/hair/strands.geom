@@ -3,8 +3,12 @@
 // strip whose width is the fiber diameter, at least `hair.ribbon.x` pixels wide. Ribbons
 // narrower than that are widened and made proportionally transparent, keeping the covered area,
 // down to the opacity `hair.coverage.x` (1: pixel-wide opaque lines, as brute force draws).
+// With analytic coverage on (the transparency modes), ribbons are their true width plus a
+// pixel's footprint wide and the fragment shader turns the distance across into coverage
+// (common/coverage.glsl).
 #include "frame.glsl"
 #include "hair.glsl"
+#include "coverage.glsl"
 
 layout(lines) in;
 layout(triangle_strip, max_vertices = 4) out;
@@ -20,6 +24,8 @@ layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_tangent;
 layout(location = 3) out vec4 out_color;
 layout(location = 4) flat out uint out_seed;
+// Across distance from the centerline, true width, pixel footprint (pixels; coverage only).
+layout(location = 5) noperspective out vec3 out_coverage;
 
 void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
     vec3 to_eye = frame.camera_pos.xyz - p;
@@ -27,22 +33,31 @@ void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
     float len = length(side);
     // Viewing straight along the strand: any side vector perpendicular to it will do.
     side = len > 1e-8 ? side / len : normalize(cross(tangent, abs(tangent.y) < 0.9 ? vec3(0, 1, 0) : vec3(1, 0, 0)));
-    float w = max((frame.view_proj * vec4(p, 1.0)).w, 1e-6);
-    // World size of one pixel at this depth (vertical field of view).
-    // (The projection flips y for Vulkan: proj[1][1] is negative.)
-    float pixel = 2.0 * w / (abs(frame.proj[1][1]) * frame.viewport.y);
+    // World size of one pixel at this depth.
+    float pixel = pixel_world_size((frame.view_proj * vec4(p, 1.0)).w);
     // Root-to-tip taper on top of the fiber's own diameter: s = 0 keeps it, s = 1 narrows it by
     // the taper fraction.
     float width = diameter * hair.follow.w * (1.0 - hair.ribbon.w * clamp(s, 0.0, 1.0));
-    float min_width = hair.ribbon.x * pixel;
-    float alpha = hair.ribbon.z * clamp(width / max(min_width, 1e-12), hair.coverage.x, 1.0);
-    width = max(width, min_width);
+    float alpha = hair.ribbon.z;
+    vec3 coverage = vec3(0.0, 2.0, 1.0);  // full coverage for a fragment shader that reads it
+    if (coverage_on()) {
+        float w_px = width / pixel;
+        float f = pixel_footprint(screen_direction(p, side));
+        coverage = vec3(0.5 * (w_px + f), w_px, f);
+        width = (w_px + f) * pixel;
+    } else {
+        float min_width = hair.ribbon.x * pixel;
+        alpha *= clamp(width / max(min_width, 1e-12), hair.coverage.x, 1.0);
+        width = max(width, min_width);
+    }
     for (int k = 0; k < 2; ++k) {
-        vec3 q = p + side * (k == 0 ? -0.5 : 0.5) * width;
+        float across = k == 0 ? -0.5 : 0.5;
+        vec3 q = p + side * across * width;
         out_world_pos = q;
         out_tangent = tangent;
         out_color = vec4(rgb, alpha);
         out_seed = seed[0];
+        out_coverage = vec3(2.0 * across * coverage.x, coverage.yz);
         gl_Position = frame.view_proj * vec4(q, 1.0);
         EmitVertex();
     }

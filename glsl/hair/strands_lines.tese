@@ -1,8 +1,10 @@
 #version 450
 // The tess technique's follow strands without the geometry shader (`tess-lines`): the
 // isolines themselves are rasterized, one pixel wide, for strands a pixel or two wide.
+// With analytic coverage on, alpha is the line's coverage (common/coverage.glsl).
 #include "frame.glsl"
 #include "strand_eval.glsl"
+#include "coverage.glsl"
 
 layout(location = 0) out vec3 world_pos;
 layout(location = 1) out vec3 tangent;
@@ -15,7 +17,12 @@ void main() {
     StrandVertex v = evaluate_strand_vertex();
     world_pos = v.position;
     tangent = v.tangent;
-    color = vec4(v.color, hair.ribbon.z);
+    float alpha = hair.ribbon.z;
+    if (coverage_on()) {
+        float width = v.thickness * hair.follow.w * (1.0 - hair.ribbon.w * clamp(v.s, 0.0, 1.0));
+        alpha *= line_coverage(v.position, v.tangent, width);
+    }
+    color = vec4(v.color, alpha);
     seed = v.seed;
     past_end = v.s - v.keep;
     gl_Position = frame.view_proj * vec4(v.position, 1.0);

@@ -10,6 +10,7 @@ layout(location = 0) in vec3 world_pos;
 layout(location = 1) in vec3 tangent;
 layout(location = 3) in vec4 color;
 layout(location = 4) flat in uint seed;
+layout(location = 5) noperspective in vec3 coverage_px;
 
 void main() {
     write_opacity();

@@ -1,17 +1,17 @@
 #version 450
 // Test probe for hair_shading.glsl (tests/shading.rs): evaluates one shading model per case and
 // writes the rgb result, so the GPU's f32 math can be compared with the f64 CPU reference.
-#include "hair_shading.glsl"
+#include "hair_scattering.glsl"
 
 layout(local_size_x = 64) in;
 
 struct ProbeCase {
     vec4 t;      // xyz: tangent, w: strand shift
-    vec4 n;      // xyz: Kajiya-Kay shift direction
-    vec4 l;      // xyz: to the light
+    vec4 n;      // xyz: Kajiya-Kay shift direction, w: fibers toward the light (scattered)
+    vec4 l;      // xyz: to the light, w: direct fraction of the light (scattered)
     vec4 v;      // xyz: to the eye
     vec4 color;  // rgb: fiber color
-    uvec4 info;  // x: HAIR_SHADING_* model, y: index into params
+    uvec4 info;  // x: HAIR_SHADING_* model, y: index into params, z: 1 = marschner_scattered
 };
 
 layout(set = 0, binding = 0, std430) readonly buffer Cases { ProbeCase cases[]; };
@@ -25,7 +25,9 @@ void main() {
         return;
     }
     ProbeCase c = cases[i];
-    vec3 r = hair_shade(int(c.info.x), params[c.info.y], c.t.xyz, c.n.xyz, c.l.xyz, c.v.xyz,
-                        c.color.rgb, c.t.w);
+    vec3 r = c.info.z == 1u
+        ? marschner_scattered(params[c.info.y], c.t.xyz, c.l.xyz, c.v.xyz, c.color.rgb, c.n.w, c.l.w)
+        : hair_shade(int(c.info.x), params[c.info.y], c.t.xyz, c.n.xyz, c.l.xyz, c.v.xyz,
+                     c.color.rgb, c.t.w);
     results[i] = vec4(r, 0.0);
 }

@@ -205,7 +205,7 @@ pub fn prepare(
     }
     let guide_set = guides[config.scene].as_ref().map(|(_, g)| g);
     let (b0, i0, u0) = ctx.memory_stats();
-    let formats = TargetFormats::new(if ctx.info().msaa4 { s.samples } else { 1 });
+    let formats = TargetFormats::for_settings(s, ctx.info());
     let renderer = Renderer::new(ctx, formats, scene, guide_set, s)?;
     let targets = RenderTargets::new(ctx, s.width, s.height, formats)?;
     let (b1, i1, u1) = ctx.memory_stats();

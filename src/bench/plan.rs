@@ -1,7 +1,7 @@
 //! Turns the bench command line (techniques, a sweep, presets) into configurations.
 
 use super::BenchConfig;
-use crate::render::{RenderSettings, ShadingModel, ShadowMode, Technique};
+use crate::render::{RenderSettings, ShadingModel, ShadowMode, Technique, Transparency};
 
 /// What is swept, parsed from `--sweep NAME=V1,V2,...`.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +18,9 @@ pub enum Sweep {
     /// Follow strands and segments together (`detail=12500x30,100000x16`): how cost grows
     /// with the generated geometry.
     Detail(Vec<(u32, u32)>),
+    /// Transparency modes (`transparency=opaque,wboit`); each at its own sample count (the
+    /// coverage modes draw one sample whatever `--msaa` says).
+    Transparency(Vec<Transparency>),
 }
 
 impl Sweep {
@@ -88,9 +91,12 @@ impl Sweep {
                 list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
             )),
             "resolution" => Ok(Sweep::Resolution(pairs("WxH", 16384, 16384)?)),
+            "transparency" => Ok(Sweep::Transparency(
+                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
+            )),
             _ => Err(format!(
                 "--sweep: unknown variable `{name}` (strands, segments, detail, technique, \
-                 resolution, shadows, shading or lod)"
+                 resolution, shadows, shading, lod or transparency)"
             )),
         }
     }
@@ -105,6 +111,7 @@ impl Sweep {
             Sweep::Shading(_) => "shading",
             Sweep::Lod(_) => "lod",
             Sweep::Detail(_) => "detail",
+            Sweep::Transparency(_) => "transparency",
         }
     }
 }
@@ -159,6 +166,7 @@ fn points(sweep: &Sweep) -> Vec<(String, Apply)> {
             |(n, k)| format!("{n}x{k}"),
             |s, (n, k)| (s.tess.strands, s.tess.segments) = (Some(n), k),
         ),
+        Sweep::Transparency(v) => each(v, |t| t.to_string(), |s, t| s.transparency = t),
     }
 }
 
@@ -243,7 +251,12 @@ mod tests {
             Sweep::parse("shading=marschner").unwrap(),
             Sweep::Shading(vec![ShadingModel::Marschner])
         );
+        assert_eq!(
+            Sweep::parse("transparency=opaque,wboit").unwrap(),
+            Sweep::Transparency(vec![Transparency::Opaque, Transparency::Wboit])
+        );
         for bad in [
+            "transparency=glass",
             "strands",
             "strands=",
             "strands=-1",

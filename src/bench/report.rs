@@ -216,7 +216,7 @@ impl Report<'_> {
                     "label": r.config.label, "variable": r.config.variable, "value": r.config.value,
                     "settings": {
                         "technique": s.technique.to_string(), "width": s.width, "height": s.height, "time": s.time,
-                        "samples": s.samples, "guides": s.guides.to_string(), "strands": s.tess.strands, "segments": s.tess.segments,
+                        "samples": s.samples, "transparency": s.transparency.to_string(), "guides": s.guides.to_string(), "strands": s.tess.strands, "segments": s.tess.segments,
                         "interpolation": s.tess.interpolation.to_string(), "mix_fraction": s.tess.mix_fraction,
                         "follow_radius": s.tess.follow.radius, "tip_spread": s.tess.follow.tip_spread,
                         "length_jitter": s.tess.follow.length_jitter,

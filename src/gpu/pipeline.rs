@@ -45,6 +45,11 @@ pub enum BlendMode {
     /// Straight alpha: `src.a * src + (1 - src.a) * dst`.
     Alpha,
     Additive,
+    /// Weighted blended order-independent transparency on every attachment: color added
+    /// (`src + dst`), alpha multiplied by the source's transparency (`(1 - src.a) * dst.a`), so
+    /// one blend state serves the accumulation and the weight targets without
+    /// `independentBlend`.
+    WeightedOit,
 }
 
 /// Everything that defines a graphics pipeline. Viewport and scissor are always dynamic.
@@ -245,6 +250,14 @@ impl Pipeline {
                     .color_blend_op(vk::BlendOp::ADD)
                     .src_alpha_blend_factor(vk::BlendFactor::ONE)
                     .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+                    .alpha_blend_op(vk::BlendOp::ADD),
+                BlendMode::WeightedOit => a
+                    .blend_enable(true)
+                    .src_color_blend_factor(vk::BlendFactor::ONE)
+                    .dst_color_blend_factor(vk::BlendFactor::ONE)
+                    .color_blend_op(vk::BlendOp::ADD)
+                    .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+                    .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
                     .alpha_blend_op(vk::BlendOp::ADD),
             }
         };

@@ -130,7 +130,11 @@ impl BrutePass {
         let mut stages = vec![(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT)];
         stages.extend(
             formats
-                .fragment(shaders::HAIR_BRUTE_FRAG, shaders::SHADOW_OPACITY_LINES_FRAG)
+                .fragment(
+                    shaders::HAIR_BRUTE_FRAG,
+                    shaders::HAIR_BRUTE_WBOIT_FRAG,
+                    shaders::SHADOW_OPACITY_LINES_FRAG,
+                )
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let mut desc = GraphicsPipelineDesc::new("brute hair", &stages);

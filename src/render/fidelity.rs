@@ -121,12 +121,14 @@ impl fmt::Display for FidelityReport {
 }
 
 /// The settings of a fidelity render: `settings` with flat white hair, no shadows and no MSAA
-/// (the brute-force reference is drawn the same way).
+/// (the brute-force reference is drawn the same way), opaque (the silhouettes compared are the
+/// strands the techniques draw, not their coverage).
 pub fn fidelity_settings(settings: &RenderSettings) -> RenderSettings {
     RenderSettings {
         shading: ShadingModel::Flat,
         hair_color: Some(Vec3::ONE),
         samples: 1,
+        transparency: super::Transparency::Opaque,
         shadows: super::ShadowSettings {
             mode: ShadowMode::None,
             ..settings.shadows

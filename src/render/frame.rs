@@ -23,6 +23,9 @@ pub struct FrameUniforms {
     /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
     pub hair_shading: HairShadingParams,
     pub hair_model: Vec4,
+    /// Transparency (`glsl/common/frame.glsl`): x mode, y 1 = analytic coverage, z the WBOIT
+    /// reference distance (scene units), w the WBOIT depth exponent.
+    pub oit: Vec4,
 }
 
 /// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame
@@ -101,8 +104,9 @@ mod tests {
 
     #[test]
     fn frame_uniforms_match_the_glsl_std140_size() {
-        // 4 mat4 (64 B each) + 16 vec4 (16 B each), see glsl/common/frame.glsl.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 4 * 64 + 16 * 16);
+        // 4 mat4 (64 B each) + 18 vec4 (16 B each), see glsl/common/frame.glsl.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 4 * 64 + 18 * 16);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, hair_model), 416 + 96);
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);
         assert_eq!(std::mem::offset_of!(FrameUniforms, camera_pos), 192);
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);

@@ -90,7 +90,10 @@ impl GuidesPass {
             formats,
             "guide ribbons",
             &stages,
-            shaders::SHADOW_OPACITY_RIBBONS_FRAG,
+            [
+                shaders::HAIR_STRANDS_WBOIT_FRAG,
+                shaders::SHADOW_OPACITY_RIBBONS_FRAG,
+            ],
             &[frame_set, &bindings.set],
             |d| {
                 d.vertex = VertexLayout {

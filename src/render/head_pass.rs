@@ -71,7 +71,11 @@ impl HeadPass {
         stages.extend(
             // The head is not in the deep-opacity pass (hair only).
             formats
-                .fragment(shaders::HEAD_HEAD_FRAG, shaders::HEAD_HEAD_FRAG)
+                .fragment(
+                    shaders::HEAD_HEAD_FRAG,
+                    shaders::HEAD_HEAD_FRAG,
+                    shaders::HEAD_HEAD_FRAG,
+                )
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let mut desc = GraphicsPipelineDesc::new("head", &stages);

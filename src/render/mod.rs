@@ -1,5 +1,6 @@
 //! Render passes built from safe `gpu` types, and the frame that strings them together.
 
+pub mod aa_error;
 mod brute_pass;
 pub mod fidelity;
 mod frame;
@@ -7,10 +8,13 @@ pub mod generate_pass;
 mod generated_pass;
 mod guides_pass;
 mod hair_data;
+mod hair_pass;
 mod head_pass;
 mod offscreen;
+mod oit_pass;
 pub mod overlay_pass;
 mod renderer;
+pub mod scattering;
 pub mod shading;
 mod shadow_maps;
 mod shadow_pass;
@@ -28,7 +32,7 @@ pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::{HairPass, Mark, Renderer};
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
-pub use targets::{RenderTargets, TargetFormats};
+pub use targets::{OitTargets, RenderTargets, TargetFormats};
 pub use tess_pass::{Interpolation, LodParams, TessParams};
 
 use crate::gpu::GpuError;
@@ -168,6 +172,61 @@ impl FromStr for Technique {
     }
 }
 
+/// How hair fragments are combined (issue 14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Transparency {
+    /// Depth-tested ribbons at least a pixel wide, blended in draw order (MSAA for smooth
+    /// edges).
+    #[default]
+    Opaque,
+    /// Analytic coverage as alpha, weighted blended order-independent transparency (McGuire &
+    /// Bavoil 2013): accumulation and revealage targets composited over the head. One sample.
+    Wboit,
+}
+
+impl Transparency {
+    pub const ALL: [Transparency; 2] = [Transparency::Opaque, Transparency::Wboit];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Transparency::Opaque => "opaque",
+            Transparency::Wboit => "wboit",
+        }
+    }
+
+    /// `frame.oit.x` in the shaders.
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+
+    /// Whether strands draw their analytic coverage as alpha (not widened to a pixel).
+    pub fn coverage(self) -> bool {
+        self != Transparency::Opaque
+    }
+}
+
+impl fmt::Display for Transparency {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Transparency {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Transparency::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<_> = Transparency::ALL.iter().map(|t| t.name()).collect();
+                format!(
+                    "unknown transparency `{s}` (expected one of: {})",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
 /// Settings of one rendered image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {
@@ -176,8 +235,10 @@ pub struct RenderSettings {
     /// Scene time in seconds: drives the orbiting light.
     pub time: f32,
     pub technique: Technique,
-    /// MSAA samples: 1 or 4.
+    /// MSAA samples: 1 or 4 (transparency modes other than opaque draw one sample).
     pub samples: u32,
+    /// How hair fragments combine: opaque, or coverage with order-independent transparency.
+    pub transparency: Transparency,
     /// Where the guide strands come from (guides and tess techniques).
     pub guides: crate::scene::GuideSource,
     /// Follow-strand generation (tess technique).
@@ -199,6 +260,16 @@ pub struct RenderSettings {
 }
 
 impl RenderSettings {
+    /// The MSAA samples frames are drawn with: `samples`, where the device has 4x and the
+    /// transparency mode uses MSAA (coverage replaces it in the others).
+    pub fn effective_samples(&self, info: &crate::gpu::DeviceInfo) -> u32 {
+        if self.samples >= 4 && info.msaa4 && !self.transparency.coverage() {
+            4
+        } else {
+            1
+        }
+    }
+
     /// Checks the image size (1..=16384 per side) and the sample count.
     pub fn validate(&self) -> Result<()> {
         let ok = |v: u32| (1..=16384).contains(&v);
@@ -226,6 +297,7 @@ impl Default for RenderSettings {
             time: 0.0,
             technique: Technique::Brute,
             samples: 4,
+            transparency: Transparency::Opaque,
             guides: crate::scene::GuideSource::default(),
             tess: TessParams::default(),
             shading: ShadingModel::default(),

@@ -38,12 +38,7 @@ pub fn render_offscreen(
     settings: &RenderSettings,
 ) -> Result<OffscreenFrame> {
     settings.validate()?;
-    let samples = if settings.samples >= 4 && ctx.info().msaa4 {
-        4
-    } else {
-        1
-    };
-    let formats = TargetFormats::new(samples);
+    let formats = TargetFormats::for_settings(settings, ctx.info());
     let guides = if settings.technique.uses_guides() {
         Some(scene.guides_from(&settings.guides)?)
     } else {

@@ -1,23 +1,19 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::brute_pass::{BrutePass, StrandGeometry};
 use super::frame::{FrameState, FrameUniforms};
-use super::generate_pass::{Detail, GeneratedStrands};
-use super::generated_pass::{GeneratedPass, StrandPrimitive};
-use super::guides_pass::GuidesPass;
+pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
+use super::oit_pass::OitPass;
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::targets::{RenderTargets, TargetFormats};
-use super::tess_pass::TessPass;
-use super::{RenderSettings, Result, Technique};
+use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
 use crate::hair::follow::GuideSet;
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
-use std::sync::Arc;
 
 /// Per-frame bindings every pass reads.
 pub struct Frame<'a> {
@@ -48,126 +44,11 @@ impl Mark {
         ["generate", "shadow", "shade", "head", "hair", "resolve"];
 }
 
+/// The exponent of the WBOIT depth weight (`glsl/common/hair_output.glsl`).
+const OIT_DEPTH_EXPONENT: f32 = 8.0;
+
 /// Background: a dark blue-grey, linear RGB.
 pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
-
-/// The hair pass of the chosen technique.
-// One per renderer, never in a collection: the size difference between variants is harmless.
-#[allow(clippy::large_enum_variant)]
-pub enum HairPass {
-    Brute(BrutePass),
-    Guides(GuidesPass),
-    Tess(TessPass),
-    Generated(GeneratedPass),
-}
-
-impl HairPass {
-    /// The hair pass of `settings.technique` writing `formats`.
-    pub fn new(
-        ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
-        scene: &Scene,
-        guides: Option<&GuideSet>,
-        settings: &RenderSettings,
-    ) -> Result<HairPass> {
-        Self::sharing(ctx, formats, frame_set, None, scene, guides, settings)
-    }
-
-    /// Like [`HairPass::new`], reusing `main`'s groom buffers where the technique allows (the
-    /// light's passes draw the same brute-force geometry as the main pass).
-    pub fn sharing(
-        ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
-        main: Option<&HairPass>,
-        scene: &Scene,
-        guides: Option<&GuideSet>,
-        settings: &RenderSettings,
-    ) -> Result<HairPass> {
-        settings.technique.check_device(ctx.info())?;
-        let need_guides = || {
-            guides.ok_or_else(|| {
-                super::RenderError::Invalid(format!(
-                    "the {} technique needs guide strands",
-                    settings.technique
-                ))
-            })
-        };
-        Ok(match settings.technique {
-            Technique::Brute | Technique::BrutePerStrand => {
-                let geometry = match main {
-                    Some(HairPass::Brute(b)) => b.geometry(),
-                    _ => Arc::new(StrandGeometry::new(ctx, &scene.groom, settings.technique)?),
-                };
-                HairPass::Brute(BrutePass::new(ctx, formats, frame_set, geometry)?)
-            }
-            Technique::Guides => HairPass::Guides(GuidesPass::new(
-                ctx,
-                formats,
-                frame_set,
-                need_guides()?,
-                &settings.tess.ribbon,
-            )?),
-            Technique::Tess | Technique::TessLines => HairPass::Tess(TessPass::new(
-                ctx,
-                formats,
-                frame_set,
-                need_guides()?,
-                &settings.tess,
-                settings.technique == Technique::Tess,
-            )?),
-            Technique::Lines | Technique::Ribbons => {
-                let guides = need_guides()?;
-                // The light's passes draw the main pass's strands at their own detail.
-                let (strands, detail) = match main {
-                    Some(HairPass::Generated(p)) => {
-                        let strands = p.strands().clone();
-                        let input = guides.follow.strand_count();
-                        let detail = Detail::of(&strands, input, &settings.tess);
-                        (strands, detail)
-                    }
-                    _ => {
-                        let shade = settings.shade_per_vertex.then_some(frame_set);
-                        let strands =
-                            GeneratedStrands::new(ctx, guides, &settings.tess, false, shade)?;
-                        (Arc::new(strands), Detail::FULL)
-                    }
-                };
-                let primitive = match settings.technique {
-                    Technique::Lines => StrandPrimitive::Lines,
-                    _ => StrandPrimitive::Ribbons,
-                };
-                HairPass::Generated(GeneratedPass::new(
-                    ctx, formats, frame_set, strands, primitive, detail,
-                )?)
-            }
-        })
-    }
-
-    /// Work before any pass draws the hair: the compute generation of follow strands.
-    pub(super) fn generate(&self, cmd: &Cmd) {
-        if let HairPass::Generated(p) = self {
-            p.strands().record(cmd);
-        }
-    }
-
-    /// Work between the light's passes and the main pass: per-vertex shading.
-    pub(super) fn shade(&self, cmd: &Cmd, frame: &Frame) {
-        if let HairPass::Generated(p) = self {
-            p.strands().shade(cmd, frame.set);
-        }
-    }
-
-    pub(super) fn record(&self, cmd: &Cmd, frame: &Frame) {
-        match self {
-            HairPass::Brute(p) => p.record(cmd, frame),
-            HairPass::Guides(p) => p.record(cmd, frame),
-            HairPass::Tess(p) => p.record(cmd, frame),
-            HairPass::Generated(p) => p.record(cmd, frame),
-        }
-    }
-}
 
 pub struct Renderer {
     formats: TargetFormats,
@@ -179,6 +60,8 @@ pub struct Renderer {
     head: Option<HeadPass>,
     hair: HairPass,
     shadow: Option<ShadowPass>,
+    /// The composite of the transparency modes (none when opaque).
+    oit: Option<OitPass>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -214,6 +97,15 @@ impl Renderer {
             wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
             ..formats
         };
+        if formats.transparency != settings.transparency
+            || (settings.transparency.coverage() && formats.multisampled())
+        {
+            return Err(super::RenderError::Invalid(format!(
+                "render targets made for `{}` transparency with {:?} samples cannot draw `{}` \
+                 (make them with TargetFormats::for_settings)",
+                formats.transparency, formats.samples, settings.transparency
+            )));
+        }
         let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
         let frame_set = DescriptorSet::new(ctx, &frame_bindings(&frame_uniforms, &shadow_maps))?;
         let head = scene
@@ -221,7 +113,11 @@ impl Renderer {
             .as_ref()
             .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
             .transpose()?;
-        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings)?;
+        let hair = HairPass::new(ctx, &formats.hair(), &frame_set, scene, guides, settings)?;
+        let oit = match settings.transparency {
+            super::Transparency::Opaque => None,
+            super::Transparency::Wboit => Some(OitPass::new(ctx, &formats)?),
+        };
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
             _ => Some(ShadowPass::new(
@@ -242,6 +138,7 @@ impl Renderer {
             head,
             hair,
             shadow,
+            oit,
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -277,6 +174,17 @@ impl Renderer {
             s.hair_light_gain,
             0.08,
             override_color,
+        );
+        // WBOIT weights (dist_ref / dist)^8: the camera's distance to the scene's center is the
+        // reference, so the weights do not depend on the scene's units; across a head of hair
+        // (about +-radius around it) the nearest layers weigh a few times the farthest.
+        let t = s.transparency;
+        let reference = (state.camera.eye - self.center).length().max(1e-6);
+        u.oit = Vec4::new(
+            t.index() as f32,
+            if t.coverage() { 1.0 } else { 0.0 },
+            reference,
+            OIT_DEPTH_EXPONENT,
         );
         self.frame_uniforms.write(0, bytemuck::bytes_of(&u))?;
         if let Some(shadow) = &self.shadow {
@@ -325,7 +233,14 @@ impl Renderer {
             head.record(cmd, &frame);
         }
         mark(Mark::Head);
-        self.hair.record(cmd, &frame);
+        match &self.oit {
+            None => self.hair.record(cmd, &frame),
+            Some(oit) => {
+                oit.begin_hair(cmd, targets);
+                self.hair.record(cmd, &frame);
+                oit.composite(cmd, targets);
+            }
+        }
         mark(Mark::Hair);
         cmd.end_rendering(); // the MSAA resolve happens here
         mark(Mark::End);
@@ -388,7 +303,8 @@ impl Renderer {
             Some(&Attachment {
                 image: &targets.depth,
                 load: Load::Clear(clear_depth),
-                store: false,
+                // The OIT hair pass tests against the head's depth in its own scope.
+                store: self.oit.is_some(),
                 resolve: None,
             }),
         );

@@ -16,8 +16,8 @@ use std::f64::consts::PI;
 use std::fmt;
 use std::str::FromStr;
 
-/// Mirrors `HairShadingParams` in `glsl/common/hair_shading.glsl`: five vec4, identical in
-/// std140 and std430 (80 bytes). Angles in radians.
+/// Mirrors `HairShadingParams` in `glsl/common/hair_shading.glsl`: six vec4, identical in
+/// std140 and std430 (96 bytes). Angles in radians.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct HairShadingParams {
@@ -32,6 +32,9 @@ pub struct HairShadingParams {
     /// x: ambient fraction (`hair_ambient`), y: Kajiya-Kay diffuse weight, z: Kajiya-Kay
     /// primary highlight weight, w: Kajiya-Kay secondary (tinted) highlight weight.
     pub extra: Vec4,
+    /// Marschner's multiple scattering ([`super::scattering`]). x: 1 = dual scattering, 0 =
+    /// single scattering times the shadowing; y: d_f, z: d_b (Zinke's density factors).
+    pub scatter: Vec4,
 }
 
 impl Default for HairShadingParams {
@@ -49,6 +52,7 @@ impl Default for HairShadingParams {
             weights: Vec4::new(1.0, 1.0, 1.0, 0.05),
             kajiya: Vec4::new(0.1, -0.15, 80.0, 20.0),
             extra: Vec4::new(0.1, 1.0, 0.15, 0.25),
+            scatter: Vec4::new(1.0, 0.7, 0.7, 0.0),
         }
     }
 }
@@ -88,7 +92,7 @@ impl ShadingModel {
     /// unit diffuse under the same light, so it gets 4x.
     pub fn default_light_gain(self) -> f32 {
         match self {
-            ShadingModel::Marschner => 4.0,
+            ShadingModel::Marschner => std::f32::consts::PI * std::f32::consts::PI,
             _ => 1.0,
         }
     }
@@ -138,7 +142,7 @@ fn perpendicular(n: DVec3) -> DVec3 {
     DVec3::new(1.0 + s * n.x * n.x * a, s * n.x * n.y * a, -s * n.x)
 }
 
-fn frame(t: DVec3, l: DVec3, v: DVec3) -> (DVec3, DVec3, DVec3) {
+pub(crate) fn frame(t: DVec3, l: DVec3, v: DVec3) -> (DVec3, DVec3, DVec3) {
     let v = safe_normalize(v, DVec3::Z);
     let l = safe_normalize(l, v);
     let t = safe_normalize(t, perpendicular(v));
@@ -188,18 +192,26 @@ fn fresnel(f0: f64, cos_theta: f64) -> f64 {
 }
 
 /// Unit-area-over-theta_o Gaussian in theta_h - alpha; `h` = (cos, sin)(theta_h).
-fn longitudinal(h: DVec2, alpha: f64, beta: f64) -> f64 {
+pub(crate) fn longitudinal(h: DVec2, alpha: f64, beta: f64) -> f64 {
     let (sa, ca) = alpha.sin_cos();
     let x = (h.y * ca - h.x * sa).atan2(h.x * ca + h.y * sa);
     (-0.5 * x * x / (beta * beta)).exp() / (2.0 * (2.0 * PI).sqrt() * beta)
 }
 
-/// Marschner et al. 2003 with Karis 2016's azimuthal terms: the BCSDF times cos(theta_i)
-/// (GLSL `marschner`; see its comment for the exact model).
-pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVec3) -> DVec3 {
-    let (t, l, v) = frame(t, l, v);
-    let lobes = p.lobes.as_dvec4();
-    let w = p.weights.as_dvec4();
+/// The angles the Marschner lobes depend on (GLSL `HairAngles`), of a normalized frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Angles {
+    pub cos_i: f64,
+    pub cos_o: f64,
+    pub cos_d: f64,
+    pub h: DVec2,
+    pub cos_phi: f64,
+    pub cos_half_phi: f64,
+    pub cos_half_lv: f64,
+}
+
+/// GLSL `hair_angles`; `t`, `l`, `v` as [`frame`] returns them.
+pub(crate) fn angles(t: DVec3, l: DVec3, v: DVec3) -> Angles {
     let sin_i = l.dot(t).clamp(-1.0, 1.0);
     let sin_o = v.dot(t).clamp(-1.0, 1.0);
     let lp = l - sin_i * t;
@@ -208,43 +220,91 @@ pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVe
     let (cos_i, cos_o) = (axis_snap(lp), axis_snap(vp));
     let hsum = DVec2::new(cos_i + cos_o, sin_i + sin_o);
     let hlen = hsum.length();
-    let cos_d = (0.5 * hlen).min(1.0);
-    let h = if hlen > 1e-6 { hsum / hlen } else { DVec2::X };
-
     let perp = perpendicular(t);
     let lpn = safe_normalize(lp, perp);
     let vpn = safe_normalize(vp, perp);
-    let cos_phi = lpn.dot(vpn).clamp(-1.0, 1.0);
-    let cos_half_phi = (0.5 * (lpn + vpn).length()).min(1.0);
-    let cos_half_lv = (0.5 * (l + v).length()).min(1.0);
+    Angles {
+        cos_i,
+        cos_o,
+        cos_d: (0.5 * hlen).min(1.0),
+        h: if hlen > 1e-6 { hsum / hlen } else { DVec2::X },
+        cos_phi: lpn.dot(vpn).clamp(-1.0, 1.0),
+        cos_half_phi: (0.5 * (lpn + vpn).length()).min(1.0),
+        cos_half_lv: (0.5 * (l + v).length()).min(1.0),
+    }
+}
 
-    let eta = lobes.w.max(1.0);
+/// A_p N_p of the three lobes (GLSL `HairLobes`): R white, TT and TRT tinted.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lobes {
+    pub r: f64,
+    pub tt: DVec3,
+    pub trt: DVec3,
+}
+
+/// GLSL `hair_lobes`.
+pub(crate) fn lobes(
+    eta: f64,
+    cos_d: f64,
+    cos_phi: f64,
+    cos_half_phi: f64,
+    cos_half_lv: f64,
+    ln_color: DVec3,
+) -> Lobes {
     let f0 = ((eta - 1.0) / (eta + 1.0)).powi(2);
-    let (alpha, beta) = (lobes.x, lobes.y.max(1e-3));
-    let ln_color = color.clamp(DVec3::splat(1e-4), DVec3::ONE).map(f64::ln);
     let inv_cos_d = 1.0 / cos_d.max(MIN_COS);
-
-    let m_r = longitudinal(h, alpha, beta);
-    let s_r = m_r * 0.25 * cos_half_phi * fresnel(f0, cos_half_lv);
-
-    let m_tt = longitudinal(h, -0.5 * alpha, 0.5 * beta);
+    let r = 0.25 * cos_half_phi * fresnel(f0, cos_half_lv);
     let a = cos_d / (eta * eta - 1.0 + cos_d * cos_d).max(1e-8).sqrt();
     let hh = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(f0, cos_d * (1.0 - hh * hh).max(0.0).sqrt());
     let t_tt = (ln_color * (0.5 * (1.0 - hh * hh * a * a).max(0.0).sqrt() * inv_cos_d)).exp();
-    let s_tt = m_tt * (-3.65 * cos_phi - 3.98).exp() * (1.0 - f_tt).powi(2) * t_tt;
-
-    let m_trt = longitudinal(h, -1.5 * alpha, 2.0 * beta);
+    let tt = (-3.65 * cos_phi - 3.98).exp() * (1.0 - f_tt).powi(2) * t_tt;
     let f_trt = fresnel(f0, 0.5 * cos_d);
     let t_trt = (ln_color * (0.8 * inv_cos_d)).exp();
-    let s_trt = m_trt * (17.0 * cos_phi - 16.78).exp() * (1.0 - f_trt).powi(2) * f_trt * t_trt;
+    let trt = (17.0 * cos_phi - 16.78).exp() * (1.0 - f_trt).powi(2) * f_trt * t_trt;
+    Lobes { r, tt, trt }
+}
 
-    let norm = (cos_d * cos_d)
+/// GLSL `hair_norm`: the BCSDF's denominator.
+pub(crate) fn norm(a: &Angles) -> f64 {
+    (a.cos_d * a.cos_d)
         .max(MIN_COS * MIN_COS)
-        .max(cos_i * cos_i)
-        .max(cos_o * cos_o);
-    let f = (DVec3::splat(w.x * s_r) + w.y * s_tt + w.z * s_trt) / norm + w.w * color / (PI * PI);
-    f * cos_i
+        .max(a.cos_i * a.cos_i)
+        .max(a.cos_o * a.cos_o)
+}
+
+/// GLSL `hair_ln_color`: -4 sigma_a per fiber radius.
+pub(crate) fn ln_color(color: DVec3) -> DVec3 {
+    color.clamp(DVec3::splat(1e-4), DVec3::ONE).map(f64::ln)
+}
+
+/// GLSL `marschner_bcsdf`: the single-scattering BCSDF f.
+pub(crate) fn marschner_bcsdf(p: &HairShadingParams, a: &Angles, color: DVec3) -> DVec3 {
+    let lobes_p = p.lobes.as_dvec4();
+    let w = p.weights.as_dvec4();
+    let eta = lobes_p.w.max(1.0);
+    let (alpha, beta) = (lobes_p.x, lobes_p.y.max(1e-3));
+    let l = lobes(
+        eta,
+        a.cos_d,
+        a.cos_phi,
+        a.cos_half_phi,
+        a.cos_half_lv,
+        ln_color(color),
+    );
+    let m_r = longitudinal(a.h, alpha, beta);
+    let m_tt = longitudinal(a.h, -0.5 * alpha, 0.5 * beta);
+    let m_trt = longitudinal(a.h, -1.5 * alpha, 2.0 * beta);
+    (DVec3::splat(w.x * m_r * l.r) + w.y * m_tt * l.tt + w.z * m_trt * l.trt) / norm(a)
+        + w.w * color / (PI * PI)
+}
+
+/// Marschner et al. 2003 with Karis 2016's azimuthal terms: the BCSDF times cos(theta_i)
+/// (GLSL `marschner`; see its comment for the exact model).
+pub fn marschner(p: &HairShadingParams, t: DVec3, l: DVec3, v: DVec3, color: DVec3) -> DVec3 {
+    let (t, l, v) = frame(t, l, v);
+    let a = angles(t, l, v);
+    marschner_bcsdf(p, &a, color) * a.cos_i
 }
 
 /// The GLSL `hair_shade` switch: flat returns `color`.
@@ -278,9 +338,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn params_are_five_vec4_like_the_glsl_struct() {
-        assert_eq!(std::mem::size_of::<HairShadingParams>(), 80);
-        assert_eq!(bytemuck::bytes_of(&HairShadingParams::default()).len(), 80);
+    fn params_are_six_vec4_like_the_glsl_struct() {
+        assert_eq!(std::mem::size_of::<HairShadingParams>(), 96);
+        assert_eq!(bytemuck::bytes_of(&HairShadingParams::default()).len(), 96);
+        assert_eq!(std::mem::offset_of!(HairShadingParams, scatter), 80);
         assert_eq!(std::mem::offset_of!(HairShadingParams, kajiya), 48);
     }
 

@@ -1,6 +1,10 @@
 //! The offscreen attachments one frame renders into.
 
-use crate::gpu::{vk, BlendMode, Context, GraphicsPipelineDesc, Image, ImageDesc, Result};
+use super::Transparency;
+use crate::gpu::{
+    vk, Binding, BindingResource, BlendMode, Context, DescriptorSet, GraphicsPipelineDesc, Image,
+    ImageDesc, Result, Sampler,
+};
 
 /// What a pass writes: shaded color, depth only (shadow maps) or deep-opacity layers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -9,7 +13,14 @@ pub enum OutputKind {
     DepthOnly,
     /// Hair only: additive opacity into `color`, no depth test.
     Opacity,
+    /// Hair only, shaded into the weighted blended OIT targets ([`OIT_FORMATS`]), depth tested
+    /// against the head without writing depth.
+    Wboit,
 }
+
+/// The WBOIT targets: accumulation (rgb: sum of color x alpha x weight, a: revealage) and the
+/// sum of alpha x weight. Half floats: every Vulkan device renders to and blends them.
+pub const OIT_FORMATS: [vk::Format; 2] = [vk::Format::R16G16B16A16_SFLOAT, vk::Format::R16_SFLOAT];
 
 /// Formats and sample count shared by a pass's pipelines and their attachments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,6 +31,8 @@ pub struct TargetFormats {
     pub kind: OutputKind,
     /// Triangles as lines (main pass only; needs `fillModeNonSolid`).
     pub wireframe: bool,
+    /// How hair combines in the main pass: the targets hold the OIT images it needs.
+    pub transparency: Transparency,
 }
 
 impl TargetFormats {
@@ -35,6 +48,27 @@ impl TargetFormats {
             },
             kind: OutputKind::Shaded,
             wireframe: false,
+            transparency: Transparency::Opaque,
+        }
+    }
+
+    /// The main pass's formats for `settings` on a device with (`msaa4`) or without 4x MSAA.
+    pub fn for_settings(settings: &super::RenderSettings, info: &crate::gpu::DeviceInfo) -> Self {
+        TargetFormats {
+            transparency: settings.transparency,
+            ..TargetFormats::new(settings.effective_samples(info))
+        }
+    }
+
+    /// The hair pass's formats in the main pass: the OIT targets' when the transparency mode
+    /// has them.
+    pub fn hair(&self) -> TargetFormats {
+        match self.transparency {
+            Transparency::Wboit => TargetFormats {
+                kind: OutputKind::Wboit,
+                ..*self
+            },
+            Transparency::Opaque => *self,
         }
     }
 
@@ -46,6 +80,7 @@ impl TargetFormats {
             samples: vk::SampleCountFlags::TYPE_1,
             kind: OutputKind::DepthOnly,
             wireframe: false,
+            transparency: Transparency::Opaque,
         }
     }
 
@@ -57,6 +92,7 @@ impl TargetFormats {
             samples: vk::SampleCountFlags::TYPE_1,
             kind: OutputKind::Opacity,
             wireframe: false,
+            transparency: Transparency::Opaque,
         }
     }
 
@@ -64,16 +100,24 @@ impl TargetFormats {
     pub fn color_formats(&self) -> &[vk::Format] {
         match self.kind {
             OutputKind::DepthOnly => &[],
+            OutputKind::Wboit => &OIT_FORMATS,
             _ => std::slice::from_ref(&self.color),
         }
     }
 
-    /// The fragment shader a pass uses for this output: its own when shaded, none for depth,
-    /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
-    /// pass's vertex-stage outputs, `SHADOW_OPACITY_LINES_FRAG` or `_RIBBONS_FRAG`).
-    pub(super) fn fragment<'a>(&self, shaded: &'a [u32], opacity: &'a [u32]) -> Option<&'a [u32]> {
+    /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT`
+    /// variant into the OIT targets, none for depth, the opacity accumulator for deep opacity
+    /// maps (`opacity`: the variant that reads the pass's vertex-stage outputs,
+    /// `SHADOW_OPACITY_LINES_FRAG` or `_RIBBONS_FRAG`).
+    pub(super) fn fragment<'a>(
+        &self,
+        shaded: &'a [u32],
+        wboit: &'a [u32],
+        opacity: &'a [u32],
+    ) -> Option<&'a [u32]> {
         match self.kind {
             OutputKind::Shaded => Some(shaded),
+            OutputKind::Wboit => Some(wboit),
             OutputKind::DepthOnly => None,
             OutputKind::Opacity => Some(opacity),
         }
@@ -101,6 +145,11 @@ impl TargetFormats {
                 desc.depth_test = false;
                 desc.depth_write = false;
             }
+            // Tested against the head's depth; hair behind hair is blended, not hidden.
+            OutputKind::Wboit => {
+                desc.blend = BlendMode::WeightedOit;
+                desc.depth_write = false;
+            }
         }
     }
 
@@ -117,12 +166,53 @@ impl TargetFormats {
     }
 }
 
-/// Color (+ its single-sample resolve when multisampled) and depth.
+/// The weighted blended OIT images of a frame and the set the composite pass reads them by.
+pub struct OitTargets {
+    /// Binding 0: `accum`, 1: `weight` (nearest), fragment stage (`glsl/hair/oit_composite.frag`).
+    /// First: dropped before the images and the sampler it refers to.
+    pub set: DescriptorSet,
+    pub accum: Image,
+    pub weight: Image,
+    _sampler: Sampler,
+}
+
+impl OitTargets {
+    pub fn new(ctx: &Context, width: u32, height: u32) -> Result<OitTargets> {
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+        let image =
+            |name, format| Image::new(ctx, name, ImageDesc::new(width, height, format, usage));
+        let accum = image("oit accumulation", OIT_FORMATS[0])?;
+        let weight = image("oit weight", OIT_FORMATS[1])?;
+        let sampler = Sampler::new(ctx, false)?;
+        let bind = |binding, image| Binding {
+            binding,
+            stages: vk::ShaderStageFlags::FRAGMENT,
+            resource: BindingResource::SampledImage(image, &sampler),
+        };
+        let set = DescriptorSet::new(ctx, &[bind(0, &accum), bind(1, &weight)])?;
+        Ok(OitTargets {
+            set,
+            accum,
+            weight,
+            _sampler: sampler,
+        })
+    }
+
+    /// Bytes of the two images.
+    pub fn bytes(&self) -> u64 {
+        let e = self.accum.extent();
+        (e.width as u64) * (e.height as u64) * (8 + 2)
+    }
+}
+
+/// Color (+ its single-sample resolve when multisampled) and depth, and the OIT images when the
+/// transparency mode draws through them.
 pub struct RenderTargets {
     pub formats: TargetFormats,
     pub color: Image,
     pub resolve: Option<Image>,
     pub depth: Image,
+    pub oit: Option<OitTargets>,
 }
 
 impl RenderTargets {
@@ -166,11 +256,16 @@ impl RenderTargets {
         );
         depth_desc.samples = formats.samples;
         let depth = Image::new(ctx, "depth", depth_desc)?;
+        let oit = match formats.transparency {
+            Transparency::Wboit => Some(OitTargets::new(ctx, width, height)?),
+            Transparency::Opaque => None,
+        };
         Ok(RenderTargets {
             formats,
             color,
             resolve,
             depth,
+            oit,
         })
     }
 

@@ -217,16 +217,17 @@ pub(super) fn ribbon_pipeline(
     formats: &TargetFormats,
     name: &str,
     stages: &[(ShaderStage, &[u32])],
-    opacity: &[u32],
+    [wboit, opacity]: [&[u32]; 2],
     sets: &[&DescriptorSet],
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
-    // The stages end with the shaded fragment shader; the output kind may swap or drop it.
+    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`,
+    // its OIT variant, or `opacity`) or drop it.
     let (fragment, geometry) = stages.split_last().expect("ribbon stages");
     let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
     all.extend(
         formats
-            .fragment(fragment.1, opacity)
+            .fragment(fragment.1, wboit, opacity)
             .map(|f| (ShaderStage::Fragment, f)),
     );
     let mut desc = GraphicsPipelineDesc::new(name, &all);
@@ -272,11 +273,18 @@ impl TessPass {
             };
             let uniforms = HairUniforms::new(guides, params, spp, &params.lod, kind);
             let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
-            // Ribbons from the geometry shader (the thesis), or the isolines as lines.
-            let opacity = if ribbons {
-                shaders::SHADOW_OPACITY_RIBBONS_FRAG
+            // Ribbons from the geometry shader (the thesis), or the isolines as lines; the OIT
+            // and deep-opacity variants of their fragment shaders.
+            let variants = if ribbons {
+                [
+                    shaders::HAIR_STRANDS_WBOIT_FRAG,
+                    shaders::SHADOW_OPACITY_RIBBONS_FRAG,
+                ]
             } else {
-                shaders::SHADOW_OPACITY_TESS_LINES_FRAG
+                [
+                    shaders::HAIR_STRANDS_LINES_WBOIT_FRAG,
+                    shaders::SHADOW_OPACITY_TESS_LINES_FRAG,
+                ]
             };
             let stages: &[(ShaderStage, &[u32])] = if ribbons {
                 &[
@@ -302,7 +310,7 @@ impl TessPass {
                 formats,
                 "tessellated hair",
                 stages,
-                opacity,
+                variants,
                 &[frame_set, &bindings.set],
                 |d| {
                     d.topology = vk::PrimitiveTopology::PATCH_LIST;

@@ -20,6 +20,8 @@ pub enum Action {
     Technique,
     Shading,
     Shadows,
+    /// Next transparency mode (opaque, wboit).
+    Transparency,
     Interpolation,
     MoreStrands,
     FewerStrands,
@@ -96,6 +98,11 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[(KeyCode::KeyM, Action::Shadows)],
         label: "M",
         help: "next shadow mode",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyB, Action::Transparency)],
+        label: "B",
+        help: "next transparency mode (opaque / coverage + OIT)",
     },
     Binding {
         keys: &[(KeyCode::KeyI, Action::Interpolation)],
@@ -210,6 +217,7 @@ mod tests {
             Action::Technique,
             Action::Shading,
             Action::Shadows,
+            Action::Transparency,
             Action::Interpolation,
             Action::MoreStrands,
             Action::FewerStrands,

@@ -4,7 +4,9 @@
 //! modes appear without changes here.
 
 use super::keys::Action;
-use crate::render::{Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique};
+use crate::render::{
+    Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique, Transparency,
+};
 
 /// What a mode key did.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,6 +88,10 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             s.shading = cycle(&ShadingModel::ALL, s.shading, step);
             s.hair_light_gain = s.shading.default_light_gain();
             Change::Applied(format!("shading: {}", s.shading))
+        }
+        Action::Transparency => {
+            s.transparency = cycle(&Transparency::ALL, s.transparency, step);
+            Change::Applied(format!("transparency: {}", s.transparency))
         }
         Action::Shadows => {
             s.shadows.mode = cycle(&ShadowMode::ALL, s.shadows.mode, step);
@@ -190,6 +196,12 @@ mod tests {
             modes.push(s.shadows.mode);
         }
         assert!(ShadowMode::ALL.iter().all(|m| modes.contains(m)));
+        let mut kinds = vec![s.transparency];
+        for _ in 1..Transparency::ALL.len() {
+            apply(Action::Transparency, &mut s, false);
+            kinds.push(s.transparency);
+        }
+        assert!(Transparency::ALL.iter().all(|t| kinds.contains(t)));
         apply(Action::Wireframe, &mut s, false);
         assert!(s.wireframe);
         apply(Action::Wireframe, &mut s, false);

@@ -139,13 +139,14 @@ impl Session {
             ));
         }
         let mut settings = args.settings();
-        // As `render_offscreen` does: 4x MSAA where the device has it.
+        // As `render_offscreen` does: 4x MSAA where the device has it (and the transparency
+        // mode uses it: `for_settings`).
         settings.samples = if settings.samples >= 4 && ctx.info().msaa4 {
             4
         } else {
             1
         };
-        let formats = TargetFormats::new(settings.samples);
+        let formats = TargetFormats::for_settings(&settings, ctx.info());
         let extent = swapchain.extent();
         (settings.width, settings.height) = (extent.width.max(1), extent.height.max(1));
         let framed = default_frame_state(&scene, &settings);
@@ -240,15 +241,25 @@ impl Session {
                     self.hud.message(format!("{m}: {e}"));
                     return;
                 }
-                match build_renderer(
-                    &self.ctx,
-                    self.formats,
-                    &self.scene,
-                    &mut self.guides,
-                    &next,
-                ) {
-                    Ok(r) => {
+                // A transparency mode has its own targets (OIT images, sample count).
+                let formats = TargetFormats::for_settings(&next, self.ctx.info());
+                let targets = if formats == self.formats {
+                    Ok(None)
+                } else {
+                    let e = gpu.targets.output().extent();
+                    RenderTargets::new(&self.ctx, e.width, e.height, formats).map(Some)
+                };
+                let built = targets.map_err(Into::into).and_then(|t| {
+                    build_renderer(&self.ctx, formats, &self.scene, &mut self.guides, &next)
+                        .map(|r| (r, t))
+                });
+                match built {
+                    Ok((r, t)) => {
                         gpu.renderer = r;
+                        if let Some(t) = t {
+                            gpu.targets = t;
+                        }
+                        self.formats = formats;
                         self.settings = next;
                         format!(
                             "{m} ({:.0} ms to rebuild)",

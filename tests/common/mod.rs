@@ -1,6 +1,8 @@
 //! Shared test helpers: a validated Vulkan context, small scenes and golden-image comparison.
 #![allow(dead_code)]
 
+pub mod probe;
+
 use std::path::{Path, PathBuf};
 use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
 use vkhair::hair::generate::{GroomParams, HairStyle};

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use vkhair::cli::{HairArgs, ImportArgs};
 
+mod aa;
 mod bench;
 mod devices;
 mod fidelity;
@@ -52,6 +53,9 @@ enum Command {
     /// Compare a technique with the brute-force render of the groom from several views:
     /// silhouette IoU (pixels and 8x8 blocks), coverage and hair-density difference.
     Fidelity(fidelity::FidelityArgs),
+    /// Anti-aliasing error of the transparency modes against a 4x-supersampled, 4x MSAA
+    /// reference of the same frame (mean absolute RGB difference over hair pixels).
+    AaError(aa::AaArgs),
 }
 
 #[derive(Args)]
@@ -158,6 +162,7 @@ fn run(cli: Cli, matches: &clap::ArgMatches) -> Result<()> {
         Some(Command::Prep(args)) => grooms::prep(&args),
         Some(Command::View(args)) => view(&args),
         Some(Command::Devices(args)) => devices::devices(&args),
+        Some(Command::AaError(args)) => aa::aa_error(&args),
         None => {
             // The README's main command: the viewer where a window can open, else the default
             // scene to a PNG.

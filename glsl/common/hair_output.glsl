@@ -1,0 +1,33 @@
+// What a hair fragment shader writes: the straight-alpha color (opaque mode, alpha-blended in
+// draw order), or with HAIR_WBOIT defined the weighted blended OIT terms (McGuire & Bavoil
+// 2013) into the accumulation target (rgb: sum of color alpha weight, a: revealage, the product
+// of 1 - alpha, by the blend state BlendMode::WeightedOit) and the weight target (sum of alpha
+// weight). render::oit_pass composites them over the head.
+#ifndef HAIR_OUTPUT_GLSL
+#define HAIR_OUTPUT_GLSL
+#include "frame.glsl"
+
+layout(location = 0) out vec4 out_color;
+#ifdef HAIR_WBOIT
+layout(location = 1) out float out_weight;
+#endif
+
+// The depth weight: (reference distance / view distance)^exponent, so nearer strands dominate
+// where they overlap; clamped so that half floats hold sums of many fragments (<= 100 each).
+// gl_FragCoord.w is 1 / clip w, the view distance along the axis.
+float oit_weight(float alpha) {
+    float dist = 1.0 / max(gl_FragCoord.w, 1e-12);
+    return alpha * clamp(pow(frame.oit.z / dist, frame.oit.w), 1e-2, 1e2);
+}
+
+void write_hair(vec3 rgb, float alpha) {
+#ifdef HAIR_WBOIT
+    float w = oit_weight(alpha);
+    out_color = vec4(rgb * w, alpha);
+    out_weight = w;
+#else
+    out_color = vec4(rgb, alpha);
+#endif
+}
+
+#endif

@@ -1,0 +1,24 @@
+// Hair ribbons and generated strands shaded per fragment: the shaded strand color with the
+// ribbon's opacity, times its analytic coverage in the transparency modes (common/coverage.glsl).
+// Included by strands.frag and strands_wboit.frag (HAIR_WBOIT: the OIT outputs).
+#include "hair_fragment.glsl"
+#include "coverage.glsl"
+#include "hair_output.glsl"
+
+layout(location = 0) in vec3 world_pos;
+layout(location = 1) in vec3 tangent;
+layout(location = 3) in vec4 color;
+layout(location = 4) flat in uint seed;
+// Across distance from the centerline, true width and pixel footprint, pixels.
+layout(location = 5) noperspective in vec3 coverage_px;
+
+void main() {
+    float alpha = color.a;
+    if (coverage_on()) {
+        alpha *= ribbon_coverage(coverage_px);
+        if (alpha <= 0.0) {
+            discard;  // the pixel's footprint misses the strand
+        }
+    }
+    write_hair(shade_hair_fragment(world_pos, tangent, color.rgb, seed), alpha);
+}

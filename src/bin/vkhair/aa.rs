@@ -1,0 +1,83 @@
+//! `vkhair aa-error`: issue 14's anti-aliasing metric for the transparency modes. The frame
+//! (default: tess, Kajiya-Kay, 256 x 256) drawn opaque at 1x and 4x MSAA and with each coverage
+//! mode at one sample, against the same frame at 4x the size with 4x MSAA, box-filtered down:
+//! the mean absolute RGB difference over the hair pixels (`vkhair::render::aa_error`).
+
+use super::{context, SceneArgs};
+use anyhow::Result;
+use clap::Args;
+use vkhair::cli::HairArgs;
+use vkhair::render::aa_error::{AaReference, SUPERSAMPLE};
+use vkhair::render::{RenderSettings, Technique, Transparency};
+use vkhair::scene;
+
+#[derive(Args)]
+pub struct AaArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[arg(long, default_value_t = 256)]
+    width: u32,
+    #[arg(long, default_value_t = 256)]
+    height: u32,
+    /// Scene time in seconds (drives the orbiting light).
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// brute | brute-per-strand | guides | tess | tess-lines | lines | ribbons
+    #[arg(long, default_value = "tess")]
+    technique: Technique,
+    #[command(flatten)]
+    hair: HairArgs,
+}
+
+pub fn aa_error(args: &AaArgs) -> Result<()> {
+    let mut base = RenderSettings {
+        width: args.width,
+        height: args.height,
+        time: args.time,
+        technique: args.technique,
+        ..RenderSettings::default()
+    };
+    args.hair.apply(&mut base).map_err(anyhow::Error::msg)?;
+    base.validate()?;
+    let options = args.scene.import.options();
+    let scene = scene::load_scene_with(
+        args.scene.hair.as_deref(),
+        args.scene.head.as_deref(),
+        &options,
+    )?;
+    let ctx = context(&args.scene)?;
+    let reference = AaReference::new(&ctx, &scene, &base)?;
+    println!(
+        "{} {}x{}, reference {}x{} 4x MSAA box-filtered; mean absolute RGB error over hair pixels:",
+        base.technique,
+        base.width,
+        base.height,
+        base.width * SUPERSAMPLE,
+        base.height * SUPERSAMPLE
+    );
+    let mut candidates = vec![(Transparency::Opaque, 1), (Transparency::Opaque, 4)];
+    candidates.extend(
+        Transparency::ALL
+            .iter()
+            .filter(|t| t.coverage())
+            .map(|&t| (t, 1)),
+    );
+    for (transparency, samples) in candidates {
+        let s = RenderSettings {
+            transparency,
+            samples,
+            ..base.clone()
+        };
+        let e = reference.measure(&ctx, &scene, &s)?;
+        println!(
+            "  {transparency:<8} {samples}x: {:.4} ({} hair pixels)",
+            e.error, e.hair_pixels
+        );
+    }
+    let warnings = ctx.validation().count();
+    anyhow::ensure!(
+        warnings == 0,
+        "{warnings} validation message(s) (see the log above)"
+    );
+    Ok(())
+}

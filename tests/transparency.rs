@@ -1,0 +1,118 @@
+//! Analytic strand coverage with weighted blended order-independent transparency (issue 14):
+//! the error against the supersampled reference (`vkhair::render::aa_error`) against opaque
+//! hair at 1x and 4x MSAA, every technique drawn with it free of validation and
+//! synchronization hazards across frames, on the Vulkan 1.1 render-pass path too, and goldens.
+
+mod common;
+
+use common::*;
+use vkhair::hair::generate::HairStyle;
+use vkhair::render::aa_error::AaReference;
+use vkhair::render::{
+    render_offscreen, RenderSettings, ShadowMode, ShadowSettings, TargetFormats, Technique,
+    Transparency,
+};
+use vkhair::scene::GuideSource;
+
+fn settings(technique: Technique, transparency: Transparency, samples: u32) -> RenderSettings {
+    let mut s = RenderSettings {
+        width: 128,
+        height: 128,
+        time: 1.5,
+        technique,
+        samples,
+        transparency,
+        guides: GuideSource::Auto(Some(120)),
+        ..RenderSettings::default()
+    };
+    s.tess.strands = Some(3000);
+    s.shadows.mode = ShadowMode::Pcf;
+    s
+}
+
+/// Issue 14's bar on a small scene: tess, Kajiya-Kay, the error over hair pixels against the
+/// same frame at 4x the size with 4x MSAA, box-filtered down. WBOIT at one sample must be at most
+/// opaque hair's error at 4x MSAA (and below opaque at one sample).
+#[test]
+fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 2000, 16);
+    let base = settings(Technique::Tess, Transparency::Opaque, 1);
+    let reference = AaReference::new(&ctx, &scene, &base).unwrap();
+    let measure = |t, samples| {
+        reference
+            .measure(&ctx, &scene, &settings(Technique::Tess, t, samples))
+            .unwrap()
+    };
+    let opaque1 = measure(Transparency::Opaque, 1);
+    let opaque4 = measure(Transparency::Opaque, 4);
+    let wboit = measure(Transparency::Wboit, 1);
+    eprintln!(
+        "error over {} hair pixels: opaque 1x {:.4}, opaque 4x MSAA {:.4}, wboit 1x {:.4}",
+        opaque1.hair_pixels, opaque1.error, opaque4.error, wboit.error
+    );
+    assert!(opaque1.hair_pixels > 1000);
+    assert!(opaque4.error < opaque1.error);
+    assert!(
+        wboit.error <= opaque4.error,
+        "wboit {:.4} > 4x MSAA {:.4}",
+        wboit.error,
+        opaque4.error
+    );
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn every_technique_draws_wboit_without_hazards_across_frames() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Wavy, 150, 8);
+    for technique in Technique::ALL {
+        let guides = technique.uses_guides().then(|| scene.guides(30).unwrap());
+        for mode in [ShadowMode::None, ShadowMode::Dom] {
+            let mut s = settings(technique, Transparency::Wboit, 1);
+            (s.width, s.height, s.time) = (48, 40, 1.0);
+            s.guides = GuideSource::Auto(Some(30));
+            s.tess.strands = Some(300);
+            s.shadows = ShadowSettings {
+                mode,
+                size: 64,
+                ..ShadowSettings::default()
+            };
+            let formats = TargetFormats::for_settings(&s, ctx.info());
+            let messages = two_frames_and_readback(&ctx, &scene, guides.as_ref(), &s, formats);
+            assert!(
+                messages.is_empty(),
+                "{technique} with {mode} shadows: {}",
+                messages.join("\n")
+            );
+        }
+    }
+}
+
+/// Opaque targets for a WBOIT renderer are an error, not a panic while recording.
+#[test]
+fn mismatched_targets_are_an_error() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 100, 8);
+    let s = settings(Technique::Brute, Transparency::Wboit, 1);
+    let err = vkhair::render::Renderer::new(&ctx, TargetFormats::new(1), &scene, None, &s)
+        .err()
+        .expect("opaque targets for wboit");
+    assert!(err.to_string().contains("wboit"), "{err}");
+}
+
+#[test]
+fn wboit_frames_match_goldens() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Wavy, 2000, 16);
+    for technique in [Technique::Tess, Technique::Lines, Technique::Ribbons] {
+        let s = settings(technique, Transparency::Wboit, 1);
+        let frame = render_offscreen(&ctx, &scene, &s).unwrap();
+        check_golden(
+            &format!("wboit_{technique}"),
+            &frame.image,
+            &GOLDEN_TOLERANCE,
+        );
+    }
+    assert_validation_clean(&ctx);
+}
