@@ -25,7 +25,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
                        // w: 1 to use hair_shading.base_color instead of the groom's colors
     // Transparency (common/coverage.glsl, render::Transparency).
     vec4 oit;          // x: mode (0 opaque, 1 wboit), y: 1 = analytic strand coverage as alpha,
-                       // z: WBOIT reference distance (scene units), w: WBOIT depth exponent
+                       // z: WBOIT near depth (scene units), w: 1 / hair free path (per unit)
 } frame;
 
 #endif

@@ -12,12 +12,13 @@ layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_weight;
 #endif
 
-// The depth weight: (reference distance / view distance)^exponent, so nearer strands dominate
-// where they overlap; clamped so that half floats hold sums of many fragments (<= 100 each).
-// gl_FragCoord.w is 1 / clip w, the view distance along the axis.
+// The depth weight: exp(-(depth - near) / free path), the light a ray keeps after that depth in
+// hair of the groom's mean density (render::renderer sets frame.oit.zw), so the strands in front
+// dominate as they do when composited in order; at most 1, so half floats hold the sums, and at
+// least 1e-5. gl_FragCoord.w is 1 / clip w, the view depth along the camera axis.
 float oit_weight(float alpha) {
-    float dist = 1.0 / max(gl_FragCoord.w, 1e-12);
-    return alpha * clamp(pow(frame.oit.z / dist, frame.oit.w), 1e-2, 1e2);
+    float depth = 1.0 / max(gl_FragCoord.w, 1e-12);
+    return alpha * clamp(exp(-(depth - frame.oit.z) * frame.oit.w), 1e-5, 1.0);
 }
 
 void write_hair(vec3 rgb, float alpha) {

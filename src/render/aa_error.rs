@@ -3,6 +3,12 @@
 //! down (in linear light, as an MSAA resolve averages); the error is the mean absolute difference
 //! of the sRGB-encoded RGB values (0..1) over the hair pixels.
 //!
+//! Two references: [`ReferenceWidth::Drawn`] is the issue's, the renderer's opaque rule at the
+//! reference's resolution (every strand at least one reference pixel wide, opaque: a quarter of
+//! a frame pixel, wider than most strands are); [`ReferenceWidth::TrueArea`] fades a widened
+//! strand to its true width's area instead (`RibbonParams::min_opacity` = 0), the hair's real
+//! coverage, which the coverage modes aim at.
+//!
 //! Hair pixels are those the reference's hair touches: the reference drawn twice more with the
 //! hair flat in two different colors, box-filtered alike; a pixel where the two differ has hair
 //! in it (any coverage above about 1/255 of a pixel).
@@ -15,6 +21,15 @@ use glam::Vec3;
 
 /// The reference's resolution factor per side (1024 x 1024 for a 256 x 256 frame).
 pub const SUPERSAMPLE: u32 = 4;
+
+/// How the reference draws strands thinner than its pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReferenceWidth {
+    /// At least a reference pixel wide and opaque (the renderer's opaque rule).
+    Drawn,
+    /// Widened to a reference pixel but faded to the area of their true width.
+    TrueArea,
+}
 
 /// The error of one frame and the size of the hair mask.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,15 +90,23 @@ fn downsample(image: &image::RgbaImage, k: u32) -> Vec<[f32; 3]> {
 
 impl AaReference {
     /// Renders the reference of `settings` (its size, camera, light, shading and shadows; at
-    /// `SUPERSAMPLE` times the size, 4x MSAA, opaque) and the hair mask.
-    pub fn new(ctx: &Context, scene: &Scene, settings: &RenderSettings) -> Result<AaReference> {
-        let reference = RenderSettings {
+    /// `SUPERSAMPLE` times the size, 4x MSAA, opaque, strands as `width` says) and the hair mask.
+    pub fn new(
+        ctx: &Context,
+        scene: &Scene,
+        settings: &RenderSettings,
+        width: ReferenceWidth,
+    ) -> Result<AaReference> {
+        let mut reference = RenderSettings {
             width: settings.width * SUPERSAMPLE,
             height: settings.height * SUPERSAMPLE,
             samples: 4,
             transparency: Transparency::Opaque,
             ..settings.clone()
         };
+        if width == ReferenceWidth::TrueArea {
+            reference.tess.ribbon.min_opacity = 0.0;
+        }
         let shaded = render_offscreen(ctx, scene, &reference)?.image;
         let flat = |color: Vec3| {
             let s = RenderSettings {

@@ -24,7 +24,7 @@ pub struct FrameUniforms {
     pub hair_shading: HairShadingParams,
     pub hair_model: Vec4,
     /// Transparency (`glsl/common/frame.glsl`): x mode, y 1 = analytic coverage, z the WBOIT
-    /// reference distance (scene units), w the WBOIT depth exponent.
+    /// near depth (scene units), w 1 / the hair's mean free path (per scene unit).
     pub oit: Vec4,
 }
 

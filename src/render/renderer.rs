@@ -44,8 +44,32 @@ impl Mark {
         ["generate", "shadow", "shade", "head", "hair", "resolve"];
 }
 
-/// The exponent of the WBOIT depth weight (`glsl/common/hair_output.glsl`).
-const OIT_DEPTH_EXPONENT: f32 = 8.0;
+/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
+/// volume x strand width), for the drawn strands (the follow-strand count when it differs from
+/// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
+/// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
+fn hair_free_path(scene: &Scene, settings: &RenderSettings, radius: f32) -> f32 {
+    let groom = &scene.groom;
+    let n = groom.strand_count().max(1);
+    let length: f32 = (0..n)
+        .map(|i| {
+            groom
+                .strand(i)
+                .windows(2)
+                .map(|w| w[0].distance(w[1]))
+                .sum::<f32>()
+        })
+        .sum();
+    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
+    let ribbon = &settings.tess.ribbon;
+    let drawn = match settings.tess.strands {
+        Some(k) if settings.technique.draws_follow_strands() => k as f32 / n as f32,
+        _ => 1.0,
+    };
+    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
+    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
+    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
+}
 
 /// Background: a dark blue-grey, linear RGB.
 pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
@@ -56,6 +80,8 @@ pub struct Renderer {
     /// Bounding sphere of the scene, for the light's projection.
     center: Vec3,
     radius: f32,
+    /// The mean free path of a view ray in the hair, scene units (WBOIT's depth weight).
+    free_path: f32,
     // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
     hair: HairPass,
@@ -130,11 +156,13 @@ impl Renderer {
             )?),
         };
         let (lo, hi) = scene.bounds();
+        let radius = ((hi - lo).length() * 0.5).max(1e-3);
         Ok(Renderer {
             formats,
             settings: settings.clone(),
             center: (lo + hi) * 0.5,
-            radius: ((hi - lo).length() * 0.5).max(1e-3),
+            radius,
+            free_path: hair_free_path(scene, settings, radius),
             head,
             hair,
             shadow,
@@ -175,16 +203,17 @@ impl Renderer {
             0.08,
             override_color,
         );
-        // WBOIT weights (dist_ref / dist)^8: the camera's distance to the scene's center is the
-        // reference, so the weights do not depend on the scene's units; across a head of hair
-        // (about +-radius around it) the nearest layers weigh a few times the farthest.
+        // WBOIT weights exp(-(depth - near) / free path): what a ray keeps after that depth in
+        // hair of the groom's mean density, from the near side of the scene's bounding sphere
+        // (view depth along the camera axis, as gl_FragCoord.w gives).
         let t = s.transparency;
-        let reference = (state.camera.eye - self.center).length().max(1e-6);
+        let forward = (state.camera.target - state.camera.eye).normalize_or_zero();
+        let near = (self.center - state.camera.eye).dot(forward) - self.radius;
         u.oit = Vec4::new(
             t.index() as f32,
             if t.coverage() { 1.0 } else { 0.0 },
-            reference,
-            OIT_DEPTH_EXPONENT,
+            near,
+            1.0 / self.free_path,
         );
         self.frame_uniforms.write(0, bytemuck::bytes_of(&u))?;
         if let Some(shadow) = &self.shadow {

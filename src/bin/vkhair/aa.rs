@@ -7,7 +7,7 @@ use super::{context, SceneArgs};
 use anyhow::Result;
 use clap::Args;
 use vkhair::cli::HairArgs;
-use vkhair::render::aa_error::{AaReference, SUPERSAMPLE};
+use vkhair::render::aa_error::{AaReference, ReferenceWidth, SUPERSAMPLE};
 use vkhair::render::{RenderSettings, Technique, Transparency};
 use vkhair::scene;
 
@@ -46,33 +46,40 @@ pub fn aa_error(args: &AaArgs) -> Result<()> {
         &options,
     )?;
     let ctx = context(&args.scene)?;
-    let reference = AaReference::new(&ctx, &scene, &base)?;
-    println!(
-        "{} {}x{}, reference {}x{} 4x MSAA box-filtered; mean absolute RGB error over hair pixels:",
-        base.technique,
-        base.width,
-        base.height,
-        base.width * SUPERSAMPLE,
-        base.height * SUPERSAMPLE
-    );
-    let mut candidates = vec![(Transparency::Opaque, 1), (Transparency::Opaque, 4)];
-    candidates.extend(
-        Transparency::ALL
-            .iter()
-            .filter(|t| t.coverage())
-            .map(|&t| (t, 1)),
-    );
-    for (transparency, samples) in candidates {
-        let s = RenderSettings {
-            transparency,
-            samples,
-            ..base.clone()
-        };
-        let e = reference.measure(&ctx, &scene, &s)?;
+    for width in [ReferenceWidth::Drawn, ReferenceWidth::TrueArea] {
+        let reference = AaReference::new(&ctx, &scene, &base, width)?;
         println!(
-            "  {transparency:<8} {samples}x: {:.4} ({} hair pixels)",
-            e.error, e.hair_pixels
+            "{} {}x{}, reference {}x{} 4x MSAA box-filtered, strands {}; mean absolute RGB \
+             error over hair pixels:",
+            base.technique,
+            base.width,
+            base.height,
+            base.width * SUPERSAMPLE,
+            base.height * SUPERSAMPLE,
+            match width {
+                ReferenceWidth::Drawn => "at least a reference pixel wide (the issue's)",
+                ReferenceWidth::TrueArea => "faded to their true area",
+            }
         );
+        let mut candidates = vec![(Transparency::Opaque, 1), (Transparency::Opaque, 4)];
+        candidates.extend(
+            Transparency::ALL
+                .iter()
+                .filter(|t| t.coverage())
+                .map(|&t| (t, 1)),
+        );
+        for (transparency, samples) in candidates {
+            let s = RenderSettings {
+                transparency,
+                samples,
+                ..base.clone()
+            };
+            let e = reference.measure(&ctx, &scene, &s)?;
+            println!(
+                "  {transparency:<8} {samples}x: {:.4} ({} hair pixels)",
+                e.error, e.hair_pixels
+            );
+        }
     }
     let warnings = ctx.validation().count();
     anyhow::ensure!(
