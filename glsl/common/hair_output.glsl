@@ -10,6 +10,9 @@
 layout(location = 0) out vec4 out_color;
 #ifdef HAIR_WBOIT
 layout(location = 1) out float out_weight;
+// The depth test against the head before shading, although the shaders may discard (no depth
+// is written here, so discarding after the test changes nothing).
+layout(early_fragment_tests) in;
 #endif
 
 // The depth weight: exp(-(depth - near) / free path), the light a ray keeps after that depth in

@@ -21,7 +21,9 @@
 // T = 0 and grazing angles. The result is a radiance factor: multiply by the light's color
 // (radiance, or intensity / distance^2) and the shadowing. HAIR_SHADING_FLAT returns `color`
 // unlit (skip the light for it). Marschner is a physical single-fiber albedo, much darker than
-// Kajiya-Kay's unit diffuse away from its highlights: expect a brighter light or weights.w.
+// Kajiya-Kay's unit diffuse away from its highlights: expect a brighter light (vkhair uses pi^2,
+// ShadingModel::default_light_gain). Multiple scattering: marschner_scattered() in
+// hair_scattering.glsl.
 //
 // Parameters (`render::shading::HairShadingParams`, std140/std430: six vec4, 96 bytes). Angles
 // are in radians.

@@ -87,9 +87,11 @@ impl ShadingModel {
         self as u32
     }
 
-    /// The default light gain on hair for this model: Marschner's single-fiber albedo (<= ~1 of
-    /// the intercepted light, mostly in narrow highlights) reads much darker than Kajiya-Kay's
-    /// unit diffuse under the same light, so it gets 4x.
+    /// The default light gain on hair for this model. Kajiya-Kay's diffuse is `color x sin`
+    /// with unit weight, an energy-normalized fiber diffuse of albedo 1 is `sin / pi^2`
+    /// (Marschner's `weights.w` term), so Marschner gets pi^2: a white fiber diffuse then
+    /// reads as bright as Kajiya-Kay's (the single and multiple scattering are normalized the
+    /// same way).
     pub fn default_light_gain(self) -> f32 {
         match self {
             ShadingModel::Marschner => std::f32::consts::PI * std::f32::consts::PI,
