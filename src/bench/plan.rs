@@ -316,9 +316,13 @@ mod tests {
         let m = one("shading=marschner");
         assert_eq!(
             (m.shading, m.hair_light_gain),
-            (ShadingModel::Marschner, 4.0)
+            (
+                ShadingModel::Marschner,
+                ShadingModel::Marschner.default_light_gain()
+            )
         );
         assert!(one("lod=on").tess.lod.enabled);
+        assert_eq!(one("transparency=wboit").transparency, Transparency::Wboit);
         let d = one("detail=100000x16");
         assert_eq!((d.tess.strands, d.tess.segments), (Some(100_000), 16));
         let t = plan(

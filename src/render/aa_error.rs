@@ -145,8 +145,8 @@ impl AaReference {
             if !hair {
                 continue;
             }
-            for c in 0..3 {
-                sum += (p.0[c] as f64 / 255.0 - linear_to_srgb(r[c]) as f64).abs();
+            for (&byte, &linear) in p.0.iter().zip(r) {
+                sum += (byte as f64 / 255.0 - linear_to_srgb(linear) as f64).abs();
             }
             n += 1;
         }
