@@ -115,10 +115,18 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
 
 /// One-line summary of the modes, for the overlay.
 pub fn describe(s: &RenderSettings) -> String {
-    let mut line = format!(
-        "{}  {}  shadows {}  {}x MSAA",
-        s.technique, s.shading, s.shadows.mode, s.samples
-    );
+    let mut line = if s.transparency.coverage() {
+        // Coverage replaces MSAA (one sample whatever `samples` says).
+        format!(
+            "{}  {}  shadows {}  {} (1x)",
+            s.technique, s.shading, s.shadows.mode, s.transparency
+        )
+    } else {
+        format!(
+            "{}  {}  shadows {}  {}x MSAA",
+            s.technique, s.shading, s.shadows.mode, s.samples
+        )
+    };
     if s.wireframe {
         line += "  wireframe";
     }
