@@ -23,6 +23,9 @@ pub struct FrameUniforms {
     /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
     pub hair_shading: HairShadingParams,
     pub hair_model: Vec4,
+    /// Transparency (`glsl/common/frame.glsl`): x mode, y 1 = analytic coverage, z the WBOIT
+    /// near depth (scene units), w 1 / the hair's mean free path (per scene unit).
+    pub oit: Vec4,
     /// The head's rigid transform (the simulation's head pose; identity at rest).
     pub head_model: Mat4,
 }
@@ -105,9 +108,10 @@ mod tests {
 
     #[test]
     fn frame_uniforms_match_the_glsl_std140_size() {
-        // 5 mat4 (64 B each) + 16 vec4 (16 B each), see glsl/common/frame.glsl.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 5 * 64 + 16 * 16);
-        assert_eq!(std::mem::offset_of!(FrameUniforms, head_model), 512);
+        // 5 mat4 (64 B each) + 18 vec4 (16 B each), see glsl/common/frame.glsl.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 5 * 64 + 18 * 16);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, hair_model), 416 + 96);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, head_model), 544);
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);
         assert_eq!(std::mem::offset_of!(FrameUniforms, camera_pos), 192);
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);

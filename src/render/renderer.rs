@@ -3,6 +3,7 @@
 use super::frame::{FrameState, FrameUniforms};
 pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
+use super::oit_pass::OitPass;
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
@@ -47,6 +48,33 @@ impl Mark {
     ];
 }
 
+/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
+/// volume x strand width), for the drawn strands (the follow-strand count when it differs from
+/// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
+/// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
+fn hair_free_path(scene: &Scene, settings: &RenderSettings, radius: f32) -> f32 {
+    let groom = &scene.groom;
+    let n = groom.strand_count().max(1);
+    let length: f32 = (0..n)
+        .map(|i| {
+            groom
+                .strand(i)
+                .windows(2)
+                .map(|w| w[0].distance(w[1]))
+                .sum::<f32>()
+        })
+        .sum();
+    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
+    let ribbon = &settings.tess.ribbon;
+    let drawn = match settings.tess.strands {
+        Some(k) if settings.technique.draws_follow_strands() => k as f32 / n as f32,
+        _ => 1.0,
+    };
+    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
+    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
+    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
+}
+
 /// Background: a dark blue-grey, linear RGB.
 pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
@@ -56,11 +84,15 @@ pub struct Renderer {
     /// Bounding sphere of the scene, for the light's projection.
     center: Vec3,
     radius: f32,
+    /// The mean free path of a view ray in the hair, scene units (WBOIT's depth weight).
+    free_path: f32,
     // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
     hair: HairPass,
     shadow: Option<ShadowPass>,
     sim: Option<Simulation>,
+    /// The composite of the transparency modes (none when opaque).
+    oit: Option<OitPass>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -96,6 +128,15 @@ impl Renderer {
             wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
             ..formats
         };
+        if formats.transparency != settings.transparency
+            || (settings.transparency.coverage() && formats.multisampled())
+        {
+            return Err(super::RenderError::Invalid(format!(
+                "render targets made for `{}` transparency with {:?} samples cannot draw `{}` \
+                 (make them with TargetFormats::for_settings)",
+                formats.transparency, formats.samples, settings.transparency
+            )));
+        }
         let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
         let frame_set = DescriptorSet::new(ctx, &frame_bindings(&frame_uniforms, &shadow_maps))?;
         let head = scene
@@ -118,7 +159,19 @@ impl Renderer {
             (None, _) => None,
         };
         let points = sim.as_ref().map(|s| s.pass.points());
-        let hair = HairPass::new(ctx, &formats, &frame_set, scene, guides, settings, points)?;
+        let hair = HairPass::new(
+            ctx,
+            &formats.hair(),
+            &frame_set,
+            scene,
+            guides,
+            settings,
+            points,
+        )?;
+        let oit = match settings.transparency {
+            super::Transparency::Opaque => None,
+            super::Transparency::Wboit => Some(OitPass::new(ctx, &formats)?),
+        };
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
             _ => Some(ShadowPass::new(
@@ -131,15 +184,18 @@ impl Renderer {
             )?),
         };
         let (lo, hi) = scene.bounds();
+        let radius = ((hi - lo).length() * 0.5).max(1e-3);
         Ok(Renderer {
             formats,
             settings: settings.clone(),
             center: (lo + hi) * 0.5,
-            radius: ((hi - lo).length() * 0.5).max(1e-3),
+            radius,
+            free_path: hair_free_path(scene, settings, radius),
             head,
             hair,
             shadow,
             sim,
+            oit,
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -183,6 +239,18 @@ impl Renderer {
             s.hair_light_gain,
             0.08,
             override_color,
+        );
+        // WBOIT weights exp(-(depth - near) / free path): what a ray keeps after that depth in
+        // hair of the groom's mean density, from the near side of the scene's bounding sphere
+        // (view depth along the camera axis, as gl_FragCoord.w gives).
+        let t = s.transparency;
+        let forward = (state.camera.target - state.camera.eye).normalize_or_zero();
+        let near = (self.center - state.camera.eye).dot(forward) - self.radius;
+        u.oit = Vec4::new(
+            t.index() as f32,
+            if t.coverage() { 1.0 } else { 0.0 },
+            near,
+            1.0 / self.free_path,
         );
         self.frame_uniforms.write(0, bytemuck::bytes_of(&u))?;
         if let Some(shadow) = &self.shadow {
@@ -235,7 +303,14 @@ impl Renderer {
             head.record(cmd, &frame);
         }
         mark(Mark::Head);
-        self.hair.record(cmd, &frame);
+        match &self.oit {
+            None => self.hair.record(cmd, &frame),
+            Some(oit) => {
+                oit.begin_hair(cmd, targets);
+                self.hair.record(cmd, &frame);
+                oit.composite(cmd, targets);
+            }
+        }
         mark(Mark::Hair);
         cmd.end_rendering(); // the MSAA resolve happens here
         mark(Mark::End);
@@ -298,7 +373,8 @@ impl Renderer {
             Some(&Attachment {
                 image: &targets.depth,
                 load: Load::Clear(clear_depth),
-                store: false,
+                // The OIT hair pass tests against the head's depth in its own scope.
+                store: self.oit.is_some(),
                 resolve: None,
             }),
         );

@@ -20,6 +20,8 @@ pub enum Action {
     Technique,
     Shading,
     Shadows,
+    /// Next transparency mode (opaque, wboit).
+    Transparency,
     Interpolation,
     MoreStrands,
     FewerStrands,
@@ -100,6 +102,11 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[(KeyCode::KeyM, Action::Shadows)],
         label: "M",
         help: "next shadow mode",
+    },
+    Binding {
+        keys: &[(KeyCode::KeyV, Action::Transparency)],
+        label: "V",
+        help: "next transparency mode (opaque / coverage + OIT)",
     },
     Binding {
         keys: &[(KeyCode::KeyI, Action::Interpolation)],
@@ -225,6 +232,7 @@ mod tests {
             Action::Technique,
             Action::Shading,
             Action::Shadows,
+            Action::Transparency,
             Action::Interpolation,
             Action::MoreStrands,
             Action::FewerStrands,

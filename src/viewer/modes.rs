@@ -4,7 +4,9 @@
 //! modes appear without changes here.
 
 use super::keys::Action;
-use crate::render::{Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique};
+use crate::render::{
+    Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique, Transparency,
+};
 
 /// What a mode key did.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,6 +89,10 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             s.hair_light_gain = s.shading.default_light_gain();
             Change::Applied(format!("shading: {}", s.shading))
         }
+        Action::Transparency => {
+            s.transparency = cycle(&Transparency::ALL, s.transparency, step);
+            Change::Applied(format!("transparency: {}", s.transparency))
+        }
         Action::Shadows => {
             s.shadows.mode = cycle(&ShadowMode::ALL, s.shadows.mode, step);
             Change::Applied(format!("shadows: {}", s.shadows.mode))
@@ -109,10 +115,18 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
 
 /// One-line summary of the modes, for the overlay.
 pub fn describe(s: &RenderSettings) -> String {
-    let mut line = format!(
-        "{}  {}  shadows {}  {}x MSAA",
-        s.technique, s.shading, s.shadows.mode, s.samples
-    );
+    let mut line = if s.transparency.coverage() {
+        // Coverage replaces MSAA (one sample whatever `samples` says).
+        format!(
+            "{}  {}  shadows {}  {} (1x)",
+            s.technique, s.shading, s.shadows.mode, s.transparency
+        )
+    } else {
+        format!(
+            "{}  {}  shadows {}  {}x MSAA",
+            s.technique, s.shading, s.shadows.mode, s.samples
+        )
+    };
     if s.wireframe {
         line += "  wireframe";
     }
@@ -190,6 +204,12 @@ mod tests {
             modes.push(s.shadows.mode);
         }
         assert!(ShadowMode::ALL.iter().all(|m| modes.contains(m)));
+        let mut kinds = vec![s.transparency];
+        for _ in 1..Transparency::ALL.len() {
+            apply(Action::Transparency, &mut s, false);
+            kinds.push(s.transparency);
+        }
+        assert!(Transparency::ALL.iter().all(|t| kinds.contains(t)));
         apply(Action::Wireframe, &mut s, false);
         assert!(s.wireframe);
         apply(Action::Wireframe, &mut s, false);
