@@ -1,11 +1,12 @@
 //! One open viewer window: its GPU objects, camera, modes and the per-frame work.
 
+mod controls;
+
 use super::cli::ViewArgs;
 use super::fly_camera::FlyCamera;
-use super::hud::{self, Hud, Status};
+use super::hud::{Hud, Status};
 use super::input::Input;
-use super::keys::Action;
-use super::modes::{self, Change};
+use super::modes;
 use super::rungs::Rungs;
 use super::sim_controls;
 use super::storm::{Storm, StormStep};
@@ -21,6 +22,7 @@ use crate::render::{
 };
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
+use controls::{as_drawn, build_renderer};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -89,28 +91,6 @@ pub(super) enum Flow {
     Exit,
 }
 
-fn build_renderer(
-    ctx: &Context,
-    formats: TargetFormats,
-    scene: &Scene,
-    guides: &mut Option<(crate::scene::GuideSource, GuideSet)>,
-    settings: &RenderSettings,
-) -> Result<Renderer, ViewerError> {
-    if settings.technique.uses_guides() && guides.as_ref().map(|g| &g.0) != Some(&settings.guides) {
-        *guides = Some((
-            settings.guides.clone(),
-            scene
-                .guides_from(&settings.guides)
-                .map_err(crate::render::RenderError::from)?,
-        ));
-    }
-    let g = guides
-        .as_ref()
-        .filter(|_| settings.technique.uses_guides())
-        .map(|g| &g.1);
-    Ok(Renderer::new(ctx, formats, scene, g, settings)?)
-}
-
 impl Session {
     pub fn new(
         event_loop: &ActiveEventLoop,
@@ -170,8 +150,8 @@ impl Session {
         let overlay = OverlayPass::new(&ctx, formats.color)?;
         let targets = RenderTargets::new(&ctx, settings.width, settings.height, formats)?;
         let simulating = renderer.simulation().is_some();
-        let budget =
-            (args.budget_ms > 0.0).then(|| Rungs::new(args.budget_ms, &settings, simulating));
+        let budget = (args.budget_ms > 0.0)
+            .then(|| Rungs::new(args.budget_ms, &as_drawn(&settings, ctx.info()), simulating));
         Ok(Session {
             budget,
             gpu: Some(Gpu {
@@ -215,88 +195,6 @@ impl Session {
         }
     }
 
-    /// A non-movement key was pressed; `shift` reverses mode cycling.
-    pub fn trigger(&mut self, action: Action, shift: bool) -> Flow {
-        match action {
-            Action::Quit => return Flow::Exit,
-            Action::ResetCamera => {
-                self.camera.reset();
-                self.hud.message("camera reset");
-            }
-            Action::PauseLight => {
-                self.light_paused = !self.light_paused;
-                self.hud.message(if self.light_paused {
-                    "light paused"
-                } else {
-                    "light orbiting"
-                });
-            }
-            Action::Wind | Action::ResetSimulation => {
-                let sim = self.gpu.as_ref().and_then(|g| g.renderer.simulation());
-                if action == Action::ResetSimulation && sim.is_some() {
-                    self.sim_time = 0.0;
-                }
-                self.hud.message(sim_controls::key(sim, action));
-            }
-            Action::Help => self.hud.show_help = !self.hud.show_help,
-            Action::Overlay => self.overlay_on = !self.overlay_on,
-            Action::Screenshot => self.screenshot = Some(PathBuf::from(hud::screenshot_name())),
-            _ => self.switch_mode(action, shift),
-        }
-        Flow::Continue
-    }
-
-    /// Applies a mode key and rebuilds the renderer; on failure keeps the old one.
-    fn switch_mode(&mut self, action: Action, shift: bool) {
-        let mut next = self.settings.clone();
-        let message = match modes::apply(action, &mut next, shift) {
-            Change::Unavailable(m) if m.is_empty() => return,
-            Change::Unavailable(m) => m,
-            Change::Applied(m) => {
-                let Some(gpu) = &mut self.gpu else { return };
-                let started = Instant::now();
-                // The renderer being replaced may still be in use by the last frame.
-                if let Err(e) = self.ctx.wait_idle() {
-                    self.hud.message(format!("{m}: {e}"));
-                    return;
-                }
-                // A transparency mode has its own targets (OIT images, sample count).
-                let formats = TargetFormats::for_settings(&next, self.ctx.info());
-                let targets = if formats == self.formats {
-                    Ok(None)
-                } else {
-                    let e = gpu.targets.output().extent();
-                    RenderTargets::new(&self.ctx, e.width, e.height, formats).map(Some)
-                };
-                let built = targets.map_err(Into::into).and_then(|t| {
-                    build_renderer(&self.ctx, formats, &self.scene, &mut self.guides, &next)
-                        .map(|r| (r, t))
-                });
-                match built {
-                    Ok((r, t)) => {
-                        gpu.renderer = r;
-                        if let Some(t) = t {
-                            gpu.targets = t;
-                        }
-                        self.formats = formats;
-                        if let Some(b) = &mut self.budget {
-                            // The cheaper rungs were made from the old settings.
-                            b.reset(&next, gpu.renderer.simulation().is_some());
-                        }
-                        self.settings = next;
-                        self.sim_time = 0.0;
-                        format!(
-                            "{m} ({:.0} ms to rebuild)",
-                            started.elapsed().as_secs_f64() * 1e3
-                        )
-                    }
-                    Err(e) => format!("{m}: failed, keeping {}: {e}", self.settings.technique),
-                }
-            }
-        };
-        self.hud.message(message);
-    }
-
     /// Renders and presents one frame. `Ok(false)`: a scripted run is complete.
     pub fn redraw(&mut self) -> Result<bool, ViewerError> {
         if self.gpu.is_none() {
@@ -323,7 +221,8 @@ impl Session {
         self.camera.fly(movement, fly_dt);
         let moved = dx != 0.0 || dy != 0.0 || scroll != 0.0 || movement != glam::Vec3::ZERO;
         self.begin_budget(moved, scripted.then_some(script_fly));
-        let budget_line = self.budget.as_ref().map(|b| b.line(self.settings.samples));
+        let samples = self.settings.effective_samples(self.ctx.info());
+        let budget_line = self.budget.as_ref().map(|b| b.line(samples));
         let Some(gpu) = self.gpu.as_mut() else {
             return Ok(false);
         };
@@ -508,30 +407,6 @@ impl Session {
                 Ok(false)
             }
             _ => Ok(true),
-        }
-    }
-
-    /// Picks the budget's rung for this frame, building it if needed. A rung that fails to
-    /// build turns the budget off: full quality from then on, and a message says why.
-    fn begin_budget(&mut self, moved: bool, scripted: Option<bool>) {
-        let (Some(b), Some(gpu)) = (&mut self.budget, &self.gpu) else {
-            return;
-        };
-        let (ctx, scene, guides) = (&self.ctx, &self.scene, &mut self.guides);
-        let strands = scene.groom.strand_count() as u32;
-        let begun = b.begin(
-            ctx,
-            moved,
-            scripted,
-            &self.settings,
-            *gpu.renderer.formats(),
-            strands,
-            |s, formats| build_renderer(ctx, formats, scene, guides, s),
-        );
-        if let Err(e) = begun {
-            self.hud
-                .message(format!("budget off: a cheaper frame failed to build: {e}"));
-            self.budget = None;
         }
     }
 
