@@ -60,4 +60,20 @@ float ribbon_coverage(vec3 c) {
     return clamp((hi - lo) / max(c.z, 1e-6), 0.0, 1.0);
 }
 
+// A ribbon fragment's opacity: the strand's `opacity`, times its coverage from the interpolated
+// `coverage_px` in the transparency modes, where a fragment whose pixel misses the strand is
+// discarded. Only the WBOIT variants (HAIR_WBOIT) can discard, so the straight-alpha variants
+// keep their early depth test.
+float ribbon_alpha(float opacity, vec3 coverage_px) {
+#ifdef HAIR_WBOIT
+    if (coverage_on()) {
+        opacity *= ribbon_coverage(coverage_px);
+        if (opacity <= 0.0) {
+            discard;
+        }
+    }
+#endif
+    return opacity;
+}
+
 #endif

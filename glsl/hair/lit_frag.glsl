@@ -13,16 +13,6 @@ layout(location = 4) flat in uint seed;
 layout(location = 5) noperspective in vec3 coverage_px;
 
 void main() {
-    float alpha = color.a;
-#ifdef HAIR_WBOIT
-    // Only the coverage modes discard (the straight-alpha variant keeps no discard, so its
-    // depth test stays early).
-    if (coverage_on()) {
-        alpha *= ribbon_coverage(coverage_px);
-        if (alpha <= 0.0) {
-            discard;
-        }
-    }
-#endif
+    float alpha = ribbon_alpha(color.a, coverage_px);
     write_hair(color.rgb, alpha);
 }
