@@ -13,6 +13,7 @@
 //! hair flat in two different colors, box-filtered alike; a pixel where the two differ has hair
 //! in it (any coverage above about 1/255 of a pixel).
 
+use super::fidelity::srgb_to_linear;
 use super::{render_offscreen, Result, ShadingModel, Transparency};
 use super::{RenderSettings, ShadowMode};
 use crate::gpu::Context;
@@ -47,15 +48,6 @@ pub struct AaReference {
     mask: Vec<bool>,
     pub width: u32,
     pub height: u32,
-}
-
-fn srgb_to_linear(c: u8) -> f32 {
-    let c = c as f32 / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
 }
 
 fn linear_to_srgb(c: f32) -> f32 {

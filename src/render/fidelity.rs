@@ -194,7 +194,8 @@ pub fn measure_fidelity(
     ))
 }
 
-fn srgb_to_linear(c: u8) -> f32 {
+/// An sRGB-encoded 8-bit channel as linear light in [0, 1].
+pub(crate) fn srgb_to_linear(c: u8) -> f32 {
     let c = c as f32 / 255.0;
     if c <= 0.04045 {
         c / 12.92

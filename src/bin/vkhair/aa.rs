@@ -3,13 +3,12 @@
 //! mode at one sample, against the same frame at 4x the size with 4x MSAA, box-filtered down:
 //! the mean absolute RGB difference over the hair pixels (`vkhair::render::aa_error`).
 
-use super::{context, SceneArgs};
+use super::{scene_and_context, SceneArgs};
 use anyhow::Result;
 use clap::Args;
 use vkhair::cli::HairArgs;
 use vkhair::render::aa_error::{AaReference, ReferenceWidth, SUPERSAMPLE};
 use vkhair::render::{RenderSettings, Technique, Transparency};
-use vkhair::scene;
 
 #[derive(Args)]
 pub struct AaArgs {
@@ -39,13 +38,7 @@ pub fn aa_error(args: &AaArgs) -> Result<()> {
     };
     args.hair.apply(&mut base).map_err(anyhow::Error::msg)?;
     base.validate()?;
-    let options = args.scene.import.options();
-    let scene = scene::load_scene_with(
-        args.scene.hair.as_deref(),
-        args.scene.head.as_deref(),
-        &options,
-    )?;
-    let ctx = context(&args.scene)?;
+    let (scene, ctx) = scene_and_context(&args.scene)?;
     for width in [ReferenceWidth::Drawn, ReferenceWidth::TrueArea] {
         let reference = AaReference::new(&ctx, &scene, &base, width)?;
         println!(

@@ -198,6 +198,16 @@ impl RenderArgs {
     }
 }
 
+/// The scene `args` name (groom, head, import options) and a context on the device they pick.
+fn scene_and_context(args: &SceneArgs) -> Result<(scene::Scene, Context)> {
+    let scene = scene::load_scene_with(
+        args.hair.as_deref(),
+        args.head.as_deref(),
+        &args.import.options(),
+    )?;
+    Ok((scene, context(args)?))
+}
+
 fn context(scene: &SceneArgs) -> Result<Context> {
     Ok(Context::new(&context_options(scene))?)
 }
@@ -228,13 +238,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     };
     args.hair.apply(&mut settings).map_err(anyhow::Error::msg)?;
     settings.validate()?;
-    let options = args.scene.import.options();
-    let scene = scene::load_scene_with(
-        args.scene.hair.as_deref(),
-        args.scene.head.as_deref(),
-        &options,
-    )?;
-    let ctx = context(&args.scene)?;
+    let (scene, ctx) = scene_and_context(&args.scene)?;
     let frame = render_offscreen(&ctx, &scene, &settings)?;
     frame
         .image
