@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets on stable Rust and runs each for a while:
 #   fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]      (default 600 s; targets hair tfx usc_data usda obj)
+# FUZZ_PROFILE=smoke builds with fuzz/Cargo.toml's `smoke` profile (less optimisation, no debug
+# info: a shorter build for the few-second CI smoke; the default `release` is for long runs).
 # e.g. `fuzz/run.sh 5` is the CI smoke, `nice -n 19 fuzz/run.sh 600` the maintained 10-minute run.
 # libFuzzer (from the libfuzzer-sys crate) guides the search by coverage; `rustc-sancov.sh` adds
 # the instrumentation that `cargo fuzz` would add, so no nightly toolchain is needed. With
@@ -20,8 +22,9 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(hair tfx usc_data usda obj)
 triple=$(rustc -vV | sed -n 's/^host: //p')
 
-RUSTC_WRAPPER="$PWD/rustc-sancov.sh" cargo build --release --target "$triple" --bins
-bin="target/$triple/release"
+profile=${FUZZ_PROFILE:-release}
+RUSTC_WRAPPER="$PWD/rustc-sancov.sh" cargo build --profile "$profile" --target "$triple" --bins
+bin="target/$triple/$profile"
 
 status=0
 for t in "${targets[@]}"; do

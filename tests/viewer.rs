@@ -1,171 +1,25 @@
 //! The windowed viewer (`vkhair view`) run as the binary under Xvfb: a scripted run with a
 //! resize exits 0 without validation messages or leaks, and its last presented frame equals
-//! `vkhair render` of the same settings. Without a display it fails with one line.
+//! `vkhair render` of the same settings, also with a simulated, nodding head. Without a
+//! display it fails with one line.
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use common::viewer::*;
+use std::path::Path;
 use std::process::{Command, Output};
-use std::sync::Mutex;
 use vkhair::render::Technique;
-use vkhair::viewer::ViewArgs;
-
-/// `xvfb-run -a` picks a free display, but two starting at once can pick the same one.
-static XVFB: Mutex<()> = Mutex::new(());
-
-fn vkhair() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vkhair"))
-}
-
-fn on_path(program: &str) -> bool {
-    std::env::var_os("PATH")
-        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(program).is_file()))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = common::manifest_dir()
-        .join("target/viewer-tests")
-        .join(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn check(out: &Output, what: &str) {
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}{}",
-        out.status,
-        text(&out.stdout),
-        text(&out.stderr)
-    );
-}
-
-/// A small groom on the default head, written by `vkhair generate`: (hair, head).
-fn small_scene(dir: &Path) -> (String, String) {
-    let scene = dir.join("scene");
-    let out = vkhair()
-        .args([
-            "generate",
-            "--strands",
-            "1500",
-            "--points",
-            "12",
-            "--out-dir",
-        ])
-        .arg(&scene)
-        .output()
-        .unwrap();
-    check(&out, "vkhair generate");
-    let s = |f: &str| scene.join(f).to_string_lossy().into_owned();
-    (s("default.hair"), s("head.obj"))
-}
-
-/// Runs `vkhair view <args> --validation` under Xvfb and checks it exited 0 with nothing from
-/// the validation layer or gpu-allocator (leaks) on stderr, including messages logged while
-/// the device was destroyed, which the exit status cannot see.
-fn view_under_xvfb(args: &[&str]) -> Output {
-    let _one_at_a_time = XVFB.lock().unwrap_or_else(|e| e.into_inner());
-    let out = Command::new("xvfb-run")
-        .args([
-            "-a",
-            "-s",
-            "-screen 0 1280x720x24",
-            env!("CARGO_BIN_EXE_vkhair"),
-            "view",
-            "--validation",
-        ])
-        .args(args)
-        .output()
-        .expect("running xvfb-run");
-    check(&out, "vkhair view");
-    let stderr = text(&out.stderr);
-    for bad in ["validation", "leak", "panicked"] {
-        assert!(
-            !stderr.to_lowercase().contains(bad),
-            "`{bad}` on stderr:\n{stderr}"
-        );
-    }
-    out
-}
-
-/// `vkhair render` of the same scene at the viewer's last scripted frame.
-fn render(
-    dir: &Path,
-    scene: &(String, String),
-    technique: Technique,
-    (w, h): (u32, u32),
-    time: f32,
-) -> image::RgbaImage {
-    let out_png = dir.join(format!("render-{technique}.png"));
-    let out = vkhair()
-        .args([
-            "render",
-            "--hair",
-            &scene.0,
-            "--head",
-            &scene.1,
-            "--validation",
-        ])
-        .args([
-            "--technique",
-            technique.name(),
-            "--width",
-            &w.to_string(),
-            "--height",
-            &h.to_string(),
-        ])
-        // f32's Display round-trips, so the render sees the viewer's exact time.
-        .args(["--time", &time.to_string()])
-        .arg("--out")
-        .arg(&out_png)
-        .output()
-        .unwrap();
-    check(&out, "vkhair render");
-    image::open(&out_png).unwrap().to_rgba8()
-}
-
-fn assert_same_frame(shot: &Path, reference: &image::RgbaImage, what: &str) {
-    let shot = image::open(shot)
-        .unwrap_or_else(|e| panic!("{}: {e}", shot.display()))
-        .to_rgba8();
-    assert_eq!(
-        shot.dimensions(),
-        reference.dimensions(),
-        "{what}: the screenshot has the wrong size"
-    );
-    let (d, _) = common::diff_images(&shot, reference);
-    eprintln!("{what}: mean {:.3}, p99 {}, max {}", d.mean, d.p99, d.max);
-    let tol = common::GOLDEN_TOLERANCE;
-    assert!(
-        d.mean <= tol.mean && d.p99 <= tol.p99,
-        "{what}: the viewer's frame differs from `vkhair render`: {d:?}"
-    );
-}
-
-/// The scene time the viewer gives scripted frame `index` when started at `start`.
-fn script_time(start: f32, index: u32) -> f32 {
-    ViewArgs {
-        time: start,
-        ..ViewArgs::default()
-    }
-    .script_time(index)
-}
 
 #[test]
 fn scripted_run_with_a_resize_matches_vkhair_render() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("resize");
     let scene = small_scene(&dir);
     let shot = dir.join("shot.png");
     let _ = std::fs::remove_file(&shot);
-    let frames = 30;
+    let frames = 12;
     let out = view_under_xvfb(&[
         "--hair",
         &scene.0,
@@ -180,7 +34,7 @@ fn scripted_run_with_a_resize_matches_vkhair_render() {
         "--frames",
         &frames.to_string(),
         "--script-resize",
-        "320x200@10",
+        "320x200@5",
         "--screenshot",
         shot.to_str().unwrap(),
         "--no-overlay",
@@ -190,27 +44,30 @@ fn scripted_run_with_a_resize_matches_vkhair_render() {
         stdout.contains(&format!("{frames} frames at 320x200")),
         "{stdout}"
     );
+    // The viewer's defaults (tess, 4x MSAA, PCF) against `vkhair render`'s.
     let reference = render(
         &dir,
         &scene,
-        Technique::Brute,
+        Technique::Tess,
         (320, 200),
         script_time(1.5, frames - 1),
     );
-    assert_same_frame(&shot, &reference, "brute after a resize");
+    assert_same_frame(&shot, &reference, "tess after a resize");
 }
 
 #[test]
 fn a_resize_and_minimize_storm_leaves_the_viewer_rendering_correctly() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("storm");
     let scene = small_scene(&dir);
     let shot = dir.join("shot.png");
     let _ = std::fs::remove_file(&shot);
-    let (cycles, frames) = (100, 3);
+    // 24 cycles: two of them at 1x1 (every 16th from the 8th), each size drawn before the
+    // next; each cycle is a frame of VSM under synchronization validation, seconds on lavapipe
+    // (100 cycles took 341 s of the suite).
+    let (cycles, frames) = (24, 3);
     // VSM shadows: the most passes sharing images between frames; the synchronization
     // validation the context enables reports any hazard on stderr (and fails the run).
     let started = std::time::Instant::now();
@@ -281,8 +138,7 @@ fn a_resize_and_minimize_storm_leaves_the_viewer_rendering_correctly() {
 
 #[test]
 fn every_technique_in_the_viewer_matches_vkhair_render() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("techniques");
@@ -318,8 +174,7 @@ fn every_technique_in_the_viewer_matches_vkhair_render() {
 /// only and share the still renderer's simulation, so the hair after the flight is the same.
 #[test]
 fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("budget");
@@ -394,12 +249,50 @@ fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
     }
 }
 
+/// `vkhair view --motion nod` (issue 15), scripted: its last frame is `vkhair render --motion
+/// nod` at the same time (the same steps from rest, however the frames split them).
+#[test]
+fn the_viewer_with_a_nodding_head_matches_vkhair_render() {
+    if skip_without_xvfb() {
+        return;
+    }
+    let dir = scratch("nod");
+    let scene = small_scene(&dir);
+    let shot = dir.join("view-nod.png");
+    let _ = std::fs::remove_file(&shot);
+    let frames = 12u32;
+    let (w, h) = ("160", "120");
+    let motion = ["--technique", "tess", "--motion", "nod"];
+    let mut args = vec!["--hair", &scene.0, "--head", &scene.1, "--width", w, "--height", h];
+    args.extend_from_slice(&motion);
+    let frames_arg = frames.to_string();
+    view_under_xvfb(
+        &[
+            &args[..],
+            &["--time", "0.5", "--frames", &frames_arg, "--no-overlay"],
+            &["--screenshot", shot.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    let time = script_time(0.5, frames - 1);
+    let reference = dir.join("render-nod.png");
+    let out = vkhair()
+        .arg("render")
+        .args(&args)
+        .args(["--validation", "--time", &time.to_string(), "--out"])
+        .arg(&reference)
+        .output()
+        .unwrap();
+    check(&out, "vkhair render --motion nod");
+    let reference = image::open(&reference).unwrap().to_rgba8();
+    assert_same_frame(&shot, &reference, &format!("nodding head at t = {time}"));
+}
+
 /// The viewer on the Vulkan 1.1 path (render passes, `vkCmdPipelineBarrier`: a GeForce
 /// 920M's) presents what `vkhair render` renders on the default path, validation clean.
 #[test]
 fn the_viewer_on_vulkan_1_1_matches_vkhair_render_on_the_default_path() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("vulkan-1.1");
@@ -499,8 +392,7 @@ fn without_a_display_the_default_command_renders_a_png() {
 
 #[test]
 fn bench_in_a_window_measures_every_frame_with_gpu_timestamps() {
-    if !on_path("xvfb-run") {
-        eprintln!("skipping: xvfb-run is not installed (apt-get install xvfb)");
+    if skip_without_xvfb() {
         return;
     }
     let dir = scratch("bench-window");

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod probe;
+pub mod viewer;
 
 use std::path::{Path, PathBuf};
 use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation};
