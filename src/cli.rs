@@ -105,9 +105,14 @@ pub struct HairArgs {
     #[arg(long)]
     pub sim_iterations: Option<u32>,
     /// opaque (strands at least a pixel wide, MSAA) | wboit (analytic coverage, weighted
-    /// blended order-independent transparency, one sample).
+    /// blended order-independent transparency, one sample) | kbuffer (analytic coverage,
+    /// per-pixel linked lists: the 8 nearest fragments sorted, one sample).
     #[arg(long, default_value = "opaque")]
     pub transparency: Transparency,
+    /// The k-buffer's node pool in nodes per pixel (1..=64, 16 bytes each; fragments past it
+    /// are dropped and counted).
+    #[arg(long, default_value_t = crate::render::kbuffer::DEFAULT_NODES_PER_PIXEL)]
+    pub kbuffer_nodes: u32,
     /// Marschner: single scattering only (no dual-scattering approximation).
     #[arg(long)]
     pub single_scattering: bool,
@@ -142,6 +147,7 @@ impl HairArgs {
         settings.shading = self.shading;
         settings.shade_per_vertex = !self.shade_per_fragment;
         settings.transparency = self.transparency;
+        settings.kbuffer_nodes = self.kbuffer_nodes;
         if let Some(c) = &self.hair_color {
             if c.len() != 3 || c.iter().any(|x| !(0.0..=1.0).contains(x)) {
                 return Err("--hair-color takes three values in [0, 1]".into());

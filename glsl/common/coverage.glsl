@@ -62,10 +62,10 @@ float ribbon_coverage(vec3 c) {
 
 // A ribbon fragment's opacity: the strand's `opacity`, times its coverage from the interpolated
 // `coverage_px` in the transparency modes, where a fragment whose pixel misses the strand is
-// discarded. Only the WBOIT variants (HAIR_WBOIT) can discard, so the straight-alpha variants
-// keep their early depth test.
+// discarded. Only the OIT variants (HAIR_OIT: WBOIT and k-buffer) can discard, so the
+// straight-alpha variants keep their early depth test.
 float ribbon_alpha(float opacity, vec3 coverage_px) {
-#ifdef HAIR_WBOIT
+#ifdef HAIR_OIT
     if (coverage_on()) {
         opacity *= ribbon_coverage(coverage_px);
         if (opacity <= 0.0) {

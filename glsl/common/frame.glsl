@@ -1,6 +1,11 @@
 // Per-frame uniforms, mirrored by `render::frame::FrameUniforms` (std140; sizes tested in Rust).
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
+// HAIR_OIT: a hair fragment shader's order-independent variant (HAIR_WBOIT or HAIR_KBUFFER,
+// defined by the including file): coverage as alpha, discard allowed, early depth tests.
+#if defined(HAIR_WBOIT) || defined(HAIR_KBUFFER)
+#define HAIR_OIT
+#endif
 #include "hair_shading.glsl"
 
 layout(set = 0, binding = 0, std140) uniform Frame {
@@ -24,7 +29,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 hair_model;   // x: model (HAIR_SHADING_*), y: light gain on hair, z: per-strand highlight shift,
                        // w: 1 to use hair_shading.base_color instead of the groom's colors
     // Transparency (common/coverage.glsl, render::Transparency).
-    vec4 oit;          // x: mode (0 opaque, 1 wboit), y: 1 = analytic strand coverage as alpha,
+    vec4 oit;          // x: mode (0 opaque, 1 wboit, 2 kbuffer), y: 1 = analytic strand coverage as alpha,
                        // z: WBOIT near depth (scene units), w: 1 / hair free path (per unit)
     mat4 head_model;   // the head's rigid transform (simulation's head pose; identity at rest)
 } frame;

@@ -1,17 +1,25 @@
 // What a hair fragment shader writes: the straight-alpha color (opaque mode, alpha-blended in
-// draw order), or with HAIR_WBOIT defined the weighted blended OIT terms (McGuire & Bavoil
-// 2013) into the accumulation target (rgb: sum of color alpha weight, a: revealage, the product
-// of 1 - alpha, by the blend state BlendMode::WeightedOit) and the weight target (sum of alpha
-// weight). render::oit_pass composites them over the head.
+// draw order); with HAIR_WBOIT defined the weighted blended OIT terms (McGuire & Bavoil 2013)
+// into the accumulation target (rgb: sum of color alpha weight, a: revealage, the product of
+// 1 - alpha, by the blend state BlendMode::WeightedOit) and the weight target (sum of alpha
+// weight), which render::oit_pass composites over the head; with HAIR_KBUFFER a node of its
+// pixel's linked list (common/kbuffer.glsl), which render::oit_pass resolves.
 #ifndef HAIR_OUTPUT_GLSL
 #define HAIR_OUTPUT_GLSL
 #include "frame.glsl"
 
+#ifdef HAIR_KBUFFER
+#include "kbuffer.glsl"
+#else
 layout(location = 0) out vec4 out_color;
+#endif
 #ifdef HAIR_WBOIT
 layout(location = 1) out float out_weight;
+#endif
+#ifdef HAIR_OIT
 // The depth test against the head before shading, although the shaders may discard (no depth
-// is written here, so discarding after the test changes nothing).
+// is written here, so discarding after the test changes nothing). The k-buffer needs it: its
+// stores are side effects, which a late test would not undo for hidden fragments.
 layout(early_fragment_tests) in;
 #endif
 
@@ -25,10 +33,12 @@ float oit_weight(float alpha) {
 }
 
 void write_hair(vec3 rgb, float alpha) {
-#ifdef HAIR_WBOIT
+#if defined(HAIR_WBOIT)
     float w = oit_weight(alpha);
     out_color = vec4(rgb * w, alpha);
     out_weight = w;
+#elif defined(HAIR_KBUFFER)
+    kbuffer_insert(rgb, alpha);
 #else
     out_color = vec4(rgb, alpha);
 #endif

@@ -21,6 +21,9 @@ pub enum ImageUse {
     TransferSrc,
     TransferDst,
     Present,
+    /// Read and written (atomics included) as a storage image by fragment shaders, GENERAL
+    /// layout.
+    Storage,
 }
 
 impl ImageUse {
@@ -50,6 +53,11 @@ impl ImageUse {
             ImageUse::TransferSrc => (L::TRANSFER_SRC_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_READ),
             ImageUse::TransferDst => (L::TRANSFER_DST_OPTIMAL, S::ALL_TRANSFER, A::TRANSFER_WRITE),
             ImageUse::Present => (L::PRESENT_SRC_KHR, S::BOTTOM_OF_PIPE, A::NONE),
+            ImageUse::Storage => (
+                L::GENERAL,
+                S::FRAGMENT_SHADER,
+                A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
+            ),
         }
     }
 
@@ -151,6 +159,64 @@ impl Cmd<'_> {
             .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
             .dst_access_mask(vk::AccessFlags2::MEMORY_READ | vk::AccessFlags2::MEMORY_WRITE)];
         self.dev.barrier(self.raw, &barrier, &[]);
+    }
+
+    /// A global memory barrier: the accesses `src_access` of stages `src_stage` before it
+    /// finish and are visible to the accesses `dst_access` of stages `dst_stage` after it
+    /// (buffers, and images whose layout stays; e.g. storage buffers written by one pass's
+    /// fragment shaders and read by the next's).
+    pub fn memory_barrier(
+        &self,
+        (src_stage, src_access): (vk::PipelineStageFlags2, vk::AccessFlags2),
+        (dst_stage, dst_access): (vk::PipelineStageFlags2, vk::AccessFlags2),
+    ) {
+        let barrier = [vk::MemoryBarrier2::default()
+            .src_stage_mask(src_stage)
+            .src_access_mask(src_access)
+            .dst_stage_mask(dst_stage)
+            .dst_access_mask(dst_access)];
+        self.dev.barrier(self.raw, &barrier, &[]);
+    }
+
+    /// Sets every texel of a single-layer, single-level unsigned-integer color image in
+    /// `TransferDst` use to `value` (all four channels).
+    pub fn clear_color_u32(&self, image: &Image, value: u32) {
+        let color = vk::ClearColorValue { uint32: [value; 4] };
+        let range = [vk::ImageSubresourceRange {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: 0,
+            layer_count: 1,
+        }];
+        // SAFETY: recording outside rendering; the image is alive, a color image made with
+        // TRANSFER_DST usage (the caller's `TransferDst` use) and in TRANSFER_DST_OPTIMAL.
+        unsafe {
+            self.dev.raw.cmd_clear_color_image(
+                self.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &color,
+                &range,
+            )
+        };
+    }
+
+    /// Fills `size` bytes of `buffer` from `offset` (both multiples of 4) with the word
+    /// `value`; a transfer write.
+    pub fn fill_buffer(&self, buffer: &Buffer, offset: u64, size: u64, value: u32) {
+        assert!(
+            offset % 4 == 0 && size % 4 == 0 && offset + size <= buffer.size(),
+            "fill_buffer range {offset}+{size} of a {}-byte buffer",
+            buffer.size()
+        );
+        // SAFETY: recording outside rendering; the range is inside the buffer and 4-aligned
+        // (checked above), the buffer has TRANSFER_DST usage (the caller's contract).
+        unsafe {
+            self.dev
+                .raw
+                .cmd_fill_buffer(self.raw, buffer.raw, offset, size, value)
+        };
     }
 
     /// Makes transfer writes (readback copies) visible to the host: a fence wait alone does not

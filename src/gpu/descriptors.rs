@@ -13,6 +13,8 @@ pub enum BindingResource<'a> {
     StorageBuffer(&'a Buffer),
     /// A combined image sampler; the image must be in `ShaderRead` use when drawn.
     SampledImage(&'a Image, &'a Sampler),
+    /// A storage image; it must be in `Storage` use (GENERAL layout) when drawn.
+    StorageImage(&'a Image),
 }
 
 pub struct Binding<'a> {
@@ -33,6 +35,7 @@ fn kind(r: &BindingResource) -> vk::DescriptorType {
         BindingResource::UniformBuffer(_) => vk::DescriptorType::UNIFORM_BUFFER,
         BindingResource::StorageBuffer(_) => vk::DescriptorType::STORAGE_BUFFER,
         BindingResource::SampledImage(..) => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+        BindingResource::StorageImage(_) => vk::DescriptorType::STORAGE_IMAGE,
     }
 }
 
@@ -85,7 +88,9 @@ impl DescriptorSet {
                         range: vk::WHOLE_SIZE,
                     }]
                 }
-                BindingResource::SampledImage(..) => [vk::DescriptorBufferInfo::default()],
+                BindingResource::SampledImage(..) | BindingResource::StorageImage(_) => {
+                    [vk::DescriptorBufferInfo::default()]
+                }
             })
             .collect();
         let image_infos: Vec<_> = bindings
@@ -95,6 +100,11 @@ impl DescriptorSet {
                     sampler: sampler.raw,
                     image_view: img.view,
                     image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                }],
+                BindingResource::StorageImage(img) => [vk::DescriptorImageInfo {
+                    sampler: vk::Sampler::null(),
+                    image_view: img.view,
+                    image_layout: vk::ImageLayout::GENERAL,
                 }],
                 _ => [vk::DescriptorImageInfo::default()],
             })
@@ -108,7 +118,9 @@ impl DescriptorSet {
                     .dst_binding(b.binding)
                     .descriptor_type(kind(&b.resource));
                 match b.resource {
-                    BindingResource::SampledImage(..) => w.image_info(&image_infos[i]),
+                    BindingResource::SampledImage(..) | BindingResource::StorageImage(_) => {
+                        w.image_info(&image_infos[i])
+                    }
                     _ => w.buffer_info(&buffer_infos[i]),
                 }
             })

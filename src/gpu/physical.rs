@@ -66,6 +66,8 @@ pub struct DeviceInfo {
     pub pipeline_statistics: bool,
     pub fill_mode_non_solid: bool,
     pub vertex_stores: bool,
+    /// `fragmentStoresAndAtomics` (the k-buffer transparency mode's per-pixel lists).
+    pub fragment_stores: bool,
     pub msaa4: bool,
     /// R32G32_SFLOAT images can be filtered linearly (VSM shadows need it).
     pub rg32f_linear: bool,
@@ -206,6 +208,7 @@ impl Probe {
             pipeline_statistics: optional.pipeline_statistics,
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
             vertex_stores: features.vertex_pipeline_stores_and_atomics == vk::TRUE,
+            fragment_stores: features.fragment_stores_and_atomics == vk::TRUE,
             msaa4: limits
                 .framebuffer_color_sample_counts
                 .contains(vk::SampleCountFlags::TYPE_4)

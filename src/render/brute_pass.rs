@@ -132,7 +132,10 @@ impl BrutePass {
             formats
                 .fragment(
                     shaders::HAIR_BRUTE_FRAG,
-                    shaders::HAIR_BRUTE_WBOIT_FRAG,
+                    [
+                        shaders::HAIR_BRUTE_WBOIT_FRAG,
+                        shaders::HAIR_BRUTE_KBUFFER_FRAG,
+                    ],
                     shaders::SHADOW_OPACITY_LINES_FRAG,
                 )
                 .map(|f| (ShaderStage::Fragment, f)),

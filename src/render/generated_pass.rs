@@ -55,16 +55,29 @@ impl GeneratedPass {
         };
         // Both vertex shaders write the ribbons' outputs (strands.geom's). The light's passes
         // (depth, opacity) take no color.
-        let lit = strands.lit() && matches!(formats.kind, OutputKind::Shaded | OutputKind::Wboit);
-        let (fragment, wboit) = if lit {
-            (shaders::HAIR_LIT_FRAG, shaders::HAIR_LIT_WBOIT_FRAG)
+        let lit = strands.lit()
+            && matches!(
+                formats.kind,
+                OutputKind::Shaded | OutputKind::Wboit | OutputKind::KBuffer
+            );
+        let (fragment, oit) = if lit {
+            (
+                shaders::HAIR_LIT_FRAG,
+                [shaders::HAIR_LIT_WBOIT_FRAG, shaders::HAIR_LIT_KBUFFER_FRAG],
+            )
         } else {
-            (shaders::HAIR_STRANDS_FRAG, shaders::HAIR_STRANDS_WBOIT_FRAG)
+            (
+                shaders::HAIR_STRANDS_FRAG,
+                [
+                    shaders::HAIR_STRANDS_WBOIT_FRAG,
+                    shaders::HAIR_STRANDS_KBUFFER_FRAG,
+                ],
+            )
         };
         let mut stages = vec![(ShaderStage::Vertex, vertex)];
         stages.extend(
             formats
-                .fragment(fragment, wboit, shaders::SHADOW_OPACITY_RIBBONS_FRAG)
+                .fragment(fragment, oit, shaders::SHADOW_OPACITY_RIBBONS_FRAG)
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let sets = [frame_set, &strands.hair.set, &strands.set];

@@ -92,6 +92,7 @@ impl GuidesPass {
             &stages,
             [
                 shaders::HAIR_STRANDS_WBOIT_FRAG,
+                shaders::HAIR_STRANDS_KBUFFER_FRAG,
                 shaders::SHADOW_OPACITY_RIBBONS_FRAG,
             ],
             &[frame_set, &bindings.set],

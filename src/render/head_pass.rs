@@ -73,7 +73,7 @@ impl HeadPass {
             formats
                 .fragment(
                     shaders::HEAD_HEAD_FRAG,
-                    shaders::HEAD_HEAD_FRAG,
+                    [shaders::HEAD_HEAD_FRAG; 2],
                     shaders::HEAD_HEAD_FRAG,
                 )
                 .map(|f| (ShaderStage::Fragment, f)),

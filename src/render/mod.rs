@@ -10,6 +10,7 @@ mod guides_pass;
 mod hair_data;
 mod hair_pass;
 mod head_pass;
+pub mod kbuffer;
 mod offscreen;
 mod oit_pass;
 pub mod overlay_pass;
@@ -184,15 +185,25 @@ pub enum Transparency {
     /// Analytic coverage as alpha, weighted blended order-independent transparency (McGuire &
     /// Bavoil 2013): accumulation and revealage targets composited over the head. One sample.
     Wboit,
+    /// Analytic coverage as alpha, per-pixel linked lists resolved as a k-buffer (TressFX):
+    /// the [`kbuffer::KBUFFER_K`] nearest fragments of a pixel sorted and blended exactly, the
+    /// farther ones order-independently under them, node memory bounded
+    /// (`RenderSettings::kbuffer_nodes`). One sample; needs `fragmentStoresAndAtomics`.
+    KBuffer,
 }
 
 impl Transparency {
-    pub const ALL: [Transparency; 2] = [Transparency::Opaque, Transparency::Wboit];
+    pub const ALL: [Transparency; 3] = [
+        Transparency::Opaque,
+        Transparency::Wboit,
+        Transparency::KBuffer,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Transparency::Opaque => "opaque",
             Transparency::Wboit => "wboit",
+            Transparency::KBuffer => "kbuffer",
         }
     }
 
@@ -204,6 +215,20 @@ impl Transparency {
     /// Whether strands draw their analytic coverage as alpha (not widened to a pixel).
     pub fn coverage(self) -> bool {
         self != Transparency::Opaque
+    }
+
+    /// An error naming the missing feature when this device cannot draw the mode.
+    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> Result<()> {
+        if self == Transparency::KBuffer && !info.fragment_stores {
+            return Err(GpuError::Unsupported {
+                device: info.name.clone(),
+                feature: "fragmentStoresAndAtomics",
+                what: "the `kbuffer` transparency mode".into(),
+                alternative: "`--transparency wboit` or `opaque` run without it",
+            }
+            .into());
+        }
+        Ok(())
     }
 }
 
@@ -241,6 +266,9 @@ pub struct RenderSettings {
     pub samples: u32,
     /// How hair fragments combine: opaque, or coverage with order-independent transparency.
     pub transparency: Transparency,
+    /// The k-buffer's node pool, in nodes per pixel of the frame (fragments past it are
+    /// dropped and counted; 16 bytes a node).
+    pub kbuffer_nodes: u32,
     /// Where the guide strands come from (guides and tess techniques).
     pub guides: crate::scene::GuideSource,
     /// Follow-strand generation (tess technique).
@@ -290,6 +318,13 @@ impl RenderSettings {
                 self.samples
             )));
         }
+        if !(1..=kbuffer::MAX_NODES_PER_PIXEL).contains(&self.kbuffer_nodes) {
+            return Err(RenderError::Invalid(format!(
+                "{} k-buffer nodes per pixel: use 1 to {}",
+                self.kbuffer_nodes,
+                kbuffer::MAX_NODES_PER_PIXEL
+            )));
+        }
         Ok(())
     }
 }
@@ -303,6 +338,7 @@ impl Default for RenderSettings {
             technique: Technique::Brute,
             samples: 4,
             transparency: Transparency::Opaque,
+            kbuffer_nodes: kbuffer::DEFAULT_NODES_PER_PIXEL,
             guides: crate::scene::GuideSource::default(),
             tess: TessParams::default(),
             shading: ShadingModel::default(),

@@ -14,6 +14,8 @@ pub struct OffscreenFrame {
     pub state: FrameState,
     /// Pipeline statistics of the whole frame (`None` without `pipelineStatisticsQuery`).
     pub statistics: Option<PipelineStatistics>,
+    /// The k-buffer's use of its node pool (the `kbuffer` transparency mode).
+    pub kbuffer: Option<super::kbuffer::KBufferStats>,
 }
 
 /// The frame state at `settings.time` with the camera framed on the scene and the light
@@ -72,5 +74,6 @@ pub fn render_offscreen(
         image,
         state,
         statistics,
+        kbuffer: renderer.kbuffer_stats()?,
     })
 }

@@ -1,32 +1,57 @@
-//! Weighted blended order-independent transparency for hair (McGuire & Bavoil 2013): the hair
-//! pass draws into the [`OitTargets`] (accumulation and weight, `glsl/common/hair_output.glsl`)
-//! depth tested against the head, then a fullscreen pass composites the weighted mean color over
-//! the frame with opacity 1 - revealage (`glsl/hair/oit_composite.frag`).
+//! The hair's order-independent transparency passes, both modes recorded as three rendering
+//! scopes: the head into color and depth (depth stored), the hair depth tested against it
+//! (depth loaded read-only), and a fullscreen pass over the color.
 //!
-//! The frame records it as three rendering scopes: the head into color and depth (depth
-//! stored), the hair into the OIT targets with the depth loaded read-only, and the composite
-//! into the color.
+//! - Weighted blended OIT (McGuire & Bavoil 2013): the hair draws into the [`OitTargets`]
+//!   (accumulation and weight, `glsl/common/hair_output.glsl`) and the fullscreen pass
+//!   composites the weighted mean color with opacity 1 - revealage
+//!   (`glsl/hair/oit_composite.frag`).
+//! - k-buffer (TressFX): the hair draws into no attachment but pushes its fragments onto
+//!   per-pixel lists ([`KBuffer`], cleared between the head's scope and the hair's), and the
+//!   fullscreen pass resolves them (`glsl/hair/kbuffer_resolve.frag`).
 
+use super::kbuffer::KBuffer;
 use super::targets::{OitTargets, RenderTargets, TargetFormats};
-use super::Result;
+use super::{Result, Transparency};
 use crate::gpu::{
-    shaders, vk, Attachment, BlendMode, Cmd, Context, GraphicsPipelineDesc, ImageUse, Load,
-    Pipeline, ShaderStage,
+    shaders, vk, Attachment, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc,
+    ImageUse, Load, Pipeline, ShaderStage,
 };
+
+/// What the hair of one transparency mode draws into.
+#[derive(Clone, Copy)]
+pub enum OitInputs<'a> {
+    /// The frame's WBOIT targets.
+    Wboit(&'a OitTargets),
+    /// The renderer's lists and the frame set that binds them (set 0 of the resolve).
+    KBuffer(&'a KBuffer, &'a DescriptorSet),
+}
 
 pub struct OitPass {
     pipeline: Pipeline,
     // Last: the pipeline's layout was made from its set (any OitTargets' set is compatible).
-    _layout_template: OitTargets,
+    _layout_template: Option<OitTargets>,
 }
 
 impl OitPass {
-    /// The composite pipeline writing `formats.color` (single sample).
-    pub fn new(ctx: &Context, formats: &TargetFormats) -> Result<OitPass> {
-        let template = OitTargets::new(ctx, 1, 1)?;
+    /// The composite (WBOIT) or resolve (k-buffer, reading the lists through `frame_set`)
+    /// pipeline writing `formats.color` (single sample).
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+    ) -> Result<OitPass> {
+        let template = match formats.transparency {
+            Transparency::Wboit => Some(OitTargets::new(ctx, 1, 1)?),
+            _ => None,
+        };
+        let (fragment, set) = match &template {
+            Some(t) => (shaders::HAIR_OIT_COMPOSITE_FRAG, &t.set),
+            None => (shaders::HAIR_KBUFFER_RESOLVE_FRAG, frame_set),
+        };
         let stages = [
             (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
-            (ShaderStage::Fragment, shaders::HAIR_OIT_COMPOSITE_FRAG),
+            (ShaderStage::Fragment, fragment),
         ];
         let mut desc = GraphicsPipelineDesc::new("oit composite", &stages);
         desc.depth_test = false;
@@ -35,7 +60,7 @@ impl OitPass {
         let color = [formats.color];
         desc.color_formats = &color;
         desc.samples = formats.samples;
-        let sets = [&template.set];
+        let sets = [set];
         desc.sets = &sets;
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         Ok(OitPass {
@@ -44,43 +69,49 @@ impl OitPass {
         })
     }
 
-    /// Ends the head's rendering scope and begins the hair's, into the OIT targets with the
-    /// head's depth (which the head's scope must store).
-    pub fn begin_hair(&self, cmd: &Cmd, targets: &RenderTargets) {
-        let oit = targets
-            .oit
-            .as_ref()
-            .expect("OIT targets for an OIT renderer");
+    /// Ends the head's rendering scope and begins the hair's, into the OIT targets (no
+    /// attachment for the k-buffer, whose lists it empties first) with the head's depth
+    /// (which the head's scope must store).
+    pub fn begin_hair(&self, cmd: &Cmd, targets: &RenderTargets, inputs: OitInputs) {
         cmd.end_rendering();
-        // The previous frame's composite sampled them.
-        cmd.discard(&oit.accum, ImageUse::ShaderRead, ImageUse::ColorAttachment);
-        cmd.discard(&oit.weight, ImageUse::ShaderRead, ImageUse::ColorAttachment);
+        let clear = |rgba: [f32; 4]| {
+            Load::Clear(vk::ClearValue {
+                color: vk::ClearColorValue { float32: rgba },
+            })
+        };
+        let colors = match inputs {
+            OitInputs::Wboit(oit) => {
+                // The previous frame's composite sampled them.
+                cmd.discard(&oit.accum, ImageUse::ShaderRead, ImageUse::ColorAttachment);
+                cmd.discard(&oit.weight, ImageUse::ShaderRead, ImageUse::ColorAttachment);
+                vec![
+                    Attachment {
+                        image: &oit.accum,
+                        load: clear([0.0, 0.0, 0.0, 1.0]),
+                        store: true,
+                        resolve: None,
+                    },
+                    Attachment {
+                        image: &oit.weight,
+                        load: clear([0.0; 4]),
+                        store: true,
+                        resolve: None,
+                    },
+                ]
+            }
+            OitInputs::KBuffer(kbuffer, _) => {
+                kbuffer.clear(cmd);
+                Vec::new()
+            }
+        };
         // The head's depth writes before the hair's depth tests.
         cmd.transition(
             &targets.depth,
             ImageUse::DepthAttachment,
             ImageUse::DepthAttachment,
         );
-        let clear = |rgba: [f32; 4]| {
-            Load::Clear(vk::ClearValue {
-                color: vk::ClearColorValue { float32: rgba },
-            })
-        };
         cmd.begin_rendering(
-            &[
-                Attachment {
-                    image: &oit.accum,
-                    load: clear([0.0, 0.0, 0.0, 1.0]),
-                    store: true,
-                    resolve: None,
-                },
-                Attachment {
-                    image: &oit.weight,
-                    load: clear([0.0; 4]),
-                    store: true,
-                    resolve: None,
-                },
-            ],
+            &colors,
             Some(&Attachment {
                 image: &targets.depth,
                 load: Load::Keep,
@@ -90,16 +121,21 @@ impl OitPass {
         );
     }
 
-    /// Ends the hair's scope and composites it over the color target, leaving the rendering
-    /// scope of the composite open (the frame ends it).
-    pub fn composite(&self, cmd: &Cmd, targets: &RenderTargets) {
-        let oit = targets
-            .oit
-            .as_ref()
-            .expect("OIT targets for an OIT renderer");
+    /// Ends the hair's scope and composites or resolves it over the color target, leaving the
+    /// rendering scope of the composite open (the frame ends it).
+    pub fn composite(&self, cmd: &Cmd, targets: &RenderTargets, inputs: OitInputs) {
         cmd.end_rendering();
-        cmd.transition(&oit.accum, ImageUse::ColorAttachment, ImageUse::ShaderRead);
-        cmd.transition(&oit.weight, ImageUse::ColorAttachment, ImageUse::ShaderRead);
+        let set = match inputs {
+            OitInputs::Wboit(oit) => {
+                cmd.transition(&oit.accum, ImageUse::ColorAttachment, ImageUse::ShaderRead);
+                cmd.transition(&oit.weight, ImageUse::ColorAttachment, ImageUse::ShaderRead);
+                &oit.set
+            }
+            OitInputs::KBuffer(kbuffer, frame_set) => {
+                kbuffer.written(cmd);
+                frame_set
+            }
+        };
         cmd.transition(
             &targets.color,
             ImageUse::ColorAttachment,
@@ -115,7 +151,7 @@ impl OitPass {
             None,
         );
         cmd.bind_pipeline(&self.pipeline);
-        cmd.bind_descriptor_set(&self.pipeline, 0, &oit.set);
+        cmd.bind_descriptor_set(&self.pipeline, 0, set);
         cmd.draw(3, 1, 0, 0);
     }
 }

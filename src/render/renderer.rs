@@ -3,7 +3,8 @@
 use super::frame::{FrameState, FrameUniforms};
 pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
-use super::oit_pass::OitPass;
+use super::kbuffer::{KBuffer, KBufferStats};
+use super::oit_pass::{OitInputs, OitPass};
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
@@ -75,6 +76,21 @@ fn hair_free_path(scene: &Scene, settings: &RenderSettings, radius: f32) -> f32 
     (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
 }
 
+/// The main pass's frame set: the uniforms and the light's maps, and the k-buffer's lists when
+/// the mode has them.
+fn main_frame_set(
+    ctx: &Context,
+    uniforms: &Buffer,
+    maps: &ShadowMaps,
+    kbuffer: Option<&KBuffer>,
+) -> Result<DescriptorSet> {
+    let mut bindings = frame_bindings(uniforms, maps);
+    if let Some(k) = kbuffer {
+        bindings.extend(k.bindings());
+    }
+    Ok(DescriptorSet::new(ctx, &bindings)?)
+}
+
 /// Background: a dark blue-grey, linear RGB.
 pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
@@ -91,11 +107,13 @@ pub struct Renderer {
     hair: HairPass,
     shadow: Option<ShadowPass>,
     sim: Option<Simulation>,
-    /// The composite of the transparency modes (none when opaque).
+    /// The composite or resolve of the transparency modes (none when opaque).
     oit: Option<OitPass>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
+    /// The k-buffer mode's lists (bound by the frame set, so after it).
+    kbuffer: Option<KBuffer>,
 }
 
 impl Renderer {
@@ -117,6 +135,7 @@ impl Renderer {
         }
         let settings = &resolved;
         settings.shadows.mode.check_device(ctx.info())?;
+        settings.transparency.check_device(ctx.info())?;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -138,7 +157,16 @@ impl Renderer {
             )));
         }
         let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
-        let frame_set = DescriptorSet::new(ctx, &frame_bindings(&frame_uniforms, &shadow_maps))?;
+        let kbuffer = match settings.transparency {
+            super::Transparency::KBuffer => Some(KBuffer::new(
+                ctx,
+                settings.width,
+                settings.height,
+                settings.kbuffer_nodes,
+            )?),
+            _ => None,
+        };
+        let frame_set = main_frame_set(ctx, &frame_uniforms, &shadow_maps, kbuffer.as_ref())?;
         let head = scene
             .head
             .as_ref()
@@ -170,7 +198,7 @@ impl Renderer {
         )?;
         let oit = match settings.transparency {
             super::Transparency::Opaque => None,
-            super::Transparency::Wboit => Some(OitPass::new(ctx, &formats)?),
+            _ => Some(OitPass::new(ctx, &formats, &frame_set)?),
         };
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
@@ -199,7 +227,36 @@ impl Renderer {
             frame_set,
             frame_uniforms,
             shadow_maps,
+            kbuffer,
         })
+    }
+
+    /// Makes the k-buffer's lists cover frames of `width` x `height` (nothing in the other
+    /// modes, or when they already do), keeping the pool's nodes per pixel. The GPU must be
+    /// done with the previous frames (the lists and the frame set are replaced).
+    pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
+        let Some(k) = &self.kbuffer else {
+            return Ok(());
+        };
+        let e = k.extent();
+        if e.width >= width && e.height >= height {
+            return Ok(());
+        }
+        let (w, h) = (e.width.max(width), e.height.max(height));
+        let kbuffer = KBuffer::new(ctx, w, h, self.settings.kbuffer_nodes)?;
+        self.frame_set = main_frame_set(
+            ctx,
+            &self.frame_uniforms,
+            &self.shadow_maps,
+            Some(&kbuffer),
+        )?;
+        self.kbuffer = Some(kbuffer);
+        Ok(())
+    }
+
+    /// What the last completed frame put into the k-buffer (`None` in the other modes).
+    pub fn kbuffer_stats(&self) -> Result<Option<KBufferStats>> {
+        Ok(self.kbuffer.as_ref().map(KBuffer::stats).transpose()?)
     }
 
     pub fn hair_pass(&self) -> &HairPass {
@@ -306,9 +363,18 @@ impl Renderer {
         match &self.oit {
             None => self.hair.record(cmd, &frame),
             Some(oit) => {
-                oit.begin_hair(cmd, targets);
+                let inputs = match &self.kbuffer {
+                    Some(k) => OitInputs::KBuffer(k, &self.frame_set),
+                    None => OitInputs::Wboit(
+                        targets
+                            .oit
+                            .as_ref()
+                            .expect("OIT targets for a WBOIT renderer"),
+                    ),
+                };
+                oit.begin_hair(cmd, targets, inputs);
                 self.hair.record(cmd, &frame);
-                oit.composite(cmd, targets);
+                oit.composite(cmd, targets, inputs);
             }
         }
         mark(Mark::Hair);

@@ -16,6 +16,9 @@ pub enum OutputKind {
     /// Hair only, shaded into the weighted blended OIT targets ([`OIT_FORMATS`]), depth tested
     /// against the head without writing depth.
     Wboit,
+    /// Hair only, shaded into the k-buffer's per-pixel lists (`super::kbuffer`): no color
+    /// attachment, depth tested against the head without writing depth.
+    KBuffer,
 }
 
 /// The WBOIT targets: accumulation (rgb: sum of color x alpha x weight, a: revealage) and the
@@ -68,6 +71,10 @@ impl TargetFormats {
                 kind: OutputKind::Wboit,
                 ..*self
             },
+            Transparency::KBuffer => TargetFormats {
+                kind: OutputKind::KBuffer,
+                ..*self
+            },
             Transparency::Opaque => *self,
         }
     }
@@ -99,25 +106,26 @@ impl TargetFormats {
     /// Color formats of the pipelines (none for depth-only passes).
     pub fn color_formats(&self) -> &[vk::Format] {
         match self.kind {
-            OutputKind::DepthOnly => &[],
+            OutputKind::DepthOnly | OutputKind::KBuffer => &[],
             OutputKind::Wboit => &OIT_FORMATS,
             _ => std::slice::from_ref(&self.color),
         }
     }
 
-    /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT`
-    /// variant into the OIT targets, none for depth, the opacity accumulator for deep opacity
-    /// maps (`opacity`: the variant that reads the pass's vertex-stage outputs,
-    /// `SHADOW_OPACITY_LINES_FRAG` or `_RIBBONS_FRAG`).
+    /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT` or
+    /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
+    /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
+    /// pass's vertex-stage outputs, `SHADOW_OPACITY_LINES_FRAG` or `_RIBBONS_FRAG`).
     pub(super) fn fragment<'a>(
         &self,
         shaded: &'a [u32],
-        wboit: &'a [u32],
+        [wboit, kbuffer]: [&'a [u32]; 2],
         opacity: &'a [u32],
     ) -> Option<&'a [u32]> {
         match self.kind {
             OutputKind::Shaded => Some(shaded),
             OutputKind::Wboit => Some(wboit),
+            OutputKind::KBuffer => Some(kbuffer),
             OutputKind::DepthOnly => None,
             OutputKind::Opacity => Some(opacity),
         }
@@ -150,6 +158,8 @@ impl TargetFormats {
                 desc.blend = BlendMode::WeightedOit;
                 desc.depth_write = false;
             }
+            // No attachment to blend: the fragments go into the lists.
+            OutputKind::KBuffer => desc.depth_write = false,
         }
     }
 
@@ -261,7 +271,8 @@ impl RenderTargets {
         let depth = Image::new(ctx, "depth", depth_desc)?;
         let oit = match formats.transparency {
             Transparency::Wboit => Some(OitTargets::new(ctx, width, height)?),
-            Transparency::Opaque => None,
+            // The k-buffer's lists belong to the renderer (its frame set binds them).
+            Transparency::Opaque | Transparency::KBuffer => None,
         };
         Ok(RenderTargets {
             formats,

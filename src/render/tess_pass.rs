@@ -217,17 +217,17 @@ pub(super) fn ribbon_pipeline(
     formats: &TargetFormats,
     name: &str,
     stages: &[(ShaderStage, &[u32])],
-    [wboit, opacity]: [&[u32]; 2],
+    [wboit, kbuffer, opacity]: [&[u32]; 3],
     sets: &[&DescriptorSet],
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
-    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`,
-    // its OIT variant, or `opacity`) or drop it.
+    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
+    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
     let (fragment, geometry) = stages.split_last().expect("ribbon stages");
     let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
     all.extend(
         formats
-            .fragment(fragment.1, wboit, opacity)
+            .fragment(fragment.1, [wboit, kbuffer], opacity)
             .map(|f| (ShaderStage::Fragment, f)),
     );
     let mut desc = GraphicsPipelineDesc::new(name, &all);
@@ -279,11 +279,13 @@ impl TessPass {
             let variants = if ribbons {
                 [
                     shaders::HAIR_STRANDS_WBOIT_FRAG,
+                    shaders::HAIR_STRANDS_KBUFFER_FRAG,
                     shaders::SHADOW_OPACITY_RIBBONS_FRAG,
                 ]
             } else {
                 [
                     shaders::HAIR_STRANDS_LINES_WBOIT_FRAG,
+                    shaders::HAIR_STRANDS_LINES_KBUFFER_FRAG,
                     shaders::SHADOW_OPACITY_TESS_LINES_FRAG,
                 ]
             };

@@ -255,6 +255,15 @@ fn render(args: &RenderArgs) -> Result<()> {
         scene.groom.point_count(),
         ctx.info().name
     );
+    if let Some(k) = frame.kbuffer {
+        println!(
+            "k-buffer: {} of {} nodes asked for, {} fragments dropped, {:.1} MiB",
+            k.asked,
+            k.capacity,
+            k.dropped(),
+            k.bytes as f64 / (1 << 20) as f64
+        );
+    }
     if warnings > 0 {
         bail!("{warnings} validation message(s) (see the log above)");
     }
