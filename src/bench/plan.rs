@@ -18,8 +18,9 @@ pub enum Sweep {
     /// Follow strands and segments together (`detail=12500x30,100000x16`): how cost grows
     /// with the generated geometry.
     Detail(Vec<(u32, u32)>),
-    /// Transparency modes (`transparency=opaque,wboit`); each at its own sample count (the
-    /// coverage modes draw one sample whatever `--msaa` says).
+    /// Transparency modes (`transparency=opaque,wboit,kbuffer`); each at its own sample count
+    /// (the coverage modes draw one sample whatever `--msaa` says; the MiB column includes the
+    /// k-buffer's lists).
     Transparency(Vec<Transparency>),
 }
 
@@ -252,8 +253,8 @@ mod tests {
             Sweep::Shading(vec![ShadingModel::Marschner])
         );
         assert_eq!(
-            Sweep::parse("transparency=opaque,wboit").unwrap(),
-            Sweep::Transparency(vec![Transparency::Opaque, Transparency::Wboit])
+            Sweep::parse("transparency=opaque,wboit,kbuffer").unwrap(),
+            Sweep::Transparency(Transparency::ALL.to_vec())
         );
         for bad in [
             "transparency=glass",
@@ -323,6 +324,10 @@ mod tests {
         );
         assert!(one("lod=on").tess.lod.enabled);
         assert_eq!(one("transparency=wboit").transparency, Transparency::Wboit);
+        assert_eq!(
+            one("transparency=kbuffer").transparency,
+            Transparency::KBuffer
+        );
         let d = one("detail=100000x16");
         assert_eq!((d.tess.strands, d.tess.segments), (Some(100_000), 16));
         let t = plan(

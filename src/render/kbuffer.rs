@@ -13,8 +13,8 @@
 //! resolve has read them.
 
 use crate::gpu::{
-    vk, Binding, BindingResource, Buffer, Cmd, Context, Image, ImageDesc, ImageUse,
-    MemoryLocation, Result,
+    vk, Binding, BindingResource, Buffer, Cmd, Context, Image, ImageDesc, ImageUse, MemoryLocation,
+    Result,
 };
 
 /// Fragments per pixel the resolve sorts and blends exactly, nearest first (the rest are
@@ -137,13 +137,19 @@ impl KBuffer {
         // previous frame's reads and atomics before this frame's fill and node writes.
         cmd.memory_barrier(
             (S::FRAGMENT_SHADER, storage),
-            (S::ALL_TRANSFER | S::FRAGMENT_SHADER, A::TRANSFER_WRITE | storage),
+            (
+                S::ALL_TRANSFER | S::FRAGMENT_SHADER,
+                A::TRANSFER_WRITE | storage,
+            ),
         );
         cmd.discard(&self.heads, ImageUse::Storage, ImageUse::TransferDst);
         cmd.clear_color_u32(&self.heads, KBUFFER_END);
         cmd.fill_buffer(&self.counter, 0, 4, 0);
         cmd.transition(&self.heads, ImageUse::TransferDst, ImageUse::Storage);
-        cmd.memory_barrier((S::ALL_TRANSFER, A::TRANSFER_WRITE), (S::FRAGMENT_SHADER, storage));
+        cmd.memory_barrier(
+            (S::ALL_TRANSFER, A::TRANSFER_WRITE),
+            (S::FRAGMENT_SHADER, storage),
+        );
     }
 
     /// Between the hair pass and the resolve (outside rendering): the lists the hair

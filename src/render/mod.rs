@@ -33,6 +33,8 @@ pub use hair_data::{GuidePoints, HairUniforms, RibbonParams};
 pub use offscreen::default_frame_state;
 pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::{HairPass, Mark, Renderer};
+/// The frame's background, linear RGB (what hair is blended over where there is no head).
+pub use renderer::CLEAR as BACKGROUND;
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use targets::{OitTargets, RenderTargets, TargetFormats};

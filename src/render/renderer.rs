@@ -1,6 +1,7 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::frame::{FrameState, FrameUniforms};
+use super::frame::{hair_free_path, FrameState, FrameUniforms};
+pub use super::frame::{Frame, Mark};
 pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
 use super::kbuffer::{KBuffer, KBufferStats};
@@ -16,65 +17,6 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
-
-/// Per-frame bindings every pass reads.
-pub struct Frame<'a> {
-    pub set: &'a DescriptorSet,
-    pub state: &'a FrameState,
-}
-
-/// GPU timestamps of one frame, in order; the time between two marks is the pass that ends at
-/// the second (e.g. `Head - Shadow` is the head pass).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mark {
-    Start,
-    /// After the guide simulation's steps (nothing without `--simulate`).
-    Simulate,
-    /// After the compute generation of follow strands (nothing for the other techniques).
-    Generate,
-    Shadow,
-    /// After per-vertex shading (lines and ribbons).
-    Shade,
-    Head,
-    Hair,
-    /// After rendering ends, including the MSAA resolve.
-    End,
-}
-
-impl Mark {
-    pub const COUNT: u32 = 8;
-    /// Pass names between consecutive marks.
-    pub const PASSES: [&'static str; 7] = [
-        "simulate", "generate", "shadow", "shade", "head", "hair", "resolve",
-    ];
-}
-
-/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
-/// volume x strand width), for the drawn strands (the follow-strand count when it differs from
-/// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
-/// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
-fn hair_free_path(scene: &Scene, settings: &RenderSettings, radius: f32) -> f32 {
-    let groom = &scene.groom;
-    let n = groom.strand_count().max(1);
-    let length: f32 = (0..n)
-        .map(|i| {
-            groom
-                .strand(i)
-                .windows(2)
-                .map(|w| w[0].distance(w[1]))
-                .sum::<f32>()
-        })
-        .sum();
-    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
-    let ribbon = &settings.tess.ribbon;
-    let drawn = match settings.tess.strands {
-        Some(k) if settings.technique.draws_follow_strands() => k as f32 / n as f32,
-        _ => 1.0,
-    };
-    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
-    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
-}
 
 /// The main pass's frame set: the uniforms and the light's maps, and the k-buffer's lists when
 /// the mode has them.
@@ -92,7 +34,7 @@ fn main_frame_set(
 }
 
 /// Background: a dark blue-grey, linear RGB.
-pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
+pub const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 pub struct Renderer {
     formats: TargetFormats,
@@ -244,12 +186,8 @@ impl Renderer {
         }
         let (w, h) = (e.width.max(width), e.height.max(height));
         let kbuffer = KBuffer::new(ctx, w, h, self.settings.kbuffer_nodes)?;
-        self.frame_set = main_frame_set(
-            ctx,
-            &self.frame_uniforms,
-            &self.shadow_maps,
-            Some(&kbuffer),
-        )?;
+        self.frame_set =
+            main_frame_set(ctx, &self.frame_uniforms, &self.shadow_maps, Some(&kbuffer))?;
         self.kbuffer = Some(kbuffer);
         Ok(())
     }

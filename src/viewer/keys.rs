@@ -20,7 +20,7 @@ pub enum Action {
     Technique,
     Shading,
     Shadows,
-    /// Next transparency mode (opaque, wboit).
+    /// Next transparency mode (opaque, wboit, kbuffer).
     Transparency,
     Interpolation,
     MoreStrands,
@@ -106,7 +106,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding {
         keys: &[(KeyCode::KeyV, Action::Transparency)],
         label: "V",
-        help: "next transparency mode (opaque / coverage + OIT)",
+        help: "next transparency mode (opaque / coverage + WBOIT / + k-buffer)",
     },
     Binding {
         keys: &[(KeyCode::KeyI, Action::Interpolation)],

@@ -320,6 +320,8 @@ impl Session {
                     // The previous frame has completed (see `Swapchain::frame`): the old targets
                     // may go. The framed camera follows the new aspect ratio.
                     *targets = RenderTargets::new(ctx, e.width, e.height, formats)?;
+                    // The k-buffer's lists grow with the window.
+                    renderer.fit(ctx, e.width, e.height)?;
                     (settings.width, settings.height) = (e.width, e.height);
                     camera.set_home(default_frame_state(scene, settings).camera);
                 }
