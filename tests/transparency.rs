@@ -1,7 +1,8 @@
-//! Analytic strand coverage with weighted blended order-independent transparency (issue 14):
-//! the error against the supersampled reference (`vkhair::render::aa_error`) against opaque
-//! hair at 1x and 4x MSAA, every technique drawn with it free of validation and
-//! synchronization hazards across frames, on the Vulkan 1.1 render-pass path too, and goldens.
+//! Analytic strand coverage with order-independent transparency (issue 14): the error of
+//! weighted blended OIT against the supersampled reference (`vkhair::render::aa_error`) against
+//! opaque hair at 1x and 4x MSAA, every technique drawn with WBOIT and with the k-buffer free of
+//! validation and synchronization hazards across frames, on the Vulkan 1.1 render-pass path
+//! too, and goldens of both (the k-buffer's exact order is in tests/kbuffer.rs).
 
 mod common;
 
@@ -70,13 +71,14 @@ fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
 }
 
 #[test]
-fn every_technique_draws_wboit_without_hazards_across_frames() {
+fn every_technique_draws_each_oit_mode_without_hazards_across_frames() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 150, 8);
-    for technique in Technique::ALL {
+    let oit = [Transparency::Wboit, Transparency::KBuffer];
+    for (technique, transparency) in Technique::ALL.into_iter().flat_map(|t| oit.map(|o| (t, o))) {
         let guides = technique.uses_guides().then(|| scene.guides(30).unwrap());
         for mode in [ShadowMode::None, ShadowMode::Dom] {
-            let mut s = settings(technique, Transparency::Wboit, 1);
+            let mut s = settings(technique, transparency, 1);
             (s.width, s.height, s.time) = (48, 40, 1.0);
             s.guides = GuideSource::Auto(Some(30));
             s.tess.strands = Some(300);
@@ -89,7 +91,7 @@ fn every_technique_draws_wboit_without_hazards_across_frames() {
             let messages = two_frames_and_readback(&ctx, &scene, guides.as_ref(), &s, formats);
             assert!(
                 messages.is_empty(),
-                "{technique} with {mode} shadows: {}",
+                "{technique} {transparency} with {mode} shadows: {}",
                 messages.join("\n")
             );
         }
@@ -109,17 +111,19 @@ fn mismatched_targets_are_an_error() {
 }
 
 #[test]
-fn wboit_frames_match_goldens() {
+fn oit_frames_match_goldens() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 2000, 16);
-    for technique in [Technique::Tess, Technique::Lines, Technique::Ribbons] {
-        let s = settings(technique, Transparency::Wboit, 1);
-        let frame = render_offscreen(&ctx, &scene, &s).unwrap();
-        check_golden(
-            &format!("wboit_{technique}"),
-            &frame.image,
-            &GOLDEN_TOLERANCE,
-        );
+    for transparency in [Transparency::Wboit, Transparency::KBuffer] {
+        for technique in [Technique::Tess, Technique::Lines, Technique::Ribbons] {
+            let s = settings(technique, transparency, 1);
+            let frame = render_offscreen(&ctx, &scene, &s).unwrap();
+            check_golden(
+                &format!("{transparency}_{technique}"),
+                &frame.image,
+                &GOLDEN_TOLERANCE,
+            );
+        }
     }
     assert_validation_clean(&ctx);
 }
