@@ -38,7 +38,7 @@ pub(crate) struct BenchArgs {
     warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | detail=12500x30,100000x16 (strands x segments)
     /// | technique=brute,tess | resolution=640x360,1280x720 | shadows=none,pcf,vsm,dom
-    /// | shading=flat,kajiya-kay,marschner | lod=off,on
+    /// | shading=flat,kajiya-kay,marschner | lod=off,on | transparency=opaque,wboit,kbuffer
     #[arg(long)]
     sweep: Option<String>,
     /// `thesis`: 10,000-strand groom, 418 guides, 12,500 follow strands x 30 segments,

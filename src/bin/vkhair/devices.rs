@@ -89,6 +89,11 @@ fn describe(index: usize, info: &DeviceInfo, cap: &VulkanCap) -> String {
             "no invocation counters",
         ),
         (info.fill_mode_non_solid, "wireframe", "no wireframe"),
+        (
+            info.fragment_stores,
+            "k-buffer transparency",
+            "no `--transparency kbuffer`",
+        ),
     ];
     out.push_str("\n   also:");
     for (have, what, without) in optional {
