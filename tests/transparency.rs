@@ -33,12 +33,12 @@ fn settings(technique: Technique, transparency: Transparency, samples: u32) -> R
 
 /// Issue 14's metric on a small scene: tess, Kajiya-Kay, the error over hair pixels against the
 /// same frame at 4x the size with 4x MSAA, box-filtered down. Against the reference whose
-/// strands keep their true area (`ReferenceWidth::TrueArea`), WBOIT at one sample must be at
-/// most opaque hair's error at 4x MSAA. Against the issue's reference (strands at least a
+/// strands keep their true area (`ReferenceWidth::TrueArea`), WBOIT and the k-buffer at one
+/// sample must be at most opaque hair's error at 4x MSAA. Against the issue's reference (strands at least a
 /// reference pixel wide, opaque: 4x the true width here) it is printed, not asserted: the
 /// coverage modes draw the true width, which that reference does not have.
 #[test]
-fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
+fn oit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
     let ctx = context();
     let scene = small_scene(HairStyle::Straight, 2000, 16);
     let base = settings(Technique::Tess, Transparency::Opaque, 1);
@@ -52,19 +52,22 @@ fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
         let opaque1 = measure(Transparency::Opaque, 1);
         let opaque4 = measure(Transparency::Opaque, 4);
         let wboit = measure(Transparency::Wboit, 1);
+        let kbuffer = measure(Transparency::KBuffer, 1);
         eprintln!(
             "{width:?} reference, error over {} hair pixels: opaque 1x {:.4}, opaque 4x MSAA \
-             {:.4}, wboit 1x {:.4}",
-            opaque1.hair_pixels, opaque1.error, opaque4.error, wboit.error
+             {:.4}, wboit 1x {:.4}, kbuffer 1x {:.4}",
+            opaque1.hair_pixels, opaque1.error, opaque4.error, wboit.error, kbuffer.error
         );
         assert!(opaque1.hair_pixels > 1000);
         if width == ReferenceWidth::TrueArea {
-            assert!(
-                wboit.error <= opaque4.error,
-                "wboit {:.4} > 4x MSAA {:.4}",
-                wboit.error,
-                opaque4.error
-            );
+            for (name, e) in [("wboit", wboit), ("kbuffer", kbuffer)] {
+                assert!(
+                    e.error <= opaque4.error,
+                    "{name} {:.4} > 4x MSAA {:.4}",
+                    e.error,
+                    opaque4.error
+                );
+            }
         }
     }
     assert_validation_clean(&ctx);
