@@ -13,8 +13,8 @@ use vkhair::hair::generate::HairStyle;
 use vkhair::hair::Groom;
 use vkhair::render::kbuffer::{KBufferStats, KBUFFER_K};
 use vkhair::render::{
-    FrameState, RenderSettings, RenderTargets, Renderer, ShadingModel, ShadowMode,
-    TargetFormats, Technique, Transparency, BACKGROUND,
+    FrameState, RenderSettings, RenderTargets, Renderer, ShadingModel, ShadowMode, TargetFormats,
+    Technique, Transparency, BACKGROUND,
 };
 use vkhair::scene::camera::Camera;
 use vkhair::scene::light::OrbitLight;
@@ -129,7 +129,10 @@ fn render(
     let image = ctx
         .read_rgba8(targets.output(), ImageUse::ColorAttachment)
         .unwrap();
-    (image, renderer.kbuffer_stats().unwrap().expect("k-buffer stats"))
+    (
+        image,
+        renderer.kbuffer_stats().unwrap().expect("k-buffer stats"),
+    )
 }
 
 fn unorm8(x: f32) -> f64 {
@@ -163,9 +166,9 @@ fn reference(mut layers: Vec<([f64; 3], f64, f64)>) -> [f64; 3] {
     if !tail.is_empty() {
         let sum_a: f64 = tail.iter().map(|l| l.1).sum();
         let tail_light: f64 = tail.iter().map(|l| 1.0 - l.1).product();
-        for k in 0..3 {
+        for (k, c) in color.iter_mut().enumerate() {
             let mean = tail.iter().map(|l| l.0[k] * l.1).sum::<f64>() / sum_a;
-            color[k] += light * (1.0 - tail_light) * mean;
+            *c += light * (1.0 - tail_light) * mean;
         }
         light *= tail_light;
     }
@@ -211,7 +214,10 @@ fn blending_order_matches_a_cpu_front_to_back_blend() {
             .collect();
         counts[layers.len()] += 1;
         if layers.is_empty() {
-            assert_eq!(*px, bg, "({x}, {y}) has no strand but is not the background");
+            assert_eq!(
+                *px, bg,
+                "({x}, {y}) has no strand but is not the background"
+            );
             continue;
         }
         deepest = deepest.max(layers.len());

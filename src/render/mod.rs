@@ -32,9 +32,9 @@ pub use frame::{FrameState, FrameUniforms};
 pub use hair_data::{GuidePoints, HairUniforms, RibbonParams};
 pub use offscreen::default_frame_state;
 pub use offscreen::{render_offscreen, OffscreenFrame};
-pub use renderer::{HairPass, Mark, Renderer};
 /// The frame's background, linear RGB (what hair is blended over where there is no head).
 pub use renderer::CLEAR as BACKGROUND;
+pub use renderer::{HairPass, Mark, Renderer};
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use targets::{OitTargets, RenderTargets, TargetFormats};
