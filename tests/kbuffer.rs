@@ -298,3 +298,36 @@ fn an_exhausted_pool_drops_and_counts_fragments() {
     assert!(hair > 50, "{hair} hair pixels");
     assert_validation_clean(&ctx);
 }
+
+/// A renderer made for a smaller frame grows its lists to the targets it is given (the
+/// viewer's resize): the frame is then the one a renderer made at that size draws, and the
+/// pool is sized from the new frame.
+#[test]
+fn lists_grow_to_a_larger_frame() {
+    let ctx = context();
+    let scene = Scene {
+        head: None,
+        groom: groom(&strands()),
+    };
+    let st = state(W, H);
+    let (want, stats) = render(&ctx, &scene, &settings(W, H, 2), &st, 1);
+    let small = settings(16, 16, 2);
+    let formats = TargetFormats::for_settings(&small, ctx.info());
+    let mut renderer = Renderer::new(&ctx, formats, &scene, None, &small).unwrap();
+    renderer.fit(&ctx, W, H).unwrap();
+    let targets = RenderTargets::new(&ctx, W, H, formats).unwrap();
+    renderer.update(&st).unwrap();
+    ctx.submit_and_wait(|cmd| {
+        renderer.render_frame(cmd, &targets, &st);
+        Ok(())
+    })
+    .unwrap();
+    let image = ctx
+        .read_rgba8(targets.output(), ImageUse::ColorAttachment)
+        .unwrap();
+    let grown = renderer.kbuffer_stats().unwrap().unwrap();
+    assert_eq!(grown, stats);
+    assert_eq!(grown.capacity, (W * H * 2) as u64);
+    assert!(image == want, "the grown renderer draws another frame");
+    assert_validation_clean(&ctx);
+}

@@ -17,9 +17,9 @@ layout(set = 0, binding = 7, std430) coherent buffer KBufferCounter {
     uint kbuffer_asked;
 };
 
-// Pushes this fragment onto its pixel's list. A fragment that finds the pool used up (or
-// lies outside the heads, a frame larger than the k-buffer) is dropped; the counter still
-// counts it, so the host sees how many were lost.
+// Pushes this fragment onto its pixel's list. A fragment that finds the pool used up is
+// dropped; the counter still counts it, so the host sees how many were lost. One outside the
+// heads (targets larger than the lists, which Renderer::fit prevents) is dropped uncounted.
 void kbuffer_insert(vec3 rgb, float alpha) {
     if (alpha <= 0.0) {
         return;

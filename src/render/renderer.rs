@@ -282,6 +282,17 @@ impl Renderer {
             set: &self.frame_set,
             state,
         };
+        if let Some(k) = &self.kbuffer {
+            let (e, t) = (k.extent(), targets.output().extent());
+            debug_assert!(
+                t.width <= e.width && t.height <= e.height,
+                "{}x{} targets for {}x{} k-buffer lists (Renderer::fit)",
+                t.width,
+                t.height,
+                e.width,
+                e.height
+            );
+        }
         mark(Mark::Start);
         if let Some(sim) = &self.sim {
             sim.record(cmd);
