@@ -12,9 +12,9 @@
 
 layout(location = 0) out vec4 out_color;
 
-vec4 node_color(uvec4 node) {
-    vec2 b_alpha = unpackHalf2x16(node.y);
-    return vec4(unpackHalf2x16(node.x), b_alpha);
+// A node's (rg, b alpha) half-float pairs as rgba.
+vec4 node_color(uvec2 rg_ba) {
+    return vec4(unpackHalf2x16(rg_ba.x), unpackHalf2x16(rg_ba.y));
 }
 
 void main() {
@@ -23,10 +23,10 @@ void main() {
     if (n == KBUFFER_END) {
         discard;  // no hair fragment here
     }
-    // The K nearest: depth bits (non-negative floats order as their bits) and node index,
-    // nearest first.
+    // The K nearest: depth bits (non-negative floats order as their bits) and packed color,
+    // nearest first (kept in registers, so each node is read once).
     uint depth[KBUFFER_K];
-    uint index[KBUFFER_K];
+    uvec2 colors[KBUFFER_K];
     int kept = 0;
     vec3 tail_color = vec3(0.0);  // sum of color x alpha
     float tail_alpha = 0.0;       // sum of alpha
@@ -36,10 +36,9 @@ void main() {
     for (uint s = 0u; n != KBUFFER_END && s < steps; ++s) {
         uvec4 node = kbuffer_nodes[n];
         uint d = node.z;
-        uint i = n;
         n = node.w;
         if (kept == KBUFFER_K && d >= depth[KBUFFER_K - 1]) {
-            vec4 c = node_color(node);
+            vec4 c = node_color(node.xy);
             tail_color += c.rgb * c.a;
             tail_alpha += c.a;
             tail_light *= 1.0 - c.a;
@@ -47,7 +46,7 @@ void main() {
         }
         if (kept == KBUFFER_K) {
             // The farthest kept one joins the tail.
-            vec4 c = node_color(kbuffer_nodes[index[KBUFFER_K - 1]]);
+            vec4 c = node_color(colors[KBUFFER_K - 1]);
             tail_color += c.rgb * c.a;
             tail_alpha += c.a;
             tail_light *= 1.0 - c.a;
@@ -56,17 +55,17 @@ void main() {
         int j = kept;
         while (j > 0 && depth[j - 1] > d) {
             depth[j] = depth[j - 1];
-            index[j] = index[j - 1];
+            colors[j] = colors[j - 1];
             j -= 1;
         }
         depth[j] = d;
-        index[j] = i;
+        colors[j] = node.xy;
         kept += 1;
     }
     vec3 color = vec3(0.0);
     float light = 1.0;
     for (int j = 0; j < kept; ++j) {
-        vec4 c = node_color(kbuffer_nodes[index[j]]);
+        vec4 c = node_color(colors[j]);
         color += light * c.a * c.rgb;
         light *= 1.0 - c.a;
     }
