@@ -117,7 +117,18 @@ fn render(
 ) -> (image::RgbaImage, KBufferStats) {
     let formats = TargetFormats::for_settings(s, ctx.info());
     let renderer = Renderer::new(ctx, formats, scene, None, s).unwrap();
-    let targets = RenderTargets::new(ctx, s.width, s.height, formats).unwrap();
+    draw(ctx, &renderer, state, frames)
+}
+
+/// `frames` frames of `renderer` in one submission into new targets of the state's size.
+fn draw(
+    ctx: &Context,
+    renderer: &Renderer,
+    state: &FrameState,
+    frames: usize,
+) -> (image::RgbaImage, KBufferStats) {
+    let formats = *renderer.formats();
+    let targets = RenderTargets::new(ctx, state.width, state.height, formats).unwrap();
     renderer.update(state).unwrap();
     ctx.submit_and_wait(|cmd| {
         for _ in 0..frames {
@@ -315,17 +326,7 @@ fn lists_grow_to_a_larger_frame() {
     let formats = TargetFormats::for_settings(&small, ctx.info());
     let mut renderer = Renderer::new(&ctx, formats, &scene, None, &small).unwrap();
     renderer.fit(&ctx, W, H).unwrap();
-    let targets = RenderTargets::new(&ctx, W, H, formats).unwrap();
-    renderer.update(&st).unwrap();
-    ctx.submit_and_wait(|cmd| {
-        renderer.render_frame(cmd, &targets, &st);
-        Ok(())
-    })
-    .unwrap();
-    let image = ctx
-        .read_rgba8(targets.output(), ImageUse::ColorAttachment)
-        .unwrap();
-    let grown = renderer.kbuffer_stats().unwrap().unwrap();
+    let (image, grown) = draw(&ctx, &renderer, &st, 1);
     assert_eq!(grown, stats);
     assert_eq!(grown.capacity, (W * H * 2) as u64);
     assert!(image == want, "the grown renderer draws another frame");
