@@ -1,7 +1,8 @@
-//! Analytic strand coverage with weighted blended order-independent transparency (issue 14):
-//! the error against the supersampled reference (`vkhair::render::aa_error`) against opaque
-//! hair at 1x and 4x MSAA, every technique drawn with it free of validation and
-//! synchronization hazards across frames, on the Vulkan 1.1 render-pass path too, and goldens.
+//! Analytic strand coverage with order-independent transparency (issue 14): the error of
+//! weighted blended OIT against the supersampled reference (`vkhair::render::aa_error`) against
+//! opaque hair at 1x and 4x MSAA, every technique drawn with WBOIT and with the k-buffer free of
+//! validation and synchronization hazards across frames, on the Vulkan 1.1 render-pass path
+//! too, and goldens of both (the k-buffer's exact order is in tests/kbuffer.rs).
 
 mod common;
 
@@ -32,12 +33,12 @@ fn settings(technique: Technique, transparency: Transparency, samples: u32) -> R
 
 /// Issue 14's metric on a small scene: tess, Kajiya-Kay, the error over hair pixels against the
 /// same frame at 4x the size with 4x MSAA, box-filtered down. Against the reference whose
-/// strands keep their true area (`ReferenceWidth::TrueArea`), WBOIT at one sample must be at
-/// most opaque hair's error at 4x MSAA. Against the issue's reference (strands at least a
+/// strands keep their true area (`ReferenceWidth::TrueArea`), WBOIT and the k-buffer at one
+/// sample must be at most opaque hair's error at 4x MSAA. Against the issue's reference (strands at least a
 /// reference pixel wide, opaque: 4x the true width here) it is printed, not asserted: the
 /// coverage modes draw the true width, which that reference does not have.
 #[test]
-fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
+fn oit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
     let ctx = context();
     let scene = small_scene(HairStyle::Straight, 2000, 16);
     let base = settings(Technique::Tess, Transparency::Opaque, 1);
@@ -51,32 +52,36 @@ fn wboit_at_one_sample_is_as_close_to_the_reference_as_4x_msaa() {
         let opaque1 = measure(Transparency::Opaque, 1);
         let opaque4 = measure(Transparency::Opaque, 4);
         let wboit = measure(Transparency::Wboit, 1);
+        let kbuffer = measure(Transparency::KBuffer, 1);
         eprintln!(
             "{width:?} reference, error over {} hair pixels: opaque 1x {:.4}, opaque 4x MSAA \
-             {:.4}, wboit 1x {:.4}",
-            opaque1.hair_pixels, opaque1.error, opaque4.error, wboit.error
+             {:.4}, wboit 1x {:.4}, kbuffer 1x {:.4}",
+            opaque1.hair_pixels, opaque1.error, opaque4.error, wboit.error, kbuffer.error
         );
         assert!(opaque1.hair_pixels > 1000);
         if width == ReferenceWidth::TrueArea {
-            assert!(
-                wboit.error <= opaque4.error,
-                "wboit {:.4} > 4x MSAA {:.4}",
-                wboit.error,
-                opaque4.error
-            );
+            for (name, e) in [("wboit", wboit), ("kbuffer", kbuffer)] {
+                assert!(
+                    e.error <= opaque4.error,
+                    "{name} {:.4} > 4x MSAA {:.4}",
+                    e.error,
+                    opaque4.error
+                );
+            }
         }
     }
     assert_validation_clean(&ctx);
 }
 
 #[test]
-fn every_technique_draws_wboit_without_hazards_across_frames() {
+fn every_technique_draws_each_oit_mode_without_hazards_across_frames() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 150, 8);
-    for technique in Technique::ALL {
+    let oit = [Transparency::Wboit, Transparency::KBuffer];
+    for (technique, transparency) in Technique::ALL.into_iter().flat_map(|t| oit.map(|o| (t, o))) {
         let guides = technique.uses_guides().then(|| scene.guides(30).unwrap());
         for mode in [ShadowMode::None, ShadowMode::Dom] {
-            let mut s = settings(technique, Transparency::Wboit, 1);
+            let mut s = settings(technique, transparency, 1);
             (s.width, s.height, s.time) = (48, 40, 1.0);
             s.guides = GuideSource::Auto(Some(30));
             s.tess.strands = Some(300);
@@ -89,7 +94,7 @@ fn every_technique_draws_wboit_without_hazards_across_frames() {
             let messages = two_frames_and_readback(&ctx, &scene, guides.as_ref(), &s, formats);
             assert!(
                 messages.is_empty(),
-                "{technique} with {mode} shadows: {}",
+                "{technique} {transparency} with {mode} shadows: {}",
                 messages.join("\n")
             );
         }
@@ -109,17 +114,19 @@ fn mismatched_targets_are_an_error() {
 }
 
 #[test]
-fn wboit_frames_match_goldens() {
+fn oit_frames_match_goldens() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 2000, 16);
-    for technique in [Technique::Tess, Technique::Lines, Technique::Ribbons] {
-        let s = settings(technique, Transparency::Wboit, 1);
-        let frame = render_offscreen(&ctx, &scene, &s).unwrap();
-        check_golden(
-            &format!("wboit_{technique}"),
-            &frame.image,
-            &GOLDEN_TOLERANCE,
-        );
+    for transparency in [Transparency::Wboit, Transparency::KBuffer] {
+        for technique in [Technique::Tess, Technique::Lines, Technique::Ribbons] {
+            let s = settings(technique, transparency, 1);
+            let frame = render_offscreen(&ctx, &scene, &s).unwrap();
+            check_golden(
+                &format!("{transparency}_{technique}"),
+                &frame.image,
+                &GOLDEN_TOLERANCE,
+            );
+        }
     }
     assert_validation_clean(&ctx);
 }

@@ -1,9 +1,11 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::frame::{FrameState, FrameUniforms};
+use super::frame::{hair_free_path, FrameState, FrameUniforms};
+pub use super::frame::{Frame, Mark};
 pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
-use super::oit_pass::OitPass;
+use super::kbuffer::{KBuffer, KBufferStats};
+use super::oit_pass::{OitInputs, OitPass};
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
@@ -16,67 +18,23 @@ use crate::hair::follow::GuideSet;
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
 
-/// Per-frame bindings every pass reads.
-pub struct Frame<'a> {
-    pub set: &'a DescriptorSet,
-    pub state: &'a FrameState,
-}
-
-/// GPU timestamps of one frame, in order; the time between two marks is the pass that ends at
-/// the second (e.g. `Head - Shadow` is the head pass).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mark {
-    Start,
-    /// After the guide simulation's steps (nothing without `--simulate`).
-    Simulate,
-    /// After the compute generation of follow strands (nothing for the other techniques).
-    Generate,
-    Shadow,
-    /// After per-vertex shading (lines and ribbons).
-    Shade,
-    Head,
-    Hair,
-    /// After rendering ends, including the MSAA resolve.
-    End,
-}
-
-impl Mark {
-    pub const COUNT: u32 = 8;
-    /// Pass names between consecutive marks.
-    pub const PASSES: [&'static str; 7] = [
-        "simulate", "generate", "shadow", "shade", "head", "hair", "resolve",
-    ];
-}
-
-/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
-/// volume x strand width), for the drawn strands (the follow-strand count when it differs from
-/// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
-/// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
-fn hair_free_path(scene: &Scene, settings: &RenderSettings, radius: f32) -> f32 {
-    let groom = &scene.groom;
-    let n = groom.strand_count().max(1);
-    let length: f32 = (0..n)
-        .map(|i| {
-            groom
-                .strand(i)
-                .windows(2)
-                .map(|w| w[0].distance(w[1]))
-                .sum::<f32>()
-        })
-        .sum();
-    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
-    let ribbon = &settings.tess.ribbon;
-    let drawn = match settings.tess.strands {
-        Some(k) if settings.technique.draws_follow_strands() => k as f32 / n as f32,
-        _ => 1.0,
-    };
-    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
-    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
+/// The main pass's frame set: the uniforms and the light's maps, and the k-buffer's lists when
+/// the mode has them.
+fn main_frame_set(
+    ctx: &Context,
+    uniforms: &Buffer,
+    maps: &ShadowMaps,
+    kbuffer: Option<&KBuffer>,
+) -> Result<DescriptorSet> {
+    let mut bindings = frame_bindings(uniforms, maps);
+    if let Some(k) = kbuffer {
+        bindings.extend(k.bindings());
+    }
+    Ok(DescriptorSet::new(ctx, &bindings)?)
 }
 
 /// Background: a dark blue-grey, linear RGB.
-pub(crate) const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
+pub const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 pub struct Renderer {
     formats: TargetFormats,
@@ -91,11 +49,13 @@ pub struct Renderer {
     hair: HairPass,
     shadow: Option<ShadowPass>,
     sim: Option<Simulation>,
-    /// The composite of the transparency modes (none when opaque).
+    /// The composite or resolve of the transparency modes (none when opaque).
     oit: Option<OitPass>,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
+    /// The k-buffer mode's lists (bound by the frame set, so after it).
+    kbuffer: Option<KBuffer>,
 }
 
 impl Renderer {
@@ -117,6 +77,7 @@ impl Renderer {
         }
         let settings = &resolved;
         settings.shadows.mode.check_device(ctx.info())?;
+        settings.transparency.check_device(ctx.info())?;
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -138,7 +99,16 @@ impl Renderer {
             )));
         }
         let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
-        let frame_set = DescriptorSet::new(ctx, &frame_bindings(&frame_uniforms, &shadow_maps))?;
+        let kbuffer = match settings.transparency {
+            super::Transparency::KBuffer => Some(KBuffer::new(
+                ctx,
+                settings.width,
+                settings.height,
+                settings.kbuffer_nodes,
+            )?),
+            _ => None,
+        };
+        let frame_set = main_frame_set(ctx, &frame_uniforms, &shadow_maps, kbuffer.as_ref())?;
         let head = scene
             .head
             .as_ref()
@@ -170,7 +140,7 @@ impl Renderer {
         )?;
         let oit = match settings.transparency {
             super::Transparency::Opaque => None,
-            super::Transparency::Wboit => Some(OitPass::new(ctx, &formats)?),
+            _ => Some(OitPass::new(ctx, &formats, &frame_set)?),
         };
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
@@ -199,7 +169,32 @@ impl Renderer {
             frame_set,
             frame_uniforms,
             shadow_maps,
+            kbuffer,
         })
+    }
+
+    /// Makes the k-buffer's lists cover frames of `width` x `height` (nothing in the other
+    /// modes, or when they already do), keeping the pool's nodes per pixel. The GPU must be
+    /// done with the previous frames (the lists and the frame set are replaced).
+    pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
+        let Some(k) = &self.kbuffer else {
+            return Ok(());
+        };
+        let e = k.extent();
+        if e.width >= width && e.height >= height {
+            return Ok(());
+        }
+        let (w, h) = (e.width.max(width), e.height.max(height));
+        let kbuffer = KBuffer::new(ctx, w, h, self.settings.kbuffer_nodes)?;
+        self.frame_set =
+            main_frame_set(ctx, &self.frame_uniforms, &self.shadow_maps, Some(&kbuffer))?;
+        self.kbuffer = Some(kbuffer);
+        Ok(())
+    }
+
+    /// What the last completed frame put into the k-buffer (`None` in the other modes).
+    pub fn kbuffer_stats(&self) -> Result<Option<KBufferStats>> {
+        Ok(self.kbuffer.as_ref().map(KBuffer::stats).transpose()?)
     }
 
     pub fn hair_pass(&self) -> &HairPass {
@@ -287,6 +282,17 @@ impl Renderer {
             set: &self.frame_set,
             state,
         };
+        if let Some(k) = &self.kbuffer {
+            let (e, t) = (k.extent(), targets.output().extent());
+            debug_assert!(
+                t.width <= e.width && t.height <= e.height,
+                "{}x{} targets for {}x{} k-buffer lists (Renderer::fit)",
+                t.width,
+                t.height,
+                e.width,
+                e.height
+            );
+        }
         mark(Mark::Start);
         if let Some(sim) = &self.sim {
             sim.record(cmd);
@@ -306,9 +312,18 @@ impl Renderer {
         match &self.oit {
             None => self.hair.record(cmd, &frame),
             Some(oit) => {
-                oit.begin_hair(cmd, targets);
+                let inputs = match &self.kbuffer {
+                    Some(k) => OitInputs::KBuffer(k, &self.frame_set),
+                    None => OitInputs::Wboit(
+                        targets
+                            .oit
+                            .as_ref()
+                            .expect("OIT targets for a WBOIT renderer"),
+                    ),
+                };
+                oit.begin_hair(cmd, targets, inputs);
                 self.hair.record(cmd, &frame);
-                oit.composite(cmd, targets);
+                oit.composite(cmd, targets, inputs);
             }
         }
         mark(Mark::Hair);
