@@ -8,7 +8,7 @@ layout(set = 0, binding = 0, std140) uniform Sim {
     vec4 gravity;     // xyz: scene units / s^2, w: seconds per substep
     vec4 stiffness;   // x: global shape, y: local shape, z: damping per substep, w: collision margin (scene units)
     uvec4 counts;     // x: guides, y: points per guide, z: substeps per step, w: attached vertices
-    uvec4 iterations; // x: local shape, y: edge length, z: collision spheres, w: unused
+    uvec4 iterations; // x: local shape, y: edge length, z: collision spheres (step.comp: the SPHERES constant), w: unused
     vec4 spheres[MAX_SPHERES];  // rest frame: xyz centre, w radius (scene units)
 } sim;
 

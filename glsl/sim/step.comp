@@ -3,17 +3,23 @@
 // guide: the strand's constraints run root to tip (Gauss-Seidel), so a strand needs no
 // barriers, and on a CPU driver the SIMD lanes are guides doing the same work. Mirrored
 // line by line by `src/hair/sim/strand.rs` (the CPU reference the tests compare against).
+#extension GL_EXT_control_flow_attributes : require
 #include "quat.glsl"
 #include "sim.glsl"
 
-layout(local_size_x = 64) in;
+// Guides per workgroup (`render::sim_pass`): small, so a few hundred guides still spread
+// evenly over a CPU driver's threads.
+layout(local_size_x = 32) in;
 
-// Specialization constants (`render::sim_pass`): with the point count and the attached
-// vertices known when the pipeline is made, every loop along the strand has a constant trip
-// count, so the driver unrolls it and keeps the strand in registers instead of indexed memory
-// (on lavapipe several times faster).
+// Specialization constants (`render::sim_pass`): with the point count, the attached vertices
+// and the collision spheres known when the pipeline is made, every loop along the strand has a
+// constant trip count and is unrolled (`[[unroll]]`: NIR's own heuristic leaves the larger
+// bodies rolled), so every access to the private arrays below has a constant index and they
+// live in registers. On lavapipe an indexed private array costs a per-lane gather or scatter.
 layout(constant_id = 0) const uint POINTS = 16u;
 layout(constant_id = 1) const uint PINNED = 2u;
+// At least 1: a shape without spheres gets one of radius 0, which holds nothing.
+layout(constant_id = 2) const uint SPHERES = 8u;
 const float TAU = 6.28318530718;
 
 struct Pose {
@@ -37,61 +43,76 @@ Pose pose_at(float f) {
     return p;
 }
 
-vec3 push_out(vec3 p, vec4 s, float margin) {
-    vec3 d = p - s.xyz;
-    float r = s.w + margin;
-    float len2 = dot(d, d);
-    if (len2 < r * r && len2 > 1e-20) {
-        return s.xyz + d * (r / sqrt(len2));
-    }
-    return p;
-}
-
 // The strand, its previous positions and rest pose, in private memory for the whole step
-// (one load and one store of the storage buffers per vertex).
+// (one load and one store of the storage buffers per vertex). Every loop over them is
+// unrolled (`[[unroll]]`, constant trip counts), so each access has a constant index and
+// the arrays live in registers: an indexed private array costs far more on lavapipe.
 vec3 P[POINTS];
 vec3 Q[POINTS];
 vec3 R[POINTS];
 float L[POINTS];
-// As `collide` in strand.rs: out of every sphere (two passes), keeping the distance to a when
-// it can. In the head's rest frame, where the spheres are (a rotation keeps distances): two
-// rotations per vertex instead of one per sphere, and the spheres read straight from the
-// uniforms (an indexed private array costs far more on lavapipe).
-vec3 collide(vec3 a_world, vec3 b_world, float len, Pose pose) {
-    vec4 inv = vec4(-pose.rotation.xyz, pose.rotation.w);
-    vec3 a = quat_rotate(inv, a_world - pose.translation);
-    vec3 b = quat_rotate(inv, b_world - pose.translation);
-    bool moved = false;
-    uint count = sim.iterations.z;
-    float margin = sim.stiffness.w;
-    for (uint k = 0u; k < 2u * count; ++k) {
-        vec4 s = sim.spheres[k < count ? k : k - count];
-        float r = s.w + margin;
-        if (dot(b - s.xyz, b - s.xyz) >= r * r) {
-            continue;
+// The collision spheres in the substep's pose: xyz centre, w radius grown by the margin
+// (as `Substep::spheres` and `collide` in strand.rs).
+vec4 S[SPHERES];
+
+// Bit j set: `b` is inside sphere j (a padding sphere, radius 0, holds nothing).
+uint inside(vec3 b) {
+    uint m = 0u;
+    [[unroll]] for (uint j = 0u; j < SPHERES; ++j) {
+        vec3 d = b - S[j].xyz;
+        m |= uint(dot(d, d) < S[j].w * S[j].w) << j;
+    }
+    return m;
+}
+
+// The next of the two passes' sphere slots (slot k: sphere k mod SPHERES) from slot `from`
+// on whose sphere holds `b`; -1 when none. Slots between are the ones `collide` in
+// strand.rs skips (b is outside them and does not move meanwhile).
+int next_slot(vec3 b, uint from) {
+    uint m = inside(b);
+    return findLSB((m | (m << SPHERES)) & (~0u << from));
+}
+
+// As `collide` in strand.rs: `b` out of every sphere, two passes, keeping its distance to
+// `a` when it can. The loop visits only the slots whose sphere holds the vertex: a SIMD CPU
+// driver runs a loop while any lane needs it and a branch always, so this costs one pass
+// where no lane touches the head instead of every sphere twice.
+vec3 collide(vec3 a, vec3 b, float len) {
+    int k = next_slot(b, 0u);
+    while (k >= 0) {
+        uint j = uint(k) % SPHERES;
+        vec4 s = S[0];
+        [[unroll]] for (uint i = 1u; i < SPHERES; ++i) {
+            s = j == i ? S[i] : s;
         }
-        moved = true;
+        float r = s.w;
         vec3 ac = s.xyz - a;
         float d = length(ac);
         float h = (d * d + len * len - r * r) / (2.0 * max(d, 1e-20));
         float rho2 = len * len - h * h;
         if (d <= 1e-20 || rho2 <= 0.0) {
-            b = push_out(b, s, margin);
-            continue;
+            // The plain radial push (`push_out`).
+            vec3 e = b - s.xyz;
+            float len2 = dot(e, e);
+            if (len2 < r * r && len2 > 1e-20) {
+                b = s.xyz + e * (r / sqrt(len2));
+            }
+        } else {
+            vec3 u = ac / d;
+            vec3 ab = b - a;
+            vec3 perp = safe_normalize(ab - u * dot(u, ab));
+            if (perp == vec3(0.0)) {
+                perp = safe_normalize(cross(u, abs(u.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+            }
+            b = a + u * h + perp * sqrt(rho2);
         }
-        vec3 u = ac / d;
-        vec3 ab = b - a;
-        vec3 perp = safe_normalize(ab - u * dot(u, ab));
-        if (perp == vec3(0.0)) {
-            perp = safe_normalize(cross(u, abs(u.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
-        }
-        b = a + u * h + perp * sqrt(rho2);
+        k = next_slot(b, uint(k) + 1u);
     }
-    return moved ? apply(pose, b) : b_world;
+    return b;
 }
 
 void main() {
-    uint g = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
+    uint g = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 32u;
     if (g >= sim.counts.x) {
         return;
     }
@@ -99,11 +120,20 @@ void main() {
     uint n = POINTS;
     uint base = g * n;
     uint pinned = PINNED;
+    // The uniforms once, before the loops (a load inside an unrolled loop may be repeated per
+    // copy, and lavapipe may gather it per lane).
     float dt = sim.gravity.w;
+    vec3 gravity = sim.gravity.xyz;
+    float global_stiffness = sim.stiffness.x;
+    float local_stiffness = sim.stiffness.y;
+    float keep = 1.0 - sim.stiffness.z;
+    float margin = sim.stiffness.w;
+    uint local_iterations = sim.iterations.x;
+    uint length_iterations = sim.iterations.y;
     float time = step.wind.w;
     float phase = fract(0.7 * time + fract(float(g) * 0.618034));
     vec3 wind = step.wind.xyz * (1.0 + 0.5 * sin(TAU * phase));
-    for (uint i = 0u; i < n; ++i) {
+    [[unroll]] for (uint i = 0u; i < n; ++i) {
         P[i] = positions[base + i].xyz;
         Q[i] = previous[base + i].xyz;
         R[i] = rest[base + i].xyz;
@@ -112,34 +142,38 @@ void main() {
     uint substeps = max(sim.counts.z, 1u);
     for (uint sub = 0u; sub < substeps; ++sub) {
         Pose pose = pose_at(float(sub + 1u) / float(substeps));
+        [[unroll]] for (uint j = 0u; j < SPHERES; ++j) {
+            vec4 s = sim.spheres[j];
+            S[j] = vec4(apply(pose, s.xyz), s.w > 0.0 ? s.w + margin : 0.0);
+        }
         // Verlet integration; attached vertices follow the head.
-        for (uint i = 0u; i < n; ++i) {
+        [[unroll]] for (uint i = 0u; i < n; ++i) {
             vec3 cur = P[i];
             vec3 next;
             if (i < pinned) {
                 next = apply(pose, R[i]);
             } else {
                 vec3 t = safe_normalize(cur - P[i - 1u]);
-                vec3 a = sim.gravity.xyz + (wind - t * dot(t, wind));
-                next = cur + (cur - Q[i]) * (1.0 - sim.stiffness.z) + a * (dt * dt);
+                vec3 a = gravity + (wind - t * dot(t, wind));
+                next = cur + (cur - Q[i]) * keep + a * (dt * dt);
             }
             Q[i] = cur;
             P[i] = next;
         }
         // Global shape.
-        for (uint i = pinned; i < n; ++i) {
+        [[unroll]] for (uint i = pinned; i < n; ++i) {
             vec3 target = apply(pose, R[i]);
-            P[i] = P[i] + (target - P[i]) * sim.stiffness.x;
+            P[i] = P[i] + (target - P[i]) * global_stiffness;
         }
         // Local shape.
-        for (uint it = 0u; it < sim.iterations.x; ++it) {
+        for (uint it = 0u; it < local_iterations; ++it) {
             vec4 frame = pose.rotation;
-            for (uint i = 0u; i + 1u < n; ++i) {
+            [[unroll]] for (uint i = 0u; i + 1u < n; ++i) {
                 vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
                 vec3 a = P[i];
                 vec3 b = P[i + 1u];
                 if (i + 1u >= pinned) {
-                    vec3 d = (a + e - b) * sim.stiffness.y;
+                    vec3 d = (a + e - b) * local_stiffness;
                     if (i >= pinned) {
                         P[i] = a - d * 0.5;
                         P[i + 1u] = b + d * 0.5;
@@ -151,8 +185,8 @@ void main() {
             }
         }
         // Edge lengths.
-        for (uint it = 0u; it < sim.iterations.y; ++it) {
-            for (uint i = pinned - 1u; i + 1u < n; ++i) {
+        for (uint it = 0u; it < length_iterations; ++it) {
+            [[unroll]] for (uint i = pinned - 1u; i + 1u < n; ++i) {
                 vec3 a = P[i];
                 vec3 b = P[i + 1u];
                 vec3 d = b - a;
@@ -170,13 +204,13 @@ void main() {
             }
         }
         // Exact lengths from the root, out of the head.
-        for (uint i = pinned; i < n; ++i) {
+        [[unroll]] for (uint i = pinned; i < n; ++i) {
             vec3 a = P[i - 1u];
             vec3 b = a + safe_normalize(P[i] - a) * L[i - 1u];
-            P[i] = collide(a, b, L[i - 1u], pose);
+            P[i] = collide(a, b, L[i - 1u]);
         }
     }
-    for (uint i = 0u; i < n; ++i) {
+    [[unroll]] for (uint i = 0u; i < n; ++i) {
         positions[base + i].xyz = P[i];
         previous[base + i] = vec4(Q[i], 0.0);
     }
@@ -192,23 +226,23 @@ void main() {
         uint m = n - 2u;
         float diag[POINTS];
         vec3 rhs[POINTS];
-        for (uint i = 0u; i < m; ++i) {
+        [[unroll]] for (uint i = 0u; i < m; ++i) {
             rhs[i] = 6.0 * P[i + 1u];
             diag[i] = 4.0;
         }
         rhs[0] -= P[0];
         rhs[m - 1u] -= P[n - 1u];
-        for (uint i = 1u; i < m; ++i) {
+        [[unroll]] for (uint i = 1u; i < m; ++i) {
             float w = 1.0 / diag[i - 1u];
             diag[i] -= w;
             rhs[i] -= w * rhs[i - 1u];
         }
         c[m] = rhs[m - 1u] / diag[m - 1u];
-        for (uint i = m - 1u; i > 0u; --i) {
+        [[unroll]] for (uint i = m - 1u; i > 0u; --i) {
             c[i] = (rhs[i - 1u] - c[i + 1u]) / diag[i - 1u];
         }
     }
-    for (uint i = 0u; i < n; ++i) {
+    [[unroll]] for (uint i = 0u; i < n; ++i) {
         control_points[out_base + i + 1u] = vec4(c[i], positions[base + i].w);
     }
     control_points[out_base] = vec4(2.0 * c[0] - c[1], positions[base].w);
@@ -217,7 +251,7 @@ void main() {
     vec4 frame = pose.rotation;
     frames[out_base] = frame;
     frames[out_base + 1u] = frame;
-    for (uint i = 0u; i + 1u < n; ++i) {
+    [[unroll]] for (uint i = 0u; i + 1u < n; ++i) {
         vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
         vec3 edge = P[i + 1u] - P[i];
         frame = normalize(quat_mul(rotation_between(e, edge), frame));

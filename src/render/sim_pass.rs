@@ -83,7 +83,7 @@ impl StepPush {
 }
 
 /// Invocations per workgroup of `glsl/sim/step.comp`.
-const WORKGROUP: u32 = 64;
+const WORKGROUP: u32 = 32;
 const MAX_GROUPS_X: u32 = 65_535;
 
 /// The simulation's buffers and pipeline.
@@ -174,14 +174,16 @@ impl SimPass {
             resource: BindingResource::StorageBuffer(b),
         }));
         let set = DescriptorSet::new(ctx, &bindings)?;
-        // `POINTS` and `PINNED` of the shader (see there why they are constants).
+        // `POINTS`, `PINNED` and `SPHERES` of the shader (see there why they are constants);
+        // a shape without spheres gets the zero sphere of the uniforms, which holds nothing.
         let n = state.points_per_guide as u32;
+        let spheres = shape.spheres.len().clamp(1, MAX_SPHERES) as u32;
         let pipeline = Pipeline::compute_specialized(
             ctx,
             shaders::SIM_STEP_COMP,
             &[&set],
             std::mem::size_of::<StepPush>() as u32,
-            &[(0, n), (1, params.pinned.clamp(1, n))],
+            &[(0, n), (1, params.pinned.clamp(1, n)), (2, spheres)],
         )?;
         let pass = SimPass {
             pipeline,

@@ -121,6 +121,8 @@ pub(super) fn substep(ctx: &Substep, g: u32, pos: &mut [Vec4], prev: &mut [Vec4]
 /// surface: the previous vertex, already resolved). When the circle is empty (`a` deeper
 /// inside than `len`), the plain radial push. Two passes over the spheres, so a vertex pushed
 /// from one overlapping sphere into another is pushed out of that one too.
+/// (The shader jumps from one sphere that holds `b` to the next, the same result: a sphere
+/// skipped here is one `b` is outside of, and `b` does not move meanwhile.)
 pub(super) fn collide(a: Vec3, b: Vec3, len: f32, spheres: &[Vec4], margin: f32) -> Vec3 {
     let mut b = b;
     for s in spheres.iter().chain(spheres) {
