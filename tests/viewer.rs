@@ -263,7 +263,9 @@ fn the_viewer_with_a_nodding_head_matches_vkhair_render() {
     let frames = 12u32;
     let (w, h) = ("160", "120");
     let motion = ["--technique", "tess", "--motion", "nod"];
-    let mut args = vec!["--hair", &scene.0, "--head", &scene.1, "--width", w, "--height", h];
+    let mut args = vec![
+        "--hair", &scene.0, "--head", &scene.1, "--width", w, "--height", h,
+    ];
     args.extend_from_slice(&motion);
     let frames_arg = frames.to_string();
     view_under_xvfb(

@@ -30,9 +30,7 @@ pub fn on_path(program: &str) -> bool {
 }
 
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = super::manifest_dir()
-        .join("target/viewer-tests")
-        .join(name);
+    let dir = super::manifest_dir().join("target/viewer-tests").join(name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
