@@ -114,25 +114,17 @@ fn a_resize_and_minimize_storm_leaves_the_viewer_rendering_correctly() {
         "{swapchains} swapchains for {cycles} cycles"
     );
     // After the storm the viewer still draws what `vkhair render` does.
-    let out_png = dir.join("render.png");
-    let out = vkhair()
-        .args([
-            "render",
-            "--validation",
-            "--hair",
-            &scene.0,
-            "--head",
-            &scene.1,
-        ])
-        .args(["--shadows", "vsm", "--shadow-size", "128", "--msaa", "1"])
-        .args(["--width", "160", "--height", "120", "--time"])
-        .arg(script_time(0.0, frames - 1).to_string())
-        .arg("--out")
-        .arg(&out_png)
-        .output()
-        .unwrap();
-    check(&out, "vkhair render");
-    let reference = image::open(&out_png).unwrap().to_rgba8();
+    let args = ["--shadows", "vsm", "--shadow-size", "128", "--msaa", "1"];
+    let size = ["--width", "160", "--height", "120"];
+    let time = script_time(0.0, frames - 1);
+    let reference = render_with(
+        vkhair(),
+        &dir,
+        &scene,
+        "render",
+        &[&args[..], &size].concat(),
+        time,
+    );
     assert_same_frame(&shot, &reference, "brute with VSM after the storm");
 }
 
@@ -261,32 +253,29 @@ fn the_viewer_with_a_nodding_head_matches_vkhair_render() {
     let shot = dir.join("view-nod.png");
     let _ = std::fs::remove_file(&shot);
     let frames = 12u32;
-    let (w, h) = ("160", "120");
-    let motion = ["--technique", "tess", "--motion", "nod"];
-    let mut args = vec![
-        "--hair", &scene.0, "--head", &scene.1, "--width", w, "--height", h,
+    // The same settings for the viewer and the render.
+    let settings = [
+        "--technique",
+        "tess",
+        "--motion",
+        "nod",
+        "--width",
+        "160",
+        "--height",
+        "120",
     ];
-    args.extend_from_slice(&motion);
     let frames_arg = frames.to_string();
     view_under_xvfb(
         &[
-            &args[..],
+            &["--hair", &scene.0, "--head", &scene.1][..],
+            &settings,
             &["--time", "0.5", "--frames", &frames_arg, "--no-overlay"],
             &["--screenshot", shot.to_str().unwrap()],
         ]
         .concat(),
     );
     let time = script_time(0.5, frames - 1);
-    let reference = dir.join("render-nod.png");
-    let out = vkhair()
-        .arg("render")
-        .args(&args)
-        .args(["--validation", "--time", &time.to_string(), "--out"])
-        .arg(&reference)
-        .output()
-        .unwrap();
-    check(&out, "vkhair render --motion nod");
-    let reference = image::open(&reference).unwrap().to_rgba8();
+    let reference = render_with(vkhair(), &dir, &scene, "render-nod", &settings, time);
     assert_same_frame(&shot, &reference, &format!("nodding head at t = {time}"));
 }
 
@@ -323,26 +312,21 @@ fn the_viewer_on_vulkan_1_1_matches_vkhair_render_on_the_default_path() {
             shot.to_str().unwrap(),
             "--no-overlay",
         ]);
-        let out_png = dir.join(format!("render-{technique}.png"));
-        let out = vkhair()
-            .args([
-                "render",
-                "--validation",
-                "--hair",
-                &scene.0,
-                "--head",
-                &scene.1,
-            ])
-            .args(["--technique", technique.name(), "--shadows", shadows])
-            .args(["--width", "160", "--height", "120", "--time"])
-            .arg(script_time(0.0, 1).to_string())
-            .arg("--out")
-            .arg(&out_png)
-            .env_remove("VKHAIR_VULKAN")
-            .output()
-            .unwrap();
-        check(&out, "vkhair render");
-        let reference = image::open(&out_png).unwrap().to_rgba8();
+        // The reference on the default path, whatever VKHAIR_VULKAN says.
+        let mut default_path = vkhair();
+        default_path.env_remove("VKHAIR_VULKAN");
+        let args = ["--technique", technique.name(), "--shadows", shadows];
+        let size = ["--width", "160", "--height", "120"];
+        let name = format!("render-{technique}");
+        let time = script_time(0.0, 1);
+        let reference = render_with(
+            default_path,
+            &dir,
+            &scene,
+            &name,
+            &[&args[..], &size].concat(),
+            time,
+        );
         assert_same_frame(&shot, &reference, &format!("{technique} on Vulkan 1.1"));
     }
 }

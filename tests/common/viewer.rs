@@ -105,31 +105,53 @@ pub fn render(
     (w, h): (u32, u32),
     time: f32,
 ) -> image::RgbaImage {
-    let out_png = dir.join(format!("render-{technique}.png"));
-    let out = vkhair()
+    let (w, h) = (w.to_string(), h.to_string());
+    let args = [
+        "--technique",
+        technique.name(),
+        "--width",
+        &w,
+        "--height",
+        &h,
+    ];
+    render_with(
+        vkhair(),
+        dir,
+        scene,
+        &format!("render-{technique}"),
+        &args,
+        time,
+    )
+}
+
+/// `cmd` (`vkhair()`, perhaps with its environment changed) as `render --validation` of the
+/// scene with `args` at scene time `time`, into `<dir>/<name>.png`: the frame it wrote.
+pub fn render_with(
+    mut cmd: Command,
+    dir: &Path,
+    scene: &(String, String),
+    name: &str,
+    args: &[&str],
+    time: f32,
+) -> image::RgbaImage {
+    let out_png = dir.join(format!("{name}.png"));
+    let out = cmd
         .args([
             "render",
+            "--validation",
             "--hair",
             &scene.0,
             "--head",
             &scene.1,
-            "--validation",
         ])
-        .args([
-            "--technique",
-            technique.name(),
-            "--width",
-            &w.to_string(),
-            "--height",
-            &h.to_string(),
-        ])
+        .args(args)
         // f32's Display round-trips, so the render sees the viewer's exact time.
         .args(["--time", &time.to_string()])
         .arg("--out")
         .arg(&out_png)
         .output()
         .unwrap();
-    check(&out, "vkhair render");
+    check(&out, &format!("vkhair render {}", args.join(" ")));
     image::open(&out_png).unwrap().to_rgba8()
 }
 
