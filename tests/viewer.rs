@@ -405,15 +405,7 @@ fn bench_in_a_window_measures_every_frame_with_gpu_timestamps() {
             .output()
             .expect("running xvfb-run")
     };
-    check(&out, "vkhair bench --window");
-    // Messages logged while the device is destroyed do not reach the exit status.
-    let stderr = text(&out.stderr);
-    for bad in ["validation", "leak", "panicked"] {
-        assert!(
-            !stderr.to_lowercase().contains(bad),
-            "`{bad}` on stderr:\n{stderr}"
-        );
-    }
+    check_quiet(&out, "vkhair bench --window");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
     assert_eq!(json["window"], serde_json::json!(true), "{json}");

@@ -86,7 +86,14 @@ pub fn view_under_xvfb(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("running xvfb-run");
-    check(&out, "vkhair view");
+    check_quiet(&out, "vkhair view");
+    out
+}
+
+/// `check`, and nothing from the validation layer or gpu-allocator (leaks) on stderr: messages
+/// logged while the device is destroyed do not reach the exit status.
+pub fn check_quiet(out: &Output, what: &str) {
+    check(out, what);
     let stderr = text(&out.stderr);
     for bad in ["validation", "leak", "panicked"] {
         assert!(
@@ -94,7 +101,6 @@ pub fn view_under_xvfb(args: &[&str]) -> Output {
             "`{bad}` on stderr:\n{stderr}"
         );
     }
-    out
 }
 
 /// `vkhair render` of the same scene at the viewer's last scripted frame.
