@@ -260,3 +260,139 @@ fn per_vertex_shading_gives_the_per_fragment_picture() {
     }
     assert_validation_clean(&ctx);
 }
+
+/// The raster technique's rule (`glsl/hair/raster.comp`) on the CPU: which pixels of a
+/// `width` x `height` frame the segments of `vertices` (strands of `per_strand` points) cover.
+fn cpu_raster_mask(
+    vertices: &[glam::Vec4],
+    per_strand: usize,
+    view_proj: glam::Mat4,
+    width: u32,
+    height: u32,
+) -> Vec<bool> {
+    use glam::{Vec2, Vec3, Vec4};
+    let size = Vec2::new(width as f32, height as f32);
+    let mut mask = vec![false; (width * height) as usize];
+    let clip_to = |a: Vec4, b: Vec4, da: f32, db: f32| a.lerp(b, da / (da - db));
+    for strand in vertices.chunks(per_strand) {
+        for seg in strand.windows(2) {
+            let (mut a, mut b) = (
+                view_proj * seg[0].truncate().extend(1.0),
+                view_proj * seg[1].truncate().extend(1.0),
+            );
+            let mut outside = false;
+            for plane in [|c: Vec4| c.z, |c: Vec4| c.w - c.z] {
+                let (da, db) = (plane(a), plane(b));
+                outside |= da < 0.0 && db < 0.0;
+                if da < 0.0 {
+                    a = clip_to(a, b, da, db);
+                } else if db < 0.0 {
+                    b = clip_to(b, a, db, da);
+                }
+            }
+            if outside {
+                continue;
+            }
+            let window = |c: Vec4| {
+                let xy = (Vec2::new(c.x, c.y) / c.w * 0.5 + 0.5) * size;
+                Vec3::new(xy.x, xy.y, c.z / c.w)
+            };
+            let (wa, wb) = (window(a), window(b));
+            let d = wb - wa;
+            let major = if d.x.abs() >= d.y.abs() { 0 } else { 1 };
+            let (from, to) = (wa[major], wb[major]);
+            let len = to - from;
+            if len.abs() < 1e-6 {
+                continue;
+            }
+            let lo = ((from.min(to) - 0.5).ceil() as i32).max(0);
+            let hi = ((from.max(to) - 0.5).ceil() as i32).min(size[major] as i32);
+            for c in lo..hi {
+                let t = (c as f32 + 0.5 - from) / len;
+                let p = wa.truncate() * (1.0 - t) + wb.truncate() * t;
+                let minor = p[1 - major].floor() as i32;
+                if minor < 0 || minor >= size[1 - major] as i32 {
+                    continue;
+                }
+                let (x, y) = if major == 0 { (c, minor) } else { (minor, c) };
+                mask[(y as u32 * width + x as u32) as usize] = true;
+            }
+        }
+    }
+    mask
+}
+
+/// The raster technique (compute-rasterized lines): its pixels are those the same line rule
+/// covers on the CPU from the CPU-checked generated strands; its picture is the lines
+/// technique's within a few levels and matches its golden; the main pass draws one
+/// fullscreen triangle and no line.
+#[test]
+fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
+    use vkhair::render::ShadingModel;
+    let ctx = context();
+    let (mut scene, _) = scene_and_guides();
+    let full_scene = scene.clone();
+    scene.head = None;
+    let mut s = settings(Technique::Raster);
+    s.shadows.mode = ShadowMode::None;
+    s.shading = ShadingModel::Flat;
+    let frame = render_offscreen(&ctx, &scene, &s).unwrap();
+    // The guides the render made (its settings' count, not scene_and_guides' 80).
+    let guides = scene.guides_from(&s.guides).unwrap();
+    let generated = GeneratedStrands::new(&ctx, &guides, &s.tess, true, None).unwrap();
+    ctx.submit_and_wait(|cmd| {
+        generated.record(cmd);
+        Ok(())
+    })
+    .unwrap();
+    let vertices = generated.read_vertices().unwrap();
+    let per_strand = generated.vertices_per_strand as usize;
+    let view_proj = frame.state.uniforms().view_proj;
+    let expected = cpu_raster_mask(&vertices, per_strand, view_proj, s.width, s.height);
+    let bg = frame.image.get_pixel(0, 0).0;
+    let drawn: Vec<bool> = frame.image.pixels().map(|p| p.0 != bg).collect();
+    let covered = expected.iter().filter(|&&e| e).count();
+    let differing = drawn.iter().zip(&expected).filter(|(a, b)| a != b).count();
+    eprintln!("raster: {covered} pixels covered on the CPU, {differing} differ on the GPU");
+    // Measured: none differ. Only a pixel whose centre the GPU's and the CPU's rounding put
+    // on either side of a line may (1 in 1,000 allowed for another driver's arithmetic).
+    assert!(covered > 2000, "only {covered} hair pixels");
+    assert!(
+        differing * 1000 <= covered,
+        "{differing} of {covered} pixels differ from the CPU rasterization"
+    );
+
+    // The thesis setup (head, PCF shadows, per-vertex shading) against the lines technique.
+    let raster = render_offscreen(&ctx, &full_scene, &settings(Technique::Raster)).unwrap();
+    let lines = render_offscreen(&ctx, &full_scene, &settings(Technique::Lines)).unwrap();
+    let (mean, overlap) = hair_difference(&raster.image, &lines.image);
+    eprintln!("raster against lines: mean {mean:.2}, overlap {overlap:.3}");
+    // Measured mean 4.3, overlap 0.969: the same hair, but lavapipe's line rule is not this
+    // one (about 3 % of the hair pixels are covered by one only) and the lines blend in draw
+    // order where raster keeps the nearest strand, so single pixels show another strand.
+    // A flipped, shifted or depth-inverted picture is far outside this.
+    assert!(
+        mean <= 6.0 && overlap >= 0.95,
+        "raster drifted from the lines picture: mean {mean:.2}, overlap {overlap:.3}"
+    );
+    check_golden("raster_wavy_groom", &raster.image, &GOLDEN_TOLERANCE);
+
+    if let Some(stats) = hair_statistics(Technique::Raster) {
+        assert_eq!(stats.input_primitives, 1, "one fullscreen triangle");
+        assert_eq!(stats.tess_control_patches + stats.geometry_invocations, 0);
+    }
+    assert_validation_clean(&ctx);
+}
+
+#[test]
+fn raster_refuses_order_independent_transparency() {
+    let ctx = context();
+    let (scene, _) = scene_and_guides();
+    let mut s = settings(Technique::Raster);
+    s.transparency = vkhair::render::Transparency::Wboit;
+    let err = render_offscreen(&ctx, &scene, &s)
+        .err()
+        .expect("raster keeps one strand per pixel")
+        .to_string();
+    assert!(err.contains("opaque"), "{err}");
+}

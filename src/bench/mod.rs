@@ -212,6 +212,7 @@ pub fn prepare(
     let strands_drawn = match renderer.hair_pass() {
         crate::render::HairPass::Tess(t) => t.counts().0,
         crate::render::HairPass::Generated(p) => p.strands().strand_count as u64,
+        crate::render::HairPass::Raster(p) => p.strands().strand_count as u64,
         crate::render::HairPass::Guides(_) => guide_set.map_or(0, |g| g.guide_count() as u64),
         crate::render::HairPass::Brute(_) => scene.groom.strand_count() as u64,
     };

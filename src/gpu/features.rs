@@ -21,14 +21,17 @@ pub struct FeatureMask {
     pub line_rasterization: bool,
     /// `pipelineStatisticsQuery`: the benchmark's and the tests' invocation counters.
     pub pipeline_statistics: bool,
+    /// `shaderInt64` + `shaderBufferInt64Atomics`: the `raster` technique.
+    pub int64_atomics: bool,
 }
 
 impl FeatureMask {
-    pub const NAMES: [&'static str; 4] = [
+    pub const NAMES: [&'static str; 5] = [
         "tessellation",
         "geometry",
         "line-rasterization",
         "pipeline-statistics",
+        "int64-atomics",
     ];
 
     /// Parses a comma-separated list of [`FeatureMask::NAMES`] (empty: nothing hidden).
@@ -40,6 +43,7 @@ impl FeatureMask {
                 "geometry" => &mut mask.geometry,
                 "line-rasterization" => &mut mask.line_rasterization,
                 "pipeline-statistics" => &mut mask.pipeline_statistics,
+                "int64-atomics" => &mut mask.int64_atomics,
                 _ => {
                     return Err(GpuError::Invalid(format!(
                         "{MASK_ENV}: unknown feature `{name}` (expected {})",
@@ -63,6 +67,7 @@ impl FeatureMask {
             geometry: self.geometry || env.geometry,
             line_rasterization: self.line_rasterization || env.line_rasterization,
             pipeline_statistics: self.pipeline_statistics || env.pipeline_statistics,
+            int64_atomics: self.int64_atomics || env.int64_atomics,
         })
     }
 
@@ -79,12 +84,16 @@ pub struct Optional {
     pub geometry: bool,
     pub line_rasterization: bool,
     pub pipeline_statistics: bool,
+    pub int64_atomics: bool,
 }
 
 impl Optional {
+    /// `int64_atomics`: the device has `shaderInt64` and `shaderBufferInt64Atomics` (core 1.2
+    /// or VK_KHR_shader_atomic_int64, as probed).
     pub(crate) fn new(
         f: &vk::PhysicalDeviceFeatures,
         device_extensions: &[vk::ExtensionProperties],
+        int64_atomics: bool,
         mask: &FeatureMask,
     ) -> Optional {
         let has_ext = |name: &CStr| {
@@ -99,6 +108,7 @@ impl Optional {
                 && !mask.line_rasterization,
             pipeline_statistics: f.pipeline_statistics_query == vk::TRUE
                 && !mask.pipeline_statistics,
+            int64_atomics: int64_atomics && f.shader_int64 == vk::TRUE && !mask.int64_atomics,
         }
     }
 
@@ -113,6 +123,9 @@ impl Optional {
         }
         if !self.pipeline_statistics {
             missing.push("pipelineStatisticsQuery (no invocation counters in benchmarks)");
+        }
+        if !self.int64_atomics {
+            missing.push("shaderBufferInt64Atomics (the `raster` technique is unavailable)");
         }
         // VK_EXT_line_rasterization is not listed: vkhair's 1-pixel lines and ribbons need no
         // special line modes, so its absence changes nothing (the info log names it).

@@ -27,7 +27,10 @@ pub(crate) fn create(
         .fill_mode_non_solid(f.fill_mode_non_solid == vk::TRUE)
         .pipeline_statistics_query(optional.pipeline_statistics)
         .vertex_pipeline_stores_and_atomics(f.vertex_pipeline_stores_and_atomics == vk::TRUE)
-        .fragment_stores_and_atomics(f.fragment_stores_and_atomics == vk::TRUE);
+        .fragment_stores_and_atomics(f.fragment_stores_and_atomics == vk::TRUE)
+        .shader_int64(optional.int64_atomics);
+    let mut atomics64 =
+        vk::PhysicalDeviceShaderAtomicInt64Features::default().shader_buffer_int64_atomics(true);
 
     let mut extensions: Vec<*const c_char> = Vec::new();
     if options.swapchain {
@@ -73,6 +76,9 @@ pub(crate) fn create(
     if m4 == Via::Extension {
         extensions.push(khr::maintenance4::NAME.as_ptr());
     }
+    if optional.int64_atomics && probe.version < vk::API_VERSION_1_2 {
+        extensions.push(khr::shader_atomic_int64::NAME.as_ptr());
+    }
     let mut device_ci = vk::DeviceCreateInfo::default()
         .queue_create_infos(&queue_ci)
         .enabled_extension_names(&extensions)
@@ -88,6 +94,9 @@ pub(crate) fn create(
     }
     if m4 == Via::Extension {
         device_ci = device_ci.push_next(&mut m4_ext);
+    }
+    if optional.int64_atomics {
+        device_ci = device_ci.push_next(&mut atomics64);
     }
     // SAFETY: the features and extensions were probed on this device; the create info and what
     // it points to outlive the call.

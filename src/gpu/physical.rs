@@ -63,6 +63,8 @@ pub struct DeviceInfo {
     pub geometry_shader: bool,
     /// `VK_EXT_line_rasterization` is available (after the mask); vkhair does not need it.
     pub line_rasterization: bool,
+    /// `shaderInt64` and `shaderBufferInt64Atomics` (after the mask): the `raster` technique.
+    pub int64_atomics: bool,
     pub pipeline_statistics: bool,
     pub fill_mode_non_solid: bool,
     pub vertex_stores: bool,
@@ -120,6 +122,10 @@ impl Probe {
         let mut dr = vk::PhysicalDeviceDynamicRenderingFeatures::default();
         let mut s2 = vk::PhysicalDeviceSynchronization2Features::default();
         let mut m4 = vk::PhysicalDeviceMaintenance4Features::default();
+        let mut atomics64 = vk::PhysicalDeviceShaderAtomicInt64Features::default();
+        // Core in 1.2, else the extension (the same structure either way).
+        let has_atomics64 =
+            version >= vk::API_VERSION_1_2 || has(khr::shader_atomic_int64::NAME);
         let core13 = version >= vk::API_VERSION_1_3;
         let features = if version < MIN_VERSION {
             // SAFETY: as above (the 1.0 query; the device is reported unusable below).
@@ -141,6 +147,9 @@ impl Probe {
                     f2 = f2.push_next(&mut m4);
                 }
             }
+            if has_atomics64 {
+                f2 = f2.push_next(&mut atomics64);
+            }
             // SAFETY: as above; the chain lives on the stack for the call.
             unsafe { instance.get_physical_device_features2(physical, &mut f2) };
             f2.features
@@ -161,7 +170,8 @@ impl Probe {
         let synchronization2 = via(f13.synchronization2, s2.synchronization2);
         let maintenance4 = via(f13.maintenance4, m4.maintenance4);
 
-        let optional = Optional::new(&features, &all_extensions, mask);
+        let int64_atomics = has_atomics64 && atomics64.shader_buffer_int64_atomics == vk::TRUE;
+        let optional = Optional::new(&features, &all_extensions, int64_atomics, mask);
         // SAFETY: as above.
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let queue_family = families
@@ -206,6 +216,7 @@ impl Probe {
             geometry_shader: optional.geometry,
             line_rasterization: optional.line_rasterization,
             pipeline_statistics: optional.pipeline_statistics,
+            int64_atomics: optional.int64_atomics,
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,
             vertex_stores: features.vertex_pipeline_stores_and_atomics == vk::TRUE,
             fragment_stores: features.fragment_stores_and_atomics == vk::TRUE,

@@ -6,6 +6,7 @@ use super::generate_pass::{Detail, GeneratedStrands};
 use super::generated_pass::{GeneratedPass, StrandPrimitive};
 use super::guides_pass::GuidesPass;
 use super::hair_data::GuidePoints;
+use super::raster_pass::RasterPass;
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use super::tess_pass::TessPass;
@@ -23,6 +24,7 @@ pub enum HairPass {
     Guides(GuidesPass),
     Tess(TessPass),
     Generated(GeneratedPass),
+    Raster(RasterPass),
 }
 
 impl HairPass {
@@ -67,6 +69,7 @@ impl HairPass {
         match self {
             HairPass::Tess(p) => Some(p.points()),
             HairPass::Generated(p) => Some(p.strands().points()),
+            HairPass::Raster(p) => Some(p.strands().points()),
             HairPass::Brute(_) | HairPass::Guides(_) => None,
         }
     }
@@ -115,17 +118,45 @@ impl HairPass {
                 settings.technique == Technique::Tess,
                 points,
             )?),
-            Technique::Lines | Technique::Ribbons => {
+            Technique::Raster if main.is_none() => {
                 let guides = need_guides()?;
-                // The light's passes draw the main pass's strands at their own detail.
-                let (strands, detail) = match main {
-                    Some(HairPass::Generated(p)) => {
-                        let strands = p.strands().clone();
+                if settings.transparency != super::Transparency::Opaque {
+                    return Err(super::RenderError::Invalid(format!(
+                        "the raster technique keeps the nearest strand per pixel: it draws \
+                         `opaque` transparency, not `{}`",
+                        settings.transparency
+                    )));
+                }
+                // Rasterized from the per-vertex colors, whatever `shade_per_vertex` says.
+                let strands = GeneratedStrands::with_points(
+                    ctx,
+                    guides,
+                    &settings.tess,
+                    false,
+                    Some(frame_set),
+                    points,
+                )?;
+                HairPass::Raster(RasterPass::new(
+                    ctx,
+                    formats,
+                    frame_set,
+                    Arc::new(strands),
+                    settings.width,
+                    settings.height,
+                )?)
+            }
+            Technique::Lines | Technique::Ribbons | Technique::Raster => {
+                let guides = need_guides()?;
+                // The light's passes draw the main pass's strands at their own detail (the
+                // raster technique's as lines).
+                let (strands, detail) = match main.and_then(HairPass::generated) {
+                    Some(strands) => {
+                        let strands = strands.clone();
                         let input = guides.follow.strand_count();
                         let detail = Detail::of(&strands, input, &settings.tess);
                         (strands, detail)
                     }
-                    _ => {
+                    None => {
                         let shade = settings.shade_per_vertex.then_some(frame_set);
                         let strands = GeneratedStrands::with_points(
                             ctx,
@@ -139,7 +170,7 @@ impl HairPass {
                     }
                 };
                 let primitive = match settings.technique {
-                    Technique::Lines => StrandPrimitive::Lines,
+                    Technique::Lines | Technique::Raster => StrandPrimitive::Lines,
                     _ => StrandPrimitive::Ribbons,
                 };
                 HairPass::Generated(GeneratedPass::new(
@@ -151,15 +182,28 @@ impl HairPass {
 
     /// Work before any pass draws the hair: the compute generation of follow strands.
     pub(super) fn generate(&self, cmd: &Cmd) {
-        if let HairPass::Generated(p) = self {
-            p.strands().record(cmd);
+        if let Some(s) = self.generated() {
+            s.record(cmd);
         }
     }
 
-    /// Work between the light's passes and the main pass: per-vertex shading.
+    /// Work between the light's passes and the main pass: per-vertex shading, then the
+    /// raster technique's rasterization.
     pub(super) fn shade(&self, cmd: &Cmd, frame: &Frame) {
-        if let HairPass::Generated(p) = self {
-            p.strands().shade(cmd, frame.set);
+        if let Some(s) = self.generated() {
+            s.shade(cmd, frame.set);
+        }
+        if let HairPass::Raster(p) = self {
+            p.rasterize(cmd, frame);
+        }
+    }
+
+    /// The compute-generated strands the pass draws, if any.
+    fn generated(&self) -> Option<&Arc<GeneratedStrands>> {
+        match self {
+            HairPass::Generated(p) => Some(p.strands()),
+            HairPass::Raster(p) => Some(p.strands()),
+            _ => None,
         }
     }
 
@@ -169,6 +213,7 @@ impl HairPass {
             HairPass::Guides(p) => p.record(cmd, frame),
             HairPass::Tess(p) => p.record(cmd, frame),
             HairPass::Generated(p) => p.record(cmd, frame),
+            HairPass::Raster(p) => p.record(cmd, frame),
         }
     }
 }

@@ -13,6 +13,7 @@ mod head_pass;
 pub mod kbuffer;
 mod offscreen;
 mod oit_pass;
+mod raster_pass;
 pub mod overlay_pass;
 mod renderer;
 pub mod scattering;
@@ -78,6 +79,10 @@ pub enum Technique {
     /// Follow strands generated once per frame in compute, drawn as camera-facing ribbons
     /// expanded in the vertex shader (no geometry shader).
     Ribbons,
+    /// Follow strands generated and shaded per vertex in compute, rasterized in compute as
+    /// one-pixel lines (an atomic minimum of depth and color per pixel), no fixed-function
+    /// rasterizer for the hair of the main pass.
+    Raster,
 }
 
 impl Technique {
@@ -91,7 +96,11 @@ impl Technique {
     pub fn draws_follow_strands(self) -> bool {
         matches!(
             self,
-            Technique::Tess | Technique::TessLines | Technique::Lines | Technique::Ribbons
+            Technique::Tess
+                | Technique::TessLines
+                | Technique::Lines
+                | Technique::Ribbons
+                | Technique::Raster
         )
     }
 
@@ -103,6 +112,7 @@ impl Technique {
             | Technique::BrutePerStrand
             | Technique::Lines
             | Technique::Ribbons => None,
+            Technique::Raster => (!info.int64_atomics).then_some("shaderBufferInt64Atomics"),
             Technique::Guides => (!info.geometry_shader).then_some("geometryShader"),
             Technique::TessLines => (!info.tessellation).then_some("tessellationShader"),
             Technique::Tess if !info.tessellation => Some("tessellationShader"),
@@ -132,7 +142,7 @@ impl Technique {
         }
     }
 
-    pub const ALL: [Technique; 7] = [
+    pub const ALL: [Technique; 8] = [
         Technique::Brute,
         Technique::BrutePerStrand,
         Technique::Guides,
@@ -140,6 +150,7 @@ impl Technique {
         Technique::TessLines,
         Technique::Lines,
         Technique::Ribbons,
+        Technique::Raster,
     ];
 
     pub fn name(self) -> &'static str {
@@ -151,6 +162,7 @@ impl Technique {
             Technique::TessLines => "tess-lines",
             Technique::Lines => "lines",
             Technique::Ribbons => "ribbons",
+            Technique::Raster => "raster",
         }
     }
 }

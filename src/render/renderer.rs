@@ -173,10 +173,14 @@ impl Renderer {
         })
     }
 
-    /// Makes the k-buffer's lists cover frames of `width` x `height` (nothing in the other
-    /// modes, or when they already do), keeping the pool's nodes per pixel. The GPU must be
-    /// done with the previous frames (the lists and the frame set are replaced).
+    /// Makes the k-buffer's lists and the raster technique's per-pixel words cover frames of
+    /// `width` x `height` (nothing in the other modes, or when they already do), keeping the
+    /// pool's nodes per pixel. The GPU must be done with the previous frames (the lists, the
+    /// words and the frame set are replaced).
     pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
+        if let HairPass::Raster(r) = &mut self.hair {
+            r.fit(ctx, width, height)?;
+        }
         let Some(k) = &self.kbuffer else {
             return Ok(());
         };

@@ -1,0 +1,26 @@
+#version 450
+// The `raster` technique's resolve (issue 13): the nearest hair fragment hair/raster.comp
+// kept for this pixel, drawn over the head with its depth, so the main pass's depth test
+// against the head decides as it does for drawn lines; pixels no segment covered are
+// discarded. The color was stored sRGB encoded in 8 bits (the target's own precision) and is
+// decoded to the linear value the sRGB target encodes again.
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "frame.glsl"
+
+layout(set = 1, binding = 0, std430) readonly buffer Visibility { uint64_t visibility[]; };
+layout(location = 0) out vec4 out_color;
+
+vec3 srgb_decode(vec3 c) {
+    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
+}
+
+void main() {
+    uvec2 px = uvec2(gl_FragCoord.xy);
+    uint64_t word = visibility[px.y * uint(frame.viewport.x) + px.x];
+    if (word == ~uint64_t(0)) {
+        discard;
+    }
+    vec4 rgba = unpackUnorm4x8(uint(word & 0xffffffffUL));
+    gl_FragDepth = uintBitsToFloat(uint(word >> 32));
+    out_color = vec4(srgb_decode(rgba.rgb), rgba.a);
+}
