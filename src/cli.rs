@@ -84,12 +84,13 @@ pub struct HairArgs {
     /// Segments per follow strand in the light's pass.
     #[arg(long, default_value_t = 10)]
     pub shadow_segments: u32,
-    /// Lines and ribbons: shade every fragment instead of every strand vertex.
+    /// Lines and ribbons: shade every fragment instead of every strand vertex (raster always
+    /// shades per vertex).
     #[arg(long)]
     pub shade_per_fragment: bool,
     /// Simulate the guide strands on the GPU (TressFX model; fixed 60 Hz steps: `render --time
-    /// T` shows step round(60 T) of a run from rest). Follow strands of tess, tess-lines, lines
-    /// and ribbons follow; brute force and guides draw the rest pose.
+    /// T` shows step round(60 T) of a run from rest). Follow strands of tess, tess-lines, lines,
+    /// ribbons and raster follow; brute force and guides draw the rest pose.
     #[arg(long)]
     pub simulate: bool,
     /// Scripted head motion (implies --simulate): none | nod | turn | shake

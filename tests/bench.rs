@@ -94,8 +94,9 @@ fn bench_counts_timestamps_and_reports() {
                 assert_eq!(stats.tess_control_patches, 0);
                 assert!(stats.geometry_invocations > 0);
             }
-            Technique::Lines | Technique::Ribbons => {
-                // Generated in compute: no tessellation, no geometry shader.
+            Technique::Lines | Technique::Ribbons | Technique::Raster => {
+                // Generated in compute (raster also rasterized there): no tessellation, no
+                // geometry shader.
                 assert_eq!(stats.tess_control_patches, 0);
                 assert_eq!(stats.geometry_invocations, 0);
                 assert_eq!(r.strands_drawn, 900);

@@ -92,6 +92,24 @@ fn without_tessellation_and_geometry_shaders_brute_force_still_renders() {
 }
 
 #[test]
+fn without_64_bit_atomics_raster_is_refused_and_lines_render() {
+    let full = context();
+    let ctx = masked(FeatureMask {
+        int64_atomics: true,
+        ..FeatureMask::default()
+    });
+    assert!(!ctx.info().int64_atomics);
+    renders_as_on_the_full_device(&ctx, &full, Technique::Lines);
+    refused(
+        &ctx,
+        Technique::Raster,
+        "shaderBufferInt64Atomics",
+        "`lines`",
+    );
+    assert_validation_clean(&ctx);
+}
+
+#[test]
 fn without_tessellation_guides_still_render() {
     let full = context();
     let ctx = masked(FeatureMask {

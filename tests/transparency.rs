@@ -78,7 +78,11 @@ fn every_technique_draws_each_oit_mode_without_hazards_across_frames() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 150, 8);
     let oit = [Transparency::Wboit, Transparency::KBuffer];
-    for (technique, transparency) in Technique::ALL.into_iter().flat_map(|t| oit.map(|o| (t, o))) {
+    // Raster keeps one strand per pixel and refuses both (tests/generated.rs).
+    let techniques = Technique::ALL
+        .into_iter()
+        .filter(|&t| t != Technique::Raster);
+    for (technique, transparency) in techniques.flat_map(|t| oit.map(|o| (t, o))) {
         let guides = technique.uses_guides().then(|| scene.guides(30).unwrap());
         for mode in [ShadowMode::None, ShadowMode::Dom] {
             let mut s = settings(technique, transparency, 1);

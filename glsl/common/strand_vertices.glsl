@@ -25,6 +25,9 @@ layout(set = 2, binding = 2, std430) writeonly buffer StrandLit { uvec2 strand_l
 layout(set = 2, binding = 2, std430) readonly buffer StrandLit { uvec2 strand_lit[]; };
 #endif
 
+// STRAND_LAYOUT_DECLARED: the including shader declares its own `strand_layout` block with
+// at least strand_count and vertices_per_strand (hair/raster.glsl).
+#ifndef STRAND_LAYOUT_DECLARED
 layout(push_constant) uniform StrandLayout {
     uint strand_count;
     uint vertices_per_strand;
@@ -33,5 +36,6 @@ layout(push_constant) uniform StrandLayout {
     // 1: the draw takes its colors from strand_lit (shaded per vertex), 0: shades per fragment.
     uint lit;
 } strand_layout;
+#endif
 
 #endif

@@ -441,6 +441,42 @@ impl Cmd<'_> {
         };
     }
 
+    /// Copies a tightly packed buffer into layer 0 of an image in `TransferDst` use (for a
+    /// depth format, its depth aspect: D32_SFLOAT takes 32-bit floats).
+    pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: &Image) {
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: aspect_of(image.desc.format),
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D {
+                width: image.desc.width,
+                height: image.desc.height,
+                depth: 1,
+            })];
+        assert!(
+            buffer.size() >= image.desc.width as u64 * image.desc.height as u64 * 4,
+            "a {}-byte buffer for a {}x{} image",
+            buffer.size(),
+            image.desc.width,
+            image.desc.height
+        );
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the caller's `TransferDst` use) with
+        // TRANSFER_DST usage, and the buffer holds a tightly packed copy of 4-byte texels
+        // (checked above; vkhair copies only 4-byte formats this way).
+        unsafe {
+            self.dev.raw.cmd_copy_buffer_to_image(
+                self.raw,
+                buffer.raw,
+                image.raw,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &region,
+            )
+        };
+    }
+
     /// Copies layer 0 of an image in `TransferSrc` use into a tightly packed buffer.
     pub fn copy_image_to_buffer(&self, image: &Image, buffer: &Buffer) {
         let region = [vk::BufferImageCopy::default()

@@ -124,8 +124,7 @@ impl Probe {
         let mut m4 = vk::PhysicalDeviceMaintenance4Features::default();
         let mut atomics64 = vk::PhysicalDeviceShaderAtomicInt64Features::default();
         // Core in 1.2, else the extension (the same structure either way).
-        let has_atomics64 =
-            version >= vk::API_VERSION_1_2 || has(khr::shader_atomic_int64::NAME);
+        let has_atomics64 = version >= vk::API_VERSION_1_2 || has(khr::shader_atomic_int64::NAME);
         let core13 = version >= vk::API_VERSION_1_3;
         let features = if version < MIN_VERSION {
             // SAFETY: as above (the 1.0 query; the device is reported unusable below).

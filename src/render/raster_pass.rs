@@ -1,29 +1,66 @@
 //! The `raster` technique (issue 13): the follow strands generated and shaded per vertex this
-//! frame (`generate_pass`) rasterized in compute as one-pixel lines. Each segment's pixels take
-//! an atomic minimum of a 64-bit word per pixel (window depth in the high half, the color in
-//! the low half; `glsl/hair/raster.comp`), so the nearest strand's color survives; a
-//! fullscreen draw in the main pass (`glsl/hair/raster_resolve.frag`) writes those pixels with
-//! their depth, depth tested against the head. The light's passes draw the same strands as
-//! hardware lines (`generated_pass`).
+//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/hair/raster.glsl`).
+//! - Main pass: each segment's pixels take an atomic minimum of a 64-bit word per pixel
+//!   (window depth in the high half, the color in the low half), so the nearest strand's
+//!   color survives; a fullscreen draw in the main pass (`glsl/hair/raster_resolve.frag`)
+//!   writes those pixels with their depth, depth tested against the head.
+//! - Light's pass: 32-bit words of depth only, at the light's detail, copied into the hair
+//!   depth map (the deep opacity layers and VSM moments are then drawn as for `lines`).
 //!
 //! Why: on a CPU driver, fixed-function lines go through one thread's draw module, while a
-//! compute dispatch spreads over every core. Needs `shaderBufferInt64Atomics`.
+//! compute dispatch spreads over every core. The main pass needs `shaderBufferInt64Atomics`.
 
-use super::generate_pass::GeneratedStrands;
+use super::generate_pass::{Detail, GeneratedStrands};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, BlendMode, Buffer, Cmd, Context, DescriptorSet,
-    GraphicsPipelineDesc, MemoryLocation, Pipeline, Result, ShaderStage,
+    GraphicsPipelineDesc, Image, ImageUse, MemoryLocation, Pipeline, Result, ShaderStage,
 };
+use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
-/// Invocations per workgroup of `glsl/hair/raster.comp` (one per strand).
+/// Invocations per workgroup of `glsl/hair/raster.glsl` (one per drawn strand).
 const WORKGROUP: u64 = 64;
 /// The guaranteed minimum of `maxComputeWorkGroupCount[0]`; wider dispatches wrap into y.
 const MAX_GROUPS_X: u64 = 65_535;
-/// Bytes of a pixel's word.
-const WORD_BYTES: u64 = 8;
+
+/// Mirrors `RasterLayout` in `glsl/hair/raster.glsl` (push constants).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct RasterLayout {
+    pub strand_count: u32,
+    pub vertices_per_strand: u32,
+    /// Every `strand_step`-th strand and `vertex_step`-th vertex (and the tip) are drawn.
+    pub strand_step: u32,
+    pub vertex_step: u32,
+}
+
+/// What the words hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Words {
+    /// 64 bits: depth and color (main pass).
+    DepthColor,
+    /// 32 bits: depth (the light's hair depth map).
+    Depth,
+}
+
+impl Words {
+    fn bytes(self) -> u64 {
+        match self {
+            Words::DepthColor => 8,
+            Words::Depth => 4,
+        }
+    }
+
+    /// The fill of an empty word (as 32-bit words): all ones, or the far plane's 1.0.
+    fn empty(self) -> u32 {
+        match self {
+            Words::DepthColor => u32::MAX,
+            Words::Depth => 1.0f32.to_bits(),
+        }
+    }
+}
 
 /// The per-pixel words and the sets that bind them.
 struct Visibility {
@@ -36,12 +73,14 @@ struct Visibility {
 }
 
 impl Visibility {
-    fn new(ctx: &Context, pixels: u64) -> Result<Visibility> {
+    fn new(ctx: &Context, pixels: u64, words: Words) -> Result<Visibility> {
         let buffer = Buffer::new(
             ctx,
-            "raster visibility",
-            pixels.max(1) * WORD_BYTES,
-            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            "raster words",
+            pixels.max(1) * words.bytes(),
+            vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_DST
+                | vk::BufferUsageFlags::TRANSFER_SRC,
             MemoryLocation::GpuOnly,
         )?;
         let set = |stages| {
@@ -67,13 +106,17 @@ impl Visibility {
 
 pub struct RasterPass {
     raster: Pipeline,
-    resolve: Pipeline,
+    /// The main pass's fullscreen draw (`None` for the light's depth).
+    resolve: Option<Pipeline>,
+    words: Words,
     visibility: Visibility,
+    detail: Detail,
     strands: Arc<GeneratedStrands>,
 }
 
 impl RasterPass {
-    /// Rasterizes `strands` (shaded per vertex) for frames of up to `width` x `height`.
+    /// The main pass: rasterizes `strands` (shaded per vertex) for frames of up to `width` x
+    /// `height`.
     pub fn new(
         ctx: &Context,
         formats: &TargetFormats,
@@ -82,15 +125,9 @@ impl RasterPass {
         width: u32,
         height: u32,
     ) -> Result<RasterPass> {
-        let visibility = Visibility::new(ctx, width as u64 * height as u64)?;
-        let sets = [
-            frame_set,
-            &strands.hair.set,
-            &strands.set,
-            &visibility.raster_set,
-        ];
-        let layout_size = std::mem::size_of::<super::generate_pass::StrandLayout>() as u32;
-        let raster = Pipeline::compute(ctx, shaders::HAIR_RASTER_COMP, &sets, layout_size)?;
+        let words = Words::DepthColor;
+        let visibility = Visibility::new(ctx, width as u64 * height as u64, words)?;
+        let raster = raster_pipeline(ctx, frame_set, &strands, &visibility, words)?;
         let stages = [
             (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
             (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
@@ -99,11 +136,34 @@ impl RasterPass {
         formats.configure(&mut desc, BlendMode::Alpha);
         let resolve_sets = [frame_set, &visibility.resolve_set];
         desc.sets = &resolve_sets;
-        let resolve = Pipeline::graphics(ctx, &desc)?;
+        let resolve = Some(Pipeline::graphics(ctx, &desc)?);
         Ok(RasterPass {
             raster,
             resolve,
+            words,
             visibility,
+            detail: Detail::FULL,
+            strands,
+        })
+    }
+
+    /// The light's hair depth: `strands` at `detail` into square maps of `size` texels.
+    pub fn depth(
+        ctx: &Context,
+        light_set: &DescriptorSet,
+        strands: Arc<GeneratedStrands>,
+        detail: Detail,
+        size: u32,
+    ) -> Result<RasterPass> {
+        let words = Words::Depth;
+        let visibility = Visibility::new(ctx, size as u64 * size as u64, words)?;
+        let raster = raster_pipeline(ctx, light_set, &strands, &visibility, words)?;
+        Ok(RasterPass {
+            raster,
+            resolve: None,
+            words,
+            visibility,
+            detail,
             strands,
         })
     }
@@ -113,57 +173,122 @@ impl RasterPass {
         &self.strands
     }
 
+    /// Whether this is the light's depth (recorded by [`RasterPass::rasterize_depth`]).
+    pub fn is_depth(&self) -> bool {
+        self.words == Words::Depth
+    }
+
     /// Makes the words cover frames of `width` x `height` (nothing when they already do). The
     /// GPU must be done with the previous frames.
     pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
         let pixels = width as u64 * height as u64;
         if pixels > self.visibility.pixels {
-            self.visibility = Visibility::new(ctx, pixels)?;
+            self.visibility = Visibility::new(ctx, pixels, self.words)?;
         }
         Ok(())
     }
 
-    /// Outside rendering, after the per-vertex shading: empties the words (after the previous
-    /// frame's resolve read them) and rasterizes every segment into them, visible to this
-    /// frame's resolve.
-    pub fn rasterize(&self, cmd: &Cmd, frame: &Frame) {
+    /// Outside rendering: empties the words (after the previous frame's reads of them) and
+    /// rasterizes every drawn segment into them, visible to the compute shader's `readers`.
+    fn dispatch(&self, cmd: &Cmd, frame_set: &DescriptorSet, readers: (Stage, Access)) {
         use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
         let storage = A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE;
         cmd.memory_barrier(
-            (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ),
+            (
+                S::FRAGMENT_SHADER | S::ALL_TRANSFER,
+                A::SHADER_STORAGE_READ | A::TRANSFER_READ,
+            ),
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
         );
         let words = &self.visibility.buffer;
-        cmd.fill_buffer(words, 0, words.size(), u32::MAX);
+        cmd.fill_buffer(words, 0, words.size(), self.words.empty());
         cmd.memory_barrier(
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
             (S::COMPUTE_SHADER, storage),
         );
         let s = &self.strands;
-        let groups = (s.strand_count as u64).div_ceil(WORKGROUP).max(1);
+        let layout = RasterLayout {
+            strand_count: s.strand_count,
+            vertices_per_strand: s.vertices_per_strand,
+            strand_step: self.detail.strand_step.max(1),
+            vertex_step: self.detail.vertex_step.max(1),
+        };
+        let drawn = (s.strand_count as u64).div_ceil(layout.strand_step as u64);
+        let groups = drawn.div_ceil(WORKGROUP).max(1);
         let (x, y) = if groups <= MAX_GROUPS_X {
             (groups, 1)
         } else {
             (MAX_GROUPS_X, groups.div_ceil(MAX_GROUPS_X))
         };
         cmd.bind_pipeline(&self.raster);
-        cmd.bind_descriptor_set(&self.raster, 0, frame.set);
+        cmd.bind_descriptor_set(&self.raster, 0, frame_set);
         cmd.bind_descriptor_set(&self.raster, 1, &s.hair.set);
         cmd.bind_descriptor_set(&self.raster, 2, &s.set);
         cmd.bind_descriptor_set(&self.raster, 3, &self.visibility.raster_set);
-        cmd.push_constants(&self.raster, bytemuck::bytes_of(&s.layout(1.0, s.lit())));
+        cmd.push_constants(&self.raster, bytemuck::bytes_of(&layout));
         cmd.dispatch(x as u32, y as u32, 1);
-        cmd.memory_barrier(
-            (S::COMPUTE_SHADER, storage),
-            (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ),
-        );
+        cmd.memory_barrier((S::COMPUTE_SHADER, storage), readers);
+    }
+
+    /// The main pass's half outside rendering, after the per-vertex shading: the words for
+    /// this frame's resolve.
+    pub fn rasterize(&self, cmd: &Cmd, frame: &Frame) {
+        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+        self.dispatch(cmd, frame.set, (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ));
+    }
+
+    /// The light's pass (outside rendering, `frame` the light's): rasterizes the depth and
+    /// copies it into `map`, which goes from and back to `ShaderRead` use.
+    pub fn rasterize_depth(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+        self.dispatch(cmd, frame.set, (S::ALL_TRANSFER, A::TRANSFER_READ));
+        cmd.discard(map, ImageUse::ShaderRead, ImageUse::TransferDst);
+        cmd.copy_buffer_to_image(&self.visibility.buffer, map);
+        cmd.transition(map, ImageUse::TransferDst, ImageUse::ShaderRead);
     }
 
     /// In the main pass, after the head: the rasterized hair, depth tested.
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
-        cmd.bind_pipeline(&self.resolve);
-        cmd.bind_descriptor_set(&self.resolve, 0, frame.set);
-        cmd.bind_descriptor_set(&self.resolve, 1, &self.visibility.resolve_set);
+        let Some(resolve) = &self.resolve else {
+            return;
+        };
+        cmd.bind_pipeline(resolve);
+        cmd.bind_descriptor_set(resolve, 0, frame.set);
+        cmd.bind_descriptor_set(resolve, 1, &self.visibility.resolve_set);
         cmd.draw(3, 1, 0, 0);
+    }
+}
+
+type Stage = vk::PipelineStageFlags2;
+type Access = vk::AccessFlags2;
+
+fn raster_pipeline(
+    ctx: &Context,
+    frame_set: &DescriptorSet,
+    strands: &GeneratedStrands,
+    visibility: &Visibility,
+    words: Words,
+) -> Result<Pipeline> {
+    let sets = [
+        frame_set,
+        &strands.hair.set,
+        &strands.set,
+        &visibility.raster_set,
+    ];
+    let code = match words {
+        Words::DepthColor => shaders::HAIR_RASTER_COMP,
+        Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
+    };
+    let size = std::mem::size_of::<RasterLayout>() as u32;
+    Pipeline::compute(ctx, code, &sets, size)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raster_layout_matches_glsl() {
+        assert_eq!(std::mem::size_of::<RasterLayout>(), 16);
     }
 }

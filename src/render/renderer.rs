@@ -121,7 +121,7 @@ impl Renderer {
             (Some(_), _) => {
                 log::warn!(
                     "the {} technique draws the hair in its rest pose: only the techniques \
-                     that draw follow strands (tess, tess-lines, lines, ribbons) simulate",
+                     that draw follow strands (tess, tess-lines, lines, ribbons, raster) simulate",
                     settings.technique
                 );
                 None

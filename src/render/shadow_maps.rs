@@ -215,7 +215,10 @@ impl ShadowMaps {
                     size,
                     size,
                     vk::Format::D32_SFLOAT,
-                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | sampled,
+                    // Transfer: the raster technique copies its hair depth in.
+                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                        | sampled
+                        | vk::ImageUsageFlags::TRANSFER_DST,
                 ),
             )
         };

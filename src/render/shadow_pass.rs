@@ -3,7 +3,9 @@
 //! or the deep-opacity layers. Leaves every map in `ShaderRead` use.
 
 use super::frame::FrameUniforms;
+use super::generate_pass::Detail;
 use super::head_pass::HeadPass;
+use super::raster_pass::RasterPass;
 use super::renderer::{Frame, HairPass};
 use super::shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 use super::targets::TargetFormats;
@@ -108,15 +110,26 @@ impl ShadowPass {
         light_settings.tess.strands = shadows.strands.or(settings.tess.strands);
         light_settings.tess.segments = shadows.segments;
         let main = Some(main_hair);
-        let hair = HairPass::sharing(
-            ctx,
-            &depth,
-            &light_set,
-            main,
-            scene,
-            guides,
-            &light_settings,
-        )?;
+        let hair = match (main_hair, guides) {
+            // Rasterized in compute as the main pass is, at the light's detail.
+            (HairPass::Raster(r), Some(g)) => {
+                let strands = r.strands().clone();
+                let input = g.follow.strand_count();
+                let detail = Detail::of(&strands, input, &light_settings.tess);
+                HairPass::Raster(RasterPass::depth(
+                    ctx, &light_set, strands, detail, maps.size,
+                )?)
+            }
+            _ => HairPass::sharing(
+                ctx,
+                &depth,
+                &light_set,
+                main,
+                scene,
+                guides,
+                &light_settings,
+            )?,
+        };
         let moments = if shadows.mode == ShadowMode::Vsm {
             let pipeline = fullscreen(
                 ctx,
@@ -240,7 +253,10 @@ impl ShadowPass {
                 h.record(cmd, &frame);
             }
         });
-        depth_scope(&maps.hair_depth, &|| self.hair.record(cmd, &frame));
+        match &self.hair {
+            HairPass::Raster(r) if r.is_depth() => r.rasterize_depth(cmd, &frame, &maps.hair_depth),
+            hair => depth_scope(&maps.hair_depth, &|| hair.record(cmd, &frame)),
+        }
         if let Some((moments, blur)) = &self.moments {
             color_scope(&maps.moments, &|| {
                 cmd.bind_pipeline(moments);

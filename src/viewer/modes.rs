@@ -50,7 +50,7 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
         if s.technique.draws_follow_strands() {
             ""
         } else {
-            " (used by tess, tess-lines, lines and ribbons)"
+            " (used by tess, tess-lines, lines, ribbons and raster)"
         }
     };
     match action {

@@ -91,7 +91,7 @@ struct RenderArgs {
     /// Scene time in seconds (drives the orbiting light).
     #[arg(long, default_value_t = 0.0)]
     time: f32,
-    /// brute | brute-per-strand | guides | tess | tess-lines | lines | ribbons
+    /// brute | brute-per-strand | guides | tess | tess-lines | lines | ribbons | raster
     #[arg(long, default_value = "tess")]
     technique: Technique,
     #[command(flatten)]

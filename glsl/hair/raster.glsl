@@ -1,0 +1,166 @@
+// The `raster` technique's rasterizer (issue 13): the follow strands generated and shaded per
+// vertex this frame, rasterized in compute as one-pixel lines, one invocation per strand.
+// Every pixel a segment covers takes an atomic minimum of one 64-bit word per pixel: the
+// window depth's bits in the high half (non-negative floats order as their bits), the sRGB
+// encoded color and the opacity (packUnorm4x8) in the low half, so the nearest fragment's
+// color survives (as Schuetz et al. 2021 rasterize point clouds).
+// `raster_resolve.frag` then writes the survivors into the main pass, depth tested against
+// the head. On a CPU driver this runs on every core; fixed-function lines go through one
+// thread's draw module. The colors are the per-vertex shading's (hair/shade.comp).
+//
+// Line rule (as Vulkan's Bresenham lines, one pixel per step of the major axis): the segment
+// is clipped to 0 <= z <= w, then every pixel centre column (x major) or row (y major) in
+// [min, max) of the projected segment's major coordinate takes the pixel under the line
+// there; the half-open range puts a vertex shared by two segments running the same way in
+// one of them (where a strand turns back on the major axis, the atomic minimum makes a pixel
+// plotted twice harmless).
+//
+// Included by raster.comp (the main pass: 64-bit words of depth and color) and
+// raster_depth.comp (RASTER_DEPTH_ONLY: the light's hair depth map, 32-bit words of depth
+// that render::raster_pass copies into the D32 map). Strands are taken at the draw's detail:
+// every strand_step-th strand, every vertex_step-th vertex and the tip (the light's pass's
+// lower detail, generate_pass::Detail).
+#ifndef RASTER_GLSL
+#define RASTER_GLSL
+#define STRAND_LAYOUT_DECLARED
+
+// Push constants (render::raster_pass::RasterLayout); declared before generated_strand.glsl,
+// which reads strand_layout.vertices_per_strand.
+layout(push_constant) uniform RasterLayout {
+    uint strand_count;
+    uint vertices_per_strand;
+    uint strand_step;
+    uint vertex_step;
+} strand_layout;
+#include "frame.glsl"
+#include "generated_strand.glsl"
+
+layout(local_size_x = 64) in;
+
+// One word per pixel of the frame, row-major, frame.viewport.xy pixels; cleared before the
+// dispatch to all ones (empty) or, depth only, to the bits of 1.0 (the far plane).
+#ifdef RASTER_DEPTH_ONLY
+layout(set = 3, binding = 0, std430) buffer Visibility { uint visibility[]; };
+#else
+// raster.comp enables GL_EXT_shader_atomic_int64 and the 64-bit integer types.
+layout(set = 3, binding = 0, std430) buffer Visibility { uint64_t visibility[]; };
+#endif
+
+vec3 srgb_encode(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
+// A clip-space end of a segment with its color.
+struct End {
+    vec4 clip;
+    vec4 rgba;
+};
+
+// `a` moved toward `b` to where the clip-space plane distance d (d_a at a, d_b at b) is 0.
+End clip_to(End a, End b, float d_a, float d_b) {
+    float t = d_a / (d_a - d_b);
+    return End(mix(a.clip, b.clip, t), mix(a.rgba, b.rgba, t));
+}
+
+// Vertex `index` of the strands, its per-vertex lit color and the strand's opacity. Only what
+// the rasterizer needs is loaded: on a CPU driver every storage load is one per lane.
+End vertex_end(uint index, float alpha) {
+    vec3 position = strand_vertices[index].xyz;
+#ifdef RASTER_DEPTH_ONLY
+    vec4 rgba = vec4(0.0);
+#else
+    vec4 rgba = vec4(srgb_encode(lit_color(index)), alpha);
+#endif
+    return End(frame.view_proj * vec4(position, 1.0), rgba);
+}
+
+// Plots segment a -> b into the words (see the line rule above).
+void rasterize(End a, End b) {
+    // Near (z >= 0) and far (z <= w) planes; x and y are bounded by the pixel range below.
+    float na = a.clip.z, nb = b.clip.z;
+    if (na < 0.0 && nb < 0.0) {
+        return;
+    }
+    if (na < 0.0) {
+        a = clip_to(a, b, na, nb);
+    } else if (nb < 0.0) {
+        b = clip_to(b, a, nb, na);
+    }
+    float fa = a.clip.w - a.clip.z, fb = b.clip.w - b.clip.z;
+    if (fa < 0.0 && fb < 0.0) {
+        return;
+    }
+    if (fa < 0.0) {
+        a = clip_to(a, b, fa, fb);
+    } else if (fb < 0.0) {
+        b = clip_to(b, a, fb, fa);
+    }
+    vec2 size = frame.viewport.xy;
+    // Window coordinates (pixels, y down as Vulkan's) and depth.
+    vec3 wa = vec3((a.clip.xy / a.clip.w * 0.5 + 0.5) * size, a.clip.z / a.clip.w);
+    vec3 wb = vec3((b.clip.xy / b.clip.w * 0.5 + 0.5) * size, b.clip.z / b.clip.w);
+    vec2 d = wb.xy - wa.xy;
+    bool x_major = abs(d.x) >= abs(d.y);
+    uint major = x_major ? 0u : 1u;
+    float from = wa[major], to = wb[major];
+    float len = to - from;
+    if (abs(len) < 1e-6) {
+        return;
+    }
+    // Pixel centres c + 0.5 in [min, max) of the ends' major coordinate, inside the frame.
+    int lo = max(int(ceil(min(from, to) - 0.5)), 0);
+    int hi = min(int(ceil(max(from, to) - 0.5)), int(size[major]));
+    int other_limit = int(size[1u - major]);
+    uint width = uint(size.x);
+    uint words = uint(visibility.length());
+    for (int c = lo; c < hi; ++c) {
+        float t = (float(c) + 0.5 - from) / len;
+        vec2 p = mix(wa.xy, wb.xy, t);
+        int minor = int(floor(x_major ? p.y : p.x));
+        ivec2 px = x_major ? ivec2(c, minor) : ivec2(minor, c);
+        uint word = uint(px.y) * width + uint(px.x);
+        if (minor < 0 || minor >= other_limit || word >= words) {
+            continue;
+        }
+        float depth = max(mix(wa.z, wb.z, t), 0.0);
+        // A plain load first: words only decrease, so a stale value is at least the current
+        // one and skipping on it is safe, and behind the hair's front layers (tens of
+        // strands deep) most pixels skip the atomic.
+#ifdef RASTER_DEPTH_ONLY
+        uint key = floatBitsToUint(depth);
+        if (key < visibility[word]) {
+            atomicMin(visibility[word], key);
+        }
+#else
+        uint64_t key = uint64_t(floatBitsToUint(depth)) << 32;
+        if (key < visibility[word]) {
+            vec4 rgba = mix(a.rgba, b.rgba, t);
+            atomicMin(visibility[word], key | uint64_t(packUnorm4x8(rgba)));
+        }
+#endif
+    }
+}
+
+// One invocation per drawn strand, root to tip: each vertex is loaded once, and the SIMD
+// lanes are strands of the same vertex count.
+void rasterize_strands() {
+    uint id = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
+    uint step = max(strand_layout.strand_step, 1u);
+    uint strand = id * step;
+    if (strand >= strand_layout.strand_count) {
+        return;
+    }
+    uint per_strand = strand_layout.vertices_per_strand;
+    uint first = strand * per_strand;
+    float alpha = hair.ribbon.z * unpackUnorm4x8(follow_colors[strand]).a;
+    uint vertex_step = max(strand_layout.vertex_step, 1u);
+    End a = vertex_end(first, alpha);
+    for (uint k = vertex_step; k < per_strand + vertex_step - 1u; k += vertex_step) {
+        End b = vertex_end(first + min(k, per_strand - 1u), alpha);
+        rasterize(a, b);
+        a = b;
+    }
+}
+
+#endif
