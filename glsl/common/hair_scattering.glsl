@@ -29,6 +29,7 @@
 //   that only scatters forward).
 // The caller passes `hairs` and `direct` from its shadow maps (common/shadows.glsl,
 // hair_light_terms) and applies opaque occluders (the head) itself.
+#extension GL_EXT_control_flow_attributes : require
 #ifndef HAIR_SCATTERING_GLSL
 #define HAIR_SCATTERING_GLSL
 #include "hair_shading.glsl"
@@ -60,7 +61,9 @@ HairAverages hair_averages(HairShadingParams p, float cos_i, vec3 ln_color) {
     s.b_r = vec3(0.0);
     s.b_tt = vec3(0.0);
     s.b_trt = vec3(0.0);
-    for (int k = 0; k < HAIR_SCATTER_STEPS; ++k) {
+    // Unrolled, so phi and its cosines are constants: the backward half (phi < pi / 2) then
+    // the forward half, each summed in increasing phi as the CPU reference does.
+    [[unroll]] for (int k = 0; k < HAIR_SCATTER_STEPS; ++k) {
         float phi = (float(k) + 0.5) * HAIR_PI / float(HAIR_SCATTER_STEPS);
         float cos_phi = cos(phi);
         // On the specular cone L.V = cos^2(theta) cos(phi) - sin^2(theta).
