@@ -34,4 +34,26 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 head_model;   // the head's rigid transform (simulation's head pose; identity at rest)
 } frame;
 
+// Specialization constants (render::targets::ShadingSpec): the shading model, whether
+// Marschner scatters multiply, and the shadow mode, fixed when a main-pass pipeline is made;
+// -1 (pipelines made without them) reads frame.hair_model.x, hair_shading.scatter.x and
+// frame.shadow.x instead. Why: a SIMD CPU driver runs a uniform branch's untaken side with
+// every lane masked off, so each model and shadow mode compiled in costs every fragment or
+// vertex (measured: per-vertex flat shading 19 ms without the other models' code, 152 ms with).
+layout(constant_id = 10) const int SPEC_HAIR_MODEL = -1;
+layout(constant_id = 11) const int SPEC_HAIR_SCATTER = -1;
+layout(constant_id = 12) const int SPEC_SHADOW_MODE = -1;
+
+int frame_hair_model() {
+    return SPEC_HAIR_MODEL >= 0 ? SPEC_HAIR_MODEL : int(frame.hair_model.x);
+}
+
+bool frame_hair_scatter() {
+    return SPEC_HAIR_SCATTER >= 0 ? SPEC_HAIR_SCATTER == 1 : frame.hair_shading.scatter.x >= 0.5;
+}
+
+int frame_shadow_mode() {
+    return SPEC_SHADOW_MODE >= 0 ? SPEC_SHADOW_MODE : int(frame.shadow.x);
+}
+
 #endif

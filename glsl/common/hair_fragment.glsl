@@ -11,7 +11,7 @@
 const float HAIR_SHADOW_BIAS_SCALE = 2.0;
 
 vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 groom_color, uint seed) {
-    int model = int(frame.hair_model.x);
+    int model = frame_hair_model();
     vec3 color = frame.hair_model.w > 0.5 ? frame.hair_shading.base_color.rgb : groom_color;
     if (model == HAIR_SHADING_FLAT) {
         return color;
@@ -26,7 +26,7 @@ vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 groom_color, uint se
     float shift = frame.hair_model.z * (unit_float(pcg_hash(seed ^ 0x5bd1e995u)) - 0.5);
     vec3 light = frame.light_color.rgb * frame.light_pos.w * frame.hair_model.y;
     vec3 ambient = hair_ambient(frame.hair_shading, color);
-    if (model == HAIR_SHADING_MARSCHNER && frame.hair_shading.scatter.x >= 0.5) {
+    if (model == HAIR_SHADING_MARSCHNER && frame_hair_scatter()) {
         // Multiple scattering takes the shadowing apart: hairs toward the light scatter
         // forward what they do not let through directly; the head blocks all of it.
         HairLight h = hair_light_terms(world_pos, HAIR_SHADOW_BIAS_SCALE);

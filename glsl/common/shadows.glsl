@@ -18,6 +18,16 @@ float light_linear(float z) {
     return (dist - n) / (f - n);
 }
 
+// The inverse of light_linear: the hardware depth at light-linear depth `linear`, or -1 (in
+// front of every texel) at or before the eye. PCF compares a point's depth with each tap in
+// hardware depth, so the conversion is done once per lookup, not once per tap: depth <=
+// light_linear(z) + bias exactly when light_hardware(depth - bias) <= z (both are increasing).
+float light_hardware(float linear) {
+    float n = frame.light_range.x, f = frame.light_range.y;
+    float dist = n + linear * (f - n);
+    return dist <= 0.0 ? -1.0 : (f - n * f / dist) / (f - n);
+}
+
 // Light-map texel coordinates and light-linear depth of a world point; false outside the map's
 // frustum sides. Points beyond the far plane are behind every occluder and clamp to it.
 bool light_lookup(vec3 world, out vec2 uv, out float depth) {
@@ -31,20 +41,41 @@ bool light_lookup(vec3 world, out vec2 uv, out float depth) {
     return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
 }
 
-// Fraction of PCF taps (a (2r+1)^2 texel square) where the point is in front of `map` + bias.
+// Fractions of PCF taps (a (2r+1)^2 texel square) where the point is in front of the head
+// map + bias (x) and of the hair map + bias (y), and of both (z). Both maps have the same size.
+vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
+    ivec2 size = textureSize(shadow_head_depth, 0);
+    ivec2 center = ivec2(uv * vec2(size));
+    int r = int(frame.shadow.y);
+    float reference = light_hardware(depth - bias);
+    vec3 lit = vec3(0.0);
+    for (int y = -r; y <= r; ++y) {
+        for (int x = -r; x <= r; ++x) {
+            ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
+            bool head = reference <= texelFetch(shadow_head_depth, t, 0).r;
+            bool hair = reference <= texelFetch(shadow_hair_depth, t, 0).r;
+            lit += vec3(float(head), float(hair), float(head && hair));
+        }
+    }
+    return lit / float((2 * r + 1) * (2 * r + 1));
+}
+
+// Fraction of PCF taps where the point is in front of the head map + bias (and of the hair
+// map too with `also_hair`).
 float pcf(sampler2D map, vec2 uv, float depth, float bias, bool also_hair) {
     ivec2 size = textureSize(map, 0);
     ivec2 center = ivec2(uv * vec2(size));
     int r = int(frame.shadow.y);
+    float reference = light_hardware(depth - bias);
     float lit = 0.0;
     for (int y = -r; y <= r; ++y) {
         for (int x = -r; x <= r; ++x) {
             ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
-            float occluder = light_linear(texelFetch(map, t, 0).r);
+            float occluder = texelFetch(map, t, 0).r;
             if (also_hair) {
-                occluder = min(occluder, light_linear(texelFetch(shadow_hair_depth, t, 0).r));
+                occluder = min(occluder, texelFetch(shadow_hair_depth, t, 0).r);
             }
-            lit += depth <= occluder + bias ? 1.0 : 0.0;
+            lit += reference <= occluder ? 1.0 : 0.0;
         }
     }
     return lit / float((2 * r + 1) * (2 * r + 1));
@@ -77,12 +108,13 @@ float dom_opacity(vec2 uv, float depth) {
     for (int y = -r; y <= r; ++y) {
         for (int x = -r; x <= r; ++x) {
             ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
-            z0 = min(z0, light_linear(texelFetch(shadow_hair_depth, t, 0).r));
+            z0 = min(z0, texelFetch(shadow_hair_depth, t, 0).r);
             o += texelFetch(shadow_opacity, t, 0);
         }
     }
     o /= float((2 * r + 1) * (2 * r + 1));
-    float rel = depth - z0;
+    // The nearest tap's depth, made light-linear once (light_linear is increasing).
+    float rel = depth - light_linear(z0);
     if (rel <= 0.0) {
         return 0.0;
     }
@@ -106,7 +138,7 @@ float dom(vec2 uv, float depth) {
 // Light visibility in [0, 1] of a world point. `bias_scale` multiplies the depth bias (slope
 // scaling for surfaces, a constant for fibers).
 float shadow_visibility(vec3 world, float bias_scale) {
-    int mode = int(frame.shadow.x);
+    int mode = frame_shadow_mode();
     vec2 uv;
     float depth;
     if (mode == 0 || !light_lookup(world, uv, depth)) {
@@ -147,22 +179,30 @@ const float HAIR_FULL_SHADOW = 0.01;
 // occluder term removes again).
 HairLight hair_light_terms(vec3 world, float bias_scale) {
     HairLight h = HairLight(1.0, 1.0, 0.0);
-    int mode = int(frame.shadow.x);
+    int mode = frame_shadow_mode();
     vec2 uv;
     float depth;
     if (mode == 0 || !light_lookup(world, uv, depth)) {
         return h;
     }
     float bias = frame.shadow.z * bias_scale;
-    h.occluder = pcf(shadow_head_depth, uv, depth, bias, false);
     float per_fiber = max(frame.dom_params.x * frame.dom_params.y, 1e-6);
+    if (mode == 1) {
+        // One pass over the taps of both maps.
+        vec3 lit = pcf_head_and_hair(uv, depth, bias);
+        h.occluder = lit.x;
+        h.direct = lit.y;
+        h.hairs = -log(max(h.direct, HAIR_FULL_SHADOW)) / per_fiber;
+        return h;
+    }
+    h.occluder = pcf(shadow_head_depth, uv, depth, bias, false);
     if (mode == 3) {
         float opacity = dom_opacity(uv, depth);
         h.direct = exp(-frame.dom_params.y * opacity);
         h.hairs = opacity / max(frame.dom_params.x, 1e-6);
         return h;
     }
-    h.direct = mode == 1 ? pcf(shadow_hair_depth, uv, depth, bias, false) : vsm(uv, depth, bias);
+    h.direct = vsm(uv, depth, bias);
     h.hairs = -log(max(h.direct, HAIR_FULL_SHADOW)) / per_fiber;
     return h;
 }

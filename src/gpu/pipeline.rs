@@ -73,6 +73,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub samples: vk::SampleCountFlags,
     pub sets: &'a [&'a DescriptorSet],
     pub push_constant_size: u32,
+    /// 32-bit specialization constants `(constant_id, value)` given to every stage (a stage
+    /// without that id ignores it).
+    pub specialization: &'a [(u32, u32)],
 }
 
 impl<'a> GraphicsPipelineDesc<'a> {
@@ -96,6 +99,7 @@ impl<'a> GraphicsPipelineDesc<'a> {
             samples: vk::SampleCountFlags::TYPE_1,
             sets: &[],
             push_constant_size: 0,
+            specialization: &[],
         }
     }
 }
@@ -167,15 +171,24 @@ impl Pipeline {
             .fold(vk::ShaderStageFlags::empty(), |acc, (s, _)| acc | s.flag());
         let layout = layout(dev, d.sets, d.push_constant_size, push_stages)?;
         let mods = modules(dev, d.stages)?;
+        let (entries, data) = specialization_data(d.specialization);
+        let specialization = vk::SpecializationInfo::default()
+            .map_entries(&entries)
+            .data(&data);
         let stage_infos: Vec<_> = d
             .stages
             .iter()
             .zip(&mods.raw)
             .map(|((s, _), &m)| {
-                vk::PipelineShaderStageCreateInfo::default()
+                let info = vk::PipelineShaderStageCreateInfo::default()
                     .stage(s.flag())
                     .module(m)
-                    .name(c"main")
+                    .name(c"main");
+                if d.specialization.is_empty() {
+                    info
+                } else {
+                    info.specialization_info(&specialization)
+                }
             })
             .collect();
         let bindings: Vec<_> = d
@@ -358,19 +371,7 @@ impl Pipeline {
         let stages = vk::ShaderStageFlags::COMPUTE;
         let layout = layout(dev, sets, push_constant_size, stages)?;
         let mods = modules(dev, &[(ShaderStage::Compute, code)])?;
-        let entries: Vec<vk::SpecializationMapEntry> = constants
-            .iter()
-            .zip(0u32..)
-            .map(|(&(id, _), k)| vk::SpecializationMapEntry {
-                constant_id: id,
-                offset: 4 * k,
-                size: 4,
-            })
-            .collect();
-        let data: Vec<u8> = constants
-            .iter()
-            .flat_map(|&(_, v)| v.to_ne_bytes())
-            .collect();
+        let (entries, data) = specialization_data(constants);
         let specialization = vk::SpecializationInfo::default()
             .map_entries(&entries)
             .data(&data);
@@ -419,4 +420,22 @@ impl Drop for Pipeline {
             self.dev.raw.destroy_pipeline_layout(self.layout, None);
         }
     }
+}
+
+/// The map entries and data of 32-bit specialization constants `(constant_id, value)`.
+fn specialization_data(constants: &[(u32, u32)]) -> (Vec<vk::SpecializationMapEntry>, Vec<u8>) {
+    let entries = constants
+        .iter()
+        .zip(0u32..)
+        .map(|(&(id, _), k)| vk::SpecializationMapEntry {
+            constant_id: id,
+            offset: 4 * k,
+            size: 4,
+        })
+        .collect();
+    let data = constants
+        .iter()
+        .flat_map(|&(_, v)| v.to_ne_bytes())
+        .collect();
+    (entries, data)
 }

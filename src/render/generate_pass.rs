@@ -34,6 +34,9 @@ pub struct StrandLayout {
     pub lit: u32,
 }
 
+/// Per-vertex shading's frame set and specialization constants.
+pub type ShadeWith<'a> = (&'a DescriptorSet, &'a [(u32, u32)]);
+
 /// The follow strands on the GPU and the compute pipeline that evaluates them.
 pub struct GeneratedStrands {
     pipeline: Pipeline,
@@ -58,13 +61,15 @@ pub struct GeneratedStrands {
 impl GeneratedStrands {
     /// The follow strands of `params` (`Interpolation::Groom` only). `readable` puts the
     /// vertices in host-visible memory for [`GeneratedStrands::read_vertices`] (tests).
-    /// `shade_with`: the frame's set (set 0) when strands are shaded per vertex.
+    /// `shade_with`: the frame's set (set 0) and the shading's specialization constants
+    /// (`TargetFormats::shading`; empty: read from the frame uniforms) when strands are shaded
+    /// per vertex.
     pub fn new(
         ctx: &Context,
         guides: &GuideSet,
         params: &TessParams,
         readable: bool,
-        shade_with: Option<&DescriptorSet>,
+        shade_with: Option<ShadeWith>,
     ) -> Result<GeneratedStrands> {
         Self::with_points(ctx, guides, params, readable, shade_with, None)
     }
@@ -76,7 +81,7 @@ impl GeneratedStrands {
         guides: &GuideSet,
         params: &TessParams,
         readable: bool,
-        shade_with: Option<&DescriptorSet>,
+        shade_with: Option<ShadeWith>,
         points: Option<&GuidePoints>,
     ) -> Result<GeneratedStrands> {
         if params.interpolation != Interpolation::Groom {
@@ -175,12 +180,13 @@ impl GeneratedStrands {
         )?;
         let push = std::mem::size_of::<StrandLayout>() as u32;
         let shade = shade_with
-            .map(|frame| {
-                Pipeline::compute(
+            .map(|(frame, constants)| {
+                Pipeline::compute_specialized(
                     ctx,
                     shaders::HAIR_SHADE_COMP,
                     &[frame, &hair.set, &set],
                     push,
+                    constants,
                 )
             })
             .transpose()?;

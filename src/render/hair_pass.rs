@@ -133,7 +133,7 @@ impl HairPass {
                     guides,
                     &settings.tess,
                     false,
-                    Some(frame_set),
+                    Some((frame_set, formats.shading_constants())),
                     points,
                 )?;
                 HairPass::Raster(RasterPass::new(
@@ -157,7 +157,9 @@ impl HairPass {
                         (strands, detail)
                     }
                     None => {
-                        let shade = settings.shade_per_vertex.then_some(frame_set);
+                        let shade = settings
+                            .shade_per_vertex
+                            .then_some((frame_set, formats.shading_constants()));
                         let strands = GeneratedStrands::with_points(
                             ctx,
                             guides,

@@ -9,7 +9,7 @@ use super::oit_pass::{OitInputs, OitPass};
 use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
-use super::targets::{RenderTargets, TargetFormats};
+use super::targets::{RenderTargets, ShadingSpec, TargetFormats};
 use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
@@ -87,6 +87,7 @@ impl Renderer {
         )?;
         let formats = TargetFormats {
             wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
+            shading: Some(ShadingSpec::of(settings).constants()),
             ..formats
         };
         if formats.transparency != settings.transparency

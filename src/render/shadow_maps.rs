@@ -18,6 +18,16 @@ pub enum ShadowMode {
 }
 
 impl ShadowMode {
+    /// The GLSL mode number (`frame.shadow.x`, `SPEC_SHADOW_MODE`).
+    pub fn index(self) -> u32 {
+        match self {
+            ShadowMode::None => 0,
+            ShadowMode::Pcf => 1,
+            ShadowMode::Vsm => 2,
+            ShadowMode::Dom => 3,
+        }
+    }
+
     pub const ALL: [ShadowMode; 4] = [
         ShadowMode::None,
         ShadowMode::Pcf,
@@ -142,12 +152,7 @@ pub fn shadow_uniforms(
     // Layer ends behind the first hair: a few percent of the scene radius, growing, as
     // Yuksel & Keyser suggest for a hair volume.
     let layers = Vec4::new(0.03, 0.08, 0.16, 0.32) * radius / range;
-    let mode = match settings.mode {
-        ShadowMode::None => 0.0,
-        ShadowMode::Pcf => 1.0,
-        ShadowMode::Vsm => 2.0,
-        ShadowMode::Dom => 3.0,
-    };
+    let mode = settings.mode.index() as f32;
     let u = ShadowUniforms {
         light_view_proj: proj * view,
         shadow: Vec4::new(

@@ -36,6 +36,40 @@ pub struct TargetFormats {
     pub wireframe: bool,
     /// How hair combines in the main pass: the targets hold the OIT images it needs.
     pub transparency: Transparency,
+    /// The main pass's shading choices as specialization constants of its pipelines
+    /// ([`ShadingSpec::constants`]; `None`: the shaders read them from the frame uniforms).
+    pub shading: Option<[(u32, u32); 3]>,
+}
+
+/// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
+/// `glsl/common/frame.glsl`), which must be the frame uniforms' (`Renderer::update` writes
+/// them from the same settings): on a SIMD CPU driver every model and shadow mode left in a
+/// shader costs each fragment or vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShadingSpec {
+    pub model: super::ShadingModel,
+    /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
+    pub scattering: bool,
+    pub shadows: super::ShadowMode,
+}
+
+impl ShadingSpec {
+    pub fn of(settings: &super::RenderSettings) -> ShadingSpec {
+        ShadingSpec {
+            model: settings.shading,
+            scattering: settings.shading_params.scatter.x >= 0.5,
+            shadows: settings.shadows.mode,
+        }
+    }
+
+    /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`.
+    pub fn constants(&self) -> [(u32, u32); 3] {
+        [
+            (10, self.model.index()),
+            (11, self.scattering as u32),
+            (12, self.shadows.index()),
+        ]
+    }
 }
 
 impl TargetFormats {
@@ -52,6 +86,7 @@ impl TargetFormats {
             kind: OutputKind::Shaded,
             wireframe: false,
             transparency: Transparency::Opaque,
+            shading: None,
         }
     }
 
@@ -88,6 +123,7 @@ impl TargetFormats {
             kind: OutputKind::DepthOnly,
             wireframe: false,
             transparency: Transparency::Opaque,
+            shading: None,
         }
     }
 
@@ -100,7 +136,13 @@ impl TargetFormats {
             kind: OutputKind::Opacity,
             wireframe: false,
             transparency: Transparency::Opaque,
+            shading: None,
         }
+    }
+
+    /// [`TargetFormats::shading`] as a slice (empty when `None`).
+    pub fn shading_constants(&self) -> &[(u32, u32)] {
+        self.shading.as_ref().map_or(&[], |c| c.as_slice())
     }
 
     /// Color formats of the pipelines (none for depth-only passes).
@@ -140,6 +182,7 @@ impl TargetFormats {
     ) {
         desc.color_formats = self.color_formats();
         desc.depth_format = self.depth_format();
+        desc.specialization = self.shading_constants();
         desc.samples = self.samples;
         if self.wireframe {
             desc.polygon_mode = vk::PolygonMode::LINE;
