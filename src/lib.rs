@@ -3,12 +3,22 @@
 //! Layers, one direction: [`gpu`] (the only module with `unsafe`) owns Vulkan objects;
 //! [`hair`] and [`scene`] are CPU data with no Vulkan; [`render`] builds passes from safe `gpu`
 //! types; [`viewer`] is the (safe) windowed front end.
+//!
+//! `gpu`, `render`, `viewer`, `bench` and `cli` need the default `renderer` feature (Vulkan,
+//! the window, shaderc at build time); without it the crate is the CPU side alone, `hair` and
+//! `scene` (the file readers, the groom model and its preparation), which is what the fuzz
+//! targets build.
 #![deny(unsafe_code)]
 
+#[cfg(feature = "renderer")]
 pub mod bench;
+#[cfg(feature = "renderer")]
 pub mod cli;
+#[cfg(feature = "renderer")]
 pub mod gpu;
 pub mod hair;
+#[cfg(feature = "renderer")]
 pub mod render;
 pub mod scene;
+#[cfg(feature = "renderer")]
 pub mod viewer;

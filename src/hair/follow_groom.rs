@@ -243,7 +243,7 @@ impl FollowStrands {
         let mut out = Encoder::new(guides, count, self.input_strands, width)?;
         let per_guide = self.per_guide();
         let weights: Vec<f32> = per_guide.iter().map(|&c| c as f32).collect();
-        let shares = crate::render::tess_layout::distribute(count as u64, &weights);
+        let shares = super::apportion::distribute(count as u64, &weights);
         let roots: Vec<Vec3> = (0..have)
             .map(|i| guides.root(self.owner(i)) + self.decoded(i)[1].0)
             .collect();

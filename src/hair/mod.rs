@@ -3,6 +3,7 @@
 //! No Vulkan here: everything in this module is plain data and pure functions, so it can be
 //! tested without a GPU and reused by every render technique.
 
+pub mod apportion;
 pub mod bspline;
 pub mod follow;
 pub mod follow_groom;
