@@ -23,7 +23,10 @@ targets=("$@")
 triple=$(rustc -vV | sed -n 's/^host: //p')
 
 profile=${FUZZ_PROFILE:-release}
-RUSTC_WRAPPER="$PWD/rustc-sancov.sh" cargo build --profile "$profile" --target "$triple" --bins
+# Its own target folder whatever CARGO_TARGET_DIR says: the instrumented artifacts must not mix
+# with the main build's, and `$bin` below is looked up here.
+RUSTC_WRAPPER="$PWD/rustc-sancov.sh" cargo build --profile "$profile" --target "$triple" --bins \
+  --target-dir target
 bin="target/$triple/$profile"
 
 status=0

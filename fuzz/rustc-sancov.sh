@@ -6,8 +6,9 @@
 # `-Zsanitizer` is nightly-only, and safe Rust does not need it to find panics and overflows.
 rustc="$1"
 shift
-# Host artifacts (build scripts) get no extra flags: the static shader-compiler libraries that
-# vkhair's build script links come from build-support/shaderc-link's own link lines.
+# Host artifacts (build scripts, proc macros) get no extra flags. (The fuzz crate builds vkhair
+# without its `renderer` feature, so vkhair's build script compiles no shaders and links no
+# shaderc here.)
 # Under `cargo fuzz` (which instruments target artifacts itself) nothing is added:
 #   RUSTC_BOOTSTRAP=1 RUSTC_WRAPPER=$PWD/rustc-sancov.sh cargo fuzz run <target>
 for arg in "$@"; do
