@@ -35,14 +35,17 @@ layout(set = 0, binding = 0, std140) uniform Frame {
 } frame;
 
 // Specialization constants (render::targets::ShadingSpec): the shading model, whether
-// Marschner scatters multiply, and the shadow mode, fixed when a main-pass pipeline is made;
-// -1 (pipelines made without them) reads frame.hair_model.x, hair_shading.scatter.x and
-// frame.shadow.x instead. Why: a SIMD CPU driver runs a uniform branch's untaken side with
-// every lane masked off, so each model and shadow mode compiled in costs every fragment or
-// vertex (measured: per-vertex flat shading 19 ms without the other models' code, 152 ms with).
+// Marschner scatters multiply, the shadow mode and the PCF radius, fixed when a main-pass
+// pipeline is made; -1 (pipelines made without them) reads frame.hair_model.x,
+// hair_shading.scatter.x, frame.shadow.x and frame.shadow.y instead. Why: a SIMD CPU driver
+// runs a uniform branch's untaken side with every lane masked off, so each model and shadow
+// mode compiled in costs every fragment or vertex (measured: per-vertex flat shading 19 ms
+// without the other models' code, 152 ms with).
 layout(constant_id = 10) const int SPEC_HAIR_MODEL = -1;
 layout(constant_id = 11) const int SPEC_HAIR_SCATTER = -1;
 layout(constant_id = 12) const int SPEC_SHADOW_MODE = -1;
+// The PCF radius in texels (frame.shadow.y): a constant trip count unrolls the taps.
+layout(constant_id = 13) const int SPEC_PCF_RADIUS = -1;
 
 int frame_hair_model() {
     return SPEC_HAIR_MODEL >= 0 ? SPEC_HAIR_MODEL : int(frame.hair_model.x);
@@ -54,6 +57,10 @@ bool frame_hair_scatter() {
 
 int frame_shadow_mode() {
     return SPEC_SHADOW_MODE >= 0 ? SPEC_SHADOW_MODE : int(frame.shadow.x);
+}
+
+int frame_pcf_radius() {
+    return SPEC_PCF_RADIUS >= 0 ? SPEC_PCF_RADIUS : int(frame.shadow.y);
 }
 
 #endif

@@ -46,7 +46,7 @@ bool light_lookup(vec3 world, out vec2 uv, out float depth) {
 vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
     ivec2 size = textureSize(shadow_head_depth, 0);
     ivec2 center = ivec2(uv * vec2(size));
-    int r = int(frame.shadow.y);
+    int r = frame_pcf_radius();
     float reference = light_hardware(depth - bias);
     vec3 lit = vec3(0.0);
     for (int y = -r; y <= r; ++y) {
@@ -65,7 +65,7 @@ vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
 float pcf(sampler2D map, vec2 uv, float depth, float bias, bool also_hair) {
     ivec2 size = textureSize(map, 0);
     ivec2 center = ivec2(uv * vec2(size));
-    int r = int(frame.shadow.y);
+    int r = frame_pcf_radius();
     float reference = light_hardware(depth - bias);
     float lit = 0.0;
     for (int y = -r; y <= r; ++y) {
@@ -102,7 +102,7 @@ float vsm(vec2 uv, float depth, float bias) {
 float dom_opacity(vec2 uv, float depth) {
     ivec2 size = textureSize(shadow_hair_depth, 0);
     ivec2 center = ivec2(uv * vec2(size));
-    int r = int(frame.shadow.y);
+    int r = frame_pcf_radius();
     float z0 = 1.0;
     vec4 o = vec4(0.0);
     for (int y = -r; y <= r; ++y) {

@@ -38,7 +38,7 @@ pub struct TargetFormats {
     pub transparency: Transparency,
     /// The main pass's shading choices as specialization constants of its pipelines
     /// ([`ShadingSpec::constants`]; `None`: the shaders read them from the frame uniforms).
-    pub shading: Option<[(u32, u32); 3]>,
+    pub shading: Option<[(u32, u32); 4]>,
 }
 
 /// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
@@ -51,6 +51,8 @@ pub struct ShadingSpec {
     /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
     pub scattering: bool,
     pub shadows: super::ShadowMode,
+    /// PCF taps: a (2 r + 1)^2 texel square.
+    pub pcf_radius: u32,
 }
 
 impl ShadingSpec {
@@ -59,15 +61,18 @@ impl ShadingSpec {
             model: settings.shading,
             scattering: settings.shading_params.scatter.x >= 0.5,
             shadows: settings.shadows.mode,
+            pcf_radius: settings.shadows.pcf_radius,
         }
     }
 
-    /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`.
-    pub fn constants(&self) -> [(u32, u32); 3] {
+    /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`
+    /// and `SPEC_PCF_RADIUS`.
+    pub fn constants(&self) -> [(u32, u32); 4] {
         [
             (10, self.model.index()),
             (11, self.scattering as u32),
             (12, self.shadows.index()),
+            (13, self.pcf_radius),
         ]
     }
 }
