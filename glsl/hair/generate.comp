@@ -10,31 +10,58 @@
 
 layout(local_size_x = 64) in;
 
-void main() {
-    // Dispatches wider than the 65,535-group limit wrap into y.
+uint strand_guide;
+uint strand_offsets;
+uint guide_control;
+
+// Control point j of the strand: its guide's, plus the strand's stored offset turned by the
+// guide's frame there.
+vec4 strand_control_point(uint j) {
+    return follow_control_point(control_points[guide_control + j], guide_frames[guide_control + j],
+                                follow_offsets[strand_offsets + j]);
+}
+
+// Vertex k = segment * spp + i of the strand, at t = i / spp of its segment's curve.
+void write_vertex(uint k, vec4 c0, vec4 c1, vec4 c2, vec4 c3, float t) {
     uint id = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
-    uint per_strand = strand_layout.vertices_per_strand;
-    if (id >= strand_layout.strand_count * per_strand) {
-        return;
-    }
-    uint line = id / per_strand;
-    uint k = id - line * per_strand;
-    uint points = hair.counts.x;
-    uint spp = hair.counts.y;
-    // Vertex k lies in patch (segment) k / spp; the tip closes the last patch at t = 1.
-    uint segment = min(k / spp, points - 2u);
-    float t = float(k - segment * spp) / float(spp);
-    uint guide = strand_guides[line];
-    uint control = guide * (points + 2u) + segment;
-    uint offsets = line * (points + 2u) + segment;
-    vec4 c[4];
-    for (uint j = 0u; j < 4u; ++j) {
-        c[j] = follow_control_point(control_points[control + j], guide_frames[control + j], follow_offsets[offsets + j]);
-    }
-    vec3 p = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
-    vec3 d = bspline_tangent(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
-    strand_vertices[id] = vec4(p, mix(c[1].w, c[2].w, t));
+    uint index = id * strand_layout.vertices_per_strand + k;
+    vec3 p = bspline(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
+    vec3 d = bspline_tangent(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
+    strand_vertices[index] = vec4(p, mix(c1.w, c2.w, t));
     // Once here rather than per draw vertex (a ribbon reads each vertex twice) and per shade.
     vec3 tangent = dot(d, d) > 1e-24 ? normalize(d) : vec3(0.0, -1.0, 0.0);
-    strand_tangents[id] = packSnorm4x8(vec4(tangent, 0.0));
+    strand_tangents[index] = packSnorm4x8(vec4(tangent, 0.0));
+}
+
+// One invocation per strand, root to tip: each control point is made once and kept for the
+// four segments that use it, where one invocation per vertex made four per vertex (on a CPU
+// driver every storage load is one per lane). Vertex k lies in segment k / spp; the tip
+// closes the last segment at t = 1.
+void main() {
+    // Dispatches wider than the 65,535-group limit wrap into y.
+    uint line = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
+    if (line >= strand_layout.strand_count) {
+        return;
+    }
+    uint points = hair.counts.x;
+    uint spp = hair.counts.y;
+    strand_guide = strand_guides[line];
+    guide_control = strand_guide * (points + 2u);
+    strand_offsets = line * (points + 2u);
+    vec4 c0 = strand_control_point(0u);
+    vec4 c1 = strand_control_point(1u);
+    vec4 c2 = strand_control_point(2u);
+    vec4 c3 = strand_control_point(3u);
+    for (uint segment = 0u; segment + 1u < points; ++segment) {
+        for (uint i = 0u; i < spp; ++i) {
+            write_vertex(segment * spp + i, c0, c1, c2, c3, float(i) / float(spp));
+        }
+        if (segment + 2u < points) {
+            c0 = c1;
+            c1 = c2;
+            c2 = c3;
+            c3 = strand_control_point(segment + 4u);
+        }
+    }
+    write_vertex((points - 1u) * spp, c0, c1, c2, c3, 1.0);
 }

@@ -17,7 +17,8 @@ use crate::hair::follow::GuideSet;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
-/// Invocations per workgroup of `glsl/hair/generate.comp`.
+/// Invocations per workgroup of `glsl/hair/generate.comp` (one per strand) and
+/// `glsl/hair/shade.comp` (one per vertex).
 const WORKGROUP: u64 = 64;
 /// The guaranteed minimum of `maxComputeWorkGroupCount[0]`; wider dispatches wrap into y.
 const MAX_GROUPS_X: u64 = 65_535;
@@ -230,11 +231,17 @@ impl GeneratedStrands {
         self.strand_count as u64 * self.vertices_per_strand as u64
     }
 
-    /// One invocation per vertex, in rows of at most [`MAX_GROUPS_X`] workgroups. Outside
+    /// `invocations` invocations, in rows of at most [`MAX_GROUPS_X`] workgroups. Outside
     /// rendering; the barriers order it after the previous users of what it writes and before
     /// the next readers.
-    fn dispatch_per_vertex(&self, cmd: &Cmd, pipeline: &Pipeline, frame: Option<&DescriptorSet>) {
-        let groups = self.vertex_count().div_ceil(WORKGROUP);
+    fn dispatch(
+        &self,
+        cmd: &Cmd,
+        pipeline: &Pipeline,
+        frame: Option<&DescriptorSet>,
+        invocations: u64,
+    ) {
+        let groups = invocations.div_ceil(WORKGROUP).max(1);
         let (x, y) = if groups <= MAX_GROUPS_X {
             (groups, 1)
         } else {
@@ -252,17 +259,18 @@ impl GeneratedStrands {
         cmd.buffer_writes_barrier();
     }
 
-    /// Evaluates every follow-strand vertex (before any pass draws them).
+    /// Evaluates every follow-strand vertex (before any pass draws them), one invocation per
+    /// strand.
     pub fn record(&self, cmd: &Cmd) {
         // Set 0 is unused by the generation; the hair set filled its layout slot.
-        self.dispatch_per_vertex(cmd, &self.pipeline, None);
+        self.dispatch(cmd, &self.pipeline, None, self.strand_count as u64);
     }
 
     /// Shades every vertex under this frame's light and shadows (after the light's pass,
     /// before the main pass); nothing when the draws shade per fragment.
     pub fn shade(&self, cmd: &Cmd, frame: &DescriptorSet) {
         if let Some(shade) = &self.shade {
-            self.dispatch_per_vertex(cmd, shade, Some(frame));
+            self.dispatch(cmd, shade, Some(frame), self.vertex_count());
         }
     }
 
