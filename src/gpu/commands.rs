@@ -444,18 +444,7 @@ impl Cmd<'_> {
     /// Copies a tightly packed buffer into layer 0 of an image in `TransferDst` use (for a
     /// depth format, its depth aspect: D32_SFLOAT takes 32-bit floats).
     pub fn copy_buffer_to_image(&self, buffer: &Buffer, image: &Image) {
-        let region = [vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: aspect_of(image.desc.format),
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D {
-                width: image.desc.width,
-                height: image.desc.height,
-                depth: 1,
-            })];
+        let region = [layer0_copy(image)];
         assert!(
             buffer.size() >= image.desc.width as u64 * image.desc.height as u64 * 4,
             "a {}-byte buffer for a {}x{} image",
@@ -479,18 +468,7 @@ impl Cmd<'_> {
 
     /// Copies layer 0 of an image in `TransferSrc` use into a tightly packed buffer.
     pub fn copy_image_to_buffer(&self, image: &Image, buffer: &Buffer) {
-        let region = [vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: aspect_of(image.desc.format),
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D {
-                width: image.desc.width,
-                height: image.desc.height,
-                depth: 1,
-            })];
+        let region = [layer0_copy(image)];
         // SAFETY: the image is in TRANSFER_SRC_OPTIMAL (caller transitions) and the buffer is
         // large enough for a tightly packed copy.
         unsafe {
@@ -534,4 +512,21 @@ impl Cmd<'_> {
         // SAFETY: paired with begin_query.
         unsafe { self.dev.raw.cmd_end_query(self.raw, pool.raw, index) };
     }
+}
+
+/// A tightly packed copy of the whole of `image`'s layer 0 (its depth aspect for a depth
+/// format) to or from offset 0 of a buffer.
+fn layer0_copy(image: &Image) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: aspect_of(image.desc.format),
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D {
+            width: image.desc.width,
+            height: image.desc.height,
+            depth: 1,
+        })
 }

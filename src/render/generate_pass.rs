@@ -23,6 +23,18 @@ const WORKGROUP: u64 = 64;
 /// The guaranteed minimum of `maxComputeWorkGroupCount[0]`; wider dispatches wrap into y.
 const MAX_GROUPS_X: u64 = 65_535;
 
+/// Workgroups for `invocations` invocations of [`WORKGROUP`] (the 64 of `local_size_x` in
+/// generate.comp, shade.comp and raster.glsl), in rows of at most [`MAX_GROUPS_X`]: the shaders
+/// take their index as `x + y * gl_NumWorkGroups.x * 64`.
+pub(super) fn dispatch_grid(invocations: u64) -> (u32, u32) {
+    let groups = invocations.div_ceil(WORKGROUP).max(1);
+    if groups <= MAX_GROUPS_X {
+        (groups as u32, 1)
+    } else {
+        (MAX_GROUPS_X as u32, groups.div_ceil(MAX_GROUPS_X) as u32)
+    }
+}
+
 /// Mirrors `StrandLayout` in `glsl/common/strand_vertices.glsl` (push constants).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -241,12 +253,7 @@ impl GeneratedStrands {
         frame: Option<&DescriptorSet>,
         invocations: u64,
     ) {
-        let groups = invocations.div_ceil(WORKGROUP).max(1);
-        let (x, y) = if groups <= MAX_GROUPS_X {
-            (groups, 1)
-        } else {
-            (MAX_GROUPS_X, groups.div_ceil(MAX_GROUPS_X))
-        };
+        let (x, y) = dispatch_grid(invocations);
         cmd.buffer_writes_barrier();
         cmd.bind_pipeline(pipeline);
         if let Some(frame) = frame {
@@ -255,7 +262,7 @@ impl GeneratedStrands {
         cmd.bind_descriptor_set(pipeline, 1, &self.hair.set);
         cmd.bind_descriptor_set(pipeline, 2, &self.set);
         cmd.push_constants(pipeline, bytemuck::bytes_of(&self.layout(1.0, false)));
-        cmd.dispatch(x as u32, y as u32, 1);
+        cmd.dispatch(x, y, 1);
         cmd.buffer_writes_barrier();
     }
 

@@ -10,7 +10,7 @@
 //! Why: on a CPU driver, fixed-function lines go through one thread's draw module, while a
 //! compute dispatch spreads over every core. The main pass needs `shaderBufferInt64Atomics`.
 
-use super::generate_pass::{Detail, GeneratedStrands};
+use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use crate::gpu::{
@@ -19,11 +19,6 @@ use crate::gpu::{
 };
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
-
-/// Invocations per workgroup of `glsl/hair/raster.glsl` (one per drawn strand).
-const WORKGROUP: u64 = 64;
-/// The guaranteed minimum of `maxComputeWorkGroupCount[0]`; wider dispatches wrap into y.
-const MAX_GROUPS_X: u64 = 65_535;
 
 /// Mirrors `RasterLayout` in `glsl/hair/raster.glsl` (push constants).
 #[repr(C)]
@@ -213,20 +208,16 @@ impl RasterPass {
             strand_step: self.detail.strand_step.max(1),
             vertex_step: self.detail.vertex_step.max(1),
         };
+        // One invocation per drawn strand.
         let drawn = (s.strand_count as u64).div_ceil(layout.strand_step as u64);
-        let groups = drawn.div_ceil(WORKGROUP).max(1);
-        let (x, y) = if groups <= MAX_GROUPS_X {
-            (groups, 1)
-        } else {
-            (MAX_GROUPS_X, groups.div_ceil(MAX_GROUPS_X))
-        };
+        let (x, y) = dispatch_grid(drawn);
         cmd.bind_pipeline(&self.raster);
         cmd.bind_descriptor_set(&self.raster, 0, frame_set);
         cmd.bind_descriptor_set(&self.raster, 1, &s.hair.set);
         cmd.bind_descriptor_set(&self.raster, 2, &s.set);
         cmd.bind_descriptor_set(&self.raster, 3, &self.visibility.raster_set);
         cmd.push_constants(&self.raster, bytemuck::bytes_of(&layout));
-        cmd.dispatch(x as u32, y as u32, 1);
+        cmd.dispatch(x, y, 1);
         cmd.memory_barrier((S::COMPUTE_SHADER, storage), readers);
     }
 
