@@ -102,7 +102,12 @@ fn the_compute_generated_and_line_techniques_are_faithful_on_real_grooms() {
         let groom = read_groom_with(&path, &ImportOptions::automatic())
             .unwrap()
             .0;
-        for technique in [Technique::TessLines, Technique::Lines, Technique::Ribbons] {
+        for technique in [
+            Technique::TessLines,
+            Technique::Lines,
+            Technique::Ribbons,
+            Technique::Raster,
+        ] {
             let s = RenderSettings {
                 technique,
                 ..settings()
