@@ -42,8 +42,9 @@ bool light_lookup(vec3 world, out vec2 uv, out float depth) {
 }
 
 // Fractions of PCF taps (a (2r+1)^2 texel square) where the point is in front of the head
-// map + bias (x) and of the hair map + bias (y), and of both (z). Both maps have the same size.
-vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
+// map + bias (x), of the hair map + bias (y), and of both (z). Both maps have the same size.
+// Without `hair` (a constant at every call) the hair map is not read and y = z = x.
+vec3 pcf_taps(vec2 uv, float depth, float bias, bool hair) {
     ivec2 size = textureSize(shadow_head_depth, 0);
     ivec2 center = ivec2(uv * vec2(size));
     int r = frame_pcf_radius();
@@ -52,9 +53,9 @@ vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
     for (int y = -r; y <= r; ++y) {
         for (int x = -r; x <= r; ++x) {
             ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
-            bool head = reference <= texelFetch(shadow_head_depth, t, 0).r;
-            bool hair = reference <= texelFetch(shadow_hair_depth, t, 0).r;
-            lit += vec3(float(head), float(hair), float(head && hair));
+            bool in_head = reference <= texelFetch(shadow_head_depth, t, 0).r;
+            bool in_hair = !hair || reference <= texelFetch(shadow_hair_depth, t, 0).r;
+            lit += vec3(float(in_head), float(in_hair), float(in_head && in_hair));
         }
     }
     return lit / float((2 * r + 1) * (2 * r + 1));
@@ -62,23 +63,8 @@ vec3 pcf_head_and_hair(vec2 uv, float depth, float bias) {
 
 // Fraction of PCF taps where the point is in front of the head map + bias (and of the hair
 // map too with `also_hair`).
-float pcf(sampler2D map, vec2 uv, float depth, float bias, bool also_hair) {
-    ivec2 size = textureSize(map, 0);
-    ivec2 center = ivec2(uv * vec2(size));
-    int r = frame_pcf_radius();
-    float reference = light_hardware(depth - bias);
-    float lit = 0.0;
-    for (int y = -r; y <= r; ++y) {
-        for (int x = -r; x <= r; ++x) {
-            ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
-            float occluder = texelFetch(map, t, 0).r;
-            if (also_hair) {
-                occluder = min(occluder, texelFetch(shadow_hair_depth, t, 0).r);
-            }
-            lit += reference <= occluder ? 1.0 : 0.0;
-        }
-    }
-    return lit / float((2 * r + 1) * (2 * r + 1));
+float pcf(vec2 uv, float depth, float bias, bool also_hair) {
+    return pcf_taps(uv, depth, bias, also_hair).z;
 }
 
 // Chebyshev upper bound with light-bleeding reduction (Donnelly & Lauritzen 2006; Lauritzen 2007).
@@ -146,13 +132,13 @@ float shadow_visibility(vec3 world, float bias_scale) {
     }
     float bias = frame.shadow.z * bias_scale;
     if (mode == 1) {
-        return pcf(shadow_head_depth, uv, depth, bias, true);
+        return pcf(uv, depth, bias, true);
     }
     if (mode == 2) {
         return vsm(uv, depth, bias);
     }
     // DOM: opaque occluders (the head) by PCF, hair as translucent attenuation.
-    return pcf(shadow_head_depth, uv, depth, bias, false) * dom(uv, depth);
+    return pcf(uv, depth, bias, false) * dom(uv, depth);
 }
 
 // The light reaching a hair fiber, split the way multiple scattering needs it
@@ -189,13 +175,13 @@ HairLight hair_light_terms(vec3 world, float bias_scale) {
     float per_fiber = max(frame.dom_params.x * frame.dom_params.y, 1e-6);
     if (mode == 1) {
         // One pass over the taps of both maps.
-        vec3 lit = pcf_head_and_hair(uv, depth, bias);
+        vec3 lit = pcf_taps(uv, depth, bias, true);
         h.occluder = lit.x;
         h.direct = lit.y;
         h.hairs = -log(max(h.direct, HAIR_FULL_SHADOW)) / per_fiber;
         return h;
     }
-    h.occluder = pcf(shadow_head_depth, uv, depth, bias, false);
+    h.occluder = pcf(uv, depth, bias, false);
     if (mode == 3) {
         float opacity = dom_opacity(uv, depth);
         h.direct = exp(-frame.dom_params.y * opacity);

@@ -10,21 +10,15 @@
 
 layout(local_size_x = 64) in;
 
-uint strand_guide;
-uint strand_offsets;
-uint guide_control;
-
-// Control point j of the strand: its guide's, plus the strand's stored offset turned by the
-// guide's frame there.
-vec4 strand_control_point(uint j) {
+// Control point j of a strand: its guide's (from `guide_control`, the guide's first),
+// plus the strand's stored offset (from `strand_offsets`) turned by the guide's frame there.
+vec4 strand_control_point(uint guide_control, uint strand_offsets, uint j) {
     return follow_control_point(control_points[guide_control + j], guide_frames[guide_control + j],
                                 follow_offsets[strand_offsets + j]);
 }
 
-// Vertex k = segment * spp + i of the strand, at t = i / spp of its segment's curve.
-void write_vertex(uint k, vec4 c0, vec4 c1, vec4 c2, vec4 c3, float t) {
-    uint id = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
-    uint index = id * strand_layout.vertices_per_strand + k;
+// Buffer entry `index` at t of the segment's curve.
+void write_vertex(uint index, vec4 c0, vec4 c1, vec4 c2, vec4 c3, float t) {
     vec3 p = bspline(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
     vec3 d = bspline_tangent(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
     strand_vertices[index] = vec4(p, mix(c1.w, c2.w, t));
@@ -45,23 +39,23 @@ void main() {
     }
     uint points = hair.counts.x;
     uint spp = hair.counts.y;
-    strand_guide = strand_guides[line];
-    guide_control = strand_guide * (points + 2u);
-    strand_offsets = line * (points + 2u);
-    vec4 c0 = strand_control_point(0u);
-    vec4 c1 = strand_control_point(1u);
-    vec4 c2 = strand_control_point(2u);
-    vec4 c3 = strand_control_point(3u);
+    uint control = strand_guides[line] * (points + 2u);
+    uint offsets = line * (points + 2u);
+    uint first = line * strand_layout.vertices_per_strand;
+    vec4 c0 = strand_control_point(control, offsets, 0u);
+    vec4 c1 = strand_control_point(control, offsets, 1u);
+    vec4 c2 = strand_control_point(control, offsets, 2u);
+    vec4 c3 = strand_control_point(control, offsets, 3u);
     for (uint segment = 0u; segment + 1u < points; ++segment) {
         for (uint i = 0u; i < spp; ++i) {
-            write_vertex(segment * spp + i, c0, c1, c2, c3, float(i) / float(spp));
+            write_vertex(first + segment * spp + i, c0, c1, c2, c3, float(i) / float(spp));
         }
         if (segment + 2u < points) {
             c0 = c1;
             c1 = c2;
             c2 = c3;
-            c3 = strand_control_point(segment + 4u);
+            c3 = strand_control_point(control, offsets, segment + 4u);
         }
     }
-    write_vertex((points - 1u) * spp, c0, c1, c2, c3, 1.0);
+    write_vertex(first + (points - 1u) * spp, c0, c1, c2, c3, 1.0);
 }

@@ -99,88 +99,44 @@ impl Visibility {
     }
 }
 
-pub struct RasterPass {
+/// What both passes share: the rasterizer, its words and the strands at a detail.
+struct StrandRaster {
     raster: Pipeline,
-    /// The main pass's fullscreen draw (`None` for the light's depth).
-    resolve: Option<Pipeline>,
     words: Words,
     visibility: Visibility,
     detail: Detail,
     strands: Arc<GeneratedStrands>,
 }
 
-impl RasterPass {
-    /// The main pass: rasterizes `strands` (shaded per vertex) for frames of up to `width` x
-    /// `height`.
-    pub fn new(
+impl StrandRaster {
+    fn new(
         ctx: &Context,
-        formats: &TargetFormats,
         frame_set: &DescriptorSet,
         strands: Arc<GeneratedStrands>,
-        width: u32,
-        height: u32,
-    ) -> Result<RasterPass> {
-        let words = Words::DepthColor;
-        let visibility = Visibility::new(ctx, width as u64 * height as u64, words)?;
-        let raster = raster_pipeline(ctx, frame_set, &strands, &visibility, words)?;
-        let stages = [
-            (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
-            (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
-        ];
-        let mut desc = GraphicsPipelineDesc::new("raster resolve", &stages);
-        formats.configure(&mut desc, BlendMode::Alpha);
-        let resolve_sets = [frame_set, &visibility.resolve_set];
-        desc.sets = &resolve_sets;
-        let resolve = Some(Pipeline::graphics(ctx, &desc)?);
-        Ok(RasterPass {
-            raster,
-            resolve,
-            words,
-            visibility,
-            detail: Detail::FULL,
-            strands,
-        })
-    }
-
-    /// The light's hair depth: `strands` at `detail` into square maps of `size` texels.
-    pub fn depth(
-        ctx: &Context,
-        light_set: &DescriptorSet,
-        strands: Arc<GeneratedStrands>,
         detail: Detail,
-        size: u32,
-    ) -> Result<RasterPass> {
-        let words = Words::Depth;
-        let visibility = Visibility::new(ctx, size as u64 * size as u64, words)?;
-        let raster = raster_pipeline(ctx, light_set, &strands, &visibility, words)?;
-        Ok(RasterPass {
+        pixels: u64,
+        words: Words,
+    ) -> Result<StrandRaster> {
+        let visibility = Visibility::new(ctx, pixels, words)?;
+        let sets = [
+            frame_set,
+            &strands.hair.set,
+            &strands.set,
+            &visibility.raster_set,
+        ];
+        let code = match words {
+            Words::DepthColor => shaders::HAIR_RASTER_COMP,
+            Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
+        };
+        let size = std::mem::size_of::<RasterLayout>() as u32;
+        let raster = Pipeline::compute(ctx, code, &sets, size)?;
+        Ok(StrandRaster {
             raster,
-            resolve: None,
             words,
             visibility,
             detail,
             strands,
         })
-    }
-
-    /// The generated strands this pass rasterizes (shared with the light's passes).
-    pub fn strands(&self) -> &Arc<GeneratedStrands> {
-        &self.strands
-    }
-
-    /// Whether this is the light's depth (recorded by [`RasterPass::rasterize_depth`]).
-    pub fn is_depth(&self) -> bool {
-        self.words == Words::Depth
-    }
-
-    /// Makes the words cover frames of `width` x `height` (nothing when they already do). The
-    /// GPU must be done with the previous frames.
-    pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
-        let pixels = width as u64 * height as u64;
-        if pixels > self.visibility.pixels {
-            self.visibility = Visibility::new(ctx, pixels, self.words)?;
-        }
-        Ok(())
     }
 
     /// Outside rendering: empties the words (after the previous frame's reads of them) and
@@ -220,59 +176,110 @@ impl RasterPass {
         cmd.dispatch(x, y, 1);
         cmd.memory_barrier((S::COMPUTE_SHADER, storage), readers);
     }
+}
 
-    /// The main pass's half outside rendering, after the per-vertex shading: the words for
-    /// this frame's resolve.
-    pub fn rasterize(&self, cmd: &Cmd, frame: &Frame) {
-        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
-        self.dispatch(cmd, frame.set, (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ));
+/// The main pass: the strands' nearest depth and color per pixel, resolved over the head.
+pub struct RasterPass {
+    core: StrandRaster,
+    resolve: Pipeline,
+}
+
+impl RasterPass {
+    /// Rasterizes `strands` (shaded per vertex) for frames of up to `width` x `height`.
+    pub fn new(
+        ctx: &Context,
+        formats: &TargetFormats,
+        frame_set: &DescriptorSet,
+        strands: Arc<GeneratedStrands>,
+        width: u32,
+        height: u32,
+    ) -> Result<RasterPass> {
+        let pixels = width as u64 * height as u64;
+        let core = StrandRaster::new(
+            ctx,
+            frame_set,
+            strands,
+            Detail::FULL,
+            pixels,
+            Words::DepthColor,
+        )?;
+        let stages = [
+            (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
+            (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
+        ];
+        let mut desc = GraphicsPipelineDesc::new("raster resolve", &stages);
+        formats.configure(&mut desc, BlendMode::Alpha);
+        let resolve_sets = [frame_set, &core.visibility.resolve_set];
+        desc.sets = &resolve_sets;
+        let resolve = Pipeline::graphics(ctx, &desc)?;
+        Ok(RasterPass { core, resolve })
     }
 
-    /// The light's pass (outside rendering, `frame` the light's): rasterizes the depth and
-    /// copies it into `map`, which goes from and back to `ShaderRead` use.
-    pub fn rasterize_depth(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+    /// The generated strands this pass rasterizes (shared with the light's passes).
+    pub fn strands(&self) -> &Arc<GeneratedStrands> {
+        &self.core.strands
+    }
+
+    /// Makes the words cover frames of `width` x `height` (nothing when they already do). The
+    /// GPU must be done with the previous frames.
+    pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
+        let pixels = width as u64 * height as u64;
+        if pixels > self.core.visibility.pixels {
+            self.core.visibility = Visibility::new(ctx, pixels, self.core.words)?;
+        }
+        Ok(())
+    }
+
+    /// The half outside rendering, after the per-vertex shading: the words for this frame's
+    /// resolve.
+    pub fn rasterize(&self, cmd: &Cmd, frame: &Frame) {
         use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
-        self.dispatch(cmd, frame.set, (S::ALL_TRANSFER, A::TRANSFER_READ));
-        cmd.discard(map, ImageUse::ShaderRead, ImageUse::TransferDst);
-        cmd.copy_buffer_to_image(&self.visibility.buffer, map);
-        cmd.transition(map, ImageUse::TransferDst, ImageUse::ShaderRead);
+        let readers = (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ);
+        self.core.dispatch(cmd, frame.set, readers);
     }
 
     /// In the main pass, after the head: the rasterized hair, depth tested.
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
-        let Some(resolve) = &self.resolve else {
-            return;
-        };
-        cmd.bind_pipeline(resolve);
-        cmd.bind_descriptor_set(resolve, 0, frame.set);
-        cmd.bind_descriptor_set(resolve, 1, &self.visibility.resolve_set);
+        cmd.bind_pipeline(&self.resolve);
+        cmd.bind_descriptor_set(&self.resolve, 0, frame.set);
+        cmd.bind_descriptor_set(&self.resolve, 1, &self.core.visibility.resolve_set);
         cmd.draw(3, 1, 0, 0);
+    }
+}
+
+/// The light's pass: the strands' nearest depth per texel of the hair depth map.
+pub struct RasterDepthPass {
+    core: StrandRaster,
+}
+
+impl RasterDepthPass {
+    /// `strands` at `detail` into square maps of `size` texels, with the light's frame set.
+    pub fn new(
+        ctx: &Context,
+        light_set: &DescriptorSet,
+        strands: Arc<GeneratedStrands>,
+        detail: Detail,
+        size: u32,
+    ) -> Result<RasterDepthPass> {
+        let pixels = size as u64 * size as u64;
+        let core = StrandRaster::new(ctx, light_set, strands, detail, pixels, Words::Depth)?;
+        Ok(RasterDepthPass { core })
+    }
+
+    /// Outside rendering, `frame` the light's: rasterizes the depth and copies it into `map`,
+    /// which goes from and back to `ShaderRead` use.
+    pub fn record(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+        let readers = (S::ALL_TRANSFER, A::TRANSFER_READ);
+        self.core.dispatch(cmd, frame.set, readers);
+        cmd.discard(map, ImageUse::ShaderRead, ImageUse::TransferDst);
+        cmd.copy_buffer_to_image(&self.core.visibility.buffer, map);
+        cmd.transition(map, ImageUse::TransferDst, ImageUse::ShaderRead);
     }
 }
 
 type Stage = vk::PipelineStageFlags2;
 type Access = vk::AccessFlags2;
-
-fn raster_pipeline(
-    ctx: &Context,
-    frame_set: &DescriptorSet,
-    strands: &GeneratedStrands,
-    visibility: &Visibility,
-    words: Words,
-) -> Result<Pipeline> {
-    let sets = [
-        frame_set,
-        &strands.hair.set,
-        &strands.set,
-        &visibility.raster_set,
-    ];
-    let code = match words {
-        Words::DepthColor => shaders::HAIR_RASTER_COMP,
-        Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
-    };
-    let size = std::mem::size_of::<RasterLayout>() as u32;
-    Pipeline::compute(ctx, code, &sets, size)
-}
 
 #[cfg(test)]
 mod tests {

@@ -5,7 +5,7 @@
 use super::frame::FrameUniforms;
 use super::generate_pass::Detail;
 use super::head_pass::HeadPass;
-use super::raster_pass::RasterPass;
+use super::raster_pass::RasterDepthPass;
 use super::renderer::{Frame, HairPass};
 use super::shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 use super::targets::TargetFormats;
@@ -48,10 +48,20 @@ struct Blur {
     vertical: DescriptorSet,
 }
 
+/// How the light's hair depth map is made.
+// One per shadow pass, never in a collection: the size difference between variants is harmless.
+#[allow(clippy::large_enum_variant)]
+enum HairDepth {
+    /// Drawn by the main pass's technique.
+    Drawn(HairPass),
+    /// Rasterized in compute (the raster technique).
+    Rasterized(RasterDepthPass),
+}
+
 pub struct ShadowPass {
     settings: ShadowSettings,
     head: Option<HeadPass>,
-    hair: HairPass,
+    hair: HairDepth,
     moments: Option<(Pipeline, Blur)>,
     opacity: Option<HairPass>,
     // Last: the pipelines above refer to the light's set and uniforms.
@@ -116,11 +126,11 @@ impl ShadowPass {
                 let strands = r.strands().clone();
                 let input = g.follow.strand_count();
                 let detail = Detail::of(&strands, input, &light_settings.tess);
-                HairPass::Raster(RasterPass::depth(
+                HairDepth::Rasterized(RasterDepthPass::new(
                     ctx, &light_set, strands, detail, maps.size,
                 )?)
             }
-            _ => HairPass::sharing(
+            _ => HairDepth::Drawn(HairPass::sharing(
                 ctx,
                 &depth,
                 &light_set,
@@ -128,7 +138,7 @@ impl ShadowPass {
                 scene,
                 guides,
                 &light_settings,
-            )?,
+            )?),
         };
         let moments = if shadows.mode == ShadowMode::Vsm {
             let pipeline = fullscreen(
@@ -254,8 +264,8 @@ impl ShadowPass {
             }
         });
         match &self.hair {
-            HairPass::Raster(r) if r.is_depth() => r.rasterize_depth(cmd, &frame, &maps.hair_depth),
-            hair => depth_scope(&maps.hair_depth, &|| hair.record(cmd, &frame)),
+            HairDepth::Rasterized(r) => r.record(cmd, &frame, &maps.hair_depth),
+            HairDepth::Drawn(hair) => depth_scope(&maps.hair_depth, &|| hair.record(cmd, &frame)),
         }
         if let Some((moments, blur)) = &self.moments {
             color_scope(&maps.moments, &|| {
