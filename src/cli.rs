@@ -117,6 +117,11 @@ pub struct HairArgs {
     /// Marschner: single scattering only (no dual-scattering approximation).
     #[arg(long)]
     pub single_scattering: bool,
+    /// brute, brute-per-strand and lines draw smooth lines (VK_EXT_line_rasterization: each
+    /// pixel's coverage of the one-pixel line blended as alpha; with --msaa 1 and opaque
+    /// transparency); aliased where the device lacks them.
+    #[arg(long)]
+    pub smooth_lines: bool,
 }
 
 impl HairArgs {
@@ -149,6 +154,7 @@ impl HairArgs {
         settings.shade_per_vertex = !self.shade_per_fragment;
         settings.transparency = self.transparency;
         settings.kbuffer_nodes = self.kbuffer_nodes;
+        settings.smooth_lines = self.smooth_lines;
         if let Some(c) = &self.hair_color {
             if c.len() != 3 || c.iter().any(|x| !(0.0..=1.0).contains(x)) {
                 return Err("--hair-color takes three values in [0, 1]".into());

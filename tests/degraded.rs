@@ -130,11 +130,26 @@ fn without_line_rasterization_or_statistics_every_technique_renders() {
         pipeline_statistics: true,
         ..FeatureMask::default()
     });
-    assert!(!ctx.info().line_rasterization && !ctx.info().pipeline_statistics);
+    assert!(!ctx.info().smooth_lines && !ctx.info().pipeline_statistics);
+    assert!(full.info().smooth_lines, "lavapipe has smoothLines");
     assert!(QueryPool::statistics(&ctx, 1).unwrap().is_none());
     for technique in Technique::ALL {
         renders_as_on_the_full_device(&ctx, &full, technique);
     }
+    // `--smooth-lines` without smoothLines draws the aliased lines the full device draws
+    // without it (and warns), where the full device draws other pixels with it.
+    let groom = scene();
+    let mut s = settings(Technique::Lines);
+    s.samples = 1;
+    let aliased = render_offscreen(&full, &groom, &s).unwrap().image;
+    s.smooth_lines = true;
+    let fallback = render_offscreen(&ctx, &groom, &s).unwrap().image;
+    let smooth = render_offscreen(&full, &groom, &s).unwrap().image;
+    assert!(
+        fallback == aliased,
+        "masked smooth lines are not the aliased ones"
+    );
+    assert!(smooth != aliased, "the full device drew no smooth lines");
     let frame = render_offscreen(&ctx, &scene(), &settings(Technique::Brute)).unwrap();
     assert!(frame.statistics.is_none());
     assert_validation_clean(&ctx);

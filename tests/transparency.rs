@@ -134,3 +134,53 @@ fn oit_frames_match_goldens() {
     }
     assert_validation_clean(&ctx);
 }
+
+/// `--smooth-lines` (VK_EXT_line_rasterization rectangular smooth lines, opaque, one sample):
+/// on the techniques that draw line strips, closer to the supersampled reference than their
+/// aliased lines at one sample; a golden; and the combinations it does not apply to refused.
+#[test]
+fn smooth_lines_are_closer_to_the_reference_than_aliased_lines() {
+    let ctx = context();
+    assert!(ctx.info().smooth_lines, "lavapipe has smoothLines");
+    let scene = small_scene(HairStyle::Straight, 2000, 16);
+    for technique in [Technique::Brute, Technique::Lines] {
+        let base = settings(technique, Transparency::Opaque, 1);
+        let reference = AaReference::new(&ctx, &scene, &base, ReferenceWidth::Drawn).unwrap();
+        let smooth = RenderSettings {
+            smooth_lines: true,
+            ..base.clone()
+        };
+        assert!(smooth.smooth_lines_drawn(ctx.info()));
+        let aliased = reference.measure(&ctx, &scene, &base).unwrap();
+        let smoothed = reference.measure(&ctx, &scene, &smooth).unwrap();
+        eprintln!(
+            "{technique}: error over {} hair pixels, aliased 1x {:.4}, smooth 1x {:.4}",
+            aliased.hair_pixels, aliased.error, smoothed.error
+        );
+        assert!(aliased.hair_pixels > 1000);
+        assert!(
+            smoothed.error < aliased.error,
+            "{technique}: smooth lines {:.4} >= aliased {:.4}",
+            smoothed.error,
+            aliased.error
+        );
+    }
+    let mut s = settings(Technique::Lines, Transparency::Opaque, 1);
+    s.smooth_lines = true;
+    let frame = render_offscreen(&ctx, &small_scene(HairStyle::Wavy, 2000, 16), &s).unwrap();
+    check_golden("smooth_lines", &frame.image, &GOLDEN_TOLERANCE);
+    // Ribbons, OIT and MSAA have their own coverage.
+    for (technique, transparency, samples, word) in [
+        (Technique::Ribbons, Transparency::Opaque, 1, "ribbons"),
+        (Technique::Lines, Transparency::Wboit, 1, "wboit"),
+        (Technique::Lines, Transparency::Opaque, 4, "--msaa 1"),
+    ] {
+        let mut s = settings(technique, transparency, samples);
+        s.smooth_lines = true;
+        let e = s
+            .validate()
+            .expect_err("a combination smooth lines do not apply to");
+        assert!(e.to_string().contains(word), "{e}");
+    }
+    assert_validation_clean(&ctx);
+}

@@ -241,8 +241,10 @@ impl Context {
         if let Some(missing) = probe.optional.missing_summary() {
             log::warn!("{name}: {missing}");
         }
-        if !probe.optional.line_rasterization {
-            log::info!("{name}: no VK_EXT_line_rasterization (not needed)");
+        if !probe.optional.smooth_lines {
+            log::info!(
+                "{name}: no VK_EXT_line_rasterization smoothLines (only --smooth-lines needs it)"
+            );
         }
         let (raw, rendering, sync) = super::logical::create(&instance.raw, &probe, options)?;
         Ok((probe, raw, rendering, sync))

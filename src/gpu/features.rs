@@ -3,7 +3,6 @@
 use super::error::GpuError;
 use super::Result;
 use ash::vk;
-use std::ffi::CStr;
 
 /// Environment variable naming features to hide from the device, comma-separated (see
 /// [`FeatureMask::parse`]). Meant for tests of degraded devices on a device that has everything.
@@ -17,7 +16,7 @@ pub struct FeatureMask {
     pub tessellation: bool,
     /// `geometryShader`: the `guides` and `tess` techniques (camera-facing ribbons).
     pub geometry: bool,
-    /// `VK_EXT_line_rasterization`.
+    /// `VK_EXT_line_rasterization` (`--smooth-lines`).
     pub line_rasterization: bool,
     /// `pipelineStatisticsQuery`: the benchmark's and the tests' invocation counters.
     pub pipeline_statistics: bool,
@@ -82,30 +81,26 @@ impl FeatureMask {
 pub struct Optional {
     pub tessellation: bool,
     pub geometry: bool,
-    pub line_rasterization: bool,
+    /// `VK_EXT_line_rasterization` with `smoothLines`.
+    pub smooth_lines: bool,
     pub pipeline_statistics: bool,
     pub int64_atomics: bool,
 }
 
 impl Optional {
     /// `int64_atomics`: the device has `shaderInt64` and `shaderBufferInt64Atomics` (core 1.2
-    /// or VK_KHR_shader_atomic_int64, as probed).
+    /// or VK_KHR_shader_atomic_int64, as probed); `smooth_lines`: `VK_EXT_line_rasterization`'s
+    /// `smoothLines`, as probed.
     pub(crate) fn new(
         f: &vk::PhysicalDeviceFeatures,
-        device_extensions: &[vk::ExtensionProperties],
         int64_atomics: bool,
+        smooth_lines: bool,
         mask: &FeatureMask,
     ) -> Optional {
-        let has_ext = |name: &CStr| {
-            device_extensions
-                .iter()
-                .any(|e| e.extension_name_as_c_str() == Ok(name))
-        };
         Optional {
             tessellation: f.tessellation_shader == vk::TRUE && !mask.tessellation,
             geometry: f.geometry_shader == vk::TRUE && !mask.geometry,
-            line_rasterization: has_ext(ash::ext::line_rasterization::NAME)
-                && !mask.line_rasterization,
+            smooth_lines: smooth_lines && !mask.line_rasterization,
             pipeline_statistics: f.pipeline_statistics_query == vk::TRUE
                 && !mask.pipeline_statistics,
             int64_atomics: int64_atomics && f.shader_int64 == vk::TRUE && !mask.int64_atomics,
@@ -127,8 +122,8 @@ impl Optional {
         if !self.int64_atomics {
             missing.push("shaderBufferInt64Atomics (the `raster` technique is unavailable)");
         }
-        // VK_EXT_line_rasterization is not listed: vkhair's 1-pixel lines and ribbons need no
-        // special line modes, so its absence changes nothing (the info log names it).
+        // VK_EXT_line_rasterization is not listed: only the opt-in `--smooth-lines` needs it,
+        // which says so when chosen (the info log names it).
         (!missing.is_empty()).then(|| format!("the device lacks {}", missing.join("; ")))
     }
 }

@@ -32,6 +32,8 @@ pub(crate) fn create(
     let mut atomics64 =
         vk::PhysicalDeviceShaderAtomicInt64Features::default().shader_buffer_int64_atomics(true);
 
+    let mut lines = vk::PhysicalDeviceLineRasterizationFeaturesEXT::default().smooth_lines(true);
+
     let mut extensions: Vec<*const c_char> = Vec::new();
     if options.swapchain {
         if !probe.has_extension(khr::swapchain::NAME) {
@@ -76,6 +78,9 @@ pub(crate) fn create(
     if m4 == Via::Extension {
         extensions.push(khr::maintenance4::NAME.as_ptr());
     }
+    if optional.smooth_lines {
+        extensions.push(ash::ext::line_rasterization::NAME.as_ptr());
+    }
     if optional.int64_atomics && probe.version < vk::API_VERSION_1_2 {
         extensions.push(khr::shader_atomic_int64::NAME.as_ptr());
     }
@@ -97,6 +102,9 @@ pub(crate) fn create(
     }
     if optional.int64_atomics {
         device_ci = device_ci.push_next(&mut atomics64);
+    }
+    if optional.smooth_lines {
+        device_ci = device_ci.push_next(&mut lines);
     }
     // SAFETY: the features and extensions were probed on this device; the create info and what
     // it points to outlive the call.

@@ -45,7 +45,9 @@ pub use host_heap::heap_in_use;
 pub use limits::{Bytes, MemoryLimits};
 pub use memory::{Buffer, Image, ImageDesc, Sampler};
 pub use physical::{DeviceInfo, DeviceSelector};
-pub use pipeline::{BlendMode, GraphicsPipelineDesc, Pipeline, ShaderStage, VertexLayout};
+pub use pipeline::{
+    BlendMode, GraphicsPipelineDesc, LineMode, Pipeline, ShaderStage, VertexLayout,
+};
 pub use present::{FrameOutcome, SwapchainImage};
 pub use query::{PipelineStatistics, QueryPool};
 pub use rendering::{Attachment, Load};

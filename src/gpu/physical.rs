@@ -61,8 +61,8 @@ pub struct DeviceInfo {
     pub tessellation: bool,
     /// `geometryShader` (the `guides` and `tess` techniques), after the mask.
     pub geometry_shader: bool,
-    /// `VK_EXT_line_rasterization` is available (after the mask); vkhair does not need it.
-    pub line_rasterization: bool,
+    /// `VK_EXT_line_rasterization` with `smoothLines` (after the mask): `--smooth-lines`.
+    pub smooth_lines: bool,
     /// `shaderInt64` and `shaderBufferInt64Atomics` (after the mask): the `raster` technique.
     pub int64_atomics: bool,
     pub pipeline_statistics: bool,
@@ -123,6 +123,8 @@ impl Probe {
         let mut s2 = vk::PhysicalDeviceSynchronization2Features::default();
         let mut m4 = vk::PhysicalDeviceMaintenance4Features::default();
         let mut atomics64 = vk::PhysicalDeviceShaderAtomicInt64Features::default();
+        let mut lines = vk::PhysicalDeviceLineRasterizationFeaturesEXT::default();
+        let has_lines = has(ash::ext::line_rasterization::NAME);
         // Core in 1.2, else the extension (the same structure either way).
         let has_atomics64 = version >= vk::API_VERSION_1_2 || has(khr::shader_atomic_int64::NAME);
         let core13 = version >= vk::API_VERSION_1_3;
@@ -149,6 +151,9 @@ impl Probe {
             if has_atomics64 {
                 f2 = f2.push_next(&mut atomics64);
             }
+            if has_lines {
+                f2 = f2.push_next(&mut lines);
+            }
             // SAFETY: as above; the chain lives on the stack for the call.
             unsafe { instance.get_physical_device_features2(physical, &mut f2) };
             f2.features
@@ -170,7 +175,8 @@ impl Probe {
         let maintenance4 = via(f13.maintenance4, m4.maintenance4);
 
         let int64_atomics = has_atomics64 && atomics64.shader_buffer_int64_atomics == vk::TRUE;
-        let optional = Optional::new(&features, &all_extensions, int64_atomics, mask);
+        let smooth_lines = has_lines && lines.smooth_lines == vk::TRUE;
+        let optional = Optional::new(&features, int64_atomics, smooth_lines, mask);
         // SAFETY: as above.
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let queue_family = families
@@ -213,7 +219,7 @@ impl Probe {
             max_tessellation_level: limits.max_tessellation_generation_level,
             tessellation: optional.tessellation,
             geometry_shader: optional.geometry,
-            line_rasterization: optional.line_rasterization,
+            smooth_lines: optional.smooth_lines,
             pipeline_statistics: optional.pipeline_statistics,
             int64_atomics: optional.int64_atomics,
             fill_mode_non_solid: features.fill_mode_non_solid == vk::TRUE,

@@ -52,6 +52,18 @@ pub enum BlendMode {
     WeightedOit,
 }
 
+/// How line primitives are rasterized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineMode {
+    /// The device's default one-pixel lines (rectangles where `strictLines`), aliased.
+    #[default]
+    Aliased,
+    /// `VK_EXT_line_rasterization`'s rectangular smooth lines: each fragment's coverage of the
+    /// one-pixel rectangle multiplies its alpha (needs `DeviceInfo::smooth_lines` and straight
+    /// alpha blending to mean anything).
+    Smooth,
+}
+
 /// Everything that defines a graphics pipeline. Viewport and scissor are always dynamic.
 pub struct GraphicsPipelineDesc<'a> {
     pub name: &'a str,
@@ -68,6 +80,7 @@ pub struct GraphicsPipelineDesc<'a> {
     /// Constant and slope-scaled depth bias (shadow maps).
     pub depth_bias: Option<(f32, f32)>,
     pub blend: BlendMode,
+    pub line_mode: LineMode,
     pub color_formats: &'a [vk::Format],
     pub depth_format: Option<vk::Format>,
     pub samples: vk::SampleCountFlags,
@@ -94,6 +107,7 @@ impl<'a> GraphicsPipelineDesc<'a> {
             depth_write: true,
             depth_bias: None,
             blend: BlendMode::Opaque,
+            line_mode: LineMode::Aliased,
             color_formats: &[],
             depth_format: None,
             samples: vk::SampleCountFlags::TYPE_1,
@@ -165,6 +179,12 @@ fn layout(
 impl Pipeline {
     pub fn graphics(ctx: &Context, d: &GraphicsPipelineDesc) -> Result<Pipeline> {
         let dev = &ctx.dev;
+        if d.line_mode == LineMode::Smooth && !ctx.info().smooth_lines {
+            return Err(GpuError::MissingFeature {
+                device: ctx.info().name.clone(),
+                feature: "smoothLines (VK_EXT_line_rasterization)",
+            });
+        }
         let push_stages = d
             .stages
             .iter()
@@ -237,6 +257,12 @@ impl Pipeline {
             .depth_bias_enable(bias_on)
             .depth_bias_constant_factor(bias_const)
             .depth_bias_slope_factor(bias_slope);
+        let mut line_state = vk::PipelineRasterizationLineStateCreateInfoEXT::default()
+            .line_rasterization_mode(vk::LineRasterizationModeEXT::RECTANGULAR_SMOOTH);
+        let raster = match d.line_mode {
+            LineMode::Aliased => raster,
+            LineMode::Smooth => raster.push_next(&mut line_state),
+        };
         let multisample =
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(d.samples);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()

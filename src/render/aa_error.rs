@@ -82,7 +82,8 @@ fn downsample(image: &image::RgbaImage, k: u32) -> Vec<[f32; 3]> {
 
 impl AaReference {
     /// Renders the reference of `settings` (its size, camera, light, shading and shadows; at
-    /// `SUPERSAMPLE` times the size, 4x MSAA, opaque, strands as `width` says) and the hair mask.
+    /// `SUPERSAMPLE` times the size, 4x MSAA, opaque, aliased lines, strands as `width` says)
+    /// and the hair mask.
     pub fn new(
         ctx: &Context,
         scene: &Scene,
@@ -94,6 +95,7 @@ impl AaReference {
             height: settings.height * SUPERSAMPLE,
             samples: 4,
             transparency: Transparency::Opaque,
+            smooth_lines: false,
             ..settings.clone()
         };
         if width == ReferenceWidth::TrueArea {

@@ -152,6 +152,7 @@ impl BrutePass {
         desc.topology = vk::PrimitiveTopology::LINE_STRIP;
         desc.primitive_restart = geometry.indices.is_some();
         formats.configure(&mut desc, BlendMode::Alpha);
+        desc.line_mode = formats.line_mode();
         desc.sets = std::slice::from_ref(&frame_set);
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         Ok(BrutePass { pipeline, geometry })

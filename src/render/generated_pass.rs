@@ -85,6 +85,9 @@ impl GeneratedPass {
         desc.topology = topology;
         desc.primitive_restart = true;
         formats.configure(&mut desc, BlendMode::Alpha);
+        if primitive == StrandPrimitive::Lines {
+            desc.line_mode = formats.line_mode();
+        }
         desc.sets = &sets;
         desc.push_constant_size = std::mem::size_of::<super::generate_pass::StrandLayout>() as u32;
         let pipeline = Pipeline::graphics(ctx, &desc)?;

@@ -91,6 +91,17 @@ impl Technique {
         !matches!(self, Technique::Brute | Technique::BrutePerStrand)
     }
 
+    /// Whether `--smooth-lines` smooths the technique's lines: those drawing line strips.
+    /// Not `tess-lines`: on lavapipe (Mesa 22.3.6) smooth lines after tessellation come out as
+    /// garbage across the frame (its draw module's anti-aliased line stage), and no other
+    /// device was at hand to show whether that is the driver's alone.
+    pub fn smooths_lines(self) -> bool {
+        matches!(
+            self,
+            Technique::Brute | Technique::BrutePerStrand | Technique::Lines
+        )
+    }
+
     /// Whether the technique draws follow strands generated from the guides (and so honours
     /// `TessParams`: strands, segments, interpolation).
     pub fn draws_follow_strands(self) -> bool {
@@ -304,6 +315,10 @@ pub struct RenderSettings {
     /// Simulate the guide strands (`--simulate`, `--motion`): frame time `t` shows 60 Hz step
     /// `round(t · 60)` of a run from rest.
     pub sim: Option<crate::hair::sim::SimSettings>,
+    /// The line techniques' lines as `VK_EXT_line_rasterization` smooth lines (coverage of a
+    /// one-pixel rectangle into alpha) in the opaque mode, where the device has them
+    /// ([`RenderSettings::smooth_lines_drawn`]).
+    pub smooth_lines: bool,
 }
 
 impl RenderSettings {
@@ -317,7 +332,20 @@ impl RenderSettings {
         }
     }
 
-    /// Checks the image size (1..=16384 per side) and the sample count.
+    /// Whether the hair's lines are drawn smooth on this device: asked for, a technique that
+    /// smooths its lines, opaque, one sample, and the device has `smoothLines` (else aliased,
+    /// as in the viewer when its technique, transparency or MSAA changes to one where
+    /// smoothing does not apply).
+    pub fn smooth_lines_drawn(&self, info: &crate::gpu::DeviceInfo) -> bool {
+        self.smooth_lines
+            && self.technique.smooths_lines()
+            && self.transparency == Transparency::Opaque
+            && self.effective_samples(info) == 1
+            && info.smooth_lines
+    }
+
+    /// Checks the image size (1..=16384 per side), the sample count and that the options go
+    /// together.
     pub fn validate(&self) -> Result<()> {
         let ok = |v: u32| (1..=16384).contains(&v);
         if !ok(self.width) || !ok(self.height) {
@@ -331,6 +359,27 @@ impl RenderSettings {
                 "{} MSAA samples: use 1 or 4",
                 self.samples
             )));
+        }
+        if self.smooth_lines && !self.technique.smooths_lines() {
+            return Err(RenderError::Invalid(format!(
+                "--smooth-lines smooths line strips: the `{}` technique draws none (brute, \
+                 brute-per-strand and lines do)",
+                self.technique
+            )));
+        }
+        if self.smooth_lines && self.transparency != Transparency::Opaque {
+            return Err(RenderError::Invalid(format!(
+                "--smooth-lines puts the rasterizer's coverage into straight alpha blending: \
+                 `--transparency {}` has its own analytic coverage",
+                self.transparency
+            )));
+        }
+        if self.smooth_lines && self.samples != 1 {
+            return Err(RenderError::Invalid(
+                "--smooth-lines is the one-sample alternative to MSAA (with both, every line's \
+                 coverage counts twice): add --msaa 1"
+                    .into(),
+            ));
         }
         if !(1..=kbuffer::MAX_NODES_PER_PIXEL).contains(&self.kbuffer_nodes) {
             return Err(RenderError::Invalid(format!(
@@ -364,6 +413,7 @@ impl Default for RenderSettings {
             camera_distance: 1.0,
             shade_per_vertex: true,
             sim: None,
+            smooth_lines: false,
         }
     }
 }

@@ -78,6 +78,12 @@ impl Renderer {
         let settings = &resolved;
         settings.shadows.mode.check_device(ctx.info())?;
         settings.transparency.check_device(ctx.info())?;
+        if settings.smooth_lines && !ctx.info().smooth_lines {
+            log::warn!(
+                "{}: no VK_EXT_line_rasterization smoothLines, so the lines are aliased",
+                ctx.info().name
+            );
+        }
         let frame_uniforms = Buffer::new(
             ctx,
             "frame uniforms",
@@ -88,6 +94,7 @@ impl Renderer {
         let formats = TargetFormats {
             wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
             shading: Some(ShadingSpec::of(settings).constants()),
+            smooth_lines: settings.smooth_lines_drawn(ctx.info()),
             ..formats
         };
         if formats.transparency != settings.transparency

@@ -3,7 +3,7 @@
 use super::Transparency;
 use crate::gpu::{
     vk, Binding, BindingResource, BlendMode, Context, DescriptorSet, GraphicsPipelineDesc, Image,
-    ImageDesc, Result, Sampler,
+    ImageDesc, LineMode, Result, Sampler,
 };
 
 /// What a pass writes: shaded color, depth only (shadow maps) or deep-opacity layers.
@@ -39,6 +39,9 @@ pub struct TargetFormats {
     /// The main pass's shading choices as specialization constants of its pipelines
     /// ([`ShadingSpec::constants`]; `None`: the shaders read them from the frame uniforms).
     pub shading: Option<[(u32, u32); 4]>,
+    /// The hair's lines drawn smooth (`--smooth-lines`; main pass, shaded output only: see
+    /// [`TargetFormats::line_mode`]).
+    pub smooth_lines: bool,
 }
 
 /// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
@@ -92,6 +95,7 @@ impl TargetFormats {
             wireframe: false,
             transparency: Transparency::Opaque,
             shading: None,
+            smooth_lines: false,
         }
     }
 
@@ -129,6 +133,7 @@ impl TargetFormats {
             wireframe: false,
             transparency: Transparency::Opaque,
             shading: None,
+            smooth_lines: false,
         }
     }
 
@@ -142,6 +147,7 @@ impl TargetFormats {
             wireframe: false,
             transparency: Transparency::Opaque,
             shading: None,
+            smooth_lines: false,
         }
     }
 
@@ -208,6 +214,19 @@ impl TargetFormats {
             }
             // No attachment to blend: the fragments go into the lists.
             OutputKind::KBuffer => desc.depth_write = false,
+        }
+    }
+
+    /// How a pass that draws hair as lines rasterizes them: smooth where asked for, in the
+    /// shaded output (straight alpha blending, where the coverage the rasterizer puts in alpha
+    /// means coverage); the light's passes and the OIT modes keep aliased lines (the latter
+    /// compute their own coverage, which the rasterizer's would not reach: WBOIT premultiplies
+    /// and the k-buffer writes no attachment).
+    pub(super) fn line_mode(&self) -> LineMode {
+        if self.smooth_lines && self.kind == OutputKind::Shaded {
+            LineMode::Smooth
+        } else {
+            LineMode::Aliased
         }
     }
 

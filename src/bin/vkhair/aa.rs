@@ -54,22 +54,40 @@ pub fn aa_error(args: &AaArgs) -> Result<()> {
                 ReferenceWidth::TrueArea => "faded to their true area",
             }
         );
-        let mut candidates = vec![(Transparency::Opaque, 1), (Transparency::Opaque, 4)];
+        // (transparency, samples, smooth lines)
+        let mut candidates = vec![
+            (Transparency::Opaque, 1, false),
+            (Transparency::Opaque, 4, false),
+        ];
+        let smooth = RenderSettings {
+            samples: 1,
+            smooth_lines: true,
+            ..base.clone()
+        };
+        if smooth.smooth_lines_drawn(ctx.info()) {
+            candidates.push((Transparency::Opaque, 1, true));
+        }
         candidates.extend(
             Transparency::ALL
                 .iter()
                 .filter(|t| t.coverage())
-                .map(|&t| (t, 1)),
+                .map(|&t| (t, 1, false)),
         );
-        for (transparency, samples) in candidates {
+        for (transparency, samples, smooth_lines) in candidates {
             let s = RenderSettings {
                 transparency,
                 samples,
+                smooth_lines,
                 ..base.clone()
             };
             let e = reference.measure(&ctx, &scene, &s)?;
+            let name = if smooth_lines {
+                format!("{transparency}, smooth lines")
+            } else {
+                transparency.to_string()
+            };
             println!(
-                "  {transparency:<8} {samples}x: {:.4} ({} hair pixels)",
+                "  {name:<8} {samples}x: {:.4} ({} hair pixels)",
                 e.error, e.hair_pixels
             );
         }

@@ -94,6 +94,11 @@ fn describe(index: usize, info: &DeviceInfo, cap: &VulkanCap) -> String {
             "k-buffer transparency",
             "no `--transparency kbuffer`",
         ),
+        (
+            info.smooth_lines,
+            "smooth lines",
+            "aliased lines only (no smoothLines)",
+        ),
     ];
     out.push_str("\n   also:");
     for (have, what, without) in optional {
