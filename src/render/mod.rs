@@ -332,16 +332,20 @@ impl RenderSettings {
         }
     }
 
-    /// Whether the hair's lines are drawn smooth on this device: asked for, a technique that
-    /// smooths its lines, opaque, one sample, and the device has `smoothLines` (else aliased,
-    /// as in the viewer when its technique, transparency or MSAA changes to one where
-    /// smoothing does not apply).
-    pub fn smooth_lines_drawn(&self, info: &crate::gpu::DeviceInfo) -> bool {
+    /// Whether smooth lines apply to these settings: asked for, a technique that smooths its
+    /// lines, opaque, one sample (else the lines are aliased, as in the viewer when its
+    /// technique, transparency or MSAA changes to one where smoothing does not apply).
+    pub fn smooth_lines_apply(&self) -> bool {
         self.smooth_lines
             && self.technique.smooths_lines()
             && self.transparency == Transparency::Opaque
-            && self.effective_samples(info) == 1
-            && info.smooth_lines
+            && self.samples == 1
+    }
+
+    /// Whether the hair's lines are drawn smooth on this device: they apply and the device has
+    /// `smoothLines`.
+    pub fn smooth_lines_drawn(&self, info: &crate::gpu::DeviceInfo) -> bool {
+        self.smooth_lines_apply() && info.smooth_lines
     }
 
     /// Checks the image size (1..=16384 per side), the sample count and that the options go

@@ -130,6 +130,9 @@ pub fn describe(s: &RenderSettings) -> String {
     if s.wireframe {
         line += "  wireframe";
     }
+    if s.smooth_lines_apply() {
+        line += "  smooth lines";
+    }
     if s.technique.uses_guides() {
         line += &format!("  {}", s.guides);
     }
@@ -214,6 +217,22 @@ mod tests {
         assert!(s.wireframe);
         apply(Action::Wireframe, &mut s, false);
         assert!(!s.wireframe);
+    }
+
+    #[test]
+    fn the_overlay_says_smooth_lines_only_where_they_apply() {
+        let mut s = RenderSettings {
+            technique: Technique::Lines,
+            samples: 1,
+            smooth_lines: true,
+            ..RenderSettings::default()
+        };
+        assert!(describe(&s).contains("smooth lines"));
+        s.samples = 4;
+        assert!(!describe(&s).contains("smooth lines"));
+        s.samples = 1;
+        s.technique = Technique::Ribbons;
+        assert!(!describe(&s).contains("smooth lines"));
     }
 
     #[test]
