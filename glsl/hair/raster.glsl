@@ -63,6 +63,20 @@ End clip_to(End a, End b, float d_a, float d_b) {
     return End(mix(a.clip, b.clip, t), mix(a.rgba, b.rgba, t));
 }
 
+// Clips segment a -> b to where a clip-space plane's distance d (d_a at a, d_b at b) is
+// non-negative; false when none of the segment is.
+bool clip_plane(inout End a, inout End b, float d_a, float d_b) {
+    if (d_a < 0.0 && d_b < 0.0) {
+        return false;
+    }
+    if (d_a < 0.0) {
+        a = clip_to(a, b, d_a, d_b);
+    } else if (d_b < 0.0) {
+        b = clip_to(b, a, d_b, d_a);
+    }
+    return true;
+}
+
 // Vertex `index` of the strands, its per-vertex lit color and the strand's opacity. Only what
 // the rasterizer needs is loaded: on a CPU driver every storage load is one per lane.
 End vertex_end(uint index, float alpha) {
@@ -77,24 +91,11 @@ End vertex_end(uint index, float alpha) {
 
 // Plots segment a -> b into the words (see the line rule above).
 void rasterize(End a, End b) {
-    // Near (z >= 0) and far (z <= w) planes; x and y are bounded by the pixel range below.
-    float na = a.clip.z, nb = b.clip.z;
-    if (na < 0.0 && nb < 0.0) {
+    // Near (z >= 0), then far (z <= w) plane, the far distances taken after the near clip;
+    // x and y are bounded by the pixel range below.
+    if (!clip_plane(a, b, a.clip.z, b.clip.z)
+        || !clip_plane(a, b, a.clip.w - a.clip.z, b.clip.w - b.clip.z)) {
         return;
-    }
-    if (na < 0.0) {
-        a = clip_to(a, b, na, nb);
-    } else if (nb < 0.0) {
-        b = clip_to(b, a, nb, na);
-    }
-    float fa = a.clip.w - a.clip.z, fb = b.clip.w - b.clip.z;
-    if (fa < 0.0 && fb < 0.0) {
-        return;
-    }
-    if (fa < 0.0) {
-        a = clip_to(a, b, fa, fb);
-    } else if (fb < 0.0) {
-        b = clip_to(b, a, fb, fa);
     }
     vec2 size = frame.viewport.xy;
     // Window coordinates (pixels, y down as Vulkan's) and depth.

@@ -78,7 +78,7 @@ impl Renderer {
         let settings = &resolved;
         settings.shadows.mode.check_device(ctx.info())?;
         settings.transparency.check_device(ctx.info())?;
-        if settings.smooth_lines && !ctx.info().smooth_lines {
+        if settings.smooth_lines_apply() && !ctx.info().smooth_lines {
             log::warn!(
                 "{}: no VK_EXT_line_rasterization smoothLines, so the lines are aliased",
                 ctx.info().name
