@@ -1,6 +1,6 @@
 // Shadow lookups for the main pass: PCF and variance shadow maps over the head and hair depth,
 // and deep opacity maps (Yuksel & Keyser 2008) for hair. Maps are made by render::shadow_pass.
-// Lavapipe cannot filter depth formats, so PCF taps are explicit texelFetches.
+// Lavapipe cannot filter depth formats, so PCF compares texels itself (explicit fetches or gathers).
 #ifndef SHADOWS_GLSL
 #define SHADOWS_GLSL
 #include "frame.glsl"
@@ -44,18 +44,29 @@ bool light_lookup(vec3 world, out vec2 uv, out float depth) {
 // Fractions of PCF taps (a (2r+1)^2 texel square) where the point is in front of the head
 // map + bias (x), of the hair map + bias (y), and of both (z). Both maps have the same size.
 // Without `hair` (a constant at every call) the hair map is not read and y = z = x.
+// The square is read 2x2 texels at a time by textureGather (clamp-to-edge sampler, as the
+// clamped texel index of one tap at a time), ceil((2r+1)/2)^2 gathers per map instead of
+// (2r+1)^2 fetches; the last row and column of gathers reach one texel past the square, which
+// counts 0. The result is exactly that of the taps one by one.
 vec3 pcf_taps(vec2 uv, float depth, float bias, bool hair) {
     ivec2 size = textureSize(shadow_head_depth, 0);
+    vec2 texel = 1.0 / vec2(size);
     ivec2 center = ivec2(uv * vec2(size));
     int r = frame_pcf_radius();
     float reference = light_hardware(depth - bias);
     vec3 lit = vec3(0.0);
-    for (int y = -r; y <= r; ++y) {
-        for (int x = -r; x <= r; ++x) {
-            ivec2 t = clamp(center + ivec2(x, y), ivec2(0), size - 1);
-            bool in_head = reference <= texelFetch(shadow_head_depth, t, 0).r;
-            bool in_hair = !hair || reference <= texelFetch(shadow_hair_depth, t, 0).r;
-            lit += vec3(float(in_head), float(in_hair), float(in_head && in_hair));
+    for (int y = -r; y <= r; y += 2) {
+        // Gather's components are the texels (x, y+1), (x+1, y+1), (x+1, y), (x, y) of the
+        // 2x2 footprint whose lower corner is texel (x, y): sampled at the shared corner.
+        float row_in = y + 1 <= r ? 1.0 : 0.0;
+        for (int x = -r; x <= r; x += 2) {
+            float col_in = x + 1 <= r ? 1.0 : 0.0;
+            vec4 weight = vec4(row_in, row_in * col_in, col_in, 1.0);
+            vec2 corner = vec2(center + ivec2(x + 1, y + 1)) * texel;
+            vec4 in_head = step(vec4(reference), textureGather(shadow_head_depth, corner, 0));
+            vec4 in_hair = hair ? step(vec4(reference), textureGather(shadow_hair_depth, corner, 0))
+                                : vec4(1.0);
+            lit += vec3(dot(in_head, weight), dot(in_hair, weight), dot(in_head * in_hair, weight));
         }
     }
     return lit / float((2 * r + 1) * (2 * r + 1));
