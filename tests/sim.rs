@@ -10,7 +10,7 @@ use glam::{Vec3, Vec4};
 use vkhair::hair::follow::GuideSet;
 use vkhair::hair::generate::HairStyle;
 use vkhair::hair::sim::{Motion, SimSettings, SimState, STEP_HZ};
-use vkhair::render::sim_pass::{SimPass, StepPush};
+use vkhair::render::sim_pass::{SimPass, SimPassOptions, StepPush};
 use vkhair::render::simulation::SimSetup;
 use vkhair::render::{render_offscreen, RenderSettings, Technique};
 use vkhair::scene::{GuideSource, Scene};
@@ -36,7 +36,25 @@ fn run_gpu(
     setup: &SimSetup,
     pushes: &[StepPush],
 ) -> (SimPass, Vec<Vec4>) {
-    let pass = SimPass::new(ctx, guides, &setup.params, &setup.shape, true).unwrap();
+    run_gpu_with(ctx, guides, setup, pushes, false)
+}
+
+/// [`run_gpu`]; `storage_loads`: the step reads its state through storage buffers (the path
+/// of a device whose texel views are too small) instead of texel views.
+fn run_gpu_with(
+    ctx: &vkhair::gpu::Context,
+    guides: &GuideSet,
+    setup: &SimSetup,
+    pushes: &[StepPush],
+    storage_loads: bool,
+) -> (SimPass, Vec<Vec4>) {
+    let options = SimPassOptions {
+        readable: true,
+        storage_loads,
+    };
+    let pass = SimPass::new(ctx, guides, &setup.params, &setup.shape, options).unwrap();
+    // lavapipe's texel views cover far more than these 418 x 16 vertices.
+    assert_eq!(pass.texel_loads(), !storage_loads);
     ctx.submit_and_wait(|cmd| {
         pass.record(cmd, pushes);
         cmd.host_read_barrier();
@@ -54,6 +72,15 @@ fn groom_size(scene: &Scene) -> f32 {
 
 #[test]
 fn gpu_steps_match_the_cpu_reference_over_100_steps() {
+    gpu_matches_the_cpu_reference(false);
+}
+
+#[test]
+fn gpu_steps_read_through_storage_buffers_match_the_cpu_reference_too() {
+    gpu_matches_the_cpu_reference(true);
+}
+
+fn gpu_matches_the_cpu_reference(storage_loads: bool) {
     let ctx = context();
     let (scene, guides) = scene_and_guides();
     let settings = SimSettings {
@@ -64,7 +91,7 @@ fn gpu_steps_match_the_cpu_reference_over_100_steps() {
     let setup = SimSetup::new(&scene, &guides, &settings);
     let wind = setup.breeze;
     let pushes = steps(&setup, Motion::Shake, wind, 100);
-    let (pass, gpu) = run_gpu(&ctx, &guides, &setup, &pushes);
+    let (pass, gpu) = run_gpu_with(&ctx, &guides, &setup, &pushes, storage_loads);
     let mut params = setup.params;
     params.wind = wind;
     let mut cpu = SimState::new(&guides);
@@ -297,7 +324,14 @@ fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
     // excluded (they sit on the scalp).
     let deep = 0.002 * groom_size(&scene);
     let inside_fraction = |count: u64| {
-        let pass = SimPass::new(&ctx, &guides, &setup.params, &setup.shape, false).unwrap();
+        let pass = SimPass::new(
+            &ctx,
+            &guides,
+            &setup.params,
+            &setup.shape,
+            SimPassOptions::default(),
+        )
+        .unwrap();
         let points = pass.points().clone();
         let strands =
             GeneratedStrands::with_points(&ctx, &guides, &params, true, None, Some(&points))

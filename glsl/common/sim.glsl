@@ -32,5 +32,10 @@ layout(set = 0, binding = 3, std430) readonly buffer Rest { vec4 rest[]; };
 // passes read as `control_points`, and per control point the rotation from the rest pose.
 layout(set = 0, binding = 4, std430) writeonly buffer Controls { vec4 control_points[]; };
 layout(set = 0, binding = 5, std430) writeonly buffer Frames { vec4 frames[]; };
+// Read-only texel views of bindings 1-3 (`render::sim_pass`: a CPU driver fetches a texel
+// with one 16-byte load per lane, a storage buffer component by component).
+layout(set = 0, binding = 6) uniform samplerBuffer position_texels;
+layout(set = 0, binding = 7) uniform samplerBuffer previous_texels;
+layout(set = 0, binding = 8) uniform samplerBuffer rest_texels;
 
 #endif

@@ -20,6 +20,9 @@ layout(constant_id = 0) const uint POINTS = 16u;
 layout(constant_id = 1) const uint PINNED = 2u;
 // At least 1: a shape without spheres gets one of radius 0, which holds nothing.
 layout(constant_id = 2) const uint SPHERES = 8u;
+// Read the guide state through the texel views (false: through the storage buffers, where
+// the device's views cannot cover it).
+layout(constant_id = 3) const bool TEXEL_LOADS = true;
 const float TAU = 6.28318530718;
 
 struct Pose {
@@ -51,6 +54,8 @@ vec3 P[POINTS];
 vec3 Q[POINTS];
 vec3 R[POINTS];
 float L[POINTS];
+// Fiber diameters (positions' w), carried into the control points.
+float W[POINTS];
 // The collision spheres in the substep's pose: xyz centre, w radius grown by the margin
 // (as `Substep::spheres` and `collide` in strand.rs).
 vec4 S[SPHERES];
@@ -134,10 +139,22 @@ void main() {
     float phase = fract(0.7 * time + fract(float(g) * 0.618034));
     vec3 wind = step.wind.xyz * (1.0 + 0.5 * sin(TAU * phase));
     [[unroll]] for (uint i = 0u; i < n; ++i) {
-        P[i] = positions[base + i].xyz;
-        Q[i] = previous[base + i].xyz;
-        R[i] = rest[base + i].xyz;
-        L[i] = rest[base + i].w;
+        int k = int(base + i);
+        vec4 p, q, r;
+        if (TEXEL_LOADS) {
+            p = texelFetch(position_texels, k);
+            q = texelFetch(previous_texels, k);
+            r = texelFetch(rest_texels, k);
+        } else {
+            p = positions[k];
+            q = previous[k];
+            r = rest[k];
+        }
+        P[i] = p.xyz;
+        W[i] = p.w;
+        Q[i] = q.xyz;
+        R[i] = r.xyz;
+        L[i] = r.w;
     }
     uint substeps = max(sim.counts.z, 1u);
     for (uint sub = 0u; sub < substeps; ++sub) {
@@ -168,7 +185,7 @@ void main() {
         // Local shape.
         for (uint it = 0u; it < local_iterations; ++it) {
             vec4 frame = pose.rotation;
-            [[unroll]] for (uint i = 0u; i + 1u < n; ++i) {
+            [[unroll]] for (uint i = 0u; i < n - 1u; ++i) {
                 vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
                 vec3 a = P[i];
                 vec3 b = P[i + 1u];
@@ -186,15 +203,12 @@ void main() {
         }
         // Edge lengths.
         for (uint it = 0u; it < length_iterations; ++it) {
-            [[unroll]] for (uint i = pinned - 1u; i + 1u < n; ++i) {
+            [[unroll]] for (uint i = pinned - 1u; i < n - 1u; ++i) {
                 vec3 a = P[i];
                 vec3 b = P[i + 1u];
                 vec3 d = b - a;
                 float len = length(d);
-                if (len <= 1e-20) {
-                    continue;
-                }
-                vec3 c = d * (1.0 - L[i] / len);
+                vec3 c = len > 1e-20 ? d * (1.0 - L[i] / len) : vec3(0.0);
                 if (i >= pinned) {
                     P[i] = a + c * 0.5;
                     P[i + 1u] = b - c * 0.5;
@@ -203,11 +217,26 @@ void main() {
                 }
             }
         }
-        // Exact lengths from the root, out of the head.
-        [[unroll]] for (uint i = pinned; i < n; ++i) {
-            vec3 a = P[i - 1u];
-            vec3 b = a + safe_normalize(P[i] - a) * L[i - 1u];
-            P[i] = collide(a, b, L[i - 1u]);
+        // Exact lengths from the root, out of the head. NIR does not unroll a loop that holds
+        // another (the collision's), and one indexed access moves a whole private array out of
+        // registers (every access to it a per-lane gather or scatter: ~3x the step's cost on
+        // lavapipe). So the indices stay constant by running the free vertices through a queue:
+        // each pass collides the vertex at the front with its edge length, shifts the rest
+        // forward and appends the result; after n - pinned passes the order is back.
+        uint front = min(pinned, n - 1u);
+        vec3 a = P[front - 1u];
+        for (uint i = pinned; i < n; ++i) {
+            float len = L[front - 1u];
+            vec3 b = collide(a, a + safe_normalize(P[front] - a) * len, len);
+            [[unroll]] for (uint j = front; j < n - 1u; ++j) {
+                P[j] = P[j + 1u];
+            }
+            P[n - 1u] = b;
+            [[unroll]] for (uint j = front - 1u; j < n - 2u; ++j) {
+                L[j] = L[j + 1u];
+            }
+            L[n - 2u] = len;
+            a = b;
         }
     }
     [[unroll]] for (uint i = 0u; i < n; ++i) {
@@ -238,20 +267,21 @@ void main() {
             rhs[i] -= w * rhs[i - 1u];
         }
         c[m] = rhs[m - 1u] / diag[m - 1u];
-        [[unroll]] for (uint i = m - 1u; i > 0u; --i) {
+        [[unroll]] for (uint k = 1u; k < m; ++k) {
+            uint i = m - k;
             c[i] = (rhs[i - 1u] - c[i + 1u]) / diag[i - 1u];
         }
     }
     [[unroll]] for (uint i = 0u; i < n; ++i) {
-        control_points[out_base + i + 1u] = vec4(c[i], positions[base + i].w);
+        control_points[out_base + i + 1u] = vec4(c[i], W[i]);
     }
-    control_points[out_base] = vec4(2.0 * c[0] - c[1], positions[base].w);
-    control_points[out_base + n + 1u] = vec4(2.0 * c[n - 1u] - c[n - 2u], positions[base + n - 1u].w);
+    control_points[out_base] = vec4(2.0 * c[0] - c[1], W[0]);
+    control_points[out_base + n + 1u] = vec4(2.0 * c[n - 1u] - c[n - 2u], W[n - 1u]);
     // Per control point, the rotation its follow strands' offsets turn by.
     vec4 frame = pose.rotation;
     frames[out_base] = frame;
     frames[out_base + 1u] = frame;
-    [[unroll]] for (uint i = 0u; i + 1u < n; ++i) {
+    [[unroll]] for (uint i = 0u; i < n - 1u; ++i) {
         vec3 e = quat_rotate(frame, R[i + 1u] - R[i]);
         vec3 edge = P[i + 1u] - P[i];
         frame = normalize(quat_mul(rotation_between(e, edge), frame));

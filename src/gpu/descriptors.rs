@@ -1,6 +1,7 @@
 //! A descriptor set that owns its layout and pool: made once per pass from the resources it
 //! binds, rebuilt when they change (e.g. on resize).
 
+use super::buffer_view::BufferView;
 use super::context::{Context, Device};
 use super::error::VkContext;
 use super::memory::{Buffer, Image, Sampler};
@@ -11,6 +12,8 @@ use std::sync::Arc;
 pub enum BindingResource<'a> {
     UniformBuffer(&'a Buffer),
     StorageBuffer(&'a Buffer),
+    /// A uniform texel buffer (`samplerBuffer`).
+    UniformTexelBuffer(&'a BufferView),
     /// A combined image sampler; the image must be in `ShaderRead` use when drawn.
     SampledImage(&'a Image, &'a Sampler),
     /// A storage image; it must be in `Storage` use (GENERAL layout) when drawn.
@@ -34,6 +37,7 @@ fn kind(r: &BindingResource) -> vk::DescriptorType {
     match r {
         BindingResource::UniformBuffer(_) => vk::DescriptorType::UNIFORM_BUFFER,
         BindingResource::StorageBuffer(_) => vk::DescriptorType::STORAGE_BUFFER,
+        BindingResource::UniformTexelBuffer(_) => vk::DescriptorType::UNIFORM_TEXEL_BUFFER,
         BindingResource::SampledImage(..) => vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
         BindingResource::StorageImage(_) => vk::DescriptorType::STORAGE_IMAGE,
     }
@@ -88,9 +92,9 @@ impl DescriptorSet {
                         range: vk::WHOLE_SIZE,
                     }]
                 }
-                BindingResource::SampledImage(..) | BindingResource::StorageImage(_) => {
-                    [vk::DescriptorBufferInfo::default()]
-                }
+                BindingResource::SampledImage(..)
+                | BindingResource::StorageImage(_)
+                | BindingResource::UniformTexelBuffer(_) => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
         let image_infos: Vec<_> = bindings
@@ -109,6 +113,13 @@ impl DescriptorSet {
                 _ => [vk::DescriptorImageInfo::default()],
             })
             .collect();
+        let texel_views: Vec<_> = bindings
+            .iter()
+            .map(|b| match b.resource {
+                BindingResource::UniformTexelBuffer(view) => [view.raw],
+                _ => [vk::BufferView::null()],
+            })
+            .collect();
         let writes: Vec<_> = bindings
             .iter()
             .enumerate()
@@ -121,6 +132,7 @@ impl DescriptorSet {
                     BindingResource::SampledImage(..) | BindingResource::StorageImage(_) => {
                         w.image_info(&image_infos[i])
                     }
+                    BindingResource::UniformTexelBuffer(_) => w.texel_buffer_view(&texel_views[i]),
                     _ => w.buffer_info(&buffer_infos[i]),
                 }
             })

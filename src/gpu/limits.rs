@@ -13,6 +13,8 @@ pub struct MemoryLimits {
     pub max_storage_buffer_range: u64,
     /// `maxUniformBufferRange`.
     pub max_uniform_buffer_range: u64,
+    /// `maxTexelBufferElements`: the most texels one buffer view covers (at least 65,536).
+    pub max_texel_buffer_elements: u64,
     /// `maxMemoryAllocationSize` (Vulkan 1.1): the largest single `vkAllocateMemory`.
     pub max_allocation: u64,
     /// The largest device-local heap, or its `VK_EXT_memory_budget` budget when the device
@@ -66,6 +68,7 @@ impl MemoryLimits {
         MemoryLimits {
             max_storage_buffer_range: props.limits.max_storage_buffer_range as u64,
             max_uniform_buffer_range: props.limits.max_uniform_buffer_range as u64,
+            max_texel_buffer_elements: props.limits.max_texel_buffer_elements as u64,
             max_allocation: maintenance3.max_memory_allocation_size,
             device_local,
             budget: has_budget,
@@ -138,6 +141,7 @@ mod tests {
         let l = MemoryLimits {
             max_storage_buffer_range: 1 << 27,
             max_uniform_buffer_range: 1 << 16,
+            max_texel_buffer_elements: 1 << 16,
             max_allocation: 1 << 31,
             device_local: 1 << 31,
             budget: false,

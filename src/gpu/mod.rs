@@ -8,6 +8,7 @@
 //! after the last resource is gone, whatever order the owner drops things in.
 #![allow(unsafe_code)]
 
+mod buffer_view;
 mod commands;
 mod context;
 mod debug;
@@ -33,6 +34,7 @@ mod sync;
 mod version;
 
 pub use ash::vk;
+pub use buffer_view::{BufferView, TEXEL_BYTES};
 pub use commands::{Cmd, ImageUse};
 pub use context::{Context, ContextOptions, Validation};
 pub use debug::ValidationReport;

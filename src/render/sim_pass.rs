@@ -6,8 +6,8 @@
 
 use super::hair_data::GuidePoints;
 use crate::gpu::{
-    shaders, vk, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, MemoryLocation,
-    Pipeline, Result,
+    shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
+    MemoryLocation, Pipeline, Result,
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::sim::collision::MAX_SPHERES;
@@ -86,10 +86,24 @@ impl StepPush {
 const WORKGROUP: u32 = 32;
 const MAX_GROUPS_X: u32 = 65_535;
 
+/// How a [`SimPass`] is made.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SimPassOptions {
+    /// The positions and control points in host-visible memory (tests).
+    pub readable: bool,
+    /// Read the guide state through storage buffers even where texel buffer views would
+    /// cover it (tests of the path a device with a small `maxTexelBufferElements` takes).
+    pub storage_loads: bool,
+}
+
 /// The simulation's buffers and pipeline.
 pub struct SimPass {
     pipeline: Pipeline,
     set: DescriptorSet,
+    /// Read-only texel views of `positions`, `previous` and the rest pose (dropped before
+    /// the buffers: fields drop in order).
+    _views: [BufferView; 3],
+    texel_loads: bool,
     _uniforms: Buffer,
     positions: Buffer,
     previous: Buffer,
@@ -103,18 +117,19 @@ pub struct SimPass {
 }
 
 impl SimPass {
-    /// `readable`: the positions and control points in host-visible memory (tests).
     pub fn new(
         ctx: &Context,
         guides: &GuideSet,
         params: &SimParams,
         shape: &CollisionShape,
-        readable: bool,
+        options: SimPassOptions,
     ) -> Result<SimPass> {
         let state = SimState::new(guides);
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let copy = vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST;
-        let location = if readable {
+        // The guide state the step reads is also a uniform texel buffer (see `views` below).
+        let state_usage = storage | copy | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
+        let location = if options.readable {
             MemoryLocation::GpuToCpu
         } else {
             MemoryLocation::GpuOnly
@@ -124,12 +139,39 @@ impl SimPass {
             |name: &str, bytes: u64| Buffer::new(ctx, name, bytes, storage | copy, location);
         let positions_bytes: &[u8] = bytemuck::cast_slice(&state.positions);
         let initial_positions = with("simulated guides at rest", positions_bytes)?;
-        let positions = empty("simulated guide positions", positions_bytes.len() as u64)?;
-        let previous = empty(
-            "simulated guide previous positions",
-            positions_bytes.len() as u64,
+        let state_bytes = positions_bytes.len() as u64;
+        let positions = Buffer::new(
+            ctx,
+            "simulated guide positions",
+            state_bytes,
+            state_usage,
+            location,
         )?;
-        let rest = with("guide rest pose", bytemuck::cast_slice(&state.rest))?;
+        let previous = Buffer::new(
+            ctx,
+            "simulated guide previous positions",
+            state_bytes,
+            state_usage,
+            location,
+        )?;
+        let rest = Buffer::with_data(
+            ctx,
+            "guide rest pose",
+            bytemuck::cast_slice(&state.rest),
+            state_usage,
+        )?;
+        // A texel fetch is one 16-byte load per lane on a CPU driver; a storage-buffer load
+        // is one per lane and component, and was about half of the step's time on lavapipe
+        // before these views. A device whose texel views cannot cover the state (fewer than
+        // `maxTexelBufferElements`, at least 65,536, i.e. 4,096 guides of 16 points) reads
+        // the storage buffers (`TEXEL_LOADS` in the shader); the views are still bound.
+        let vertices = state.positions.len() as u64;
+        let views = [
+            BufferView::rgba32f(ctx, &positions, vertices)?,
+            BufferView::rgba32f(ctx, &previous, vertices)?,
+            BufferView::rgba32f(ctx, &rest, vertices)?,
+        ];
+        let texel_loads = !options.storage_loads && views.iter().all(|v| v.texels() == vertices);
         let (control_points, frames) = state.control_points(&HeadPose::IDENTITY);
         let initial_points = with(
             "guide control points at rest",
@@ -173,6 +215,11 @@ impl SimPass {
             stages,
             resource: BindingResource::StorageBuffer(b),
         }));
+        bindings.extend(views.iter().zip(6..).map(|(v, binding)| Binding {
+            binding,
+            stages,
+            resource: BindingResource::UniformTexelBuffer(v),
+        }));
         let set = DescriptorSet::new(ctx, &bindings)?;
         // `POINTS`, `PINNED` and `SPHERES` of the shader (see there why they are constants);
         // a shape without spheres gets the zero sphere of the uniforms, which holds nothing.
@@ -183,11 +230,18 @@ impl SimPass {
             shaders::SIM_STEP_COMP,
             &[&set],
             std::mem::size_of::<StepPush>() as u32,
-            &[(0, n), (1, params.pinned.clamp(1, n)), (2, spheres)],
+            &[
+                (0, n),
+                (1, params.pinned.clamp(1, n)),
+                (2, spheres),
+                (3, texel_loads as u32),
+            ],
         )?;
         let pass = SimPass {
             pipeline,
             set,
+            _views: views,
+            texel_loads,
             _uniforms: uniforms,
             positions,
             previous,
@@ -203,6 +257,11 @@ impl SimPass {
             Ok(())
         })?;
         Ok(pass)
+    }
+
+    /// Whether the step reads the guide state through texel views (else storage buffers).
+    pub fn texel_loads(&self) -> bool {
+        self.texel_loads
     }
 
     /// The control points and frames the hair passes read.

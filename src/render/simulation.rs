@@ -3,7 +3,7 @@
 //! step `round(t · 60)`, whatever the frame rate: a frame that falls behind runs several steps,
 //! and the viewer caps them (the hair then runs slower than the clock, never unstably).
 
-use super::sim_pass::{SimPass, StepPush};
+use super::sim_pass::{SimPass, SimPassOptions, StepPush};
 use super::Result;
 use crate::gpu::{Cmd, Context};
 use crate::hair::follow::GuideSet;
@@ -84,7 +84,13 @@ impl Simulation {
         settings: &SimSettings,
     ) -> Result<Simulation> {
         let setup = SimSetup::new(scene, guides, settings);
-        let pass = SimPass::new(ctx, guides, &setup.params, &setup.shape, false)?;
+        let pass = SimPass::new(
+            ctx,
+            guides,
+            &setup.params,
+            &setup.shape,
+            SimPassOptions::default(),
+        )?;
         Ok(Simulation {
             pass,
             setup,

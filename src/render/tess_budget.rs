@@ -203,6 +203,7 @@ mod tests {
         MemoryLimits {
             max_storage_buffer_range: 128 << 20,
             max_uniform_buffer_range: 64 << 10,
+            max_texel_buffer_elements: 1 << 16,
             max_allocation: 2 << 30,
             device_local: 2 << 30,
             budget: false,

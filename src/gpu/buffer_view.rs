@@ -1,0 +1,64 @@
+//! A uniform texel buffer view: a buffer read as an array of RGBA32F texels (`samplerBuffer`
+//! and `texelFetch` in GLSL).
+//!
+//! Why a shader reads through one rather than through a storage buffer: on a SIMD CPU driver
+//! (lavapipe) a storage-buffer load with a different address per lane is a scalar load per lane
+//! and per component, while a texel fetch is one 16-byte load per lane (measured on the guide
+//! simulation: `render::sim_pass`).
+
+use super::context::{Context, Device};
+use super::error::VkContext;
+use super::memory::Buffer;
+use super::Result;
+use ash::vk;
+use std::sync::Arc;
+
+/// Bytes of one RGBA32F texel.
+pub const TEXEL_BYTES: u64 = 16;
+
+/// A view of the first `texels` RGBA32F texels of a buffer made with
+/// `UNIFORM_TEXEL_BUFFER` usage. The view does not keep the buffer alive: its owner keeps both
+/// and drops the view first (fields drop in declaration order).
+pub struct BufferView {
+    dev: Arc<Device>,
+    pub(crate) raw: vk::BufferView,
+    texels: u64,
+}
+
+impl BufferView {
+    /// A view of `buffer`'s first `texels` texels (clamped to the buffer and to the device's
+    /// `maxTexelBufferElements`, so the view is always valid; [`BufferView::texels`] says how
+    /// many it covers).
+    pub fn rgba32f(ctx: &Context, buffer: &Buffer, texels: u64) -> Result<BufferView> {
+        let texels = texels
+            .min(buffer.size() / TEXEL_BYTES)
+            .min(ctx.info().memory.max_texel_buffer_elements)
+            .max(1);
+        let ci = vk::BufferViewCreateInfo::default()
+            .buffer(buffer.raw)
+            .format(vk::Format::R32G32B32A32_SFLOAT)
+            .offset(0)
+            .range(texels * TEXEL_BYTES);
+        // SAFETY: valid device; the buffer is live, has UNIFORM_TEXEL_BUFFER usage (the
+        // validation layers check it) and holds at least `texels` texels (buffers are at
+        // least 16 bytes here: callers view buffers of whole texels).
+        let raw = unsafe { ctx.dev.raw.create_buffer_view(&ci, None) }.vk("vkCreateBufferView")?;
+        Ok(BufferView {
+            dev: ctx.dev.clone(),
+            raw,
+            texels,
+        })
+    }
+
+    /// Texels the view covers.
+    pub fn texels(&self) -> u64 {
+        self.texels
+    }
+}
+
+impl Drop for BufferView {
+    fn drop(&mut self) {
+        // SAFETY: no pending GPU work uses the view when its owner drops it.
+        unsafe { self.dev.raw.destroy_buffer_view(self.raw, None) };
+    }
+}
