@@ -110,6 +110,32 @@ fn without_64_bit_atomics_raster_is_refused_and_lines_render() {
 }
 
 #[test]
+fn with_the_smallest_texel_views_raster_reads_storage_buffers_and_renders_the_same() {
+    let full = context();
+    let ctx = masked(FeatureMask {
+        large_texel_buffers: true,
+        ..FeatureMask::default()
+    });
+    let min = vkhair::gpu::MemoryLimits::MIN_TEXEL_BUFFER_ELEMENTS;
+    assert_eq!(ctx.info().memory.max_texel_buffer_elements, min);
+    // More words than a minimal view covers, in the main pass (320 x 240) and the light's
+    // depth map (512^2), so both fall back here and read texels on the full device.
+    let mut s = settings(Technique::Raster);
+    (s.width, s.height) = (320, 240);
+    s.shadows.size = 512;
+    assert!(u64::from(s.width * s.height) > min);
+    assert!(full.info().memory.max_texel_buffer_elements >= 512 * 512);
+    let groom = scene();
+    let a = render_offscreen(&ctx, &groom, &s).unwrap();
+    let b = render_offscreen(&full, &groom, &s).unwrap();
+    assert!(
+        a.image == b.image,
+        "the storage-buffer reads rendered other pixels"
+    );
+    assert_validation_clean(&ctx);
+}
+
+#[test]
 fn without_tessellation_guides_still_render() {
     let full = context();
     let ctx = masked(FeatureMask {

@@ -45,6 +45,26 @@ layout(set = 3, binding = 0, std430) buffer Visibility { uint visibility[]; };
 // raster.comp enables GL_EXT_shader_atomic_int64 and the 64-bit integer types.
 layout(set = 3, binding = 0, std430) buffer Visibility { uint64_t visibility[]; };
 #endif
+// The same words read as texels (uint: r; uint64_t: rg, low half first), for the plain read
+// before each atomic: a CPU driver fetches a texel with a gather, a storage-buffer word lane
+// by lane (the `raster` frame: 224-248 -> 165-189 ms at the thesis setup). False where the
+// device's texel views cannot cover the words (render::raster_pass).
+layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
+layout(constant_id = 0) const bool TEXEL_READS = true;
+
+#ifdef RASTER_DEPTH_ONLY
+uint seen_word(uint word) {
+    return TEXEL_READS ? texelFetch(visibility_texels, int(word)).r : visibility[word];
+}
+#else
+uint64_t seen_word(uint word) {
+    if (TEXEL_READS) {
+        uvec2 w = texelFetch(visibility_texels, int(word)).rg;
+        return uint64_t(w.y) << 32 | uint64_t(w.x);
+    }
+    return visibility[word];
+}
+#endif
 
 vec3 srgb_encode(vec3 c) {
     c = clamp(c, 0.0, 1.0);
@@ -130,12 +150,12 @@ void rasterize(End a, End b) {
         // strands deep) most pixels skip the atomic.
 #ifdef RASTER_DEPTH_ONLY
         uint key = floatBitsToUint(depth);
-        if (key < visibility[word]) {
+        if (key < seen_word(word)) {
             atomicMin(visibility[word], key);
         }
 #else
         uint64_t key = uint64_t(floatBitsToUint(depth)) << 32;
-        if (key < visibility[word]) {
+        if (key < seen_word(word)) {
             vec4 rgba = mix(a.rgba, b.rgba, t);
             atomicMin(visibility[word], key | uint64_t(packUnorm4x8(rgba)));
         }

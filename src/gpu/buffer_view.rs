@@ -30,18 +30,36 @@ impl BufferView {
     /// `maxTexelBufferElements`, so the view is always valid; [`BufferView::texels`] says how
     /// many it covers).
     pub fn rgba32f(ctx: &Context, buffer: &Buffer, texels: u64) -> Result<BufferView> {
+        Self::new(
+            ctx,
+            buffer,
+            vk::Format::R32G32B32A32_SFLOAT,
+            TEXEL_BYTES,
+            texels,
+        )
+    }
+
+    /// A view of `buffer`'s first `texels` texels of `format`, `texel_bytes` each (clamped as
+    /// [`BufferView::rgba32f`]).
+    pub fn new(
+        ctx: &Context,
+        buffer: &Buffer,
+        format: vk::Format,
+        texel_bytes: u64,
+        texels: u64,
+    ) -> Result<BufferView> {
         let texels = texels
-            .min(buffer.size() / TEXEL_BYTES)
+            .min(buffer.size() / texel_bytes)
             .min(ctx.info().memory.max_texel_buffer_elements)
             .max(1);
         let ci = vk::BufferViewCreateInfo::default()
             .buffer(buffer.raw)
-            .format(vk::Format::R32G32B32A32_SFLOAT)
+            .format(format)
             .offset(0)
-            .range(texels * TEXEL_BYTES);
+            .range(texels * texel_bytes);
         // SAFETY: valid device; the buffer is live, has UNIFORM_TEXEL_BUFFER usage (the
         // validation layers check it) and holds at least `texels` texels (buffers are at
-        // least 16 bytes here: callers view buffers of whole texels).
+        // least one texel here: callers view buffers of whole texels).
         let raw = unsafe { ctx.dev.raw.create_buffer_view(&ci, None) }.vk("vkCreateBufferView")?;
         Ok(BufferView {
             dev: ctx.dev.clone(),

@@ -22,15 +22,19 @@ pub struct FeatureMask {
     pub pipeline_statistics: bool,
     /// `shaderInt64` + `shaderBufferInt64Atomics`: the `raster` technique.
     pub int64_atomics: bool,
+    /// A `maxTexelBufferElements` above the minimum Vulkan requires (65,536): texel views of
+    /// larger buffers fall back to storage-buffer reads.
+    pub large_texel_buffers: bool,
 }
 
 impl FeatureMask {
-    pub const NAMES: [&'static str; 5] = [
+    pub const NAMES: [&'static str; 6] = [
         "tessellation",
         "geometry",
         "line-rasterization",
         "pipeline-statistics",
         "int64-atomics",
+        "large-texel-buffers",
     ];
 
     /// Parses a comma-separated list of [`FeatureMask::NAMES`] (empty: nothing hidden).
@@ -43,6 +47,7 @@ impl FeatureMask {
                 "line-rasterization" => &mut mask.line_rasterization,
                 "pipeline-statistics" => &mut mask.pipeline_statistics,
                 "int64-atomics" => &mut mask.int64_atomics,
+                "large-texel-buffers" => &mut mask.large_texel_buffers,
                 _ => {
                     return Err(GpuError::Invalid(format!(
                         "{MASK_ENV}: unknown feature `{name}` (expected {})",
@@ -67,6 +72,7 @@ impl FeatureMask {
             line_rasterization: self.line_rasterization || env.line_rasterization,
             pipeline_statistics: self.pipeline_statistics || env.pipeline_statistics,
             int64_atomics: self.int64_atomics || env.int64_atomics,
+            large_texel_buffers: self.large_texel_buffers || env.large_texel_buffers,
         })
     }
 
@@ -152,6 +158,7 @@ mod tests {
         assert_eq!(FeatureMask::parse("").unwrap(), FeatureMask::default());
         let all = FeatureMask::parse(&FeatureMask::NAMES.join(",")).unwrap();
         assert!(all.tessellation && all.geometry && all.line_rasterization);
+        assert!(all.int64_atomics && all.large_texel_buffers);
         let e = FeatureMask::parse("tesselation").unwrap_err().to_string();
         assert!(e.contains("unknown feature `tesselation`"), "{e}");
     }

@@ -13,7 +13,8 @@ pub struct MemoryLimits {
     pub max_storage_buffer_range: u64,
     /// `maxUniformBufferRange`.
     pub max_uniform_buffer_range: u64,
-    /// `maxTexelBufferElements`: the most texels one buffer view covers (at least 65,536).
+    /// `maxTexelBufferElements`: the most texels one buffer view covers (at least
+    /// [`MemoryLimits::MIN_TEXEL_BUFFER_ELEMENTS`]).
     pub max_texel_buffer_elements: u64,
     /// `maxMemoryAllocationSize` (Vulkan 1.1): the largest single `vkAllocateMemory`.
     pub max_allocation: u64,
@@ -28,6 +29,9 @@ pub struct MemoryLimits {
 }
 
 impl MemoryLimits {
+    /// The smallest `maxTexelBufferElements` Vulkan allows.
+    pub const MIN_TEXEL_BUFFER_ELEMENTS: u64 = 1 << 16;
+
     /// Queries the limits of `physical` (`extensions`: its device extensions).
     pub(crate) fn query(
         instance: &ash::Instance,

@@ -234,7 +234,15 @@ impl Probe {
             rg32f_linear: format(vk::Format::R32G32_SFLOAT)
                 .contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR),
             unusable,
-            memory: MemoryLimits::query(instance, physical, &all_extensions),
+            memory: {
+                let mut m = MemoryLimits::query(instance, physical, &all_extensions);
+                if mask.large_texel_buffers {
+                    m.max_texel_buffer_elements = m
+                        .max_texel_buffer_elements
+                        .min(MemoryLimits::MIN_TEXEL_BUFFER_ELEMENTS);
+                }
+                m
+            },
         };
         Ok(Probe {
             physical,

@@ -14,8 +14,9 @@ use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use crate::gpu::{
-    shaders, vk, Binding, BindingResource, BlendMode, Buffer, Cmd, Context, DescriptorSet,
-    GraphicsPipelineDesc, Image, ImageUse, MemoryLocation, Pipeline, Result, ShaderStage,
+    shaders, vk, Binding, BindingResource, BlendMode, Buffer, BufferView, Cmd, Context,
+    DescriptorSet, GraphicsPipelineDesc, Image, ImageUse, MemoryLocation, Pipeline, Result,
+    ShaderStage,
 };
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
@@ -59,6 +60,12 @@ impl Words {
 
 /// The per-pixel words and the sets that bind them.
 struct Visibility {
+    /// The words read as texels (the rasterizer's test before each atomic); dropped before
+    /// the buffer.
+    _view: BufferView,
+    /// Whether the view covers every word (`TEXEL_READS` in raster.glsl; else the test reads
+    /// the storage buffer).
+    texel_reads: bool,
     buffer: Buffer,
     /// Set 3 of the rasterizer.
     raster_set: DescriptorSet,
@@ -75,22 +82,43 @@ impl Visibility {
             pixels.max(1) * words.bytes(),
             vk::BufferUsageFlags::STORAGE_BUFFER
                 | vk::BufferUsageFlags::TRANSFER_DST
-                | vk::BufferUsageFlags::TRANSFER_SRC,
+                | vk::BufferUsageFlags::TRANSFER_SRC
+                | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
             MemoryLocation::GpuOnly,
         )?;
-        let set = |stages| {
-            DescriptorSet::new(
-                ctx,
-                &[Binding {
+        let format = match words {
+            Words::DepthColor => vk::Format::R32G32_UINT,
+            Words::Depth => vk::Format::R32_UINT,
+        };
+        let view = BufferView::new(ctx, &buffer, format, words.bytes(), pixels.max(1))?;
+        let texel_reads = view.texels() == pixels.max(1);
+        let stages = vk::ShaderStageFlags::COMPUTE;
+        let raster_set = DescriptorSet::new(
+            ctx,
+            &[
+                Binding {
                     binding: 0,
                     stages,
                     resource: BindingResource::StorageBuffer(&buffer),
-                }],
-            )
-        };
-        let raster_set = set(vk::ShaderStageFlags::COMPUTE)?;
-        let resolve_set = set(vk::ShaderStageFlags::FRAGMENT)?;
+                },
+                Binding {
+                    binding: 1,
+                    stages,
+                    resource: BindingResource::UniformTexelBuffer(&view),
+                },
+            ],
+        )?;
+        let resolve_set = DescriptorSet::new(
+            ctx,
+            &[Binding {
+                binding: 0,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+                resource: BindingResource::StorageBuffer(&buffer),
+            }],
+        )?;
         Ok(Visibility {
+            _view: view,
+            texel_reads,
             buffer,
             raster_set,
             resolve_set,
@@ -129,7 +157,8 @@ impl StrandRaster {
             Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
         };
         let size = std::mem::size_of::<RasterLayout>() as u32;
-        let raster = Pipeline::compute(ctx, code, &sets, size)?;
+        let texel_reads = [(0, visibility.texel_reads as u32)];
+        let raster = Pipeline::compute_specialized(ctx, code, &sets, size, &texel_reads)?;
         Ok(StrandRaster {
             raster,
             words,
@@ -153,9 +182,10 @@ impl StrandRaster {
         );
         let words = &self.visibility.buffer;
         cmd.fill_buffer(words, 0, words.size(), self.words.empty());
+        // The rasterizer reads the words through the storage buffer and the texel view.
         cmd.memory_barrier(
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
-            (S::COMPUTE_SHADER, storage),
+            (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
         );
         let s = &self.strands;
         let layout = RasterLayout {
