@@ -223,6 +223,8 @@ void main() {
         // lavapipe). So the indices stay constant by running the free vertices through a queue:
         // each pass collides the vertex at the front with its edge length, shifts the rest
         // forward and appends the result; after n - pinned passes the order is back.
+        // n >= 2 (GuideSet resamples to at least 2 points); with every vertex attached the
+        // loop does not run and `front` only keeps the indices in range.
         uint front = min(pinned, n - 1u);
         vec3 a = P[front - 1u];
         for (uint i = pinned; i < n; ++i) {

@@ -1,13 +1,13 @@
-//! A uniform texel buffer view: a buffer read as an array of RGBA32F texels (`samplerBuffer`
-//! and `texelFetch` in GLSL).
+//! A uniform texel buffer view: a buffer read as an array of texels of one format
+//! (`samplerBuffer` / `usamplerBuffer` and `texelFetch` in GLSL).
 //!
 //! Why a shader reads through one rather than through a storage buffer: on a SIMD CPU driver
 //! (lavapipe) a storage-buffer load with a different address per lane is a scalar load per lane
-//! and per component, while a texel fetch is one 16-byte load per lane (measured on the guide
-//! simulation: `render::sim_pass`).
+//! and per component, while a texel fetch is one load per lane or a gather (measured on the
+//! guide simulation, `render::sim_pass`, and the raster technique, `render::raster_pass`).
 
 use super::context::{Context, Device};
-use super::error::VkContext;
+use super::error::{GpuError, VkContext};
 use super::memory::Buffer;
 use super::Result;
 use ash::vk;
@@ -16,8 +16,7 @@ use std::sync::Arc;
 /// Bytes of one RGBA32F texel.
 pub const TEXEL_BYTES: u64 = 16;
 
-/// A view of the first `texels` RGBA32F texels of a buffer made with
-/// `UNIFORM_TEXEL_BUFFER` usage. The view does not keep the buffer alive: its owner keeps both
+/// A view of the first texels of a buffer made with `UNIFORM_TEXEL_BUFFER` usage. The view does not keep the buffer alive: its owner keeps both
 /// and drops the view first (fields drop in declaration order).
 pub struct BufferView {
     dev: Arc<Device>,
@@ -50,16 +49,20 @@ impl BufferView {
     ) -> Result<BufferView> {
         let texels = texels
             .min(buffer.size() / texel_bytes)
-            .min(ctx.info().memory.max_texel_buffer_elements)
-            .max(1);
+            .min(ctx.info().memory.max_texel_buffer_elements);
+        if texels == 0 {
+            return Err(GpuError::Invalid(format!(
+                "a texel view of no texels ({} bytes, {texel_bytes} per texel)",
+                buffer.size()
+            )));
+        }
         let ci = vk::BufferViewCreateInfo::default()
             .buffer(buffer.raw)
             .format(format)
             .offset(0)
             .range(texels * texel_bytes);
         // SAFETY: valid device; the buffer is live, has UNIFORM_TEXEL_BUFFER usage (the
-        // validation layers check it) and holds at least `texels` texels (buffers are at
-        // least one texel here: callers view buffers of whole texels).
+        // validation layers check it) and holds the 1..=maxTexelBufferElements texels viewed.
         let raw = unsafe { ctx.dev.raw.create_buffer_view(&ci, None) }.vk("vkCreateBufferView")?;
         Ok(BufferView {
             dev: ctx.dev.clone(),

@@ -162,9 +162,10 @@ impl SimPass {
         )?;
         // A texel fetch is one 16-byte load per lane on a CPU driver; a storage-buffer load
         // is one per lane and component, and was about half of the step's time on lavapipe
-        // before these views. A device whose texel views cannot cover the state (fewer than
-        // `maxTexelBufferElements`, at least 65,536, i.e. 4,096 guides of 16 points) reads
-        // the storage buffers (`TEXEL_LOADS` in the shader); the views are still bound.
+        // before these views. Where the state has more vertices than the device's
+        // `maxTexelBufferElements` (Vulkan guarantees only 65,536: 4,096 guides of 16 points),
+        // the step reads the storage buffers (`TEXEL_LOADS` in the shader); the views, clamped
+        // to the limit, are still bound.
         let vertices = state.positions.len() as u64;
         let views = [
             BufferView::rgba32f(ctx, &positions, vertices)?,
