@@ -136,6 +136,35 @@ fn with_the_smallest_texel_views_raster_reads_storage_buffers_and_renders_the_sa
 }
 
 #[test]
+fn with_the_smallest_texel_views_the_hair_set_is_read_from_storage_and_renders_the_same() {
+    let full = context();
+    let ctx = masked(FeatureMask {
+        large_texel_buffers: true,
+        ..FeatureMask::default()
+    });
+    // Every groom strand a follow strand: 5,000 x (16 + 2) offsets, more than a minimal
+    // texel view covers, so the masked device reads the hair set's storage buffers
+    // (SPEC_HAIR_TEXELS false) and the full one its texel views.
+    let groom = small_scene(HairStyle::Straight, 5000, 16);
+    let min = vkhair::gpu::MemoryLimits::MIN_TEXEL_BUFFER_ELEMENTS as usize;
+    assert!(groom.groom.strand_count() * 18 > min);
+    for technique in Technique::ALL {
+        if !technique.draws_follow_strands() {
+            continue;
+        }
+        let mut s = settings(technique);
+        s.tess.strands = None;
+        let a = render_offscreen(&ctx, &groom, &s).unwrap();
+        let b = render_offscreen(&full, &groom, &s).unwrap();
+        assert!(
+            a.image == b.image,
+            "{technique}: the storage-buffer reads rendered other pixels"
+        );
+    }
+    assert_validation_clean(&ctx);
+}
+
+#[test]
 fn without_tessellation_guides_still_render() {
     let full = context();
     let ctx = masked(FeatureMask {

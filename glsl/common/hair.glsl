@@ -30,6 +30,45 @@ layout(set = 1, binding = 7, std430) readonly buffer FollowColors { uint follow_
 // strands' offsets turn by; identity unless the guides are simulated (`glsl/sim/step.comp`).
 layout(set = 1, binding = 8, std430) readonly buffer GuideFrames { vec4 guide_frames[]; };
 
+// Texel views of the buffers read per vertex (render::hair_data::HairBindings): on a CPU
+// driver a texel fetch is one load per lane (or a gather), a storage-buffer load one per lane
+// and component. SPEC_HAIR_TEXELS: the pipeline reads through them (where every view covers
+// its buffer; HairBindings::texel_constant); false, the default: through the storage buffers,
+// so a pipeline not given the constant is only slower.
+layout(set = 1, binding = 9) uniform samplerBuffer control_point_texels;
+layout(set = 1, binding = 10) uniform usamplerBuffer patch_texels;
+layout(set = 1, binding = 11) uniform usamplerBuffer follow_offset_texels;
+layout(set = 1, binding = 12) uniform samplerBuffer guide_frame_texels;
+layout(constant_id = 14) const bool SPEC_HAIR_TEXELS = false;
+
+vec4 control_point_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(control_point_texels, int(i));
+    }
+    return control_points[i];
+}
+
+uvec4 patch_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(patch_texels, int(i));
+    }
+    return patches[i];
+}
+
+uvec2 follow_offset_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(follow_offset_texels, int(i)).xy;
+    }
+    return follow_offsets[i];
+}
+
+vec4 guide_frame_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(guide_frame_texels, int(i));
+    }
+    return guide_frames[i];
+}
+
 // Hair::counts.z, mirrored by `render::tess_pass::FollowKind`.
 const uint FOLLOW_SINGLE = 0u;
 const uint FOLLOW_MULTI = 1u;

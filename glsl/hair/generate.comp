@@ -13,8 +13,8 @@ layout(local_size_x = 64) in;
 // Control point j of a strand: its guide's (from `guide_control`, the guide's first),
 // plus the strand's stored offset (from `strand_offsets`) turned by the guide's frame there.
 vec4 strand_control_point(uint guide_control, uint strand_offsets, uint j) {
-    return follow_control_point(control_points[guide_control + j], guide_frames[guide_control + j],
-                                follow_offsets[strand_offsets + j]);
+    return follow_control_point(control_point_at(guide_control + j), guide_frame_at(guide_control + j),
+                                follow_offset_at(strand_offsets + j));
 }
 
 // Buffer entry `index` at t of the segment's curve.

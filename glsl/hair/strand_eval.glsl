@@ -11,7 +11,7 @@ layout(location = 0) in vec4 control[];
 layout(location = 1) patch in uint patch_index;
 
 vec3 guide_root(uint g) {
-    return control_points[g * (hair.counts.x + 2u) + 1u].xyz;
+    return control_point_at(g * (hair.counts.x + 2u) + 1u).xyz;
 }
 
 // `point + λ·normal` on triangle t, as `project_on_triangle` in src/hair/follow.rs.
@@ -63,7 +63,7 @@ struct StrandVertex {
 };
 
 StrandVertex evaluate_strand_vertex() {
-    uvec4 p = patches[patch_index];
+    uvec4 p = patch_at(patch_index);
     // The patch's own line count: the table's, or fewer under distance LOD.
     float lines = gl_TessLevelOuter[0];
     uint line = p.z + uint(round(gl_TessCoord.y * lines));
@@ -77,7 +77,7 @@ StrandVertex evaluate_strand_vertex() {
         uint frame = p.x * (hair.counts.x + 2u) + p.y;
         vec4 c[4];
         for (uint k = 0u; k < 4u; ++k) {
-            c[k] = follow_control_point(control[k], guide_frames[frame + k], follow_offsets[base + k]);
+            c[k] = follow_control_point(control[k], guide_frame_at(frame + k), follow_offset_at(base + k));
         }
         v.seed = pcg_hash(line);
         v.position = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);

@@ -14,9 +14,9 @@ layout(location = 1) flat out uint patch_id;
 void main() {
     uint patch_index = uint(gl_VertexIndex) / push.patch_vertices;
     uint corner = uint(gl_VertexIndex) % push.patch_vertices;
-    uvec4 p = patches[patch_index];
+    uvec4 p = patch_at(patch_index);
     uint guide = push.patch_vertices == 4u ? p.x : triangles[p.x][corner / 4u];
     uint stride = hair.counts.x + 2u;
-    control = control_points[guide * stride + p.y + corner % 4u];
+    control = control_point_at(guide * stride + p.y + corner % 4u);
     patch_id = patch_index;
 }

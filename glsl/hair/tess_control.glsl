@@ -34,12 +34,12 @@ void main() {
     control_out[gl_InvocationID] = control[gl_InvocationID];
     if (gl_InvocationID == 0) {
         patch_index = patch_id[0];
-        uvec4 p = patches[patch_id[0]];
+        uvec4 p = patch_at(patch_id[0]);
         float lines = float(p.w);
         float segments = float(hair.counts.y);
         if (hair.lod.x > 0.5) {
             uint owner_guide = gl_PatchVerticesIn == 4 ? p.x : triangles[p.x].x;
-            vec3 root = control_points[owner_guide * (hair.counts.x + 2u) + 1u].xyz;
+            vec3 root = control_point_at(owner_guide * (hair.counts.x + 2u) + 1u).xyz;
             float f = clamp(hair.lod.y / max(distance(frame.camera_pos.xyz, root), 1e-6), hair.lod.z, 1.0);
             lines = max(1.0, ceil(lines * f));
             segments = max(1.0, round(segments * f));

@@ -9,7 +9,7 @@ layout(set = 2, binding = 0, std430) writeonly buffer Capture { vec4 captured[];
 
 void main() {
     StrandVertex v = evaluate_strand_vertex();
-    uvec4 p = patches[patch_index];
+    uvec4 p = patch_at(patch_index);
     uint line_in_patch = uint(round(gl_TessCoord.y * gl_TessLevelOuter[0]));
     uint vertex = uint(round(gl_TessCoord.x * gl_TessLevelOuter[1]));
     uint slot = (patch_index * 64u + line_in_patch) * (hair.counts.y + 1u) + vertex;

@@ -58,7 +58,8 @@ pub struct Buffer {
 }
 
 impl Buffer {
-    /// An uninitialised buffer of `size` bytes (at least 4).
+    /// An uninitialised buffer of `size` bytes (at least 16: one texel of any format a
+    /// [`super::BufferView`] reads, so even an empty buffer can be viewed).
     pub fn new(
         ctx: &Context,
         name: &str,
@@ -67,7 +68,7 @@ impl Buffer {
         location: MemoryLocation,
     ) -> Result<Buffer> {
         let dev = &ctx.dev;
-        let size = size.max(4);
+        let size = size.max(16);
         // Before vkCreateBuffer: a clear error rather than an invalid descriptor or a failed
         // allocation.
         ctx.info().memory.check_buffer(name, size, usage)?;

@@ -185,11 +185,12 @@ impl GeneratedStrands {
         let set = DescriptorSet::new(ctx, &bindings)?;
         // The shader uses sets 1 and 2; slot 0 of its layout (the frame's set elsewhere) is
         // never bound, so any layout fills it.
-        let pipeline = Pipeline::compute(
+        let pipeline = Pipeline::compute_specialized(
             ctx,
             shaders::HAIR_GENERATE_COMP,
             &[&hair.set, &hair.set, &set],
             std::mem::size_of::<StrandLayout>() as u32,
+            &[hair.texel_constant()],
         )?;
         let push = std::mem::size_of::<StrandLayout>() as u32;
         let shade = shade_with

@@ -96,6 +96,8 @@ impl GuidesPass {
                 shaders::SHADOW_OPACITY_RIBBONS_FRAG,
             ],
             &[frame_set, &bindings.set],
+            // The guides' vertices come as attributes: no per-vertex reads of the hair set.
+            &[],
             |d| {
                 d.vertex = VertexLayout {
                     bindings: vec![std::mem::size_of::<GuideVertex>() as u32],

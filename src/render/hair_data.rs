@@ -3,7 +3,8 @@
 
 use super::tess_pass::{FollowKind, LodParams, TessParams};
 use crate::gpu::{
-    vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Result,
+    vk, Binding, BindingResource, Buffer, BufferView, Context, DescriptorSet, MemoryLocation,
+    Result,
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
@@ -125,8 +126,15 @@ pub struct GuidePoints {
 }
 
 impl GuidePoints {
+    /// What the control-point and frame buffers are bound as (storage buffers, and texel
+    /// views: [`HairBindings`]).
+    pub const USAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::from_raw(
+        vk::BufferUsageFlags::STORAGE_BUFFER.as_raw()
+            | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER.as_raw(),
+    );
+
     pub fn rest(ctx: &Context, guides: &GuideSet) -> Result<GuidePoints> {
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let storage = GuidePoints::USAGE;
         let control_points = guides.control_points();
         let frames = vec![Vec4::W; control_points.len()];
         Ok(GuidePoints {
@@ -203,7 +211,7 @@ impl GuideBuffers {
             ctx,
             "follow strand offsets",
             bytemuck::cast_slice(&follow.offsets),
-            storage,
+            storage | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
         )?;
         let follow_colors = Buffer::with_data(
             ctx,
@@ -225,6 +233,11 @@ impl GuideBuffers {
 /// A uniform buffer with the hair uniforms and the set binding it with a patch table.
 pub struct HairBindings {
     pub set: DescriptorSet,
+    /// Texel views of the buffers read per vertex (bindings 9-12 of `glsl/common/hair.glsl`):
+    /// control points, patches, follow-strand offsets, guide frames. Dropped before the
+    /// patch table.
+    _views: [BufferView; 4],
+    texel_reads: bool,
     /// Kept alive for the set, which refers to them.
     _uniforms: Buffer,
     _patches: Buffer,
@@ -249,7 +262,7 @@ impl HairBindings {
             ctx,
             "patch table",
             bytemuck::cast_slice(patches),
-            vk::BufferUsageFlags::STORAGE_BUFFER,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
         )?;
         // Compute too: the generation pass of the compute-generated techniques reads them.
         let stages = vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE;
@@ -274,12 +287,43 @@ impl HairBindings {
             stages,
             resource: BindingResource::StorageBuffer(b),
         }));
+        // Each view covers its whole buffer unless the device's maxTexelBufferElements is
+        // smaller; then the pipelines read the storage buffers (`SPEC_HAIR_TEXELS`).
+        let view = |buffer: &Buffer, format: vk::Format, texel_bytes: u64| {
+            let texels = buffer.size() / texel_bytes;
+            BufferView::new(ctx, buffer, format, texel_bytes, texels)
+                .map(|v| (v.texels() == texels, v))
+        };
+        let rgba32f = vk::Format::R32G32B32A32_SFLOAT;
+        let viewed = [
+            view(&guides.points.control_points, rgba32f, 16)?,
+            view(&patches, vk::Format::R32G32B32A32_UINT, 16)?,
+            view(&guides.follow_offsets, vk::Format::R32G32_UINT, 8)?,
+            view(&guides.points.frames, rgba32f, 16)?,
+        ];
+        let texel_reads = viewed.iter().all(|(covers, _)| *covers);
+        let views = viewed.map(|(_, v)| v);
+        bindings.extend(views.iter().zip(9..).map(|(v, binding)| Binding {
+            binding,
+            stages,
+            resource: BindingResource::UniformTexelBuffer(v),
+        }));
         let set = DescriptorSet::new(ctx, &bindings)?;
         Ok(HairBindings {
             set,
+            _views: views,
+            texel_reads,
             _uniforms: ubo,
             _patches: patches,
         })
+    }
+}
+
+impl HairBindings {
+    /// `SPEC_HAIR_TEXELS` of `glsl/common/hair.glsl` for the pipelines that bind this set:
+    /// read the per-vertex buffers through the texel views when they cover them.
+    pub fn texel_constant(&self) -> (u32, u32) {
+        (14, self.texel_reads as u32)
     }
 }
 

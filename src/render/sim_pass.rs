@@ -135,8 +135,6 @@ impl SimPass {
             MemoryLocation::GpuOnly
         };
         let with = |name: &str, bytes: &[u8]| Buffer::with_data(ctx, name, bytes, storage | copy);
-        let empty =
-            |name: &str, bytes: u64| Buffer::new(ctx, name, bytes, storage | copy, location);
         let positions_bytes: &[u8] = bytemuck::cast_slice(&state.positions);
         let initial_positions = with("simulated guides at rest", positions_bytes)?;
         let state_bytes = positions_bytes.len() as u64;
@@ -179,12 +177,13 @@ impl SimPass {
             bytemuck::cast_slice(&control_points),
         )?;
         let initial_frames = with("guide frames at rest", bytemuck::cast_slice(&frames))?;
+        // Read by the hair passes as storage buffers and texel views (GuidePoints::USAGE).
+        let points_buffer = |name: &str, bytes: u64| {
+            Buffer::new(ctx, name, bytes, GuidePoints::USAGE | copy, location).map(Arc::new)
+        };
         let points = GuidePoints {
-            control_points: Arc::new(empty(
-                "simulated guide control points",
-                initial_points.size(),
-            )?),
-            frames: Arc::new(empty("simulated guide frames", initial_frames.size())?),
+            control_points: points_buffer("simulated guide control points", initial_points.size())?,
+            frames: points_buffer("simulated guide frames", initial_frames.size())?,
         };
         let uniforms = Buffer::new(
             ctx,

@@ -121,6 +121,9 @@ pub fn capture_tess_vertices(
         desc.depth_test = false;
         desc.depth_write = false;
         desc.push_constant_size = 4;
+        // As the tessellated pass reads its buffers (texel views where they cover them).
+        let constants = [bindings.texel_constant()];
+        desc.specialization = &constants;
         let sets = [&frame_set, &bindings.set, &capture_set];
         desc.sets = &sets;
         let pipeline = Pipeline::graphics(ctx, &desc)?;

@@ -211,7 +211,9 @@ pub struct TessPass {
 }
 
 /// The ribbon pipeline shared by the guide and tessellated techniques. `opacity`: the
-/// deep-opacity fragment shader matching the last vertex stage's outputs.
+/// deep-opacity fragment shader matching the last vertex stage's outputs; `constants`:
+/// specialization constants besides the shading's (e.g. [`HairBindings::texel_constant`]).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn ribbon_pipeline(
     ctx: &Context,
     formats: &TargetFormats,
@@ -219,6 +221,7 @@ pub(super) fn ribbon_pipeline(
     stages: &[(ShaderStage, &[u32])],
     [wboit, kbuffer, opacity]: [&[u32]; 3],
     sets: &[&DescriptorSet],
+    constants: &[(u32, u32)],
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
     // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
@@ -230,8 +233,15 @@ pub(super) fn ribbon_pipeline(
             .fragment(fragment.1, [wboit, kbuffer], opacity)
             .map(|f| (ShaderStage::Fragment, f)),
     );
+    let specialization: Vec<(u32, u32)> = formats
+        .shading_constants()
+        .iter()
+        .chain(constants)
+        .copied()
+        .collect();
     let mut desc = GraphicsPipelineDesc::new(name, &all);
     formats.configure(&mut desc, BlendMode::Alpha);
+    desc.specialization = &specialization;
     desc.sets = sets;
     configure(&mut desc);
     Pipeline::graphics(ctx, &desc)
@@ -315,6 +325,7 @@ impl TessPass {
                 stages,
                 variants,
                 &[frame_set, &bindings.set],
+                &[bindings.texel_constant()],
                 |d| {
                     d.topology = vk::PrimitiveTopology::PATCH_LIST;
                     d.patch_control_points = patch_vertices;
