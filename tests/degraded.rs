@@ -142,18 +142,20 @@ fn with_the_smallest_texel_views_the_hair_set_is_read_from_storage_and_renders_t
         large_texel_buffers: true,
         ..FeatureMask::default()
     });
-    // Every groom strand a follow strand: 5,000 x (16 + 2) offsets, more than a minimal
-    // texel view covers, so the masked device reads the hair set's storage buffers
-    // (SPEC_HAIR_TEXELS false) and the full one its texel views.
+    // Every groom strand a follow strand: 5,000 x (16 + 2) offsets and 5,000 x 17 generated
+    // vertices, more than a minimal texel view covers, so the masked device reads the hair
+    // set's and the generated strands' storage buffers (SPEC_HAIR_TEXELS and
+    // SPEC_STRAND_TEXELS false) and the full one their texel views.
     let groom = small_scene(HairStyle::Straight, 5000, 16);
     let min = vkhair::gpu::MemoryLimits::MIN_TEXEL_BUFFER_ELEMENTS as usize;
-    assert!(groom.groom.strand_count() * 18 > min);
+    assert!(groom.groom.strand_count() * 17 > min);
     for technique in Technique::ALL {
         if !technique.draws_follow_strands() {
             continue;
         }
         let mut s = settings(technique);
         s.tess.strands = None;
+        s.tess.segments = 16;
         let a = render_offscreen(&ctx, &groom, &s).unwrap();
         let b = render_offscreen(&full, &groom, &s).unwrap();
         assert!(

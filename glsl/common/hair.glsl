@@ -39,6 +39,7 @@ layout(set = 1, binding = 9) uniform samplerBuffer control_point_texels;
 layout(set = 1, binding = 10) uniform usamplerBuffer patch_texels;
 layout(set = 1, binding = 11) uniform usamplerBuffer follow_offset_texels;
 layout(set = 1, binding = 12) uniform samplerBuffer guide_frame_texels;
+layout(set = 1, binding = 13) uniform usamplerBuffer follow_color_texels;
 layout(constant_id = 14) const bool SPEC_HAIR_TEXELS = false;
 
 vec4 control_point_at(uint i) {
@@ -67,6 +68,13 @@ vec4 guide_frame_at(uint i) {
         return texelFetch(guide_frame_texels, int(i));
     }
     return guide_frames[i];
+}
+
+uint follow_color_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(follow_color_texels, int(i)).x;
+    }
+    return follow_colors[i];
 }
 
 // Hair::counts.z, mirrored by `render::tess_pass::FollowKind`.

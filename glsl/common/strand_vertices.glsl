@@ -25,6 +25,40 @@ layout(set = 2, binding = 2, std430) writeonly buffer StrandLit { uvec2 strand_l
 layout(set = 2, binding = 2, std430) readonly buffer StrandLit { uvec2 strand_lit[]; };
 #endif
 
+#ifndef GENERATE_STRANDS
+// Texel views of bindings 1-3 for the passes that read them (render::generate_pass): on a CPU
+// driver a texel fetch is one load per lane (or a gather), a storage-buffer load one per lane
+// and component. SPEC_STRAND_TEXELS: read through them (where every view covers its buffer;
+// GeneratedStrands::texel_constant); false, the default: through the storage buffers.
+layout(set = 2, binding = 4) uniform samplerBuffer strand_vertex_texels;
+layout(set = 2, binding = 5) uniform usamplerBuffer strand_tangent_texels;
+layout(set = 2, binding = 6) uniform usamplerBuffer strand_lit_texels;
+layout(constant_id = 15) const bool SPEC_STRAND_TEXELS = false;
+
+vec4 strand_vertex_at(uint i) {
+    if (SPEC_STRAND_TEXELS) {
+        return texelFetch(strand_vertex_texels, int(i));
+    }
+    return strand_vertices[i];
+}
+
+uint strand_tangent_at(uint i) {
+    if (SPEC_STRAND_TEXELS) {
+        return texelFetch(strand_tangent_texels, int(i)).x;
+    }
+    return strand_tangents[i];
+}
+
+#ifndef SHADE_STRANDS
+uvec2 strand_lit_at(uint i) {
+    if (SPEC_STRAND_TEXELS) {
+        return texelFetch(strand_lit_texels, int(i)).xy;
+    }
+    return strand_lit[i];
+}
+#endif
+#endif
+
 // STRAND_LAYOUT_DECLARED: the including shader declares its own `strand_layout` block with
 // at least strand_count and vertices_per_strand (hair/raster.glsl).
 #ifndef STRAND_LAYOUT_DECLARED

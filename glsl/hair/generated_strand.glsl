@@ -21,15 +21,15 @@ GeneratedVertex generated_vertex(uint index) {
     uint per_strand = strand_layout.vertices_per_strand;
     uint line = index / per_strand;
     uint k = index - line * per_strand;
-    vec4 p = strand_vertices[index];
+    vec4 p = strand_vertex_at(index);
     GeneratedVertex v;
     v.position = p.xyz;
-    v.tangent = unpackSnorm4x8(strand_tangents[index]).xyz;
+    v.tangent = unpackSnorm4x8(strand_tangent_at(index)).xyz;
     v.diameter = p.w;
     v.s = float(k) / float(max(per_strand - 1u, 1u));
     // As strands.tese: the strand's color and identity, a per-strand brightness jitter.
     v.seed = pcg_hash(line);
-    vec4 rgba = unpackUnorm4x8(follow_colors[line]);
+    vec4 rgba = unpackUnorm4x8(follow_color_at(line));
     v.color = rgba.rgb * (1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5));
     v.opacity = rgba.a;
     return v;
@@ -38,7 +38,7 @@ GeneratedVertex generated_vertex(uint index) {
 #ifndef SHADE_STRANDS
 // The color hair/shade.comp lit vertex `index` with.
 vec3 lit_color(uint index) {
-    uvec2 c = strand_lit[index];
+    uvec2 c = strand_lit_at(index);
     return vec3(unpackHalf2x16(c.x), unpackHalf2x16(c.y).x);
 }
 #endif

@@ -100,7 +100,7 @@ bool clip_plane(inout End a, inout End b, float d_a, float d_b) {
 // Vertex `index` of the strands, its per-vertex lit color and the strand's opacity. Only what
 // the rasterizer needs is loaded: on a CPU driver every storage load is one per lane.
 End vertex_end(uint index, float alpha) {
-    vec3 position = strand_vertices[index].xyz;
+    vec3 position = strand_vertex_at(index).xyz;
 #ifdef RASTER_DEPTH_ONLY
     vec4 rgba = vec4(0.0);
 #else
@@ -174,7 +174,7 @@ void rasterize_strands() {
     }
     uint per_strand = strand_layout.vertices_per_strand;
     uint first = strand * per_strand;
-    float alpha = hair.ribbon.z * unpackUnorm4x8(follow_colors[strand]).a;
+    float alpha = hair.ribbon.z * unpackUnorm4x8(follow_color_at(strand)).a;
     uint vertex_step = max(strand_layout.vertex_step, 1u);
     End a = vertex_end(first, alpha);
     for (uint k = vertex_step; k < per_strand + vertex_step - 1u; k += vertex_step) {

@@ -83,7 +83,7 @@ StrandVertex evaluate_strand_vertex() {
         v.position = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
         v.tangent = bspline_tangent(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
         v.thickness = mix(c[1].w, c[2].w, t);
-        v.color = unpackUnorm4x8(follow_colors[line]).rgb;
+        v.color = unpackUnorm4x8(follow_color_at(line)).rgb;
     } else if (gl_PatchVerticesIn == 4) {
         uint g = p.x;
         v.seed = strand_seed(g, line);

@@ -10,8 +10,8 @@ use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
 use super::tess_pass::{FollowKind, Interpolation, TessParams};
 use super::{RenderError, Result};
 use crate::gpu::{
-    shaders, vk, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet, GpuError,
-    MemoryLocation, Pipeline,
+    shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
+    GpuError, MemoryLocation, Pipeline,
 };
 use crate::hair::follow::GuideSet;
 use bytemuck::{Pod, Zeroable};
@@ -59,8 +59,11 @@ pub struct GeneratedStrands {
     /// and colors; read by the generation and the draws.
     pub(super) hair: HairBindings,
     /// Set 2 (`glsl/common/strand_vertices.glsl`): strand owners, the generated vertices, their
-    /// lit colors and tangents.
+    /// lit colors and tangents, and texel views of the last three.
     pub(super) set: DescriptorSet,
+    /// Vertices, tangents, lit colors as texels (bindings 4-6); dropped before the buffers.
+    _views: [BufferView; 3],
+    texel_reads: bool,
     guides: GuideBuffers,
     _strand_guides: Buffer,
     vertices: Buffer,
@@ -147,11 +150,13 @@ impl GeneratedStrands {
         } else {
             MemoryLocation::GpuOnly
         };
+        // Written as storage buffers, read as storage buffers or texel views (set 2's).
+        let viewed = storage | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
         let vertices = Buffer::new(
             ctx,
             "generated strand vertices",
             total * std::mem::size_of::<Vec4>() as u64,
-            storage,
+            viewed,
             location,
         )?;
         // packSnorm4x8 unit tangents, one per vertex.
@@ -159,7 +164,7 @@ impl GeneratedStrands {
             ctx,
             "generated strand tangents",
             total * 4,
-            storage,
+            viewed,
             MemoryLocation::GpuOnly,
         )?;
         // Half-float RGB + 1 per vertex; a placeholder when the draws shade per fragment.
@@ -168,12 +173,12 @@ impl GeneratedStrands {
             ctx,
             "lit strand colors",
             lit_bytes,
-            storage,
+            viewed,
             MemoryLocation::GpuOnly,
         )?;
         let stages = vk::ShaderStageFlags::COMPUTE | vk::ShaderStageFlags::VERTEX;
         // Binding order of `glsl/common/strand_vertices.glsl`.
-        let bindings: Vec<Binding> = [&strand_guides, &vertices, &lit, &tangents]
+        let mut bindings: Vec<Binding> = [&strand_guides, &vertices, &lit, &tangents]
             .into_iter()
             .zip(0..)
             .map(|(buffer, binding)| Binding {
@@ -182,7 +187,27 @@ impl GeneratedStrands {
                 resource: BindingResource::StorageBuffer(buffer),
             })
             .collect();
+        // Each view covers its whole buffer unless the device's maxTexelBufferElements is
+        // smaller; then the readers use the storage buffers (`SPEC_STRAND_TEXELS`).
+        let view = |buffer: &Buffer, format: vk::Format, texel_bytes: u64| {
+            let texels = buffer.size() / texel_bytes;
+            BufferView::new(ctx, buffer, format, texel_bytes, texels)
+                .map(|v| (v.texels() == texels, v))
+        };
+        let viewed = [
+            view(&vertices, vk::Format::R32G32B32A32_SFLOAT, 16)?,
+            view(&tangents, vk::Format::R32_UINT, 4)?,
+            view(&lit, vk::Format::R32G32_UINT, 8)?,
+        ];
+        let texel_reads = viewed.iter().all(|(covers, _)| *covers);
+        let views = viewed.map(|(_, v)| v);
+        bindings.extend(views.iter().zip(4..).map(|(v, binding)| Binding {
+            binding,
+            stages,
+            resource: BindingResource::UniformTexelBuffer(v),
+        }));
         let set = DescriptorSet::new(ctx, &bindings)?;
+        let strand_texels = (15, texel_reads as u32);
         // The shader uses sets 1 and 2; slot 0 of its layout (the frame's set elsewhere) is
         // never bound, so any layout fills it.
         let pipeline = Pipeline::compute_specialized(
@@ -195,12 +220,17 @@ impl GeneratedStrands {
         let push = std::mem::size_of::<StrandLayout>() as u32;
         let shade = shade_with
             .map(|(frame, constants)| {
+                let constants: Vec<_> = constants
+                    .iter()
+                    .copied()
+                    .chain([hair.texel_constant(), strand_texels])
+                    .collect();
                 Pipeline::compute_specialized(
                     ctx,
                     shaders::HAIR_SHADE_COMP,
                     &[frame, &hair.set, &set],
                     push,
-                    constants,
+                    &constants,
                 )
             })
             .transpose()?;
@@ -209,6 +239,8 @@ impl GeneratedStrands {
             shade,
             hair,
             set,
+            _views: views,
+            texel_reads,
             guides: buffers,
             _strand_guides: strand_guides,
             vertices,
@@ -217,6 +249,12 @@ impl GeneratedStrands {
             strand_count,
             vertices_per_strand,
         })
+    }
+
+    /// The specialization constants of a pipeline that reads these strands (`SPEC_HAIR_TEXELS`
+    /// and `SPEC_STRAND_TEXELS`): through the texel views where they cover the buffers.
+    pub fn texel_constants(&self) -> [(u32, u32); 2] {
+        [self.hair.texel_constant(), (15, self.texel_reads as u32)]
     }
 
     /// Push constants of a draw (or a dispatch) at `width_scale`, reading lit colors or not.

@@ -81,10 +81,18 @@ impl GeneratedPass {
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let sets = [frame_set, &strands.hair.set, &strands.set];
+        // The shading's constants and the strands' texel reads.
+        let constants: Vec<(u32, u32)> = formats
+            .shading_constants()
+            .iter()
+            .copied()
+            .chain(strands.texel_constants())
+            .collect();
         let mut desc = GraphicsPipelineDesc::new("generated hair", &stages);
         desc.topology = topology;
         desc.primitive_restart = true;
         formats.configure(&mut desc, BlendMode::Alpha);
+        desc.specialization = &constants;
         if primitive == StrandPrimitive::Lines {
             desc.line_mode = formats.line_mode();
         }

@@ -217,7 +217,7 @@ impl GuideBuffers {
             ctx,
             "follow strand colors",
             bytemuck::cast_slice(&follow.colors),
-            storage,
+            storage | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
         )?;
         Ok(GuideBuffers {
             points,
@@ -233,10 +233,10 @@ impl GuideBuffers {
 /// A uniform buffer with the hair uniforms and the set binding it with a patch table.
 pub struct HairBindings {
     pub set: DescriptorSet,
-    /// Texel views of the buffers read per vertex (bindings 9-12 of `glsl/common/hair.glsl`):
-    /// control points, patches, follow-strand offsets, guide frames. Dropped before the
-    /// patch table.
-    _views: [BufferView; 4],
+    /// Texel views of the buffers read per vertex (bindings 9-13 of `glsl/common/hair.glsl`):
+    /// control points, patches, follow-strand offsets, guide frames and colors. Dropped
+    /// before the patch table.
+    _views: [BufferView; 5],
     texel_reads: bool,
     /// Kept alive for the set, which refers to them.
     _uniforms: Buffer,
@@ -300,6 +300,7 @@ impl HairBindings {
             view(&patches, vk::Format::R32G32B32A32_UINT, 16)?,
             view(&guides.follow_offsets, vk::Format::R32G32_UINT, 8)?,
             view(&guides.points.frames, rgba32f, 16)?,
+            view(&guides.follow_colors, vk::Format::R32_UINT, 4)?,
         ];
         let texel_reads = viewed.iter().all(|(covers, _)| *covers);
         let views = viewed.map(|(_, v)| v);

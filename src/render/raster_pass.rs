@@ -157,8 +157,13 @@ impl StrandRaster {
             Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
         };
         let size = std::mem::size_of::<RasterLayout>() as u32;
-        let texel_reads = [(0, visibility.texel_reads as u32)];
-        let raster = Pipeline::compute_specialized(ctx, code, &sets, size, &texel_reads)?;
+        let [hair_texels, strand_texels] = strands.texel_constants();
+        let constants = [
+            (0, visibility.texel_reads as u32),
+            hair_texels,
+            strand_texels,
+        ];
+        let raster = Pipeline::compute_specialized(ctx, code, &sets, size, &constants)?;
         Ok(StrandRaster {
             raster,
             words,
