@@ -13,33 +13,21 @@ use super::Result;
 use ash::vk;
 use std::sync::Arc;
 
-/// Bytes of one RGBA32F texel.
-pub const TEXEL_BYTES: u64 = 16;
-
-/// A view of the first texels of a buffer made with `UNIFORM_TEXEL_BUFFER` usage. The view does not keep the buffer alive: its owner keeps both
-/// and drops the view first (fields drop in declaration order).
+/// A view of the first texels of a buffer made with `UNIFORM_TEXEL_BUFFER` usage. The view
+/// does not keep the buffer alive: whoever binds it keeps the buffer alive while the view is
+/// used, as for a descriptor set's buffers.
 pub struct BufferView {
     dev: Arc<Device>,
     pub(crate) raw: vk::BufferView,
     texels: u64,
+    /// The view covers every whole texel of the buffer.
+    whole: bool,
 }
 
 impl BufferView {
-    /// A view of `buffer`'s first `texels` texels (clamped to the buffer and to the device's
-    /// `maxTexelBufferElements`, so the view is always valid; [`BufferView::texels`] says how
-    /// many it covers).
-    pub fn rgba32f(ctx: &Context, buffer: &Buffer, texels: u64) -> Result<BufferView> {
-        Self::new(
-            ctx,
-            buffer,
-            vk::Format::R32G32B32A32_SFLOAT,
-            TEXEL_BYTES,
-            texels,
-        )
-    }
-
-    /// A view of `buffer`'s first `texels` texels of `format`, `texel_bytes` each (clamped as
-    /// [`BufferView::rgba32f`]).
+    /// A view of `buffer`'s first `texels` texels of `format`, `texel_bytes` each, clamped to
+    /// the buffer and to the device's `maxTexelBufferElements` so that the view is always
+    /// valid ([`BufferView::texels`] says how many it covers).
     pub fn new(
         ctx: &Context,
         buffer: &Buffer,
@@ -47,8 +35,9 @@ impl BufferView {
         texel_bytes: u64,
         texels: u64,
     ) -> Result<BufferView> {
+        let in_buffer = buffer.size() / texel_bytes;
         let texels = texels
-            .min(buffer.size() / texel_bytes)
+            .min(in_buffer)
             .min(ctx.info().memory.max_texel_buffer_elements);
         if texels == 0 {
             return Err(GpuError::Invalid(format!(
@@ -68,7 +57,31 @@ impl BufferView {
             dev: ctx.dev.clone(),
             raw,
             texels,
+            whole: texels == in_buffer,
         })
+    }
+
+    /// A view of all of `buffer` as texels of `format`, `texel_bytes` each, or of the first
+    /// `maxTexelBufferElements` of them ([`BufferView::covers_buffer`] says which).
+    pub fn whole(
+        ctx: &Context,
+        buffer: &Buffer,
+        format: vk::Format,
+        texel_bytes: u64,
+    ) -> Result<BufferView> {
+        Self::new(
+            ctx,
+            buffer,
+            format,
+            texel_bytes,
+            buffer.size() / texel_bytes,
+        )
+    }
+
+    /// Whether the view covers every whole texel of its buffer (false where the device's
+    /// `maxTexelBufferElements` clamped it): shaders may read the buffer through it.
+    pub fn covers_buffer(&self) -> bool {
+        self.whole
     }
 
     /// Texels the view covers.

@@ -34,7 +34,7 @@ mod sync;
 mod version;
 
 pub use ash::vk;
-pub use buffer_view::{BufferView, TEXEL_BYTES};
+pub use buffer_view::BufferView;
 pub use commands::{Cmd, ImageUse};
 pub use context::{Context, ContextOptions, Validation};
 pub use debug::ValidationReport;

@@ -189,18 +189,12 @@ impl GeneratedStrands {
             .collect();
         // Each view covers its whole buffer unless the device's maxTexelBufferElements is
         // smaller; then the readers use the storage buffers (`SPEC_STRAND_TEXELS`).
-        let view = |buffer: &Buffer, format: vk::Format, texel_bytes: u64| {
-            let texels = buffer.size() / texel_bytes;
-            BufferView::new(ctx, buffer, format, texel_bytes, texels)
-                .map(|v| (v.texels() == texels, v))
-        };
-        let viewed = [
-            view(&vertices, vk::Format::R32G32B32A32_SFLOAT, 16)?,
-            view(&tangents, vk::Format::R32_UINT, 4)?,
-            view(&lit, vk::Format::R32G32_UINT, 8)?,
+        let views = [
+            BufferView::whole(ctx, &vertices, vk::Format::R32G32B32A32_SFLOAT, 16)?,
+            BufferView::whole(ctx, &tangents, vk::Format::R32_UINT, 4)?,
+            BufferView::whole(ctx, &lit, vk::Format::R32G32_UINT, 8)?,
         ];
-        let texel_reads = viewed.iter().all(|(covers, _)| *covers);
-        let views = viewed.map(|(_, v)| v);
+        let texel_reads = views.iter().all(BufferView::covers_buffer);
         bindings.extend(views.iter().zip(4..).map(|(v, binding)| Binding {
             binding,
             stages,

@@ -289,21 +289,18 @@ impl HairBindings {
         }));
         // Each view covers its whole buffer unless the device's maxTexelBufferElements is
         // smaller; then the pipelines read the storage buffers (`SPEC_HAIR_TEXELS`).
-        let view = |buffer: &Buffer, format: vk::Format, texel_bytes: u64| {
-            let texels = buffer.size() / texel_bytes;
-            BufferView::new(ctx, buffer, format, texel_bytes, texels)
-                .map(|v| (v.texels() == texels, v))
+        let view = |buffer: &Buffer, format, texel_bytes| {
+            BufferView::whole(ctx, buffer, format, texel_bytes)
         };
         let rgba32f = vk::Format::R32G32B32A32_SFLOAT;
-        let viewed = [
+        let views = [
             view(&guides.points.control_points, rgba32f, 16)?,
             view(&patches, vk::Format::R32G32B32A32_UINT, 16)?,
             view(&guides.follow_offsets, vk::Format::R32G32_UINT, 8)?,
             view(&guides.points.frames, rgba32f, 16)?,
             view(&guides.follow_colors, vk::Format::R32_UINT, 4)?,
         ];
-        let texel_reads = viewed.iter().all(|(covers, _)| *covers);
-        let views = viewed.map(|(_, v)| v);
+        let texel_reads = views.iter().all(BufferView::covers_buffer);
         bindings.extend(views.iter().zip(9..).map(|(v, binding)| Binding {
             binding,
             stages,

@@ -90,8 +90,8 @@ impl Visibility {
             Words::DepthColor => vk::Format::R32G32_UINT,
             Words::Depth => vk::Format::R32_UINT,
         };
-        let view = BufferView::new(ctx, &buffer, format, words.bytes(), pixels.max(1))?;
-        let texel_reads = view.texels() == pixels.max(1);
+        let view = BufferView::whole(ctx, &buffer, format, words.bytes())?;
+        let texel_reads = view.covers_buffer();
         let stages = vk::ShaderStageFlags::COMPUTE;
         let raster_set = DescriptorSet::new(
             ctx,

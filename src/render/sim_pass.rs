@@ -164,13 +164,13 @@ impl SimPass {
         // `maxTexelBufferElements` (Vulkan guarantees only 65,536: 4,096 guides of 16 points),
         // the step reads the storage buffers (`TEXEL_LOADS` in the shader); the views, clamped
         // to the limit, are still bound.
-        let vertices = state.positions.len() as u64;
+        let rgba32f = vk::Format::R32G32B32A32_SFLOAT;
         let views = [
-            BufferView::rgba32f(ctx, &positions, vertices)?,
-            BufferView::rgba32f(ctx, &previous, vertices)?,
-            BufferView::rgba32f(ctx, &rest, vertices)?,
+            BufferView::whole(ctx, &positions, rgba32f, 16)?,
+            BufferView::whole(ctx, &previous, rgba32f, 16)?,
+            BufferView::whole(ctx, &rest, rgba32f, 16)?,
         ];
-        let texel_loads = !options.storage_loads && views.iter().all(|v| v.texels() == vertices);
+        let texel_loads = !options.storage_loads && views.iter().all(BufferView::covers_buffer);
         let (control_points, frames) = state.control_points(&HeadPose::IDENTITY);
         let initial_points = with(
             "guide control points at rest",
