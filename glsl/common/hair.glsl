@@ -40,6 +40,9 @@ layout(set = 1, binding = 10) uniform usamplerBuffer patch_texels;
 layout(set = 1, binding = 11) uniform usamplerBuffer follow_offset_texels;
 layout(set = 1, binding = 12) uniform samplerBuffer guide_frame_texels;
 layout(set = 1, binding = 13) uniform usamplerBuffer follow_color_texels;
+layout(set = 1, binding = 14) uniform samplerBuffer guide_data_texels;
+layout(set = 1, binding = 15) uniform usamplerBuffer triangle_texels;
+layout(set = 1, binding = 16) uniform usamplerBuffer fan_texels;
 layout(constant_id = 14) const bool SPEC_HAIR_TEXELS = false;
 
 vec4 control_point_at(uint i) {
@@ -68,6 +71,27 @@ vec4 guide_frame_at(uint i) {
         return texelFetch(guide_frame_texels, int(i));
     }
     return guide_frames[i];
+}
+
+vec4 guide_data_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(guide_data_texels, int(i));
+    }
+    return guide_data[i];
+}
+
+uvec4 triangle_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(triangle_texels, int(i));
+    }
+    return triangles[i];
+}
+
+uvec4 fan_at(uint i) {
+    if (SPEC_HAIR_TEXELS) {
+        return texelFetch(fan_texels, int(i));
+    }
+    return fans[i];
 }
 
 uint follow_color_at(uint i) {

@@ -16,7 +16,7 @@ vec3 guide_root(uint g) {
 
 // `point + λ·normal` on triangle t, as `project_on_triangle` in src/hair/follow.rs.
 bool project_on_triangle(vec3 point, vec3 normal, uint t, out vec3 q) {
-    uvec4 tri = triangles[t];
+    uvec4 tri = triangle_at(t);
     vec3 a = guide_root(tri.x), b = guide_root(tri.y), c = guide_root(tri.z);
     vec3 n = cross(b - a, c - a);
     float denom = dot(n, normal);
@@ -31,18 +31,25 @@ bool project_on_triangle(vec3 point, vec3 normal, uint t, out vec3 q) {
 // The disc offset projected onto the guide's fan of growth-mesh triangles (halved while it
 // falls off the mesh), as `offset_on_mesh` in src/hair/follow.rs.
 vec3 offset_on_mesh(uint g, vec3 normal, vec3 offset) {
-    uvec4 f0 = fans[2u * g], f1 = fans[2u * g + 1u];
+    uvec4 f0 = fan_at(2u * g), f1 = fan_at(2u * g + 1u);
     uint count = f1.w;
     if (count == 0u) {
         return offset;
     }
-    uint fan[7] = uint[7](f0.x, f0.y, f0.z, f0.w, f1.x, f1.y, f1.z);
     vec3 root = guide_root(g);
     vec3 o = offset;
     for (int attempt = 0; attempt < 4; ++attempt) {
         for (uint k = 0u; k < count; ++k) {
             vec3 q;
-            if (project_on_triangle(root + o, normal, fan[k], q)) {
+            // Selects rather than an indexed array (a per-lane gather on a CPU driver).
+            uint t = f0.x;
+            t = k == 1u ? f0.y : t;
+            t = k == 2u ? f0.z : t;
+            t = k == 3u ? f0.w : t;
+            t = k == 4u ? f1.x : t;
+            t = k == 5u ? f1.y : t;
+            t = k == 6u ? f1.z : t;
+            if (project_on_triangle(root + o, normal, t, q)) {
                 return q - root;
             }
         }
@@ -87,8 +94,8 @@ StrandVertex evaluate_strand_vertex() {
     } else if (gl_PatchVerticesIn == 4) {
         uint g = p.x;
         v.seed = strand_seed(g, line);
-        vec3 normal = guide_data[2u * g].xyz;
-        float radius = hair.follow.x >= 0.0 ? hair.follow.x : guide_data[2u * g + 1u].w;
+        vec3 normal = guide_data_at(2u * g).xyz;
+        float radius = hair.follow.x >= 0.0 ? hair.follow.x : guide_data_at(2u * g + 1u).w;
         vec3 offset = offset_on_mesh(g, normal, disc_offset(v.seed, normal, radius));
         float spread = 1.0 + (hair.follow.y - 1.0) * v.s;
         v.position = bspline(control[0].xyz, control[1].xyz, control[2].xyz, control[3].xyz, t) + offset * spread;
@@ -96,9 +103,9 @@ StrandVertex evaluate_strand_vertex() {
         float dspread = (hair.follow.y - 1.0) / float(hair.counts.x - 1u);
         v.tangent = bspline_tangent(control[0].xyz, control[1].xyz, control[2].xyz, control[3].xyz, t) + offset * dspread;
         v.thickness = mix(control[1].w, control[2].w, t);
-        v.color = guide_data[2u * g + 1u].rgb;
+        v.color = guide_data_at(2u * g + 1u).rgb;
     } else {
-        uvec4 tri = triangles[p.x];
+        uvec4 tri = triangle_at(p.x);
         v.seed = strand_seed(p.x | MULTI_SALT, line);
         vec3 w = barycentric(v.seed);
         v.position = vec3(0.0);
@@ -110,7 +117,7 @@ StrandVertex evaluate_strand_vertex() {
             v.position += w[k] * bspline(control[c].xyz, control[c + 1].xyz, control[c + 2].xyz, control[c + 3].xyz, t);
             v.tangent += w[k] * bspline_tangent(control[c].xyz, control[c + 1].xyz, control[c + 2].xyz, control[c + 3].xyz, t);
             v.thickness += w[k] * mix(control[c + 1].w, control[c + 2].w, t);
-            v.color += w[k] * guide_data[2u * tri[k] + 1u].rgb;
+            v.color += w[k] * guide_data_at(2u * tri[k] + 1u).rgb;
         }
     }
     v.keep = hair.counts.z == FOLLOW_GROOM ? 1.0 : length_fraction(v.seed, hair.follow.z);

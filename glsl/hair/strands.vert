@@ -15,7 +15,7 @@ void main() {
     uint patch_index = uint(gl_VertexIndex) / push.patch_vertices;
     uint corner = uint(gl_VertexIndex) % push.patch_vertices;
     uvec4 p = patch_at(patch_index);
-    uint guide = push.patch_vertices == 4u ? p.x : triangles[p.x][corner / 4u];
+    uint guide = push.patch_vertices == 4u ? p.x : triangle_at(p.x)[corner / 4u];
     uint stride = hair.counts.x + 2u;
     control = control_point_at(guide * stride + p.y + corner % 4u);
     patch_id = patch_index;

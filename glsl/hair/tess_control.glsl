@@ -38,7 +38,7 @@ void main() {
         float lines = float(p.w);
         float segments = float(hair.counts.y);
         if (hair.lod.x > 0.5) {
-            uint owner_guide = gl_PatchVerticesIn == 4 ? p.x : triangles[p.x].x;
+            uint owner_guide = gl_PatchVerticesIn == 4 ? p.x : triangle_at(p.x).x;
             vec3 root = control_point_at(owner_guide * (hair.counts.x + 2u) + 1u).xyz;
             float f = clamp(hair.lod.y / max(distance(frame.camera_pos.xyz, root), 1e-6), hair.lod.z, 1.0);
             lines = max(1.0, ceil(lines * f));
@@ -46,10 +46,11 @@ void main() {
         }
         // How far this owner's follow strands and ribbons reach beyond its guide (computed on
         // the CPU from the stored offsets or the disc and tip spread).
-        uint margin_guide = gl_PatchVerticesIn == 4 ? p.x : triangles[p.x].x;
-        float margin = guide_data[2u * margin_guide].w;
+        uint margin_guide = gl_PatchVerticesIn == 4 ? p.x : triangle_at(p.x).x;
+        float margin = guide_data_at(2u * margin_guide).w;
         if (gl_PatchVerticesIn != 4) {
-            margin = max(margin, max(guide_data[2u * triangles[p.x].y].w, guide_data[2u * triangles[p.x].z].w));
+            uvec4 tri = triangle_at(p.x);
+            margin = max(margin, max(guide_data_at(2u * tri.y).w, guide_data_at(2u * tri.z).w));
         }
         if (hair.lod.w > 0.5 && outside_frustum(margin)) {
             lines = 0.0;  // an outer level of 0 discards the patch

@@ -175,7 +175,9 @@ impl GuideBuffers {
         params: &TessParams,
         points: Option<&GuidePoints>,
     ) -> Result<GuideBuffers> {
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        // Bound as storage buffers and as texel views (HairBindings).
+        let storage =
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
         let points = match points {
             Some(p) => p.clone(),
             None => GuidePoints::rest(ctx, guides)?,
@@ -211,13 +213,13 @@ impl GuideBuffers {
             ctx,
             "follow strand offsets",
             bytemuck::cast_slice(&follow.offsets),
-            storage | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            storage,
         )?;
         let follow_colors = Buffer::with_data(
             ctx,
             "follow strand colors",
             bytemuck::cast_slice(&follow.colors),
-            storage | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            storage,
         )?;
         Ok(GuideBuffers {
             points,
@@ -233,10 +235,10 @@ impl GuideBuffers {
 /// A uniform buffer with the hair uniforms and the set binding it with a patch table.
 pub struct HairBindings {
     pub set: DescriptorSet,
-    /// Texel views of the buffers read per vertex (bindings 9-13 of `glsl/common/hair.glsl`):
-    /// control points, patches, follow-strand offsets, guide frames and colors. Dropped
-    /// before the patch table.
-    _views: [BufferView; 5],
+    /// Texel views of the buffers read per vertex (bindings 9-16 of `glsl/common/hair.glsl`):
+    /// control points, patches, follow-strand offsets, guide frames, follow colors, guide
+    /// data, growth-mesh triangles and fans. Dropped before the patch table.
+    _views: [BufferView; 8],
     texel_reads: bool,
     /// Kept alive for the set, which refers to them.
     _uniforms: Buffer,
@@ -299,6 +301,9 @@ impl HairBindings {
             view(&guides.follow_offsets, vk::Format::R32G32_UINT, 8)?,
             view(&guides.points.frames, rgba32f, 16)?,
             view(&guides.follow_colors, vk::Format::R32_UINT, 4)?,
+            view(&guides.guide_data, rgba32f, 16)?,
+            view(&guides.triangles, vk::Format::R32G32B32A32_UINT, 16)?,
+            view(&guides.fans, vk::Format::R32G32B32A32_UINT, 16)?,
         ];
         let texel_reads = views.iter().all(BufferView::covers_buffer);
         bindings.extend(views.iter().zip(9..).map(|(v, binding)| Binding {
