@@ -30,11 +30,9 @@ layout(set = 1, binding = 7, std430) readonly buffer FollowColors { uint follow_
 // strands' offsets turn by; identity unless the guides are simulated (`glsl/sim/step.comp`).
 layout(set = 1, binding = 8, std430) readonly buffer GuideFrames { vec4 guide_frames[]; };
 
-// Texel views of the buffers read per vertex (render::hair_data::HairBindings): on a CPU
-// driver a texel fetch is one load per lane (or a gather), a storage-buffer load one per lane
-// and component. SPEC_HAIR_TEXELS: the pipeline reads through them (where every view covers
-// its buffer; HairBindings::texel_constant); false, the default: through the storage buffers,
-// so a pipeline not given the constant is only slower.
+// Texel views of the buffers read per vertex (render::hair_data::HairBindings; see
+// texel_reads.glsl), read through them where HairBindings::texel_constant says so.
+#include "texel_reads.glsl"
 layout(set = 1, binding = 9) uniform samplerBuffer control_point_texels;
 layout(set = 1, binding = 10) uniform usamplerBuffer patch_texels;
 layout(set = 1, binding = 11) uniform usamplerBuffer follow_offset_texels;
@@ -45,61 +43,14 @@ layout(set = 1, binding = 15) uniform usamplerBuffer triangle_texels;
 layout(set = 1, binding = 16) uniform usamplerBuffer fan_texels;
 layout(constant_id = 14) const bool SPEC_HAIR_TEXELS = false;
 
-vec4 control_point_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(control_point_texels, int(i));
-    }
-    return control_points[i];
-}
-
-uvec4 patch_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(patch_texels, int(i));
-    }
-    return patches[i];
-}
-
-uvec2 follow_offset_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(follow_offset_texels, int(i)).xy;
-    }
-    return follow_offsets[i];
-}
-
-vec4 guide_frame_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(guide_frame_texels, int(i));
-    }
-    return guide_frames[i];
-}
-
-vec4 guide_data_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(guide_data_texels, int(i));
-    }
-    return guide_data[i];
-}
-
-uvec4 triangle_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(triangle_texels, int(i));
-    }
-    return triangles[i];
-}
-
-uvec4 fan_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(fan_texels, int(i));
-    }
-    return fans[i];
-}
-
-uint follow_color_at(uint i) {
-    if (SPEC_HAIR_TEXELS) {
-        return texelFetch(follow_color_texels, int(i)).x;
-    }
-    return follow_colors[i];
-}
+TEXEL_READ(vec4, control_point_at, SPEC_HAIR_TEXELS, control_point_texels, control_points, xyzw)
+TEXEL_READ(uvec4, patch_at, SPEC_HAIR_TEXELS, patch_texels, patches, xyzw)
+TEXEL_READ(uvec2, follow_offset_at, SPEC_HAIR_TEXELS, follow_offset_texels, follow_offsets, xy)
+TEXEL_READ(vec4, guide_frame_at, SPEC_HAIR_TEXELS, guide_frame_texels, guide_frames, xyzw)
+TEXEL_READ(vec4, guide_data_at, SPEC_HAIR_TEXELS, guide_data_texels, guide_data, xyzw)
+TEXEL_READ(uvec4, triangle_at, SPEC_HAIR_TEXELS, triangle_texels, triangles, xyzw)
+TEXEL_READ(uvec4, fan_at, SPEC_HAIR_TEXELS, fan_texels, fans, xyzw)
+TEXEL_READ(uint, follow_color_at, SPEC_HAIR_TEXELS, follow_color_texels, follow_colors, x)
 
 // Hair::counts.z, mirrored by `render::tess_pass::FollowKind`.
 const uint FOLLOW_SINGLE = 0u;

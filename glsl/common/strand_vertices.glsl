@@ -26,36 +26,18 @@ layout(set = 2, binding = 2, std430) readonly buffer StrandLit { uvec2 strand_li
 #endif
 
 #ifndef GENERATE_STRANDS
-// Texel views of bindings 1-3 for the passes that read them (render::generate_pass): on a CPU
-// driver a texel fetch is one load per lane (or a gather), a storage-buffer load one per lane
-// and component. SPEC_STRAND_TEXELS: read through them (where every view covers its buffer;
-// GeneratedStrands::texel_constant); false, the default: through the storage buffers.
+// Texel views of bindings 1-3 for the passes that read them (render::generate_pass; see
+// texel_reads.glsl), read through them where GeneratedStrands::texel_constants says so.
+#include "texel_reads.glsl"
 layout(set = 2, binding = 4) uniform samplerBuffer strand_vertex_texels;
 layout(set = 2, binding = 5) uniform usamplerBuffer strand_tangent_texels;
 layout(set = 2, binding = 6) uniform usamplerBuffer strand_lit_texels;
 layout(constant_id = 15) const bool SPEC_STRAND_TEXELS = false;
 
-vec4 strand_vertex_at(uint i) {
-    if (SPEC_STRAND_TEXELS) {
-        return texelFetch(strand_vertex_texels, int(i));
-    }
-    return strand_vertices[i];
-}
-
-uint strand_tangent_at(uint i) {
-    if (SPEC_STRAND_TEXELS) {
-        return texelFetch(strand_tangent_texels, int(i)).x;
-    }
-    return strand_tangents[i];
-}
-
+TEXEL_READ(vec4, strand_vertex_at, SPEC_STRAND_TEXELS, strand_vertex_texels, strand_vertices, xyzw)
+TEXEL_READ(uint, strand_tangent_at, SPEC_STRAND_TEXELS, strand_tangent_texels, strand_tangents, x)
 #ifndef SHADE_STRANDS
-uvec2 strand_lit_at(uint i) {
-    if (SPEC_STRAND_TEXELS) {
-        return texelFetch(strand_lit_texels, int(i)).xy;
-    }
-    return strand_lit[i];
-}
+TEXEL_READ(uvec2, strand_lit_at, SPEC_STRAND_TEXELS, strand_lit_texels, strand_lit, xy)
 #endif
 #endif
 

@@ -82,12 +82,7 @@ impl GeneratedPass {
         );
         let sets = [frame_set, &strands.hair.set, &strands.set];
         // The shading's constants and the strands' texel reads.
-        let constants: Vec<(u32, u32)> = formats
-            .shading_constants()
-            .iter()
-            .copied()
-            .chain(strands.texel_constants())
-            .collect();
+        let constants = formats.shading_constants_with(&strands.texel_constants());
         let mut desc = GraphicsPipelineDesc::new("generated hair", &stages);
         desc.topology = topology;
         desc.primitive_restart = true;

@@ -156,6 +156,13 @@ impl TargetFormats {
         self.shading.as_ref().map_or(&[], |c| c.as_slice())
     }
 
+    /// [`TargetFormats::shading_constants`] followed by a pass's own `extra` constants (e.g.
+    /// the texel-read switches of `render::hair_data`), for `GraphicsPipelineDesc::specialization`
+    /// after [`TargetFormats::configure`].
+    pub fn shading_constants_with(&self, extra: &[(u32, u32)]) -> Vec<(u32, u32)> {
+        [self.shading_constants(), extra].concat()
+    }
+
     /// Color formats of the pipelines (none for depth-only passes).
     pub fn color_formats(&self) -> &[vk::Format] {
         match self.kind {

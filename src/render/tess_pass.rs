@@ -233,12 +233,7 @@ pub(super) fn ribbon_pipeline(
             .fragment(fragment.1, [wboit, kbuffer], opacity)
             .map(|f| (ShaderStage::Fragment, f)),
     );
-    let specialization: Vec<(u32, u32)> = formats
-        .shading_constants()
-        .iter()
-        .chain(constants)
-        .copied()
-        .collect();
+    let specialization = formats.shading_constants_with(constants);
     let mut desc = GraphicsPipelineDesc::new(name, &all);
     formats.configure(&mut desc, BlendMode::Alpha);
     desc.specialization = &specialization;
