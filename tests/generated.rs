@@ -362,12 +362,29 @@ fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
         "{differing} of {covered} pixels differ from the CPU rasterization"
     );
 
-    // The thesis setup (head, PCF shadows, per-vertex shading) against the lines technique.
+    // The thesis setup (head, PCF shadows) against the lines technique.
     let raster = render_offscreen(&ctx, &full_scene, &settings(Technique::Raster)).unwrap();
     let lines = render_offscreen(&ctx, &full_scene, &settings(Technique::Lines)).unwrap();
     let (mean, overlap) = hair_difference(&raster.image, &lines.image);
     eprintln!("raster against lines: mean {mean:.2}, overlap {overlap:.3}");
-    // Measured mean 4.3, overlap 0.969: the same hair, but lavapipe's line rule is not this
+    // Raster shades once per pixel, at the point of the segment under it: nearer to lines
+    // shaded per fragment than to lines shaded per vertex (a point taken at a segment's end
+    // instead would be as near to the per-vertex picture).
+    let per_fragment = RenderSettings {
+        shade_per_vertex: false,
+        ..settings(Technique::Lines)
+    };
+    let lines_fragment = render_offscreen(&ctx, &full_scene, &per_fragment).unwrap();
+    let (mean_fragment, _) = hair_difference(&raster.image, &lines_fragment.image);
+    eprintln!("raster against lines shaded per fragment: mean {mean_fragment:.2}");
+    // Measured 4.67 against 4.98; shading at the segment's first vertex instead: 6.58
+    // against 6.38.
+    assert!(
+        mean_fragment < mean && mean_fragment <= 5.5,
+        "raster's per-pixel shading is not nearer to per-fragment lines ({mean_fragment:.2}) \
+         than to per-vertex lines ({mean:.2})"
+    );
+    // Measured mean 4.98, overlap 0.969: the same hair, but lavapipe's line rule is not this
     // one (about 3 % of the hair pixels are covered by one only) and the lines blend in draw
     // order where raster keeps the nearest strand, so single pixels show another strand.
     // A flipped, shifted or depth-inverted picture is far outside this.

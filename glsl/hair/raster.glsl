@@ -1,12 +1,13 @@
-// The `raster` technique's rasterizer (issue 13): the follow strands generated and shaded per
-// vertex this frame, rasterized in compute as one-pixel lines, one invocation per strand.
-// Every pixel a segment covers takes an atomic minimum of one 64-bit word per pixel: the
-// window depth's bits in the high half (non-negative floats order as their bits), the sRGB
-// encoded color and the opacity (packUnorm4x8) in the low half, so the nearest fragment's
-// color survives (as Schuetz et al. 2021 rasterize point clouds).
-// `raster_resolve.frag` then writes the survivors into the main pass, depth tested against
-// the head. On a CPU driver this runs on every core; fixed-function lines go through one
-// thread's draw module. The colors are the per-vertex shading's (hair/shade.comp).
+// The `raster` technique's rasterizer (issue 13): the follow strands generated this frame,
+// rasterized in compute as one-pixel lines, one invocation per strand. Every pixel a segment
+// covers takes an atomic minimum of one 64-bit word per pixel: the window depth's bits in the
+// high half (non-negative floats order as their bits) and, in the low half, which point of
+// which segment it is (the segment's first vertex index above `param_bits` bits of the
+// position along it), so the nearest strand's point survives: a visibility buffer (as
+// Schuetz et al. 2021 rasterize point clouds). `raster_resolve.frag` then shades each
+// surviving point once per pixel and writes it into the main pass, depth tested against the
+// head. On a CPU driver this runs on every core; fixed-function lines go through one thread's
+// draw module.
 //
 // Line rule (as Vulkan's Bresenham lines, one pixel per step of the major axis): the segment
 // is clipped to 0 <= z <= w, then every pixel centre column (x major) or row (y major) in
@@ -15,11 +16,12 @@
 // one of them (where a strand turns back on the major axis, the atomic minimum makes a pixel
 // plotted twice harmless).
 //
-// Included by raster.comp (the main pass: 64-bit words of depth and color) and
+// Included by raster.comp (the main pass: 64-bit words of depth and point) and
 // raster_depth.comp (RASTER_DEPTH_ONLY: the light's hair depth map, 32-bit words of depth
 // that render::raster_pass copies into the D32 map). Strands are taken at the draw's detail:
 // every strand_step-th strand, every vertex_step-th vertex and the tip (the light's pass's
-// lower detail, generate_pass::Detail).
+// lower detail, generate_pass::Detail; the main pass draws every vertex, so a segment starting
+// at vertex i ends at i + 1).
 #ifndef RASTER_GLSL
 #define RASTER_GLSL
 #define STRAND_LAYOUT_DECLARED
@@ -31,6 +33,9 @@ layout(push_constant) uniform RasterLayout {
     uint vertices_per_strand;
     uint strand_step;
     uint vertex_step;
+    // Main pass: the low bits of a word's low half that hold the position along the segment
+    // (the rest hold the segment's first vertex; render::raster_pass::param_bits).
+    uint param_bits;
 } strand_layout;
 #include "frame.glsl"
 #include "generated_strand.glsl"
@@ -66,21 +71,17 @@ uint64_t seen_word(uint word) {
 }
 #endif
 
-vec3 srgb_encode(vec3 c) {
-    c = clamp(c, 0.0, 1.0);
-    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
-}
-
-// A clip-space end of a segment with its color.
+// A clip-space end of a segment with its position along the segment as drawn (0 at its first
+// vertex, 1 at its last: clipping moves the ends, not what they stand for).
 struct End {
     vec4 clip;
-    vec4 rgba;
+    float param;
 };
 
 // `a` moved toward `b` to where the clip-space plane distance d (d_a at a, d_b at b) is 0.
 End clip_to(End a, End b, float d_a, float d_b) {
     float t = d_a / (d_a - d_b);
-    return End(mix(a.clip, b.clip, t), mix(a.rgba, b.rgba, t));
+    return End(mix(a.clip, b.clip, t), mix(a.param, b.param, t));
 }
 
 // Clips segment a -> b to where a clip-space plane's distance d (d_a at a, d_b at b) is
@@ -97,20 +98,15 @@ bool clip_plane(inout End a, inout End b, float d_a, float d_b) {
     return true;
 }
 
-// Vertex `index` of the strands, its per-vertex lit color and the strand's opacity. Only what
-// the rasterizer needs is loaded: on a CPU driver every storage load is one per lane.
-End vertex_end(uint index, float alpha) {
+// Vertex `index` of the strands at `param` along its segment. Only the position is loaded: on
+// a CPU driver every storage load is one per lane.
+End vertex_end(uint index, float param) {
     vec3 position = strand_vertex_at(index).xyz;
-#ifdef RASTER_DEPTH_ONLY
-    vec4 rgba = vec4(0.0);
-#else
-    vec4 rgba = vec4(srgb_encode(lit_color(index)), alpha);
-#endif
-    return End(frame.view_proj * vec4(position, 1.0), rgba);
+    return End(frame.view_proj * vec4(position, 1.0), param);
 }
 
-// Plots segment a -> b into the words (see the line rule above).
-void rasterize(End a, End b) {
+// Plots segment a -> b, whose first vertex is `first`, into the words (see the line rule).
+void rasterize(End a, End b, uint first) {
     // Near (z >= 0), then far (z <= w) plane, the far distances taken after the near clip;
     // x and y are bounded by the pixel range below.
     if (!clip_plane(a, b, a.clip.z, b.clip.z)
@@ -135,6 +131,11 @@ void rasterize(End a, End b) {
     int other_limit = int(size[1u - major]);
     uint width = uint(size.x);
     uint words = uint(visibility.length());
+#ifndef RASTER_DEPTH_ONLY
+    uint bits = strand_layout.param_bits;
+    float steps = float(1u << bits);
+    uint point_base = first << bits;
+#endif
     for (int c = lo; c < hi; ++c) {
         float t = (float(c) + 0.5 - from) / len;
         vec2 p = mix(wa.xy, wb.xy, t);
@@ -156,8 +157,9 @@ void rasterize(End a, End b) {
 #else
         uint64_t key = uint64_t(floatBitsToUint(depth)) << 32;
         if (key < seen_word(word)) {
-            vec4 rgba = mix(a.rgba, b.rgba, t);
-            atomicMin(visibility[word], key | uint64_t(packUnorm4x8(rgba)));
+            float param = clamp(mix(a.param, b.param, t), 0.0, 1.0);
+            uint q = min(uint(param * steps), (1u << bits) - 1u);
+            atomicMin(visibility[word], key | uint64_t(point_base | q));
         }
 #endif
     }
@@ -174,13 +176,15 @@ void rasterize_strands() {
     }
     uint per_strand = strand_layout.vertices_per_strand;
     uint first = strand * per_strand;
-    float alpha = hair.ribbon.z * unpackUnorm4x8(follow_color_at(strand)).a;
     uint vertex_step = max(strand_layout.vertex_step, 1u);
-    End a = vertex_end(first, alpha);
+    uint at = first;
+    End a = vertex_end(at, 0.0);
     for (uint k = vertex_step; k < per_strand + vertex_step - 1u; k += vertex_step) {
-        End b = vertex_end(first + min(k, per_strand - 1u), alpha);
-        rasterize(a, b);
-        a = b;
+        uint next = first + min(k, per_strand - 1u);
+        End b = vertex_end(next, 1.0);
+        rasterize(a, b, at);
+        a = End(b.clip, 0.0);
+        at = next;
     }
 }
 

@@ -1,6 +1,6 @@
 #version 450
 // The `raster` technique's resolve (issue 13): the nearest hair fragment hair/raster.comp
-// kept for this pixel, drawn over the head with its depth, so the main pass's depth test
+// kept for this pixel, as raster_shade.comp shaded it, drawn over the head with its depth, so the main pass's depth test
 // against the head decides as it does for drawn lines; pixels no segment covered are
 // discarded. The color was stored sRGB encoded in 8 bits (the target's own precision) and is
 // decoded to the linear value the sRGB target encodes again.

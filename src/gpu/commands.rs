@@ -351,6 +351,25 @@ impl Cmd<'_> {
         unsafe { self.dev.raw.cmd_dispatch(self.raw, x, y, z) };
     }
 
+    /// A dispatch whose workgroup counts a shader wrote: the `VkDispatchIndirectCommand` at
+    /// `offset` of `buffer` (INDIRECT_BUFFER usage, the writes made visible to
+    /// `DRAW_INDIRECT` / `INDIRECT_COMMAND_READ`; each count within the device's limits).
+    pub fn dispatch_indirect(&self, buffer: &Buffer, offset: u64) {
+        assert!(
+            offset % 4 == 0 && offset + 12 <= buffer.size(),
+            "dispatch_indirect at {offset} of a {}-byte buffer",
+            buffer.size()
+        );
+        // SAFETY: recording outside rendering with a bound compute pipeline; the command lies
+        // inside the buffer at a 4-aligned offset (checked above); its usage and counts are
+        // the caller's contract.
+        unsafe {
+            self.dev
+                .raw
+                .cmd_dispatch_indirect(self.raw, buffer.raw, offset)
+        };
+    }
+
     pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
         let region = [vk::BufferCopy {
             src_offset: 0,

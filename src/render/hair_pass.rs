@@ -127,13 +127,13 @@ impl HairPass {
                         settings.transparency
                     )));
                 }
-                // Rasterized from the per-vertex colors, whatever `shade_per_vertex` says.
+                // Shaded per pixel by the resolve, whatever `shade_per_vertex` says.
                 let strands = GeneratedStrands::with_points(
                     ctx,
                     guides,
                     &settings.tess,
                     false,
-                    Some((frame_set, formats.shading_constants())),
+                    None,
                     points,
                 )?;
                 HairPass::Raster(RasterPass::new(

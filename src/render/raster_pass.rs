@@ -1,9 +1,10 @@
-//! The `raster` technique (issue 13): the follow strands generated and shaded per vertex this
-//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/hair/raster.glsl`).
+//! The `raster` technique (issue 13): the follow strands generated this frame
+//! (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/hair/raster.glsl`).
 //! - Main pass: each segment's pixels take an atomic minimum of a 64-bit word per pixel
-//!   (window depth in the high half, the color in the low half), so the nearest strand's
-//!   color survives; a fullscreen draw in the main pass (`glsl/hair/raster_resolve.frag`)
-//!   writes those pixels with their depth, depth tested against the head.
+//!   (window depth in the high half; in the low half the segment and the position along it),
+//!   so the nearest strand's point survives; a fullscreen draw in the main pass
+//!   (`glsl/hair/raster_resolve.frag`) shades those points once per pixel and writes them with
+//!   their depth, depth tested against the head.
 //! - Light's pass: 32-bit words of depth only, at the light's detail, copied into the hair
 //!   depth map (the deep opacity layers and VSM moments are then drawn as for `lines`).
 //!
@@ -15,8 +16,8 @@ use super::renderer::Frame;
 use super::targets::TargetFormats;
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, BlendMode, Buffer, BufferView, Cmd, Context,
-    DescriptorSet, GraphicsPipelineDesc, Image, ImageUse, MemoryLocation, Pipeline, Result,
-    ShaderStage,
+    DescriptorSet, GpuError, GraphicsPipelineDesc, Image, ImageUse, MemoryLocation, Pipeline,
+    Result, ShaderStage,
 };
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
@@ -30,6 +31,20 @@ pub struct RasterLayout {
     /// Every `strand_step`-th strand and `vertex_step`-th vertex (and the tip) are drawn.
     pub strand_step: u32,
     pub vertex_step: u32,
+    /// Main pass: bits of a word's low half holding the position along the segment, below the
+    /// segment's first vertex index ([`param_bits`]).
+    pub param_bits: u32,
+}
+
+/// The bits left for the position along a segment in a main-pass word's low 32 bits, once the
+/// index of any segment's first vertex (at most `vertex_count - 2`) fits above them, at most
+/// 16 (1/65536 of a segment): 13 bits (1/8192) for the thesis scene's 387,500 vertices. None
+/// when fewer than 4 would be left (over 2^28 vertices, 4 GiB of generated positions).
+pub fn param_bits(vertex_count: u64) -> Option<u32> {
+    let last_first = vertex_count.saturating_sub(2);
+    let index_bits = 64 - last_first.leading_zeros();
+    let bits = 32u32.checked_sub(index_bits)?.min(16);
+    (bits >= 4).then_some(bits)
 }
 
 /// What the words hold.
@@ -58,8 +73,17 @@ impl Words {
     }
 }
 
+/// The covered pixels' list and count of the main pass (`glsl/hair/raster_points.glsl`).
+struct CoveredPixels {
+    list: Buffer,
+    /// The count and the shading's `VkDispatchIndirectCommand`.
+    count: Buffer,
+}
+
 /// The per-pixel words and the sets that bind them.
 struct Visibility {
+    /// Main pass only.
+    covered: Option<CoveredPixels>,
     /// The words read as texels (the rasterizer's test before each atomic); dropped before
     /// the buffer.
     _view: BufferView,
@@ -92,22 +116,48 @@ impl Visibility {
         };
         let view = BufferView::whole(ctx, &buffer, format, words.bytes())?;
         let texel_reads = view.covers_buffer();
+        let covered = match words {
+            Words::DepthColor => Some(CoveredPixels {
+                list: Buffer::new(
+                    ctx,
+                    "raster covered pixels",
+                    pixels.max(1) * 4,
+                    vk::BufferUsageFlags::STORAGE_BUFFER,
+                    MemoryLocation::GpuOnly,
+                )?,
+                count: Buffer::new(
+                    ctx,
+                    "raster covered count",
+                    16,
+                    vk::BufferUsageFlags::STORAGE_BUFFER
+                        | vk::BufferUsageFlags::INDIRECT_BUFFER
+                        | vk::BufferUsageFlags::TRANSFER_DST,
+                    MemoryLocation::GpuOnly,
+                )?,
+            }),
+            Words::Depth => None,
+        };
         let stages = vk::ShaderStageFlags::COMPUTE;
-        let raster_set = DescriptorSet::new(
-            ctx,
-            &[
-                Binding {
-                    binding: 0,
-                    stages,
-                    resource: BindingResource::StorageBuffer(&buffer),
-                },
-                Binding {
-                    binding: 1,
-                    stages,
-                    resource: BindingResource::UniformTexelBuffer(&view),
-                },
-            ],
-        )?;
+        let mut bindings = vec![
+            Binding {
+                binding: 0,
+                stages,
+                resource: BindingResource::StorageBuffer(&buffer),
+            },
+            Binding {
+                binding: 1,
+                stages,
+                resource: BindingResource::UniformTexelBuffer(&view),
+            },
+        ];
+        if let Some(c) = &covered {
+            bindings.extend([(2, &c.list), (3, &c.count)].map(|(binding, b)| Binding {
+                binding,
+                stages,
+                resource: BindingResource::StorageBuffer(b),
+            }));
+        }
+        let raster_set = DescriptorSet::new(ctx, &bindings)?;
         let resolve_set = DescriptorSet::new(
             ctx,
             &[Binding {
@@ -117,6 +167,7 @@ impl Visibility {
             }],
         )?;
         Ok(Visibility {
+            covered,
             _view: view,
             texel_reads,
             buffer,
@@ -130,6 +181,8 @@ impl Visibility {
 /// What both passes share: the rasterizer, its words and the strands at a detail.
 struct StrandRaster {
     raster: Pipeline,
+    /// [`RasterLayout::param_bits`] (0 for depth words).
+    param_bits: u32,
     words: Words,
     visibility: Visibility,
     detail: Detail,
@@ -146,6 +199,15 @@ impl StrandRaster {
         words: Words,
     ) -> Result<StrandRaster> {
         let visibility = Visibility::new(ctx, pixels, words)?;
+        let param_bits = match words {
+            Words::DepthColor => param_bits(strands.vertex_count()).ok_or_else(|| {
+                GpuError::Invalid(format!(
+                    "{} strand vertices are more than the raster technique's words can name",
+                    strands.vertex_count()
+                ))
+            })?,
+            Words::Depth => 0,
+        };
         let sets = [
             frame_set,
             &strands.hair.set,
@@ -166,11 +228,23 @@ impl StrandRaster {
         let raster = Pipeline::compute_specialized(ctx, code, &sets, size, &constants)?;
         Ok(StrandRaster {
             raster,
+            param_bits,
             words,
             visibility,
             detail,
             strands,
         })
+    }
+
+    /// The push constants of the rasterizer and the resolve.
+    fn layout(&self) -> RasterLayout {
+        RasterLayout {
+            strand_count: self.strands.strand_count,
+            vertices_per_strand: self.strands.vertices_per_strand,
+            strand_step: self.detail.strand_step.max(1),
+            vertex_step: self.detail.vertex_step.max(1),
+            param_bits: self.param_bits,
+        }
     }
 
     /// Outside rendering: empties the words (after the previous frame's reads of them) and
@@ -193,12 +267,7 @@ impl StrandRaster {
             (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
         );
         let s = &self.strands;
-        let layout = RasterLayout {
-            strand_count: s.strand_count,
-            vertices_per_strand: s.vertices_per_strand,
-            strand_step: self.detail.strand_step.max(1),
-            vertex_step: self.detail.vertex_step.max(1),
-        };
+        let layout = self.layout();
         // One invocation per drawn strand.
         let drawn = (s.strand_count as u64).div_ceil(layout.strand_step as u64);
         let (x, y) = dispatch_grid(drawn);
@@ -213,14 +282,18 @@ impl StrandRaster {
     }
 }
 
-/// The main pass: the strands' nearest depth and color per pixel, resolved over the head.
+/// The main pass: the strands' nearest point per pixel, shaded and resolved over the head.
 pub struct RasterPass {
     core: StrandRaster,
+    /// Lists the covered pixels (`glsl/hair/raster_collect.comp`).
+    collect: Pipeline,
+    /// Shades each listed pixel's point (`glsl/hair/raster_shade.comp`).
+    shade: Pipeline,
     resolve: Pipeline,
 }
 
 impl RasterPass {
-    /// Rasterizes `strands` (shaded per vertex) for frames of up to `width` x `height`.
+    /// Rasterizes `strands` for frames of up to `width` x `height`, shading per pixel.
     pub fn new(
         ctx: &Context,
         formats: &TargetFormats,
@@ -238,6 +311,19 @@ impl RasterPass {
             pixels,
             Words::DepthColor,
         )?;
+        let s = &core.strands;
+        let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.raster_set];
+        let collect =
+            Pipeline::compute_specialized(ctx, shaders::HAIR_RASTER_COLLECT_COMP, &sets, 4, &[])?;
+        // The shading's constants and the strands' texel reads.
+        let constants = formats.shading_constants_with(&s.texel_constants());
+        let shade = Pipeline::compute_specialized(
+            ctx,
+            shaders::HAIR_RASTER_SHADE_COMP,
+            &sets,
+            std::mem::size_of::<RasterLayout>() as u32,
+            &constants,
+        )?;
         let stages = [
             (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
             (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
@@ -247,7 +333,12 @@ impl RasterPass {
         let resolve_sets = [frame_set, &core.visibility.resolve_set];
         desc.sets = &resolve_sets;
         let resolve = Pipeline::graphics(ctx, &desc)?;
-        Ok(RasterPass { core, resolve })
+        Ok(RasterPass {
+            core,
+            collect,
+            shade,
+            resolve,
+        })
     }
 
     /// The generated strands this pass rasterizes (shared with the light's passes).
@@ -265,12 +356,58 @@ impl RasterPass {
         Ok(())
     }
 
-    /// The half outside rendering, after the per-vertex shading: the words for this frame's
+    /// The half outside rendering, after the light's passes: the words for this frame's
     /// resolve.
     pub fn rasterize(&self, cmd: &Cmd, frame: &Frame) {
         use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
-        let readers = (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ);
-        self.core.dispatch(cmd, frame.set, readers);
+        let storage = A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE;
+        let v = &self.core.visibility;
+        let covered = v
+            .covered
+            .as_ref()
+            .expect("the main pass lists covered pixels");
+        // The count restarts at 0 with a (0, 1, 1) dispatch, after the previous frame's
+        // shading read it; the rasterizer's dispatch orders the fill before the collection.
+        cmd.memory_barrier(
+            (
+                S::COMPUTE_SHADER | S::DRAW_INDIRECT,
+                storage | A::INDIRECT_COMMAND_READ,
+            ),
+            (S::ALL_TRANSFER, A::TRANSFER_WRITE),
+        );
+        cmd.fill_buffer(&covered.count, 0, 8, 0);
+        cmd.fill_buffer(&covered.count, 8, 8, 1);
+        self.core
+            .dispatch(cmd, frame.set, (S::COMPUTE_SHADER, storage));
+
+        let s = &self.core.strands;
+        let bind = |pipeline: &Pipeline| {
+            cmd.bind_pipeline(pipeline);
+            cmd.bind_descriptor_set(pipeline, 0, frame.set);
+            cmd.bind_descriptor_set(pipeline, 1, &s.hair.set);
+            cmd.bind_descriptor_set(pipeline, 2, &s.set);
+            cmd.bind_descriptor_set(pipeline, 3, &v.raster_set);
+        };
+        // Every word of the buffer: those past this frame's pixels are empty.
+        bind(&self.collect);
+        let pixels = u32::try_from(v.pixels).expect("fewer than 2^32 pixels");
+        cmd.push_constants(&self.collect, bytemuck::bytes_of(&pixels));
+        let (x, y) = dispatch_grid(v.pixels);
+        cmd.dispatch(x, y, 1);
+        cmd.memory_barrier(
+            (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
+            (
+                S::COMPUTE_SHADER | S::DRAW_INDIRECT,
+                storage | A::INDIRECT_COMMAND_READ,
+            ),
+        );
+        bind(&self.shade);
+        cmd.push_constants(&self.shade, bytemuck::bytes_of(&self.core.layout()));
+        cmd.dispatch_indirect(&covered.count, 4);
+        cmd.memory_barrier(
+            (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
+            (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ),
+        );
     }
 
     /// In the main pass, after the head: the rasterized hair, depth tested.
@@ -322,6 +459,20 @@ mod tests {
 
     #[test]
     fn raster_layout_matches_glsl() {
-        assert_eq!(std::mem::size_of::<RasterLayout>(), 16);
+        assert_eq!(std::mem::size_of::<RasterLayout>(), 20);
+    }
+
+    #[test]
+    fn param_bits_leave_room_for_every_segment() {
+        // 12,500 strands x 31 vertices: the last segment starts at 387,498 < 2^19.
+        assert_eq!(param_bits(387_500), Some(13));
+        assert_eq!(param_bits(2), Some(16));
+        assert_eq!(param_bits(1 << 20), Some(12));
+        assert_eq!(param_bits((1 << 20) + 2), Some(11));
+        assert_eq!(param_bits(1 << 29), None);
+        for n in [3u64, 17, 1000, 387_500, 1_700_000] {
+            let bits = param_bits(n).unwrap();
+            assert!((n - 2) << bits < 1 << 32, "{n}: {bits}");
+        }
     }
 }
