@@ -158,13 +158,21 @@ impl Visibility {
             }));
         }
         let raster_set = DescriptorSet::new(ctx, &bindings)?;
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
         let resolve_set = DescriptorSet::new(
             ctx,
-            &[Binding {
-                binding: 0,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-                resource: BindingResource::StorageBuffer(&buffer),
-            }],
+            &[
+                Binding {
+                    binding: 0,
+                    stages: fragment,
+                    resource: BindingResource::StorageBuffer(&buffer),
+                },
+                Binding {
+                    binding: 1,
+                    stages: fragment,
+                    resource: BindingResource::UniformTexelBuffer(&view),
+                },
+            ],
         )?;
         Ok(Visibility {
             covered,
@@ -255,7 +263,7 @@ impl StrandRaster {
         cmd.memory_barrier(
             (
                 S::FRAGMENT_SHADER | S::ALL_TRANSFER,
-                A::SHADER_STORAGE_READ | A::TRANSFER_READ,
+                A::SHADER_STORAGE_READ | A::SHADER_SAMPLED_READ | A::TRANSFER_READ,
             ),
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
         );
@@ -332,6 +340,8 @@ impl RasterPass {
         formats.configure(&mut desc, BlendMode::Alpha);
         let resolve_sets = [frame_set, &core.visibility.resolve_set];
         desc.sets = &resolve_sets;
+        let texel_reads = [(0, core.visibility.texel_reads as u32)];
+        desc.specialization = &texel_reads;
         let resolve = Pipeline::graphics(ctx, &desc)?;
         Ok(RasterPass {
             core,
@@ -406,7 +416,10 @@ impl RasterPass {
         cmd.dispatch_indirect(&covered.count, 4);
         cmd.memory_barrier(
             (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
-            (S::FRAGMENT_SHADER, A::SHADER_STORAGE_READ),
+            (
+                S::FRAGMENT_SHADER,
+                A::SHADER_STORAGE_READ | A::SHADER_SAMPLED_READ,
+            ),
         );
     }
 
