@@ -51,7 +51,8 @@ pub struct HairArgs {
     /// Marschner lobe weights R,TT,TRT.
     #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [1.0, 1.0, 1.0])]
     pub lobes: Vec<f32>,
-    /// Hair color r,g,b (linear, 0..1) replacing the groom's; drives Marschner's absorption.
+    /// Hair color r,g,b (linear, 0..1) replacing the groom's; drives Marschner's absorption (with
+    /// multiple scattering it is the hair volume's color, see render::volume_color).
     #[arg(long, value_delimiter = ',', num_args = 3)]
     pub hair_color: Option<Vec<f32>>,
     /// Multiplies the light on hair (Marschner is a physical, darker albedo).

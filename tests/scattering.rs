@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::probe::{check, gpu, scattered_case};
+use common::probe::{check, fiber_color_case, gpu, scattered_case};
 use common::{assert_validation_clean, context, small_scene};
 use glam::{DVec3, Vec3};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -68,6 +68,28 @@ fn gpu_matches_cpu_with_hairs_toward_the_light() {
     let ctx = context();
     let results = gpu(&ctx, &ps, &cases);
     check("dual scattering grid", &ps, &cases, &results);
+    assert_validation_clean(&ctx);
+}
+
+/// The volume color -> fiber color lookup (`HAIR_FIBER_COLOR`) on the GPU against
+/// `volume_color::fiber_color`, for three roughnesses (three tables) over every channel value
+/// 0..1 in steps of 1/255, including the table's ends.
+#[test]
+fn gpu_fiber_color_matches_cpu() {
+    let ps = [3.0, 7.5, 15.0].map(params);
+    let mut cases = Vec::new();
+    for pi in 0..ps.len() as u32 {
+        for k in 0..=255 {
+            let c = k as f64 / 255.0;
+            cases.push(fiber_color_case(
+                pi,
+                DVec3::new(c, 1.0 - c, (c * 7.0).fract()),
+            ));
+        }
+    }
+    let ctx = context();
+    let results = gpu(&ctx, &ps, &cases);
+    check("volume color lookup", &ps, &cases, &results);
     assert_validation_clean(&ctx);
 }
 
@@ -180,11 +202,11 @@ fn white_hair_volumes_do_not_create_energy() {
 /// Light-blond hair (`--hair-color 0.9 0.75 0.45`) under Marschner against Kajiya-Kay's mean
 /// luminance over the hair pixels of the same frame (tess, PCF shadows, the default light
 /// gains), rendered through `render_offscreen` (the path of `vkhair render`); the hair pixels
-/// are those that change between the hair drawn flat in two colors. Issue 14 asks for 0.75x;
-/// measured here 0.64x with dual scattering (0.52x single scattering at the same gain, 0.45x
-/// before at the old gain of 4), so this checks what is reached: >= 0.6x on the sRGB bytes (the
-/// issue's measure: its 0.345 / 0.835 are the bytes' means) and multiple scattering at least
-/// 1.2x as bright as single scattering.
+/// are those that change between the hair drawn flat in two colors. Issue 14 asks for 0.75x on
+/// the sRGB bytes (its 0.345 / 0.835 are the bytes' means). Measured here: 0.86x with dual
+/// scattering and the color taken as the volume's (render::volume_color; 0.64x with the color
+/// as one fiber's, 0.52x single scattering, 0.45x before at the old gain of 4); multiple
+/// scattering 1.66x as bright as single scattering (asked: at least 1.2x).
 #[test]
 fn light_blond_marschner_stays_light() {
     let ctx = context();
@@ -246,8 +268,8 @@ fn light_blond_marschner_stays_light() {
         );
         if !linear {
             assert!(
-                dual >= 0.6 * kk,
-                "dual scattering {dual:.3} < 0.6 x {kk:.3}"
+                dual >= 0.75 * kk,
+                "dual scattering {dual:.3} < 0.75 x {kk:.3}"
             );
         }
         assert!(dual >= 1.2 * single, "dual {dual:.3} vs single {single:.3}");

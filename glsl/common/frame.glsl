@@ -32,6 +32,9 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 oit;          // x: mode (0 opaque, 1 wboit, 2 kbuffer), y: 1 = analytic strand coverage as alpha,
                        // z: WBOIT near depth (scene units), w: 1 / hair free path (per unit)
     mat4 head_model;   // the head's rigid transform (simulation's head pose; identity at rest)
+    // Multiple scattering's volume color -> ln(fiber color), 64 values at colors (k / 63)^2
+    // (render::volume_color; HAIR_FIBER_COLOR in common/hair_scattering.glsl).
+    vec4 hair_volume[16];
 } frame;
 
 // Specialization constants (render::targets::ShadingSpec): the shading model, whether

@@ -29,8 +29,11 @@ vec3 shade_hair_fragment(vec3 world_pos, vec3 tangent, vec3 groom_color, uint se
     if (model == HAIR_SHADING_MARSCHNER && frame_hair_scatter()) {
         // Multiple scattering takes the shadowing apart: hairs toward the light scatter
         // forward what they do not let through directly; the head blocks all of it.
+        // `color` is the volume's: the fiber that scatters it (render::volume_color).
         HairLight h = hair_light_terms(world_pos, HAIR_SHADOW_BIAS_SCALE);
-        vec3 f = marschner_scattered(frame.hair_shading, t, l, v, color, h.hairs, h.direct);
+        ivec3 vi = hair_volume_index(color);
+        vec3 fiber = HAIR_FIBER_COLOR(frame.hair_volume, color, vi);
+        vec3 f = marschner_scattered(frame.hair_shading, t, l, v, fiber, h.hairs, h.direct);
         return f * light * h.occluder + ambient;
     }
     vec3 f = hair_shade(model, frame.hair_shading, t, n, l, v, color, shift);

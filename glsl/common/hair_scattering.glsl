@@ -28,7 +28,8 @@
 // - a_f is clamped to <= HAIR_MAX_FORWARD: Zinke's series diverge at a_f = 1 (a white fiber
 //   that only scatters forward).
 // The caller passes `hairs` and `direct` from its shadow maps (common/shadows.glsl,
-// hair_light_terms) and applies opaque occluders (the head) itself.
+// hair_light_terms), the fiber color (the requested volume color through HAIR_FIBER_COLOR
+// below) and applies opaque occluders (the head) itself.
 #extension GL_EXT_control_flow_attributes : require
 #ifndef HAIR_SCATTERING_GLSL
 #define HAIR_SCATTERING_GLSL
@@ -36,6 +37,33 @@
 
 const int HAIR_SCATTER_STEPS = 16;
 const float HAIR_MAX_FORWARD = 0.95;
+
+// The hair color as the volume's (render::volume_color, which documents the mapping): the
+// fiber color whose dual-scattered volume back-scatters color c, from a table of 64 values of
+// ln(fiber color) at c = (k / 63)^2 (four per vec4), interpolated linearly in sqrt(c). A macro, so that
+// the table is read where it lives (frame.hair_volume, a probe's buffer): a function would take
+// the array by value, which a CPU driver copies into per-lane memory for the indexed reads.
+const int HAIR_VOLUME_ENTRIES = 64;
+#define HAIR_VOLUME_LN(table, k) (table)[(k) >> 2][(k) & 3]
+// The table interval of each channel of c.
+vec3 hair_volume_position(vec3 c) {
+    return sqrt(clamp(c, 0.0, 1.0)) * float(HAIR_VOLUME_ENTRIES - 1);
+}
+ivec3 hair_volume_index(vec3 c) {
+    return min(ivec3(hair_volume_position(c)), ivec3(HAIR_VOLUME_ENTRIES - 2));
+}
+// exp of the ln values lo (at interval start i) and hi (at i + 1) interpolated at c.
+vec3 hair_volume_mix(vec3 c, ivec3 i, vec3 lo, vec3 hi) {
+    vec3 w = hair_volume_position(c) - vec3(i);
+    return exp(lo + w * (hi - lo));
+}
+// `i` = hair_volume_index(c), computed once by the caller.
+#define HAIR_FIBER_COLOR(table, c, i)                                                            \
+    hair_volume_mix(c, i,                                                                        \
+                    vec3(HAIR_VOLUME_LN(table, i.x), HAIR_VOLUME_LN(table, i.y),                 \
+                         HAIR_VOLUME_LN(table, i.z)),                                            \
+                    vec3(HAIR_VOLUME_LN(table, i.x + 1), HAIR_VOLUME_LN(table, i.y + 1),         \
+                         HAIR_VOLUME_LN(table, i.z + 1)))
 
 // Average forward (f_*) and backward (b_*) scattering of each lobe, A_p N_p integrated over the
 // forward and backward half of phi, lobe weights applied.

@@ -1,6 +1,7 @@
 //! Per-frame uniforms and the CPU-side state they are made from.
 
 use super::shading::HairShadingParams;
+use super::volume_color::VolumeTable;
 use crate::gpu::DescriptorSet;
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
@@ -29,6 +30,8 @@ pub struct FrameUniforms {
     pub oit: Vec4,
     /// The head's rigid transform (the simulation's head pose; identity at rest).
     pub head_model: Mat4,
+    /// Multiple scattering's volume color -> fiber color table ([`super::volume_color`]).
+    pub hair_volume: VolumeTable,
 }
 
 /// The shadow part of [`FrameUniforms`], the same in the camera's and the light's frame
@@ -172,8 +175,10 @@ mod tests {
 
     #[test]
     fn frame_uniforms_match_the_glsl_std140_size() {
-        // 5 mat4 (64 B each) + 18 vec4 (16 B each), see glsl/common/frame.glsl.
-        assert_eq!(std::mem::size_of::<FrameUniforms>(), 5 * 64 + 18 * 16);
+        // 5 mat4 (64 B each) + 18 vec4 (16 B each) + the 16-vec4 volume table, see
+        // glsl/common/frame.glsl.
+        assert_eq!(std::mem::size_of::<FrameUniforms>(), 5 * 64 + 18 * 16 + 256);
+        assert_eq!(std::mem::offset_of!(FrameUniforms, hair_volume), 608);
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_model), 416 + 96);
         assert_eq!(std::mem::offset_of!(FrameUniforms, head_model), 544);
         assert_eq!(std::mem::offset_of!(FrameUniforms, hair_shading), 416);

@@ -28,6 +28,7 @@ pub mod tess_budget;
 pub mod tess_capture;
 pub mod tess_layout;
 pub mod tess_pass;
+pub mod volume_color;
 
 pub use frame::{FrameState, FrameUniforms};
 pub use hair_data::{GuidePoints, HairUniforms, RibbonParams};

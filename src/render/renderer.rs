@@ -44,6 +44,8 @@ pub struct Renderer {
     radius: f32,
     /// The mean free path of a view ray in the hair, scene units (WBOIT's depth weight).
     free_path: f32,
+    /// Multiple scattering's volume color table for the settings' shading parameters.
+    hair_volume: super::volume_color::VolumeTable,
     // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
     hair: HairPass,
@@ -169,6 +171,7 @@ impl Renderer {
             center: (lo + hi) * 0.5,
             radius,
             free_path: hair_free_path(scene, settings, radius),
+            hair_volume: super::volume_color::table(&settings.shading_params),
             head,
             hair,
             shadow,
@@ -234,6 +237,7 @@ impl Renderer {
         );
         let mut u = state.uniforms().with_shadows(&shadows);
         u.hair_shading = s.shading_params;
+        u.hair_volume = self.hair_volume;
         if let Some(c) = s.hair_color {
             u.hair_shading.base_color = c.extend(1.0);
         }

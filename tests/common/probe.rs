@@ -9,8 +9,8 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Vec4};
 use vkhair::gpu::{shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet};
 use vkhair::gpu::{MemoryLocation, Pipeline};
-use vkhair::render::scattering;
 use vkhair::render::shading::{self, HairShadingParams, ShadingModel};
+use vkhair::render::{scattering, volume_color};
 
 pub const REL_TOL: f64 = 1e-3;
 pub const FLOOR: f64 = 1e-3;
@@ -49,10 +49,23 @@ pub fn scattered_case(
     c
 }
 
+/// One lookup of the fiber color whose volume has color `color` in `params[params]`'s table
+/// (`HAIR_FIBER_COLOR`, `volume_color::fiber_color`).
+pub fn fiber_color_case(params: u32, color: DVec3) -> ProbeCase {
+    let mut c = case(ShadingModel::Marschner, params, [DVec3::ZERO; 5], 0.0);
+    c.0[4] = color.as_vec3().extend(0.0);
+    c.1[2] = 2;
+    c
+}
+
 impl ProbeCase {
     /// The CPU reference on exactly the f32 values the GPU gets.
     pub fn cpu(&self, params: &[HairShadingParams]) -> DVec3 {
         let [t, n, l, v, c] = self.0.map(|v| v.truncate().as_dvec3());
+        if self.1[2] == 2 {
+            let table = volume_color::table(&params[self.1[1] as usize]);
+            return volume_color::fiber_color(&table, c);
+        }
         if self.1[2] == 1 {
             let (hairs, direct) = (self.0[1].w as f64, self.0[2].w as f64);
             let p = &params[self.1[1] as usize];
@@ -77,6 +90,8 @@ pub fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> 
     let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
     let input = Buffer::with_data(ctx, "probe cases", bytemuck::cast_slice(cases), usage).unwrap();
     let p = Buffer::with_data(ctx, "probe params", bytemuck::cast_slice(params), usage).unwrap();
+    let tables: Vec<_> = params.iter().map(volume_color::table).collect();
+    let t = Buffer::with_data(ctx, "probe tables", bytemuck::cast_slice(&tables), usage).unwrap();
     let size = cases.len() as u64 * 16;
     let out = Buffer::new(ctx, "probe results", size, usage, MemoryLocation::GpuToCpu).unwrap();
     let stages = vk::ShaderStageFlags::COMPUTE;
@@ -85,7 +100,8 @@ pub fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> 
         stages,
         resource: BindingResource::StorageBuffer(buf),
     };
-    let set = DescriptorSet::new(ctx, &[bind(0, &input), bind(1, &p), bind(2, &out)]).unwrap();
+    let bindings = [bind(0, &input), bind(1, &p), bind(2, &out), bind(3, &t)];
+    let set = DescriptorSet::new(ctx, &bindings).unwrap();
     let pipeline = Pipeline::compute(ctx, shaders::TESTS_SHADING_PROBE_COMP, &[&set], 4).unwrap();
     let count = cases.len() as u32;
     ctx.submit_and_wait(|cmd| {
