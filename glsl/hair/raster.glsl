@@ -18,25 +18,13 @@
 //
 // Included by raster.comp (the main pass: 64-bit words of depth and point) and
 // raster_depth.comp (RASTER_DEPTH_ONLY: the light's hair depth map, 32-bit words of depth
-// that render::raster_pass copies into the D32 map). Strands are taken at the draw's detail:
+// that render::raster_depth_pass copies into the D32 map). Strands are taken at the draw's detail:
 // every strand_step-th strand, every vertex_step-th vertex and the tip (the light's pass's
 // lower detail, generate_pass::Detail; the main pass draws every vertex, so a segment starting
 // at vertex i ends at i + 1).
 #ifndef RASTER_GLSL
 #define RASTER_GLSL
-#define STRAND_LAYOUT_DECLARED
-
-// Push constants (render::raster_pass::RasterLayout); declared before generated_strand.glsl,
-// which reads strand_layout.vertices_per_strand.
-layout(push_constant) uniform RasterLayout {
-    uint strand_count;
-    uint vertices_per_strand;
-    uint strand_step;
-    uint vertex_step;
-    // Main pass: the low bits of a word's low half that hold the position along the segment
-    // (the rest hold the segment's first vertex; render::raster_pass::param_bits).
-    uint param_bits;
-} strand_layout;
+#include "raster_layout.glsl"
 #include "frame.glsl"
 #include "generated_strand.glsl"
 
@@ -53,7 +41,7 @@ layout(set = 3, binding = 0, std430) buffer Visibility { uint64_t visibility[]; 
 // The same words read as texels (uint: r; uint64_t: rg, low half first), for the plain read
 // before each atomic: a CPU driver fetches a texel with a gather, a storage-buffer word lane
 // by lane (the `raster` frame: 224-248 -> 165-189 ms at the thesis setup). False where the
-// device's texel views cannot cover the words (render::raster_pass).
+// device's texel views cannot cover the words (render::raster_words).
 layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
 layout(constant_id = 0) const bool TEXEL_READS = true;
 

@@ -4,15 +4,7 @@
 // (raster.glsl), the fiber there is the mix of the segment's ends. The color replaces the
 // point in the word's low half as sRGB-encoded 8-bit rgb and the opacity (packUnorm4x8; the
 // target's own precision), the depth stays; raster_resolve.frag draws it.
-#define STRAND_LAYOUT_DECLARED
-// Push constants (render::raster_pass::RasterLayout), as raster.glsl's.
-layout(push_constant) uniform RasterLayout {
-    uint strand_count;
-    uint vertices_per_strand;
-    uint strand_step;
-    uint vertex_step;
-    uint param_bits;
-} strand_layout;
+#include "raster_layout.glsl"
 #include "../common/hair_fragment.glsl"
 #include "generated_strand.glsl"
 #include "raster_points.glsl"

@@ -5,7 +5,7 @@
 use super::frame::FrameUniforms;
 use super::generate_pass::Detail;
 use super::head_pass::HeadPass;
-use super::raster_pass::RasterDepthPass;
+use super::raster_depth_pass::RasterDepthPass;
 use super::renderer::{Frame, HairPass};
 use super::shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 use super::targets::TargetFormats;

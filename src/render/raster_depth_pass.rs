@@ -1,0 +1,40 @@
+//! The `raster` technique's light's pass (issue 13): the strands at the light's detail
+//! rasterized into 32-bit depth words (`raster_words`) and copied into the hair depth map (the
+//! deep opacity layers and VSM moments are then drawn as for `lines`).
+
+use super::generate_pass::{Detail, GeneratedStrands};
+use super::raster_words::{StrandRaster, Words};
+use super::renderer::Frame;
+use crate::gpu::{vk, Cmd, Context, DescriptorSet, Image, ImageUse, Result};
+use std::sync::Arc;
+
+/// The light's pass: the strands' nearest depth per texel of the hair depth map.
+pub struct RasterDepthPass {
+    core: StrandRaster,
+}
+
+impl RasterDepthPass {
+    /// `strands` at `detail` into square maps of `size` texels, with the light's frame set.
+    pub fn new(
+        ctx: &Context,
+        light_set: &DescriptorSet,
+        strands: Arc<GeneratedStrands>,
+        detail: Detail,
+        size: u32,
+    ) -> Result<RasterDepthPass> {
+        let pixels = size as u64 * size as u64;
+        let core = StrandRaster::new(ctx, light_set, strands, detail, pixels, Words::Depth)?;
+        Ok(RasterDepthPass { core })
+    }
+
+    /// Outside rendering, `frame` the light's: rasterizes the depth and copies it into `map`,
+    /// which goes from and back to `ShaderRead` use.
+    pub fn record(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+        let readers = (S::ALL_TRANSFER, A::TRANSFER_READ);
+        self.core.dispatch(cmd, frame.set, readers);
+        cmd.discard(map, ImageUse::ShaderRead, ImageUse::TransferDst);
+        cmd.copy_buffer_to_image(&self.core.visibility.buffer, map);
+        cmd.transition(map, ImageUse::TransferDst, ImageUse::ShaderRead);
+    }
+}

@@ -1,0 +1,314 @@
+//! The `raster` technique's words and rasterizer (issue 13), shared by its main pass
+//! (`raster_pass`) and its light's pass (`raster_depth_pass`): the follow strands generated this
+//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/hair/raster.glsl`),
+//! each covered pixel taking an atomic minimum of its word.
+//! - Main pass: 64-bit words, the window depth in the high half and in the low half the
+//!   nearest strand point ([`param_bits`]), plus the covered-pixel list the shading reads.
+//! - Light's pass: 32-bit words of depth only, at the light's detail.
+//!
+//! Why: on a CPU driver, fixed-function lines go through one thread's draw module, while a
+//! compute dispatch spreads over every core. The main pass needs `shaderBufferInt64Atomics`.
+
+use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
+use crate::gpu::Context;
+use crate::gpu::{
+    shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, DescriptorSet, GpuError,
+    MemoryLocation, Pipeline, Result,
+};
+use bytemuck::{Pod, Zeroable};
+use std::sync::Arc;
+
+/// Mirrors `RasterLayout` in `glsl/hair/raster.glsl` (push constants).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct RasterLayout {
+    pub strand_count: u32,
+    pub vertices_per_strand: u32,
+    /// Every `strand_step`-th strand and `vertex_step`-th vertex (and the tip) are drawn.
+    pub strand_step: u32,
+    pub vertex_step: u32,
+    /// Main pass: bits of a word's low half holding the position along the segment, below the
+    /// segment's first vertex index ([`param_bits`]).
+    pub param_bits: u32,
+}
+
+/// The bits left for the position along a segment in a main-pass word's low 32 bits, once the
+/// index of any segment's first vertex (at most `vertex_count - 2`) fits above them, at most
+/// 16 (1/65536 of a segment): 13 bits (1/8192) for the thesis scene's 387,500 vertices. None
+/// when fewer than 4 would be left (over 2^28 vertices, 4 GiB of generated positions).
+pub fn param_bits(vertex_count: u64) -> Option<u32> {
+    let last_first = vertex_count.saturating_sub(2);
+    let index_bits = 64 - last_first.leading_zeros();
+    let bits = 32u32.checked_sub(index_bits)?.min(16);
+    (bits >= 4).then_some(bits)
+}
+
+/// What the words hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Words {
+    /// 64 bits: depth and color (main pass).
+    DepthColor,
+    /// 32 bits: depth (the light's hair depth map).
+    Depth,
+}
+
+impl Words {
+    fn bytes(self) -> u64 {
+        match self {
+            Words::DepthColor => 8,
+            Words::Depth => 4,
+        }
+    }
+
+    /// The fill of an empty word (as 32-bit words): all ones, or the far plane's 1.0.
+    fn empty(self) -> u32 {
+        match self {
+            Words::DepthColor => u32::MAX,
+            Words::Depth => 1.0f32.to_bits(),
+        }
+    }
+}
+
+/// The covered pixels' list and count of the main pass (`glsl/hair/raster_points.glsl`).
+pub(super) struct CoveredPixels {
+    pub(super) list: Buffer,
+    /// The count and the shading's `VkDispatchIndirectCommand`.
+    pub(super) count: Buffer,
+}
+
+/// The per-pixel words and the sets that bind them.
+pub(super) struct Visibility {
+    /// Main pass only.
+    pub(super) covered: Option<CoveredPixels>,
+    /// The words read as texels (the rasterizer's test before each atomic); dropped before
+    /// the buffer.
+    _view: BufferView,
+    /// Whether the view covers every word (`TEXEL_READS` in raster.glsl; else the test reads
+    /// the storage buffer).
+    pub(super) texel_reads: bool,
+    pub(super) buffer: Buffer,
+    /// Set 3 of the rasterizer.
+    pub(super) raster_set: DescriptorSet,
+    /// Set 1 of the resolve.
+    pub(super) resolve_set: DescriptorSet,
+    pub(super) pixels: u64,
+}
+
+impl Visibility {
+    pub(super) fn new(ctx: &Context, pixels: u64, words: Words) -> Result<Visibility> {
+        let buffer = Buffer::new(
+            ctx,
+            "raster words",
+            pixels.max(1) * words.bytes(),
+            vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_DST
+                | vk::BufferUsageFlags::TRANSFER_SRC
+                | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            MemoryLocation::GpuOnly,
+        )?;
+        let format = match words {
+            Words::DepthColor => vk::Format::R32G32_UINT,
+            Words::Depth => vk::Format::R32_UINT,
+        };
+        let view = BufferView::whole(ctx, &buffer, format, words.bytes())?;
+        let texel_reads = view.covers_buffer();
+        let covered = match words {
+            Words::DepthColor => Some(CoveredPixels {
+                list: Buffer::new(
+                    ctx,
+                    "raster covered pixels",
+                    pixels.max(1) * 4,
+                    vk::BufferUsageFlags::STORAGE_BUFFER,
+                    MemoryLocation::GpuOnly,
+                )?,
+                count: Buffer::new(
+                    ctx,
+                    "raster covered count",
+                    16,
+                    vk::BufferUsageFlags::STORAGE_BUFFER
+                        | vk::BufferUsageFlags::INDIRECT_BUFFER
+                        | vk::BufferUsageFlags::TRANSFER_DST,
+                    MemoryLocation::GpuOnly,
+                )?,
+            }),
+            Words::Depth => None,
+        };
+        let stages = vk::ShaderStageFlags::COMPUTE;
+        let mut bindings = vec![
+            Binding {
+                binding: 0,
+                stages,
+                resource: BindingResource::StorageBuffer(&buffer),
+            },
+            Binding {
+                binding: 1,
+                stages,
+                resource: BindingResource::UniformTexelBuffer(&view),
+            },
+        ];
+        if let Some(c) = &covered {
+            bindings.extend([(2, &c.list), (3, &c.count)].map(|(binding, b)| Binding {
+                binding,
+                stages,
+                resource: BindingResource::StorageBuffer(b),
+            }));
+        }
+        let raster_set = DescriptorSet::new(ctx, &bindings)?;
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
+        let resolve_set = DescriptorSet::new(
+            ctx,
+            &[
+                Binding {
+                    binding: 0,
+                    stages: fragment,
+                    resource: BindingResource::StorageBuffer(&buffer),
+                },
+                Binding {
+                    binding: 1,
+                    stages: fragment,
+                    resource: BindingResource::UniformTexelBuffer(&view),
+                },
+            ],
+        )?;
+        Ok(Visibility {
+            covered,
+            _view: view,
+            texel_reads,
+            buffer,
+            raster_set,
+            resolve_set,
+            pixels,
+        })
+    }
+}
+
+/// What both passes share: the rasterizer, its words and the strands at a detail.
+pub(super) struct StrandRaster {
+    pub(super) raster: Pipeline,
+    /// [`RasterLayout::param_bits`] (0 for depth words).
+    pub(super) param_bits: u32,
+    pub(super) words: Words,
+    pub(super) visibility: Visibility,
+    pub(super) detail: Detail,
+    pub(super) strands: Arc<GeneratedStrands>,
+}
+
+impl StrandRaster {
+    pub(super) fn new(
+        ctx: &Context,
+        frame_set: &DescriptorSet,
+        strands: Arc<GeneratedStrands>,
+        detail: Detail,
+        pixels: u64,
+        words: Words,
+    ) -> Result<StrandRaster> {
+        let visibility = Visibility::new(ctx, pixels, words)?;
+        let param_bits = match words {
+            Words::DepthColor => param_bits(strands.vertex_count()).ok_or_else(|| {
+                GpuError::Invalid(format!(
+                    "{} strand vertices are more than the raster technique's words can name",
+                    strands.vertex_count()
+                ))
+            })?,
+            Words::Depth => 0,
+        };
+        let sets = [
+            frame_set,
+            &strands.hair.set,
+            &strands.set,
+            &visibility.raster_set,
+        ];
+        let code = match words {
+            Words::DepthColor => shaders::HAIR_RASTER_COMP,
+            Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
+        };
+        let size = std::mem::size_of::<RasterLayout>() as u32;
+        let [hair_texels, strand_texels] = strands.texel_constants();
+        let constants = [
+            (0, visibility.texel_reads as u32),
+            hair_texels,
+            strand_texels,
+        ];
+        let raster = Pipeline::compute_specialized(ctx, code, &sets, size, &constants)?;
+        Ok(StrandRaster {
+            raster,
+            param_bits,
+            words,
+            visibility,
+            detail,
+            strands,
+        })
+    }
+
+    /// The push constants of the rasterizer and the resolve.
+    pub(super) fn layout(&self) -> RasterLayout {
+        RasterLayout {
+            strand_count: self.strands.strand_count,
+            vertices_per_strand: self.strands.vertices_per_strand,
+            strand_step: self.detail.strand_step.max(1),
+            vertex_step: self.detail.vertex_step.max(1),
+            param_bits: self.param_bits,
+        }
+    }
+
+    /// Outside rendering: empties the words (after the previous frame's reads of them) and
+    /// rasterizes every drawn segment into them, visible to the compute shader's `readers`.
+    pub(super) fn dispatch(&self, cmd: &Cmd, frame_set: &DescriptorSet, readers: (Stage, Access)) {
+        use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+        let storage = A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE;
+        cmd.memory_barrier(
+            (
+                S::FRAGMENT_SHADER | S::ALL_TRANSFER,
+                A::SHADER_STORAGE_READ | A::SHADER_SAMPLED_READ | A::TRANSFER_READ,
+            ),
+            (S::ALL_TRANSFER, A::TRANSFER_WRITE),
+        );
+        let words = &self.visibility.buffer;
+        cmd.fill_buffer(words, 0, words.size(), self.words.empty());
+        // The rasterizer reads the words through the storage buffer and the texel view.
+        cmd.memory_barrier(
+            (S::ALL_TRANSFER, A::TRANSFER_WRITE),
+            (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
+        );
+        let s = &self.strands;
+        let layout = self.layout();
+        // One invocation per drawn strand.
+        let drawn = (s.strand_count as u64).div_ceil(layout.strand_step as u64);
+        let (x, y) = dispatch_grid(drawn);
+        cmd.bind_pipeline(&self.raster);
+        cmd.bind_descriptor_set(&self.raster, 0, frame_set);
+        cmd.bind_descriptor_set(&self.raster, 1, &s.hair.set);
+        cmd.bind_descriptor_set(&self.raster, 2, &s.set);
+        cmd.bind_descriptor_set(&self.raster, 3, &self.visibility.raster_set);
+        cmd.push_constants(&self.raster, bytemuck::bytes_of(&layout));
+        cmd.dispatch(x, y, 1);
+        cmd.memory_barrier((S::COMPUTE_SHADER, storage), readers);
+    }
+}
+
+pub(super) type Stage = vk::PipelineStageFlags2;
+pub(super) type Access = vk::AccessFlags2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raster_layout_matches_glsl() {
+        assert_eq!(std::mem::size_of::<RasterLayout>(), 20);
+    }
+
+    #[test]
+    fn param_bits_leave_room_for_every_segment() {
+        // 12,500 strands x 31 vertices: the last segment starts at 387,498 < 2^19.
+        assert_eq!(param_bits(387_500), Some(13));
+        assert_eq!(param_bits(2), Some(16));
+        assert_eq!(param_bits(1 << 20), Some(12));
+        assert_eq!(param_bits((1 << 20) + 2), Some(11));
+        assert_eq!(param_bits(1 << 29), None);
+        for n in [3u64, 17, 1000, 387_500, 1_700_000] {
+            let bits = param_bits(n).unwrap();
+            assert!((n - 2) << bits < 1 << 32, "{n}: {bits}");
+        }
+    }
+}
