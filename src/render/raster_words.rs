@@ -10,15 +10,14 @@
 //! compute dispatch spreads over every core. The main pass needs `shaderBufferInt64Atomics`.
 
 use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
-use crate::gpu::Context;
 use crate::gpu::{
-    shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, DescriptorSet, GpuError,
-    MemoryLocation, Pipeline, Result,
+    shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
+    GpuError, MemoryLocation, Pipeline, Result,
 };
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
-/// Mirrors `RasterLayout` in `glsl/hair/raster.glsl` (push constants).
+/// Mirrors `RasterLayout` in `glsl/hair/raster_layout.glsl` (push constants).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct RasterLayout {
@@ -46,7 +45,8 @@ pub fn param_bits(vertex_count: u64) -> Option<u32> {
 /// What the words hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Words {
-    /// 64 bits: depth and color (main pass).
+    /// 64 bits: depth and the nearest strand point, which the shading replaces with its color
+    /// (main pass).
     DepthColor,
     /// 32 bits: depth (the light's hair depth map).
     Depth,
