@@ -46,8 +46,16 @@ impl RasterPass {
         )?;
         let s = &core.strands;
         let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.raster_set];
-        let collect =
-            Pipeline::compute_specialized(ctx, shaders::HAIR_RASTER_COLLECT_COMP, &sets, 4, &[])?;
+        // The collection and the resolve read the words as texels where the view covers them
+        // (`TEXEL_READS`, constant 0).
+        let texel_reads = [(0, core.visibility.texel_reads as u32)];
+        let collect = Pipeline::compute_specialized(
+            ctx,
+            shaders::HAIR_RASTER_COLLECT_COMP,
+            &sets,
+            4,
+            &texel_reads,
+        )?;
         // The shading's constants and the strands' texel reads.
         let constants = formats.shading_constants_with(&s.texel_constants());
         let shade = Pipeline::compute_specialized(
@@ -65,7 +73,6 @@ impl RasterPass {
         formats.configure(&mut desc, BlendMode::Alpha);
         let resolve_sets = [frame_set, &core.visibility.resolve_set];
         desc.sets = &resolve_sets;
-        let texel_reads = [(0, core.visibility.texel_reads as u32)];
         desc.specialization = &texel_reads;
         let resolve = Pipeline::graphics(ctx, &desc)?;
         Ok(RasterPass {
@@ -112,8 +119,11 @@ impl RasterPass {
         );
         cmd.fill_buffer(&covered.count, 0, 8, 0);
         cmd.fill_buffer(&covered.count, 8, 8, 1);
-        self.core
-            .dispatch(cmd, frame.set, (S::COMPUTE_SHADER, storage));
+        self.core.dispatch(
+            cmd,
+            frame.set,
+            (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
+        );
 
         let s = &self.core.strands;
         let bind = |pipeline: &Pipeline| {
