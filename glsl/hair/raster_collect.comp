@@ -10,21 +10,9 @@ layout(push_constant) uniform Pixels {
     uint pixel_count;
 };
 
-// The words as (low, high) texels, read where the view covers them (as raster.glsl's test
-// before each atomic: a texel is one gather, a storage-buffer word a load per lane).
-layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
-layout(constant_id = 0) const bool TEXEL_READS = true;
-
-bool covered(uint pixel) {
-    if (TEXEL_READS) {
-        return texelFetch(visibility_texels, int(pixel)).rg != uvec2(0xffffffffu);
-    }
-    return visibility[pixel] != RASTER_EMPTY_WORD;
-}
-
 void main() {
     uint pixel = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
-    if (pixel >= pixel_count || !covered(pixel)) {
+    if (pixel >= pixel_count || raster_word(pixel) == RASTER_EMPTY_WORD) {
         return;
     }
     uint slot = atomicAdd(covered_count, 1u);

@@ -21,6 +21,19 @@ layout(set = 3, binding = 3, std430) buffer CoveredCount {
     uint shade_groups_z;
 };
 
+// The words read as (low, high) texels where the view covers them (as raster.glsl's test
+// before each atomic: a texel is one gather, a storage-buffer word a load per lane).
+layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
+layout(constant_id = 0) const bool TEXEL_READS = true;
+
+uint64_t raster_word(uint pixel) {
+    if (TEXEL_READS) {
+        uvec2 w = texelFetch(visibility_texels, int(pixel)).rg;
+        return uint64_t(w.y) << 32 | uint64_t(w.x);
+    }
+    return visibility[pixel];
+}
+
 const uint RASTER_POINTS_GROUP = 64u;
 // maxComputeWorkGroupCount[0]'s minimum; the shading strides over the rest.
 const uint RASTER_POINTS_MAX_GROUPS = 65535u;

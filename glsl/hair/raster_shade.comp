@@ -20,7 +20,7 @@ void main() {
     uint stride = gl_NumWorkGroups.x * RASTER_POINTS_GROUP;
     for (uint i = gl_GlobalInvocationID.x; i < covered_count; i += stride) {
         uint pixel = covered_pixels[i];
-        uint64_t word = visibility[pixel];
+        uint64_t word = raster_word(pixel);
         uint point = uint(word & 0xffffffffUL);
         uint bits = strand_layout.param_bits;
         uint first = point >> bits;

@@ -46,8 +46,8 @@ impl RasterPass {
         )?;
         let s = &core.strands;
         let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.raster_set];
-        // The collection and the resolve read the words as texels where the view covers them
-        // (`TEXEL_READS`, constant 0).
+        // The collection, the shading and the resolve read the words as texels where the view
+        // covers them (`TEXEL_READS`, constant 0).
         let texel_reads = [(0, core.visibility.texel_reads as u32)];
         let collect = Pipeline::compute_specialized(
             ctx,
@@ -56,8 +56,10 @@ impl RasterPass {
             4,
             &texel_reads,
         )?;
-        // The shading's constants and the strands' texel reads.
-        let constants = formats.shading_constants_with(&s.texel_constants());
+        // The shading's constants, the strands' texel reads and the words'.
+        let [hair_texels, strand_texels] = s.texel_constants();
+        let constants =
+            formats.shading_constants_with(&[hair_texels, strand_texels, texel_reads[0]]);
         let shade = Pipeline::compute_specialized(
             ctx,
             shaders::HAIR_RASTER_SHADE_COMP,
