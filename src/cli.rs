@@ -86,7 +86,7 @@ pub struct HairArgs {
     #[arg(long, default_value_t = 10)]
     pub shadow_segments: u32,
     /// Lines and ribbons: shade every fragment instead of every strand vertex (raster always
-    /// shades per vertex).
+    /// shades once per covered pixel).
     #[arg(long)]
     pub shade_per_fragment: bool,
     /// Simulate the guide strands on the GPU (TressFX model; fixed 60 Hz steps: `render --time

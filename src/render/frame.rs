@@ -122,7 +122,8 @@ pub enum Mark {
     /// After the compute generation of follow strands (nothing for the other techniques).
     Generate,
     Shadow,
-    /// After per-vertex shading (lines and ribbons).
+    /// After per-vertex shading (lines and ribbons), or the raster technique's rasterization,
+    /// covered-pixel list and per-pixel shading.
     Shade,
     Head,
     Hair,

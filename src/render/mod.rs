@@ -82,9 +82,9 @@ pub enum Technique {
     /// Follow strands generated once per frame in compute, drawn as camera-facing ribbons
     /// expanded in the vertex shader (no geometry shader).
     Ribbons,
-    /// Follow strands generated and shaded per vertex in compute, rasterized in compute as
-    /// one-pixel lines (an atomic minimum of depth and color per pixel), no fixed-function
-    /// rasterizer for the hair of the main pass.
+    /// Follow strands generated in compute, rasterized in compute as one-pixel lines (an
+    /// atomic minimum of depth and strand point per pixel) and shaded once per covered pixel,
+    /// no fixed-function rasterizer for the hair of the main pass.
     Raster,
 }
 
@@ -313,7 +313,8 @@ pub struct RenderSettings {
     /// The framed camera moved this many times as far from the scene (LOD studies).
     pub camera_distance: f32,
     /// Lines and ribbons: shade once per strand vertex after the light's pass (the default)
-    /// rather than once per fragment. The other techniques shade per fragment.
+    /// rather than once per fragment. Raster shades once per covered pixel, the other
+    /// techniques per fragment.
     pub shade_per_vertex: bool,
     /// Simulate the guide strands (`--simulate`, `--motion`): frame time `t` shows 60 Hz step
     /// `round(t · 60)` of a run from rest.
