@@ -28,36 +28,10 @@
 #include "frame.glsl"
 #include "generated_strand.glsl"
 
+// raster.comp enables GL_EXT_shader_atomic_int64 for the 64-bit atomics.
+#include "raster_words.glsl"
+
 layout(local_size_x = 64) in;
-
-// One word per pixel of the frame, row-major, frame.viewport.xy pixels; cleared before the
-// dispatch to all ones (empty) or, depth only, to the bits of 1.0 (the far plane).
-#ifdef RASTER_DEPTH_ONLY
-layout(set = 3, binding = 0, std430) buffer Visibility { uint visibility[]; };
-#else
-// raster.comp enables GL_EXT_shader_atomic_int64 and the 64-bit integer types.
-layout(set = 3, binding = 0, std430) buffer Visibility { uint64_t visibility[]; };
-#endif
-// The same words read as texels (uint: r; uint64_t: rg, low half first), for the plain read
-// before each atomic: a CPU driver fetches a texel with a gather, a storage-buffer word lane
-// by lane (the `raster` frame: 224-248 -> 165-189 ms at the thesis setup). False where the
-// device's texel views cannot cover the words (render::raster_words).
-layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
-layout(constant_id = 0) const bool TEXEL_READS = true;
-
-#ifdef RASTER_DEPTH_ONLY
-uint seen_word(uint word) {
-    return TEXEL_READS ? texelFetch(visibility_texels, int(word)).r : visibility[word];
-}
-#else
-uint64_t seen_word(uint word) {
-    if (TEXEL_READS) {
-        uvec2 w = texelFetch(visibility_texels, int(word)).rg;
-        return uint64_t(w.y) << 32 | uint64_t(w.x);
-    }
-    return visibility[word];
-}
-#endif
 
 // A clip-space end of a segment with its position along the segment as drawn (0 at its first
 // vertex, 1 at its last: clipping moves the ends, not what they stand for).
@@ -139,12 +113,12 @@ void rasterize(End a, End b, uint first) {
         // strands deep) most pixels skip the atomic.
 #ifdef RASTER_DEPTH_ONLY
         uint key = floatBitsToUint(depth);
-        if (key < seen_word(word)) {
+        if (key < raster_word(word)) {
             atomicMin(visibility[word], key);
         }
 #else
         uint64_t key = uint64_t(floatBitsToUint(depth)) << 32;
-        if (key < seen_word(word)) {
+        if (key < raster_word(word)) {
             float param = clamp(mix(a.param, b.param, t), 0.0, 1.0);
             uint q = min(uint(param * steps), (1u << bits) - 1u);
             atomicMin(visibility[word], key | uint64_t(point_base | q));

@@ -2,13 +2,11 @@
 // pixel whose word holds a strand point is listed (raster_collect.comp), then each listed
 // point is shaded once (raster_shade.comp), so the shading runs on full SIMD lanes: a
 // fragment shader over the frame would run it for every 4x4 block that one strand crosses.
-// Set 3 with the words (raster.glsl's binding 0).
+// Set 3 with the words (raster_words.glsl).
 #ifndef RASTER_POINTS_GLSL
 #define RASTER_POINTS_GLSL
-#extension GL_EXT_shader_atomic_int64 : require
-#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "raster_words.glsl"
 
-layout(set = 3, binding = 0, std430) buffer Visibility { uint64_t visibility[]; };
 // The covered pixels' word indices, in no particular order; `covered_count` of them.
 layout(set = 3, binding = 2, std430) buffer CoveredPixels { uint covered_pixels[]; };
 // The count and the shading's VkDispatchIndirectCommand (x = workgroups of
@@ -21,22 +19,8 @@ layout(set = 3, binding = 3, std430) buffer CoveredCount {
     uint shade_groups_z;
 };
 
-// The words read as (low, high) texels where the view covers them (as raster.glsl's test
-// before each atomic: a texel is one gather, a storage-buffer word a load per lane).
-layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
-layout(constant_id = 0) const bool TEXEL_READS = true;
-
-uint64_t raster_word(uint pixel) {
-    if (TEXEL_READS) {
-        uvec2 w = texelFetch(visibility_texels, int(pixel)).rg;
-        return uint64_t(w.y) << 32 | uint64_t(w.x);
-    }
-    return visibility[pixel];
-}
-
 const uint RASTER_POINTS_GROUP = 64u;
 // maxComputeWorkGroupCount[0]'s minimum; the shading strides over the rest.
 const uint RASTER_POINTS_MAX_GROUPS = 65535u;
-const uint64_t RASTER_EMPTY_WORD = ~uint64_t(0);
 
 #endif

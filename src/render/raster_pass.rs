@@ -45,7 +45,7 @@ impl RasterPass {
             Words::DepthColor,
         )?;
         let s = &core.strands;
-        let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.raster_set];
+        let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.set];
         // The collection, the shading and the resolve read the words as texels where the view
         // covers them (`TEXEL_READS`, constant 0).
         let texel_reads = [(0, core.visibility.texel_reads as u32)];
@@ -73,8 +73,8 @@ impl RasterPass {
         ];
         let mut desc = GraphicsPipelineDesc::new("raster resolve", &stages);
         formats.configure(&mut desc, BlendMode::Alpha);
-        let resolve_sets = [frame_set, &core.visibility.resolve_set];
-        desc.sets = &resolve_sets;
+        // Sets 0 and 3 (sets 1 and 2 fill the layout's slots; the resolve reads neither).
+        desc.sets = &sets;
         desc.specialization = &texel_reads;
         let resolve = Pipeline::graphics(ctx, &desc)?;
         Ok(RasterPass {
@@ -133,7 +133,7 @@ impl RasterPass {
             cmd.bind_descriptor_set(pipeline, 0, frame.set);
             cmd.bind_descriptor_set(pipeline, 1, &s.hair.set);
             cmd.bind_descriptor_set(pipeline, 2, &s.set);
-            cmd.bind_descriptor_set(pipeline, 3, &v.raster_set);
+            cmd.bind_descriptor_set(pipeline, 3, &v.set);
         };
         // Every word of the buffer: those past this frame's pixels are empty.
         bind(&self.collect);
@@ -164,7 +164,7 @@ impl RasterPass {
     pub fn record(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.resolve);
         cmd.bind_descriptor_set(&self.resolve, 0, frame.set);
-        cmd.bind_descriptor_set(&self.resolve, 1, &self.core.visibility.resolve_set);
+        cmd.bind_descriptor_set(&self.resolve, 3, &self.core.visibility.set);
         cmd.draw(3, 1, 0, 0);
     }
 }

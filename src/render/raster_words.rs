@@ -80,17 +80,16 @@ pub(super) struct CoveredPixels {
 pub(super) struct Visibility {
     /// Main pass only.
     pub(super) covered: Option<CoveredPixels>,
-    /// The words read as texels (the rasterizer's test before each atomic); dropped before
-    /// the buffer.
+    /// The words read as texels (the rasterizer's test before each atomic, the collection,
+    /// the shading, the resolve); dropped before the buffer.
     _view: BufferView,
-    /// Whether the view covers every word (`TEXEL_READS` in raster.glsl; else the test reads
-    /// the storage buffer).
+    /// Whether the view covers every word (`TEXEL_READS` in `glsl/hair/raster_words.glsl`;
+    /// else the readers read the storage buffer).
     pub(super) texel_reads: bool,
     pub(super) buffer: Buffer,
-    /// Set 3 of the rasterizer.
-    pub(super) raster_set: DescriptorSet,
-    /// Set 1 of the resolve.
-    pub(super) resolve_set: DescriptorSet,
+    /// Set 3 of every raster pipeline: the words, their texel view and (main pass) the
+    /// covered-pixel list and count.
+    pub(super) set: DescriptorSet,
     pub(super) pixels: u64,
 }
 
@@ -133,7 +132,8 @@ impl Visibility {
             }),
             Words::Depth => None,
         };
-        let stages = vk::ShaderStageFlags::COMPUTE;
+        // Compute: the rasterizer, the collection and the shading; fragment: the resolve.
+        let stages = vk::ShaderStageFlags::COMPUTE | vk::ShaderStageFlags::FRAGMENT;
         let mut bindings = vec![
             Binding {
                 binding: 0,
@@ -153,30 +153,13 @@ impl Visibility {
                 resource: BindingResource::StorageBuffer(b),
             }));
         }
-        let raster_set = DescriptorSet::new(ctx, &bindings)?;
-        let fragment = vk::ShaderStageFlags::FRAGMENT;
-        let resolve_set = DescriptorSet::new(
-            ctx,
-            &[
-                Binding {
-                    binding: 0,
-                    stages: fragment,
-                    resource: BindingResource::StorageBuffer(&buffer),
-                },
-                Binding {
-                    binding: 1,
-                    stages: fragment,
-                    resource: BindingResource::UniformTexelBuffer(&view),
-                },
-            ],
-        )?;
+        let set = DescriptorSet::new(ctx, &bindings)?;
         Ok(Visibility {
             covered,
             _view: view,
             texel_reads,
             buffer,
-            raster_set,
-            resolve_set,
+            set,
             pixels,
         })
     }
@@ -212,12 +195,7 @@ impl StrandRaster {
             })?,
             Words::Depth => 0,
         };
-        let sets = [
-            frame_set,
-            &strands.hair.set,
-            &strands.set,
-            &visibility.raster_set,
-        ];
+        let sets = [frame_set, &strands.hair.set, &strands.set, &visibility.set];
         let code = match words {
             Words::DepthColor => shaders::HAIR_RASTER_COMP,
             Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
@@ -279,7 +257,7 @@ impl StrandRaster {
         cmd.bind_descriptor_set(&self.raster, 0, frame_set);
         cmd.bind_descriptor_set(&self.raster, 1, &s.hair.set);
         cmd.bind_descriptor_set(&self.raster, 2, &s.set);
-        cmd.bind_descriptor_set(&self.raster, 3, &self.visibility.raster_set);
+        cmd.bind_descriptor_set(&self.raster, 3, &self.visibility.set);
         cmd.push_constants(&self.raster, bytemuck::bytes_of(&layout));
         cmd.dispatch(x, y, 1);
         cmd.memory_barrier((S::COMPUTE_SHADER, storage), readers);
