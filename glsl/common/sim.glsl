@@ -37,5 +37,6 @@ layout(set = 0, binding = 5, std430) writeonly buffer Frames { vec4 frames[]; };
 layout(set = 0, binding = 6) uniform samplerBuffer position_texels;
 layout(set = 0, binding = 7) uniform samplerBuffer previous_texels;
 layout(set = 0, binding = 8) uniform samplerBuffer rest_texels;
+#include "texel_reads.glsl"
 
 #endif

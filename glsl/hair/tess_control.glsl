@@ -37,8 +37,10 @@ void main() {
         uvec4 p = patch_at(patch_id[0]);
         float lines = float(p.w);
         float segments = float(hair.counts.y);
+        // The patch's owner: its guide, or the first corner of its growth-mesh triangle.
+        uvec4 tri = gl_PatchVerticesIn == 4 ? uvec4(p.x) : triangle_at(p.x);
+        uint owner_guide = tri.x;
         if (hair.lod.x > 0.5) {
-            uint owner_guide = gl_PatchVerticesIn == 4 ? p.x : triangle_at(p.x).x;
             vec3 root = control_point_at(owner_guide * (hair.counts.x + 2u) + 1u).xyz;
             float f = clamp(hair.lod.y / max(distance(frame.camera_pos.xyz, root), 1e-6), hair.lod.z, 1.0);
             lines = max(1.0, ceil(lines * f));
@@ -46,10 +48,8 @@ void main() {
         }
         // How far this owner's follow strands and ribbons reach beyond its guide (computed on
         // the CPU from the stored offsets or the disc and tip spread).
-        uint margin_guide = gl_PatchVerticesIn == 4 ? p.x : triangle_at(p.x).x;
-        float margin = guide_data_at(2u * margin_guide).w;
+        float margin = guide_data_at(2u * owner_guide).w;
         if (gl_PatchVerticesIn != 4) {
-            uvec4 tri = triangle_at(p.x);
             margin = max(margin, max(guide_data_at(2u * tri.y).w, guide_data_at(2u * tri.z).w));
         }
         if (hair.lod.w > 0.5 && outside_frustum(margin)) {

@@ -23,6 +23,9 @@ layout(constant_id = 2) const uint SPHERES = 8u;
 // Read the guide state through the texel views (false: through the storage buffers, where
 // the device's views cannot cover it).
 layout(constant_id = 3) const bool TEXEL_LOADS = true;
+TEXEL_READ(vec4, position_at, TEXEL_LOADS, position_texels, positions, xyzw)
+TEXEL_READ(vec4, previous_at, TEXEL_LOADS, previous_texels, previous, xyzw)
+TEXEL_READ(vec4, rest_at, TEXEL_LOADS, rest_texels, rest, xyzw)
 const float TAU = 6.28318530718;
 
 struct Pose {
@@ -139,17 +142,9 @@ void main() {
     float phase = fract(0.7 * time + fract(float(g) * 0.618034));
     vec3 wind = step.wind.xyz * (1.0 + 0.5 * sin(TAU * phase));
     [[unroll]] for (uint i = 0u; i < n; ++i) {
-        int k = int(base + i);
-        vec4 p, q, r;
-        if (TEXEL_LOADS) {
-            p = texelFetch(position_texels, k);
-            q = texelFetch(previous_texels, k);
-            r = texelFetch(rest_texels, k);
-        } else {
-            p = positions[k];
-            q = previous[k];
-            r = rest[k];
-        }
+        vec4 p = position_at(base + i);
+        vec4 q = previous_at(base + i);
+        vec4 r = rest_at(base + i);
         P[i] = p.xyz;
         W[i] = p.w;
         Q[i] = q.xyz;

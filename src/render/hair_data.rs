@@ -127,7 +127,7 @@ pub struct GuidePoints {
 
 impl GuidePoints {
     /// What the control-point and frame buffers are bound as (storage buffers, and texel
-    /// views: [`HairBindings`]).
+    /// views: [`HairBindings`]); the set's other per-vertex buffers are made the same way.
     pub const USAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::from_raw(
         vk::BufferUsageFlags::STORAGE_BUFFER.as_raw()
             | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER.as_raw(),
@@ -175,9 +175,8 @@ impl GuideBuffers {
         params: &TessParams,
         points: Option<&GuidePoints>,
     ) -> Result<GuideBuffers> {
-        // Bound as storage buffers and as texel views (HairBindings).
-        let storage =
-            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
+        // Bound as storage buffers and as texel views (HairBindings), as the points are.
+        let storage = GuidePoints::USAGE;
         let points = match points {
             Some(p) => p.clone(),
             None => GuidePoints::rest(ctx, guides)?,
@@ -264,7 +263,7 @@ impl HairBindings {
             ctx,
             "patch table",
             bytemuck::cast_slice(patches),
-            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            GuidePoints::USAGE,
         )?;
         // Compute too: the generation pass of the compute-generated techniques reads them.
         let stages = vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE;
