@@ -9,8 +9,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Vec4};
 use vkhair::gpu::{shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet};
 use vkhair::gpu::{MemoryLocation, Pipeline};
+use vkhair::render::scattering;
 use vkhair::render::shading::{self, HairShadingParams, ShadingModel};
-use vkhair::render::{scattering, volume_color};
+use vkhair::render::volume_color::{self, VolumeTable};
 
 pub const REL_TOL: f64 = 1e-3;
 pub const FLOOR: f64 = 1e-3;
@@ -61,10 +62,20 @@ pub fn fiber_color_case(params: u32, color: DVec3) -> ProbeCase {
 impl ProbeCase {
     /// The CPU reference on exactly the f32 values the GPU gets.
     pub fn cpu(&self, params: &[HairShadingParams]) -> DVec3 {
-        let [t, n, l, v, c] = self.0.map(|v| v.truncate().as_dvec3());
         if self.1[2] == 2 {
             let table = volume_color::table(&params[self.1[1] as usize]);
+            let c = self.0[4].truncate().as_dvec3();
             return volume_color::fiber_color(&table, c);
+        }
+        self.cpu_with(params, &[])
+    }
+
+    /// [`ProbeCase::cpu`] with `tables[i]` = `volume_color::table(&params[i])` made once by
+    /// the caller (a lookup case would otherwise invert the model again).
+    pub fn cpu_with(&self, params: &[HairShadingParams], tables: &[VolumeTable]) -> DVec3 {
+        let [t, n, l, v, c] = self.0.map(|v| v.truncate().as_dvec3());
+        if self.1[2] == 2 {
+            return volume_color::fiber_color(&tables[self.1[1] as usize], c);
         }
         if self.1[2] == 1 {
             let (hairs, direct) = (self.0[1].w as f64, self.0[2].w as f64);
@@ -128,9 +139,10 @@ pub fn rel_err(g: DVec3, c: DVec3) -> f64 {
 
 /// Checks GPU against CPU (and both finite) on every case; returns the largest relative error.
 pub fn check(what: &str, p: &[HairShadingParams], cases: &[ProbeCase], gpu: &[DVec3]) -> f64 {
+    let tables: Vec<_> = p.iter().map(volume_color::table).collect();
     let mut worst = (0.0, 0);
     for (i, (c, g)) in cases.iter().zip(gpu).enumerate() {
-        let cpu = c.cpu(p);
+        let cpu = c.cpu_with(p, &tables);
         assert!(
             g.is_finite() && cpu.is_finite(),
             "{what}: {c:?}: gpu {g}, cpu {cpu}"
@@ -142,7 +154,7 @@ pub fn check(what: &str, p: &[HairShadingParams], cases: &[ProbeCase], gpu: &[DV
     }
     let ((e, i), n) = (worst, cases.len());
     eprintln!("{what}: {n} cases, max relative error {e:.3e}");
-    let (c, g, cpu) = (&cases[i], gpu[i], cases[i].cpu(p));
+    let (c, g, cpu) = (&cases[i], gpu[i], cases[i].cpu_with(p, &tables));
     assert!(
         e <= REL_TOL,
         "{what}: gpu {g} vs cpu {cpu} (error {e:.3e}) for {c:?}"
