@@ -40,9 +40,10 @@ const float HAIR_MAX_FORWARD = 0.95;
 
 // The hair color as the volume's (render::volume_color, which documents the mapping): the
 // fiber color whose dual-scattered volume back-scatters color c, from a table of 64 values of
-// ln(fiber color) at c = (k / 63)^2 (four per vec4), interpolated linearly in sqrt(c). A macro, so that
-// the table is read where it lives (frame.hair_volume, a probe's buffer): a function would take
-// the array by value, which a CPU driver copies into per-lane memory for the indexed reads.
+// ln(fiber color) at c = (k / 63)^2 (four per vec4), interpolated linearly in sqrt(c). A
+// macro, so that the table is read where it lives (frame.hair_volume, a probe's buffer): a
+// function would take the array by value, which a CPU driver copies into per-lane memory for
+// the indexed reads.
 const int HAIR_VOLUME_ENTRIES = 64;
 #define HAIR_VOLUME_LN(table, k) (table)[(k) >> 2][(k) & 3]
 // The table interval of each channel of c.
