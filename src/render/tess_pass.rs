@@ -210,9 +210,11 @@ pub struct TessPass {
     segments_per_patch: u32,
 }
 
-/// The ribbon pipeline shared by the guide and tessellated techniques. `opacity`: the
-/// deep-opacity fragment shader matching the last vertex stage's outputs; `constants`:
-/// specialization constants besides the shading's (e.g. [`HairBindings::texel_constant`]).
+/// The ribbon pipeline shared by the guide and tessellated techniques; its geometry stage is
+/// the ribbon geometry shader (`HAIR_STRANDS_GEOM`, swapped for its depth-only variant when the
+/// output has no fragment shader). `opacity`: the deep-opacity fragment shader matching the
+/// last vertex stage's outputs; `constants`: specialization constants besides the shading's
+/// (e.g. [`HairBindings::texel_constant`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn ribbon_pipeline(
     ctx: &Context,
@@ -225,14 +227,22 @@ pub(super) fn ribbon_pipeline(
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
     // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
-    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
+    // or `kbuffer`, its OIT variants, or `opacity`) or drop it. A depth-only output (the
+    // light's shadow map) also takes the geometry shader's variant that passes no fragment
+    // data on, as llvmpipe copies every output slot of every vertex: the thesis scene's light
+    // pass for tess went 200-208 -> 178-187 ms.
     let (fragment, geometry) = stages.split_last().expect("ribbon stages");
-    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
-    all.extend(
-        formats
-            .fragment(fragment.1, [wboit, kbuffer], opacity)
-            .map(|f| (ShaderStage::Fragment, f)),
-    );
+    let fragment = formats.fragment(fragment.1, [wboit, kbuffer], opacity);
+    let mut all: Vec<(ShaderStage, &[u32])> = geometry
+        .iter()
+        .map(|&(stage, code)| match stage {
+            ShaderStage::Geometry if fragment.is_none() => {
+                (stage, shaders::HAIR_STRANDS_DEPTH_GEOM)
+            }
+            _ => (stage, code),
+        })
+        .collect();
+    all.extend(fragment.map(|f| (ShaderStage::Fragment, f)));
     let specialization = formats.shading_constants_with(constants);
     let mut desc = GraphicsPipelineDesc::new(name, &all);
     formats.configure(&mut desc, BlendMode::Alpha);
