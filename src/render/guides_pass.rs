@@ -5,7 +5,7 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_pass::{ribbon_pipeline, FollowKind, LodParams, TessParams};
+use super::tess_pass::{ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, TessParams};
 use crate::gpu::{
     shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
 };
@@ -82,7 +82,7 @@ impl GuidesPass {
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_GUIDES_VERT),
-            (ShaderStage::Geometry, shaders::HAIR_STRANDS_GEOM),
+            (ShaderStage::Geometry, ribbons_geometry(formats)),
             (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
         ];
         let pipeline = ribbon_pipeline(

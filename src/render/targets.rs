@@ -172,6 +172,13 @@ impl TargetFormats {
         }
     }
 
+    /// True for a depth-only output (the light's shadow map): no fragment shader, and the
+    /// vertex stages that pass no fragment data on (`HAIR_STRANDS_DEPTH_GEOM`,
+    /// `HAIR_STRANDS_LINES_DEPTH_TESE`), as llvmpipe copies every output slot of every vertex.
+    pub fn is_depth_only(&self) -> bool {
+        self.kind == OutputKind::DepthOnly
+    }
+
     /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT` or
     /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
     /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the

@@ -210,10 +210,9 @@ pub struct TessPass {
     segments_per_patch: u32,
 }
 
-/// The ribbon pipeline shared by the guide and tessellated techniques; its geometry stage is
-/// the ribbon geometry shader (`HAIR_STRANDS_GEOM`, swapped for its depth-only variant when the
-/// output has no fragment shader). `opacity`: the deep-opacity fragment shader matching the
-/// last vertex stage's outputs; `constants`: specialization constants besides the shading's
+/// The ribbon pipeline shared by the guide and tessellated techniques (their depth-only
+/// variants of the last vertex stage: [`TargetFormats::is_depth_only`]). `opacity`: the
+/// deep-opacity fragment shader matching the last vertex stage's outputs; `constants`: specialization constants besides the shading's
 /// (e.g. [`HairBindings::texel_constant`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn ribbon_pipeline(
@@ -227,22 +226,14 @@ pub(super) fn ribbon_pipeline(
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
     // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
-    // or `kbuffer`, its OIT variants, or `opacity`) or drop it. A depth-only output (the
-    // light's shadow map) also takes the geometry shader's variant that passes no fragment
-    // data on, as llvmpipe copies every output slot of every vertex: the thesis scene's light
-    // pass for tess went 200-208 -> 178-187 ms.
+    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
     let (fragment, geometry) = stages.split_last().expect("ribbon stages");
-    let fragment = formats.fragment(fragment.1, [wboit, kbuffer], opacity);
-    let mut all: Vec<(ShaderStage, &[u32])> = geometry
-        .iter()
-        .map(|&(stage, code)| match stage {
-            ShaderStage::Geometry if fragment.is_none() => {
-                (stage, shaders::HAIR_STRANDS_DEPTH_GEOM)
-            }
-            _ => (stage, code),
-        })
-        .collect();
-    all.extend(fragment.map(|f| (ShaderStage::Fragment, f)));
+    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
+    all.extend(
+        formats
+            .fragment(fragment.1, [wboit, kbuffer], opacity)
+            .map(|f| (ShaderStage::Fragment, f)),
+    );
     let specialization = formats.shading_constants_with(constants);
     let mut desc = GraphicsPipelineDesc::new(name, &all);
     formats.configure(&mut desc, BlendMode::Alpha);
@@ -250,6 +241,14 @@ pub(super) fn ribbon_pipeline(
     desc.sets = sets;
     configure(&mut desc);
     Pipeline::graphics(ctx, &desc)
+}
+
+/// The ribbon geometry shader for this output: without fragment data when depth-only.
+pub(super) fn ribbons_geometry(formats: &TargetFormats) -> &'static [u32] {
+    match formats.is_depth_only() {
+        true => shaders::HAIR_STRANDS_DEPTH_GEOM,
+        false => shaders::HAIR_STRANDS_GEOM,
+    }
 }
 
 impl TessPass {
@@ -304,22 +303,23 @@ impl TessPass {
                     shaders::SHADOW_OPACITY_TESS_LINES_FRAG,
                 ]
             };
+            let lines_evaluation = match formats.is_depth_only() {
+                true => shaders::HAIR_STRANDS_LINES_DEPTH_TESE,
+                false => shaders::HAIR_STRANDS_LINES_TESE,
+            };
             let stages: &[(ShaderStage, &[u32])] = if ribbons {
                 &[
                     (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
                     (ShaderStage::TessControl, tesc),
                     (ShaderStage::TessEvaluation, shaders::HAIR_STRANDS_TESE),
-                    (ShaderStage::Geometry, shaders::HAIR_STRANDS_GEOM),
+                    (ShaderStage::Geometry, ribbons_geometry(formats)),
                     (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
                 ]
             } else {
                 &[
                     (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
                     (ShaderStage::TessControl, tesc),
-                    (
-                        ShaderStage::TessEvaluation,
-                        shaders::HAIR_STRANDS_LINES_TESE,
-                    ),
+                    (ShaderStage::TessEvaluation, lines_evaluation),
                     (ShaderStage::Fragment, shaders::HAIR_STRANDS_LINES_FRAG),
                 ]
             };
