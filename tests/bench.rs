@@ -8,7 +8,7 @@ use vkhair::scene::GuideSource;
 use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::tess_pass::{max_tes_vertices, tess_tables};
+use vkhair::render::tess_pass::{max_tes_vertices, tess_tables, PatchOutput};
 use vkhair::render::{RenderSettings, Technique, TessParams};
 
 #[test]
@@ -66,15 +66,19 @@ fn bench_counts_timestamps_and_reports() {
         };
         match s.technique {
             Technique::Tess | Technique::TessLines => {
-                let tables = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx)).unwrap();
-                let spp = s.tess.segments_per_patch(guides.points_per_guide) as u64;
-                let lines: u64 = tables.each().iter().map(|(_, t)| t.lines()).sum();
-                assert_eq!(
-                    stats.tess_evaluation_invocations,
-                    lines * (spp + 1),
-                    "{}",
-                    r.config.label
-                );
+                // The main pass's patches: shaded ribbons for tess, lines for tess-lines.
+                let output = match s.technique {
+                    Technique::Tess => PatchOutput::Ribbons,
+                    _ => PatchOutput::Lines,
+                };
+                let tables = tess_tables(&guides, &s.tess, output, max_tes_vertices(&ctx)).unwrap();
+                let shape = tables.shape;
+                let tes: u64 = tables
+                    .each()
+                    .iter()
+                    .map(|(_, t)| t.tes_vertices_total(&shape))
+                    .sum();
+                assert_eq!(stats.tess_evaluation_invocations, tes, "{}", r.config.label);
                 assert_eq!(
                     stats.tess_control_patches,
                     tables

@@ -10,6 +10,7 @@ use vkhair::hair::follow::GuideSet;
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::generate_pass::GeneratedStrands;
+use vkhair::render::tess_pass::{tess_tables, PatchOutput, TessTables};
 use vkhair::render::{
     render_offscreen, Interpolation, RenderSettings, ShadowMode, Technique, TessParams,
 };
@@ -146,12 +147,27 @@ fn tess_lines_tessellates_like_tess_without_the_geometry_shader() {
     ) else {
         return;
     };
-    assert_eq!(lines.tess_control_patches, ribbons.tess_control_patches);
-    assert_eq!(
-        lines.tess_evaluation_invocations,
-        ribbons.tess_evaluation_invocations
-    );
-    assert!(ribbons.geometry_invocations > 0);
+    // The same 3000 strands of 30 segments: tess-lines in one patch a strand (31 evaluations),
+    // tess in patches short enough for the ribbons' geometry shader (PatchOutput::Ribbons).
+    // As `settings` picks them.
+    let guides = scene_and_guides().0.guides(120).expect("prep");
+    let strands = 3000;
+    let tables = |output| tess_tables(&guides, &params(strands, 30), output, u64::MAX).unwrap();
+    let (lines_tables, ribbon_tables) = (tables(PatchOutput::Lines), tables(PatchOutput::Ribbons));
+    assert_eq!(lines_tables.shape.patches(), 1);
+    assert!(ribbon_tables.shape.patches() > 1);
+    let patches = |t: &TessTables| {
+        t.each()
+            .iter()
+            .map(|(_, t)| t.patches.len() as u64)
+            .sum::<u64>()
+    };
+    assert_eq!(lines.tess_control_patches, patches(&lines_tables));
+    assert_eq!(ribbons.tess_control_patches, patches(&ribbon_tables));
+    assert_eq!(lines.tess_evaluation_invocations, strands as u64 * 31);
+    let evaluations = ribbon_tables.groom.tes_vertices_total(&ribbon_tables.shape);
+    assert_eq!(ribbons.tess_evaluation_invocations, evaluations);
+    assert_eq!(ribbons.geometry_invocations, strands as u64 * 30);
     assert_eq!(lines.geometry_invocations, 0);
 }
 

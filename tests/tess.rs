@@ -3,6 +3,7 @@
 
 mod common;
 
+use vkhair::gpu::Context;
 use vkhair::scene::GuideSource;
 
 use common::*;
@@ -11,7 +12,10 @@ use vkhair::hair::follow::{multi_strand_point, single_strand_point, GuideSet, FA
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::tess_capture::{capture_tess_vertices, CapturedVertex};
-use vkhair::render::tess_pass::{max_tes_vertices, tess_tables, FollowKind, TessTables};
+use vkhair::render::tess_layout::RIBBON_VERTICES_PER_PATCH;
+use vkhair::render::tess_pass::{
+    max_tes_vertices, tess_tables, FollowKind, PatchOutput, TessTables,
+};
 use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique, TessParams};
 use vkhair::scene::Scene;
 
@@ -69,20 +73,50 @@ fn totals(tables: &TessTables) -> (u64, u64) {
 
 fn check_against_reference(interpolation: Interpolation) {
     let ctx = context();
+    for output in [PatchOutput::Lines, PatchOutput::Ribbons] {
+        check_output_against_reference(&ctx, interpolation, output);
+    }
+    assert_validation_clean(&ctx);
+}
+
+fn check_output_against_reference(
+    ctx: &Context,
+    interpolation: Interpolation,
+    output: PatchOutput,
+) {
     let (scene, guides) = scene_and_guides();
-    // 3000 strands x 15 patches x 3 vertices = 135k evaluation vertices: more than one draw on
-    // lavapipe, so the split and the global patch id are exercised.
+    // 3000 strands x 31 vertices = 93k evaluation vertices (lines: one patch per strand; more
+    // for ribbons): more than one draw on lavapipe, so the split and the global patch id are
+    // exercised.
     let p = params(interpolation, 3000, 30);
-    let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
-    let spp = p.segments_per_patch(guides.points_per_guide);
-    assert_eq!(spp, 2);
+    let captured = capture_tess_vertices(ctx, &guides, &p, output).unwrap();
+    let tables = tess_tables(&guides, &p, output, max_tes_vertices(ctx)).unwrap();
+    let shape = tables.shape;
+    assert_eq!(shape.strand_segments(), 30);
+    let expected: u64 = tables
+        .each()
+        .iter()
+        .map(|(_, t)| t.tes_vertices_total(&shape))
+        .sum();
     assert_eq!(
-        captured.len(),
-        3000 * 15 * 3,
-        "every strand, patch and vertex is generated once"
+        captured.len() as u64,
+        expected,
+        "every strand, patch and vertex once"
     );
-    let tables = tess_tables(&guides, &p, max_tes_vertices(&ctx)).unwrap();
-    if max_tes_vertices(&ctx) < u64::MAX {
+    match output {
+        PatchOutput::Lines => assert_eq!((captured.len(), shape.patches()), (3000 * 31, 1)),
+        PatchOutput::Ribbons => {
+            // Several patches a strand, each within the ribbon budget at the mean line count.
+            let (patches, lines) = totals(&tables);
+            let mean_lines = lines as f64 / patches as f64;
+            let ribbon_vertices = 4.0 * shape.segments as f64 * mean_lines;
+            assert!(
+                shape.patches() > 1 && ribbon_vertices <= RIBBON_VERTICES_PER_PATCH as f64,
+                "{shape:?} {mean_lines} {ribbon_vertices}"
+            );
+        }
+    }
+    if max_tes_vertices(ctx) < u64::MAX {
         let draws: usize = tables.each().iter().map(|(_, t)| t.draws.len()).sum();
         assert!(draws > 1, "the test must cover split draws");
     }
@@ -90,9 +124,16 @@ fn check_against_reference(interpolation: Interpolation) {
     let fans = guides.fans();
     let mut worst = 0.0f32;
     for v in &captured {
-        let expected_s = (v.segment as f32 + v.vertex as f32 / spp as f32)
-            / (guides.points_per_guide - 1) as f32;
-        assert!((v.s - expected_s).abs() < 1e-6, "{v:?}");
+        let along =
+            v.vertex as f32 * shape.span_at(v.segment) as f32 / shape.segments_at(v.segment) as f32;
+        let expected_s = (v.segment as f32 + along) / (guides.points_per_guide - 1) as f32;
+        // The tessellator steps along the patch in fixed point with 16 fraction bits (the D3D11
+        // tessellator that Mesa implements): vertex k is off by up to k half-units, 2^-17 of
+        // the patch each (measured here: 6.5 * 2^-16 of the curve at most, at 30 segments).
+        let tolerance = (v.vertex as f32 * 2f32.powi(-17) * shape.span_at(v.segment) as f32
+            / shape.curve as f32)
+            .max(1e-6);
+        assert!((v.s - expected_s).abs() <= tolerance, "{v:?}");
         let err = v
             .position
             .distance(reference(&guides, &tables, &fans, &p, v))
@@ -101,12 +142,11 @@ fn check_against_reference(interpolation: Interpolation) {
         assert!(v.position.is_finite() && v.thickness.is_finite() && v.thickness >= 0.0);
         assert!((1.0 - p.follow.length_jitter..=1.0).contains(&v.keep));
     }
-    eprintln!("{interpolation}: worst GPU-CPU distance {worst:.2e} of the scene size");
+    eprintln!("{interpolation}, {output:?}: worst GPU-CPU distance {worst:.2e} of the scene size");
     assert!(
         worst <= 1e-4,
         "GPU positions differ from the CPU reference by {worst:.2e} of the scene size"
     );
-    assert_validation_clean(&ctx);
 }
 
 #[test]
@@ -132,7 +172,7 @@ fn mixed_generation_matches_cpu_reference_and_splits_strands() {
         mix_fraction: 0.25,
         ..params(Interpolation::Mix, 4000, 30)
     };
-    let t = tess_tables(&guides, &p, u64::MAX).unwrap();
+    let t = tess_tables(&guides, &p, PatchOutput::Lines, u64::MAX).unwrap();
     assert_eq!((t.single.strands, t.multi.strands), (3000, 1000));
 }
 
@@ -140,18 +180,28 @@ fn mixed_generation_matches_cpu_reference_and_splits_strands() {
 fn strands_do_not_break_at_patch_boundaries() {
     let ctx = context();
     let (scene, guides) = scene_and_guides();
-    let p = params(Interpolation::Mix, 1500, 45);
-    let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
-    let spp = p.segments_per_patch(guides.points_per_guide);
+    // More than 64 segments: two patches per strand, of 8 and 7 guide segments.
+    let p = params(Interpolation::Mix, 1500, 100);
+    let captured = capture_tess_vertices(&ctx, &guides, &p, PatchOutput::Lines).unwrap();
+    let shape = tess_tables(&guides, &p, PatchOutput::Lines, u64::MAX)
+        .unwrap()
+        .shape;
+    assert_eq!((shape.patches(), shape.guide_segments), (2, 8));
     let key = |v: &CapturedVertex| (v.kind, v.owner, v.line, v.segment, v.vertex);
     let index: std::collections::HashMap<_, _> =
         captured.iter().map(|v| (key(v), v.position)).collect();
     let mut joints = 0;
-    for v in captured
-        .iter()
-        .filter(|v| v.vertex == spp && (v.segment as usize) < guides.points_per_guide - 2)
-    {
-        let next = index[&(v.kind, v.owner, v.line, v.segment + 1, 0)];
+    for v in captured.iter().filter(|v| {
+        v.vertex == shape.segments_at(v.segment)
+            && v.segment + shape.span_at(v.segment) < shape.curve
+    }) {
+        let next = index[&(
+            v.kind,
+            v.owner,
+            v.line,
+            v.segment + shape.span_at(v.segment),
+            0,
+        )];
         assert!(
             v.position.distance(next) <= 1e-5 * scene_size(&scene),
             "strand breaks at a patch boundary: {v:?} vs {next}"
@@ -184,7 +234,7 @@ fn generated_roots_lie_on_the_growth_mesh() {
     let ctx = context();
     let (scene, guides) = scene_and_guides();
     let p = params(Interpolation::Mix, 1200, 15);
-    let captured = capture_tess_vertices(&ctx, &guides, &p).unwrap();
+    let captured = capture_tess_vertices(&ctx, &guides, &p, PatchOutput::Ribbons).unwrap();
     let tris: Vec<[Vec3; 3]> = guides
         .triangles
         .iter()
@@ -225,20 +275,29 @@ fn pipeline_statistics_match_the_patch_layout() {
         };
         let frame = render_offscreen(&ctx, &scene, &settings).unwrap();
         let stats = frame.statistics.unwrap();
-        let tables = tess_tables(&guides, &settings.tess, max_tes_vertices(&ctx)).unwrap();
-        let spp = settings.tess.segments_per_patch(guides.points_per_guide) as u64;
+        // The main pass's shaded ribbons.
+        let tables = tess_tables(
+            &guides,
+            &settings.tess,
+            PatchOutput::Ribbons,
+            max_tes_vertices(&ctx),
+        )
+        .unwrap();
+        let shape = tables.shape;
         let (patches, lines) = totals(&tables);
+        let segments: u64 = tables.each().iter().map(|(_, t)| t.segments(&shape)).sum();
+        // 30 segments a strand, over several patches.
+        assert!(shape.patches() > 1);
+        assert_eq!(segments, 30 * tables.strands(), "{interpolation}");
         assert_eq!(stats.tess_control_patches, patches, "{interpolation}");
         assert_eq!(
             stats.tess_evaluation_invocations,
-            lines * (spp + 1),
+            segments + lines,
             "{interpolation}"
         );
-        assert_eq!(stats.geometry_invocations, lines * spp, "{interpolation}");
+        assert_eq!(stats.geometry_invocations, segments, "{interpolation}");
         // Ribbons past a strand's jittered length are not emitted, the others are 2 triangles.
-        assert!(
-            stats.geometry_primitives <= 2 * lines * spp && stats.geometry_primitives > lines * spp
-        );
+        assert!(stats.geometry_primitives <= 2 * segments && stats.geometry_primitives > segments);
     }
     assert_validation_clean(&ctx);
 }
@@ -350,8 +409,14 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
         ..s.tess.lod
     };
     let eye = default_frame_state(&scene, &s).camera.eye;
-    let spp = s.tess.segments_per_patch(guides.points_per_guide);
-    let tables = tess_tables(&guides, &s.tess, max_tes_vertices(&ctx)).unwrap();
+    let tables = tess_tables(
+        &guides,
+        &s.tess,
+        PatchOutput::Ribbons,
+        max_tes_vertices(&ctx),
+    )
+    .unwrap();
+    let shape = tables.shape;
     let (mut tes, mut gs) = (0u64, 0u64);
     for (kind, table) in tables.each() {
         for p in &table.patches {
@@ -361,7 +426,7 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
                 p[0]
             };
             let d = eye.distance(guides.root(owner_guide as usize));
-            let (lines, segments) = lod_levels(p[3], spp, d, &lod);
+            let (lines, segments) = lod_levels(p[3], shape.segments_at(p[1]), d, &lod);
             tes += lines as u64 * (segments as u64 + 1);
             gs += lines as u64 * segments as u64;
         }

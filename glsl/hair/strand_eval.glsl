@@ -1,14 +1,15 @@
-// Shared body of strands.tese and the capture variant in glsl/tests: evaluates one follow-strand
-// vertex. 4 control points: the groom's strand `line` (its stored offsets added to the guide's
-// control points) or single-strand (offset in a disc around the guide); 12: multi-strand
-// (barycentric blend of 3 guides).
+// Shared body of strands.tese, strands_lines.tese and the capture variant in glsl/tests:
+// evaluates one follow-strand vertex from the 4 guide control points around it, read from the
+// hair set (a patch spans several guide segments, patch_span.glsl): the groom's strand `line`
+// (its stored offsets added to the guide's control points), single-strand (offset in a disc
+// around the guide) or multi-strand (barycentric blend of a growth-mesh triangle's 3 guides).
 #include "hair.glsl"
 #include "strand.glsl"
+#include "patch_span.glsl"
 
 layout(isolines, equal_spacing) in;
 
-layout(location = 0) in vec4 control[];
-layout(location = 1) patch in uint patch_index;
+layout(location = 0) patch in uint patch_index;
 
 vec3 guide_root(uint g) {
     return control_point_at(g * (hair.counts.x + 2u) + 1u).xyz;
@@ -74,25 +75,35 @@ StrandVertex evaluate_strand_vertex() {
     // The patch's own line count: the table's, or fewer under distance LOD.
     float lines = gl_TessLevelOuter[0];
     uint line = p.z + uint(round(gl_TessCoord.y * lines));
-    float t = gl_TessCoord.x;
+    // Position along the patch in guide segments: segment `first + seg`, parameter t in it.
+    uint span = patch_span(p.y);
+    float u = gl_TessCoord.x * float(span);
+    uint seg = min(uint(u), span - 1u);
+    float t = u - float(seg);
+    uint first = p.y + seg;
+    uint stride = hair.counts.x + 2u;
     StrandVertex v;
-    v.s = (float(p.y) + t) / float(hair.counts.x - 1u);
+    v.s = (float(p.y) + u) / float(hair.counts.x - 1u);
     v.line = line;
     if (hair.counts.z == FOLLOW_GROOM) {
         // `line` is the global strand id; its control points are the guide's plus its offsets.
-        uint base = line * (hair.counts.x + 2u) + p.y;
-        uint frame = p.x * (hair.counts.x + 2u) + p.y;
+        uint base = line * stride + first;
+        uint frame = p.x * stride + first;
         vec4 c[4];
         for (uint k = 0u; k < 4u; ++k) {
-            c[k] = follow_control_point(control[k], guide_frame_at(frame + k), follow_offset_at(base + k));
+            c[k] = follow_control_point(control_point_at(frame + k), guide_frame_at(frame + k), follow_offset_at(base + k));
         }
         v.seed = pcg_hash(line);
         v.position = bspline(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
         v.tangent = bspline_tangent(c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, t);
         v.thickness = mix(c[1].w, c[2].w, t);
         v.color = unpackUnorm4x8(follow_color_at(line)).rgb;
-    } else if (gl_PatchVerticesIn == 4) {
+    } else if (hair.counts.z == FOLLOW_SINGLE) {
         uint g = p.x;
+        vec4 control[4];
+        for (uint k = 0u; k < 4u; ++k) {
+            control[k] = control_point_at(g * stride + first + k);
+        }
         v.seed = strand_seed(g, line);
         vec3 normal = guide_data_at(2u * g).xyz;
         float radius = hair.follow.x >= 0.0 ? hair.follow.x : guide_data_at(2u * g + 1u).w;
@@ -113,10 +124,12 @@ StrandVertex evaluate_strand_vertex() {
         v.thickness = 0.0;
         v.color = vec3(0.0);
         for (int k = 0; k < 3; ++k) {
-            int c = 4 * k;
-            v.position += w[k] * bspline(control[c].xyz, control[c + 1].xyz, control[c + 2].xyz, control[c + 3].xyz, t);
-            v.tangent += w[k] * bspline_tangent(control[c].xyz, control[c + 1].xyz, control[c + 2].xyz, control[c + 3].xyz, t);
-            v.thickness += w[k] * mix(control[c + 1].w, control[c + 2].w, t);
+            uint base = tri[k] * stride + first;
+            vec4 c0 = control_point_at(base), c1 = control_point_at(base + 1u);
+            vec4 c2 = control_point_at(base + 2u), c3 = control_point_at(base + 3u);
+            v.position += w[k] * bspline(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
+            v.tangent += w[k] * bspline_tangent(c0.xyz, c1.xyz, c2.xyz, c3.xyz, t);
+            v.thickness += w[k] * mix(c1.w, c2.w, t);
             v.color += w[k] * guide_data_at(2u * tri[k] + 1u).rgb;
         }
     }

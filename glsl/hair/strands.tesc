@@ -1,4 +1,4 @@
 #version 450
-// Single-strand patches: 4 control points of one guide.
-layout(vertices = 4) out;
+// Tessellation patches of every follow kind: one input vertex (the patch id), one output.
+layout(vertices = 1) out;
 #include "tess_control.glsl"

@@ -7,7 +7,7 @@
 //! interpolate colors.
 
 use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
-use super::tess_pass::{FollowKind, Interpolation, TessParams};
+use super::tess_pass::{FollowKind, Interpolation, PatchShape, TessParams};
 use super::{RenderError, Result};
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
@@ -136,7 +136,8 @@ impl GeneratedStrands {
             )));
         }
         let buffers = GuideBuffers::new(ctx, guides, &follow, params, points)?;
-        let uniforms = HairUniforms::new(guides, params, spp, &params.lod, FollowKind::Groom);
+        let shape = PatchShape::per_guide_segment(guides.points_per_guide, spp);
+        let uniforms = HairUniforms::new(guides, params, &shape, &params.lod, FollowKind::Groom);
         // The set's patch table is unused by these techniques; a single zero entry binds it.
         let hair = HairBindings::new(ctx, &buffers, &uniforms, &[[0; 4]])?;
         let owners: Vec<u32> = (0..follow.strand_count())

@@ -5,7 +5,9 @@
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-use super::tess_pass::{ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, TessParams};
+use super::tess_pass::{
+    ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, PatchShape, TessParams,
+};
 use crate::gpu::{
     shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
 };
@@ -78,7 +80,9 @@ impl GuidesPass {
             ..TessParams::default()
         };
         let buffers = GuideBuffers::new(ctx, guides, &FollowStrands::default(), &params, None)?;
-        let uniforms = HairUniforms::new(guides, &params, 1, &LodParams::OFF, FollowKind::Single);
+        let shape = PatchShape::per_guide_segment(guides.points_per_guide, 1);
+        let uniforms =
+            HairUniforms::new(guides, &params, &shape, &LodParams::OFF, FollowKind::Single);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_GUIDES_VERT),

@@ -1,7 +1,7 @@
 //! GPU copies of the guide strands and the uniforms of the hair passes (descriptor set 1,
 //! `glsl/common/hair.glsl`).
 
-use super::tess_pass::{FollowKind, LodParams, TessParams};
+use super::tess_pass::{FollowKind, LodParams, PatchShape, TessParams};
 use crate::gpu::{
     vk, Binding, BindingResource, Buffer, BufferView, Context, DescriptorSet, MemoryLocation,
     Result,
@@ -64,7 +64,7 @@ impl HairUniforms {
     pub fn new(
         guides: &GuideSet,
         params: &TessParams,
-        segments_per_patch: u32,
+        shape: &PatchShape,
         lod: &LodParams,
         kind: FollowKind,
     ) -> Self {
@@ -84,9 +84,9 @@ impl HairUniforms {
             ),
             counts: UVec4::new(
                 guides.points_per_guide as u32,
-                segments_per_patch,
+                shape.segments,
                 kind as u32,
-                0,
+                shape.guide_segments,
             ),
             lod: lod.uniform(),
             coverage: Vec4::new(ribbon.min_opacity.clamp(0.0, 1.0), 0.0, 0.0, 0.0),

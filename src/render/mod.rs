@@ -14,6 +14,7 @@ pub mod kbuffer;
 mod offscreen;
 mod oit_pass;
 pub mod overlay_pass;
+pub mod patch_shape;
 mod raster_depth_pass;
 mod raster_pass;
 mod raster_words;

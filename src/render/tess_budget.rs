@@ -3,7 +3,7 @@
 //! so a huge count is a one-line error naming the resource, its size and the limit instead of
 //! an abort, an out-of-memory kill or a driver failure halfway through.
 
-use super::tess_layout::{tess_plan, FollowKind, TessPlan};
+use super::tess_layout::{tess_plan, PatchOutput, TessPlan};
 use super::tess_pass::TessParams;
 use crate::gpu::{vk, Context, GpuError, MemoryLimits};
 use crate::hair::follow::GuideSet;
@@ -36,14 +36,14 @@ pub struct TessFootprint {
 
 /// Checks the hair that `params` asks for against `ctx`'s limits and the host's free memory.
 pub fn check(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<(), GpuError> {
-    let plan = tess_plan(guides, params);
+    // Shaded ribbons cut strands into the most patches: the largest patch table.
+    let plan = tess_plan(guides, params, PatchOutput::Ribbons);
     let info = ctx.info();
     let lavapipe = super::tess_pass::max_tes_vertices(ctx) != u64::MAX;
     let (buffers, images, _) = ctx.memory_stats();
     check_plan(
         &plan,
         guides.points_per_guide,
-        params.segments_per_patch(guides.points_per_guide),
         &info.memory,
         lavapipe,
         buffers + images,
@@ -56,7 +56,6 @@ pub fn check(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<()
 pub fn check_plan(
     plan: &TessPlan,
     points_per_guide: usize,
-    segments_per_patch: u32,
     limits: &MemoryLimits,
     lavapipe: bool,
     in_use: u64,
@@ -87,13 +86,13 @@ pub fn check_plan(
         ("buffer `follow strand colors`", groom * 4, groom),
     ];
     let mut patches_total = 0;
-    for (kind, lines) in plan.each() {
+    for (_, lines) in plan.each() {
         let patches = plan.patches(lines);
         patches_total += patches;
         let n: u64 = lines.iter().map(|&l| l as u64).sum();
         buffers.push(("buffer `patch table`", patches * PATCH_BYTES, n));
-        // vkCmdDraw takes u32 vertex counts and first vertices: 4 or 12 per patch.
-        let vertices = patches * if kind == FollowKind::Multi { 12 } else { 4 };
+        // vkCmdDraw takes u32 vertex counts and first vertices: one per patch.
+        let vertices = patches;
         if vertices > u32::MAX as u64 {
             let max = fits(u32::MAX as u64, vertices / n.max(1));
             return Err(too_large(
@@ -139,10 +138,7 @@ pub fn check_plan(
         staging,
         host: groom * per_strand + 2 * patches_total * PATCH_BYTES,
         driver: if lavapipe && limits.host_is_device {
-            strands
-                * segments_per_patch as u64
-                * plan.segments_per_owner as u64
-                * LAVAPIPE_BYTES_PER_SEGMENT
+            strands * plan.shape.strand_segments() as u64 * LAVAPIPE_BYTES_PER_SEGMENT
         } else {
             0
         },
@@ -198,6 +194,7 @@ pub fn host_available() -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::tess_pass::PatchShape;
 
     fn lavapipe_limits() -> MemoryLimits {
         MemoryLimits {
@@ -214,25 +211,19 @@ mod tests {
     fn groom_plan(strands: u32, guides: u32) -> TessPlan {
         TessPlan {
             groom: vec![strands / guides; guides as usize],
-            segments_per_owner: 15,
-            ..TessPlan::default()
+            single: Vec::new(),
+            multi: Vec::new(),
+            // 16-point guides, 30 segments a strand.
+            shape: PatchShape::new(16, 30, 64),
         }
     }
 
     #[test]
     fn a_feasible_count_passes_and_a_huge_one_names_the_binding_limit() {
         let l = lavapipe_limits();
-        let ok = check_plan(
-            &groom_plan(400_000, 400),
-            16,
-            2,
-            &l,
-            true,
-            0,
-            Some(16 << 30),
-        );
+        let ok = check_plan(&groom_plan(400_000, 400), 16, &l, true, 0, Some(16 << 30));
         assert!(ok.is_ok(), "{ok:?}");
-        let e = check_plan(&groom_plan(50_000_000, 500), 16, 2, &l, true, 0, None)
+        let e = check_plan(&groom_plan(50_000_000, 500), 16, &l, true, 0, None)
             .unwrap_err()
             .to_string();
         assert!(e.contains("maxStorageBufferRange") && e.contains("follow strand offsets"));
@@ -246,13 +237,13 @@ mod tests {
         l.max_storage_buffer_range = u32::MAX as u64;
         l.device_local = 256 << 20;
         let plan = groom_plan(2_000_000, 500);
-        let e = check_plan(&plan, 16, 2, &l, true, 0, None).unwrap_err();
+        let e = check_plan(&plan, 16, &l, true, 0, None).unwrap_err();
         assert!(
             e.to_string().contains("device-local memory heap left"),
             "{e}"
         );
         l.device_local = 8 << 30;
-        let e = check_plan(&plan, 16, 2, &l, true, 0, Some(1 << 30)).unwrap_err();
+        let e = check_plan(&plan, 16, &l, true, 0, Some(1 << 30)).unwrap_err();
         assert!(e.to_string().contains("host memory available"), "{e}");
         assert!(
             e.to_string().contains("driver's tessellation memory"),

@@ -4,7 +4,7 @@
 
 use super::frame::FrameUniforms;
 use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
-use super::tess_pass::{max_tes_vertices, tess_tables, FollowKind, LodParams};
+use super::tess_pass::{max_tes_vertices, tess_tables, FollowKind, LodParams, PatchOutput};
 use super::{RenderError, Result, TessParams};
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet,
@@ -22,8 +22,9 @@ pub struct CapturedVertex {
     pub owner: u32,
     /// The line id: within the owner (single, multi) or the global strand id (groom).
     pub line: u32,
-    /// Vertex index along the patch, 0..=segments per patch.
+    /// The patch's first guide segment.
     pub segment: u32,
+    /// Vertex index along the patch, 0..=its isoline segments (`PatchShape::segments_at`).
     pub vertex: u32,
     pub position: Vec3,
     pub s: f32,
@@ -31,26 +32,28 @@ pub struct CapturedVertex {
     pub thickness: f32,
 }
 
-/// Runs the tessellation of `guides` once and returns every evaluated vertex.
+/// Runs the tessellation of `guides` once, with the patches of a pass making `output`, and
+/// returns every evaluated vertex.
 pub fn capture_tess_vertices(
     ctx: &Context,
     guides: &GuideSet,
     params: &TessParams,
+    output: PatchOutput,
 ) -> Result<Vec<CapturedVertex>> {
     if !ctx.info().vertex_stores {
         return Err(RenderError::Invalid(
             "capturing needs vertexPipelineStoresAndAtomics".into(),
         ));
     }
-    let spp = params.segments_per_patch(guides.points_per_guide);
     super::tess_budget::check(ctx, guides, params)?;
-    let tables = tess_tables(guides, params, max_tes_vertices(ctx)).map_err(|source| {
+    let tables = tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {
         crate::gpu::GpuError::HostAlloc {
             what: "the follow strands",
             source,
         }
     })?;
     let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, None)?;
+    let shape = tables.shape;
     let frame_ubo = Buffer::new(
         ctx,
         "capture frame",
@@ -82,14 +85,12 @@ pub fn capture_tess_vertices(
         if table.patches.is_empty() {
             continue;
         }
-        let (tesc, patch_vertices) = match kind {
-            FollowKind::Multi => (shaders::HAIR_STRANDS_MULTI_TESC, 12u32),
-            _ => (shaders::HAIR_STRANDS_TESC, 4),
-        };
         // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
-        let uniforms = HairUniforms::new(guides, params, spp, &LodParams::OFF, kind);
+        let uniforms = HairUniforms::new(guides, params, &shape, &LodParams::OFF, kind);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
-        let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * (spp as u64 + 1);
+        // Slots as glsl/tests/strands_capture.tese numbers them: a full patch's vertices each.
+        let per_line = shape.segments as u64 + 1;
+        let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * per_line;
         let capture = Buffer::new(
             ctx,
             "tess capture",
@@ -107,7 +108,7 @@ pub fn capture_tess_vertices(
         )?;
         let stages = [
             (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-            (ShaderStage::TessControl, tesc),
+            (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
             (
                 ShaderStage::TessEvaluation,
                 shaders::TESTS_STRANDS_CAPTURE_TESE,
@@ -116,11 +117,10 @@ pub fn capture_tess_vertices(
         ];
         let mut desc = GraphicsPipelineDesc::new("tess capture", &stages);
         desc.topology = vk::PrimitiveTopology::PATCH_LIST;
-        desc.patch_control_points = patch_vertices;
+        desc.patch_control_points = 1;
         desc.color_formats = &[vk::Format::R8G8B8A8_UNORM];
         desc.depth_test = false;
         desc.depth_write = false;
-        desc.push_constant_size = 4;
         // As the tessellated pass reads its buffers (texel views where they cover them).
         let constants = [bindings.texel_constant()];
         desc.specialization = &constants;
@@ -142,9 +142,8 @@ pub fn capture_tess_vertices(
             for (i, set) in sets.iter().enumerate() {
                 cmd.bind_descriptor_set(&pipeline, i as u32, set);
             }
-            cmd.push_constants(&pipeline, bytemuck::bytes_of(&patch_vertices));
             for &(first, count) in &table.draws {
-                cmd.draw(count * patch_vertices, 1, first * patch_vertices, 0);
+                cmd.draw(count, 1, first, 0);
             }
             cmd.end_rendering();
             cmd.buffer_writes_barrier();
@@ -154,9 +153,8 @@ pub fn capture_tess_vertices(
         let data: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..(slots * 32) as usize]);
         for (pi, p) in table.patches.iter().enumerate() {
             for l in 0..p[3] {
-                for k in 0..=spp {
-                    let slot = ((pi as u64 * MAX_LINES_PER_PATCH as u64 + l as u64)
-                        * (spp as u64 + 1)
+                for k in 0..=shape.segments_at(p[1]) {
+                    let slot = ((pi as u64 * MAX_LINES_PER_PATCH as u64 + l as u64) * per_line
                         + k as u64) as usize;
                     let (a, b) = (data[2 * slot], data[2 * slot + 1]);
                     out.push(CapturedVertex {

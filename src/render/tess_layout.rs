@@ -1,18 +1,22 @@
 //! How follow strands are laid out in tessellation patches and split into draws.
 //!
-//! A patch covers one segment of one owner (a guide, or a growth-mesh triangle for multi-strand)
-//! and generates up to 64 isolines (the minimum `maxTessellationGenerationLevel`); owners with
-//! more strands get several *layers* of patches whose line ids continue where the previous layer
-//! stopped. The groom interpolation's owners are guides and its line ids global strand ids.
-//! Pure CPU code.
+//! A patch covers a run of consecutive segments of one owner's curve (a guide, or a growth-mesh
+//! triangle for multi-strand; as long as [`PatchShape`] allows for the pass's output) and
+//! generates up to 64 isolines (the minimum
+//! `maxTessellationGenerationLevel`); owners with more strands get several *layers* of patches
+//! whose line ids continue where the previous layer stopped. The groom interpolation's owners
+//! are guides and its line ids global strand ids. Pure CPU code.
 
 use super::tess_pass::{Interpolation, TessParams};
 use crate::hair::apportion::distribute;
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
 
-/// Isolines per patch at most (Vulkan's guaranteed tessellation level).
+/// Isolines per patch, and isoline segments per patch, at most (Vulkan's guaranteed
+/// tessellation level).
 pub const MAX_LINES_PER_PATCH: u32 = 64;
+
+pub use super::patch_shape::{PatchOutput, PatchShape, RIBBON_VERTICES_PER_PATCH};
 
 /// Lavapipe (Mesa 22.3–25) silently corrupts tessellated draws above ~65.5k evaluation vertices
 /// per draw; draws there are split to stay at or below this many.
@@ -36,32 +40,42 @@ impl PatchTable {
         self.patches.iter().map(|p| p[3] as u64).sum()
     }
 
-    /// Evaluation-shader invocations of one draw at `segments_per_patch`.
-    pub fn tes_vertices(&self, draw: usize, segments_per_patch: u32) -> u64 {
+    /// Isoline segments over all patches: the geometry shader runs once per segment.
+    pub fn segments(&self, shape: &PatchShape) -> u64 {
+        self.patches
+            .iter()
+            .map(|p| p[3] as u64 * shape.segments_at(p[1]) as u64)
+            .sum()
+    }
+
+    /// Evaluation-shader invocations over all patches (`segments + 1` per isoline).
+    pub fn tes_vertices_total(&self, shape: &PatchShape) -> u64 {
+        self.segments(shape) + self.lines()
+    }
+
+    /// Evaluation-shader invocations of one draw.
+    pub fn tes_vertices(&self, draw: usize, shape: &PatchShape) -> u64 {
         let (first, count) = self.draws[draw];
         self.patches[first as usize..(first + count) as usize]
             .iter()
-            .map(|p| p[3] as u64 * (segments_per_patch as u64 + 1))
+            .map(|p| p[3] as u64 * (shape.segments_at(p[1]) as u64 + 1))
             .sum()
     }
 }
 
 /// Builds the patch table: `owner_lines[o]` follow strands for owner `o`, each owner's curve
-/// split into `segments_per_owner` patches. Draws hold at most `max_tes_vertices` evaluation
-/// vertices at `segments_per_patch` (a single patch larger than that still gets its own draw).
-pub fn patch_table(
-    owner_lines: &[u32],
-    segments_per_owner: u32,
-    segments_per_patch: u32,
-    max_tes_vertices: u64,
-) -> PatchTable {
+/// cut into patches as `shape` says. Draws hold at most `max_tes_vertices` evaluation vertices
+/// (a single patch larger than that still gets its own draw).
+pub fn patch_table(owner_lines: &[u32], shape: &PatchShape, max_tes_vertices: u64) -> PatchTable {
     let mut table = PatchTable::default();
     for (owner, &lines) in owner_lines.iter().enumerate() {
         let mut first = 0;
         while first < lines {
             let count = (lines - first).min(MAX_LINES_PER_PATCH);
-            for segment in 0..segments_per_owner {
-                table.patches.push([owner as u32, segment, first, count]);
+            for k in 0..shape.patches() {
+                table
+                    .patches
+                    .push([owner as u32, k * shape.guide_segments, first, count]);
             }
             first += count;
         }
@@ -69,7 +83,7 @@ pub fn patch_table(
     }
     let (mut start, mut vertices) = (0u32, 0u64);
     for (i, p) in table.patches.iter().enumerate() {
-        let v = p[3] as u64 * (segments_per_patch as u64 + 1);
+        let v = p[3] as u64 * (shape.segments_at(p[1]) as u64 + 1);
         if vertices + v > max_tes_vertices && i as u32 > start {
             table.draws.push((start, i as u32 - start));
             start = i as u32;
@@ -97,13 +111,15 @@ pub enum FollowKind {
 }
 
 /// The patch tables of every interpolation, and the groom's follow strands they draw.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct TessTables {
     pub single: PatchTable,
     pub multi: PatchTable,
     pub groom: PatchTable,
     /// The strands the groom table draws (resized to the requested count).
     pub follow: FollowStrands,
+    /// How each strand's curve is cut into patches (the same in every table).
+    pub shape: PatchShape,
 }
 
 impl TessTables {
@@ -125,13 +141,13 @@ impl TessTables {
 /// Follow strands per owner of each table, before anything is built: cheap (a few numbers per
 /// guide and triangle), so the sizes can be checked against the device before the strands are
 /// made (`tess_budget`).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct TessPlan {
     pub groom: Vec<u32>,
     pub single: Vec<u32>,
     pub multi: Vec<u32>,
-    /// Patches along one owner's curve.
-    pub segments_per_owner: u32,
+    /// How each strand's curve is cut into patches.
+    pub shape: PatchShape,
 }
 
 impl TessPlan {
@@ -150,16 +166,38 @@ impl TessPlan {
             .iter()
             .map(|&l| l.div_ceil(MAX_LINES_PER_PATCH) as u64)
             .sum();
-        layers * self.segments_per_owner as u64
+        layers * self.shape.patches() as u64
     }
 }
 
-/// How many follow strands each owner of each table gets (see [`TessPlan`]).
-pub fn tess_plan(guides: &GuideSet, params: &TessParams) -> TessPlan {
+/// How many follow strands each owner of each table gets, and the patch shape for `output`
+/// (see [`TessPlan`]).
+pub fn tess_plan(guides: &GuideSet, params: &TessParams, output: PatchOutput) -> TessPlan {
+    let mut plan = plan_lines(guides, params);
+    let (mut lines, mut layers) = (0u64, 0u64);
+    for (_, owners) in plan.each() {
+        lines += owners.iter().map(|&l| l as u64).sum::<u64>();
+        layers += owners
+            .iter()
+            .map(|&l| l.div_ceil(MAX_LINES_PER_PATCH) as u64)
+            .sum::<u64>();
+    }
+    let per_patch = PatchShape::segments_per_patch_for(output, lines, layers);
+    plan.shape = PatchShape::new(guides.points_per_guide, params.segments, per_patch);
+    plan
+}
+
+fn plan_lines(guides: &GuideSet, params: &TessParams) -> TessPlan {
     let input = guides.follow.strand_count();
     let mut plan = TessPlan {
-        segments_per_owner: guides.points_per_guide.saturating_sub(1) as u32,
-        ..TessPlan::default()
+        groom: Vec::new(),
+        single: Vec::new(),
+        multi: Vec::new(),
+        shape: PatchShape::new(
+            guides.points_per_guide,
+            params.segments,
+            MAX_LINES_PER_PATCH,
+        ),
     };
     if params.interpolation == Interpolation::Groom {
         // As `FollowStrands::resized` shares them out.
@@ -202,18 +240,25 @@ pub fn tess_plan(guides: &GuideSet, params: &TessParams) -> TessPlan {
     plan
 }
 
-/// The patch tables of every interpolation mode (pure CPU; also used by tests and benchmarks).
-/// Fails only when the groom's follow strands cannot be allocated (check the sizes first with
-/// `tess_budget::check`, which says which limit they exceed).
+/// The patch tables of every interpolation mode for a pass that makes `output` of them (pure
+/// CPU; also used by tests and benchmarks). Fails only when the groom's follow strands cannot
+/// be allocated (check the sizes first with `tess_budget::check`, which says which limit they
+/// exceed).
 pub fn tess_tables(
     guides: &GuideSet,
     params: &TessParams,
+    output: PatchOutput,
     max_tes_vertices: u64,
 ) -> Result<TessTables, std::collections::TryReserveError> {
-    let plan = tess_plan(guides, params);
-    let spp = params.segments_per_patch(guides.points_per_guide);
-    let table = |lines: &[u32]| patch_table(lines, plan.segments_per_owner, spp, max_tes_vertices);
-    let mut tables = TessTables::default();
+    let plan = tess_plan(guides, params, output);
+    let table = |lines: &[u32]| patch_table(lines, &plan.shape, max_tes_vertices);
+    let mut tables = TessTables {
+        single: PatchTable::default(),
+        multi: PatchTable::default(),
+        groom: PatchTable::default(),
+        follow: FollowStrands::default(),
+        shape: plan.shape,
+    };
     if params.interpolation == Interpolation::Groom {
         let count = plan.groom.iter().map(|&l| l as usize).sum();
         tables.follow = guides.follow.resized(guides, count)?;
@@ -236,7 +281,13 @@ mod tests {
 
     #[test]
     fn owners_above_64_lines_get_layers_with_continuing_ids() {
-        let t = patch_table(&[150, 10], 3, 2, u64::MAX);
+        // 4 points, 6 segments: 3 patches of one guide segment, 2 isoline segments each.
+        let shape = PatchShape::new(4, 130, 64);
+        assert_eq!(
+            (shape.guide_segments, shape.segments, shape.patches()),
+            (1, 43, 3)
+        );
+        let t = patch_table(&[150, 10], &shape, u64::MAX);
         assert_eq!(t.strands, 160);
         // 150 = 64 + 64 + 22 lines in 3 layers of 3 patches, then 10 lines in one layer.
         assert_eq!(t.patches.len(), 4 * 3);
@@ -250,14 +301,16 @@ mod tests {
     #[test]
     fn draws_stay_under_the_vertex_limit() {
         let lines = vec![64u32; 418];
-        let t = patch_table(&lines, 15, 16, LAVAPIPE_MAX_TES_VERTICES);
+        // 15 patches of one guide segment and 16 isoline segments each.
+        let shape = PatchShape::per_guide_segment(16, 16);
+        let t = patch_table(&lines, &shape, LAVAPIPE_MAX_TES_VERTICES);
         let covered: u32 = t.draws.iter().map(|d| d.1).sum();
         assert_eq!(covered as usize, t.patches.len());
         for d in 0..t.draws.len() {
-            assert!(t.tes_vertices(d, 16) <= LAVAPIPE_MAX_TES_VERTICES);
+            assert!(t.tes_vertices(d, &shape) <= LAVAPIPE_MAX_TES_VERTICES);
         }
         // 64 lines x 17 vertices = 1088 per patch: 60 patches per draw, as the lavapipe note says.
         assert_eq!(t.draws[0].1, 60);
-        assert_eq!(patch_table(&lines, 15, 16, u64::MAX).draws.len(), 1);
+        assert_eq!(patch_table(&lines, &shape, u64::MAX).draws.len(), 1);
     }
 }

@@ -6,7 +6,7 @@
 use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms, RibbonParams};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
-pub use super::tess_layout::{tess_tables, FollowKind, TessTables};
+pub use super::tess_layout::{tess_tables, FollowKind, PatchOutput, PatchShape, TessTables};
 use super::tess_layout::{PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GpuError, GraphicsPipelineDesc, Pipeline,
@@ -132,7 +132,9 @@ pub fn lod_levels(
 pub struct TessParams {
     /// Follow strands in total; `None`: as many as the groom has.
     pub strands: Option<u32>,
-    /// Segments per follow strand (rounded to a whole number per patch).
+    /// Segments per follow strand: exactly, for tess and tess-lines (see [`PatchShape`]);
+    /// rounded to a whole number per guide segment for the compute-generated
+    /// strands ([`TessParams::segments_per_patch`]).
     pub segments: u32,
     pub interpolation: Interpolation,
     /// Fraction of strands that are multi-strand in `Mix`.
@@ -158,7 +160,8 @@ impl Default for TessParams {
 }
 
 impl TessParams {
-    /// Segments each patch is tessellated into, for guides of `points` points.
+    /// Segments per guide segment of the compute-generated strands, for guides of `points`
+    /// points.
     pub fn segments_per_patch(&self, points: usize) -> u32 {
         let patches = points.saturating_sub(1).max(1) as f32;
         ((self.segments as f32 / patches).round() as u32).clamp(1, MAX_LINES_PER_PATCH)
@@ -201,13 +204,11 @@ struct TessDraws {
     pipeline: Pipeline,
     bindings: HairBindings,
     table: PatchTable,
-    patch_vertices: u32,
 }
 
 pub struct TessPass {
     draws: Vec<TessDraws>,
     guides: GuideBuffers,
-    segments_per_patch: u32,
 }
 
 /// The ribbon pipeline shared by the guide and tessellated techniques (their depth-only
@@ -261,7 +262,6 @@ impl TessPass {
         ribbons: bool,
         points: Option<&GuidePoints>,
     ) -> Result<TessPass> {
-        let spp = params.segments_per_patch(guides.points_per_guide);
         if params.interpolation == Interpolation::Groom && guides.follow.strand_count() == 0 {
             return Err(GpuError::Invalid(
                 "the groom interpolation needs the groom's strands attached to the guides".into(),
@@ -270,23 +270,24 @@ impl TessPass {
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit, not an abort or a driver failure.
         super::tess_budget::check(ctx, guides, params)?;
-        let tables = tess_tables(guides, params, max_tes_vertices(ctx)).map_err(|source| {
-            GpuError::HostAlloc {
-                what: "the follow strands",
-                source,
-            }
-        })?;
+        let output = match ribbons && !formats.is_depth_only() {
+            true => PatchOutput::Ribbons,
+            false => PatchOutput::Lines,
+        };
+        let tables =
+            tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {
+                GpuError::HostAlloc {
+                    what: "the follow strands",
+                    source,
+                }
+            })?;
         let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, points)?;
         let mut draws = Vec::new();
         for (kind, table) in tables.each() {
             if table.patches.is_empty() {
                 continue;
             }
-            let (tesc, patch_vertices) = match kind {
-                FollowKind::Multi => (shaders::HAIR_STRANDS_MULTI_TESC, 12u32),
-                _ => (shaders::HAIR_STRANDS_TESC, 4),
-            };
-            let uniforms = HairUniforms::new(guides, params, spp, &params.lod, kind);
+            let uniforms = HairUniforms::new(guides, params, &tables.shape, &params.lod, kind);
             let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
             // Ribbons from the geometry shader (the thesis), or the isolines as lines; the OIT
             // and deep-opacity variants of their fragment shaders.
@@ -310,7 +311,7 @@ impl TessPass {
             let stages: &[(ShaderStage, &[u32])] = if ribbons {
                 &[
                     (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-                    (ShaderStage::TessControl, tesc),
+                    (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
                     (ShaderStage::TessEvaluation, shaders::HAIR_STRANDS_TESE),
                     (ShaderStage::Geometry, ribbons_geometry(formats)),
                     (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
@@ -318,7 +319,7 @@ impl TessPass {
             } else {
                 &[
                     (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-                    (ShaderStage::TessControl, tesc),
+                    (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
                     (ShaderStage::TessEvaluation, lines_evaluation),
                     (ShaderStage::Fragment, shaders::HAIR_STRANDS_LINES_FRAG),
                 ]
@@ -332,27 +333,22 @@ impl TessPass {
                 &[frame_set, &bindings.set],
                 &[bindings.texel_constant()],
                 |d| {
+                    // One vertex per patch, its global id: the stages read the control
+                    // points from the hair set.
                     d.topology = vk::PrimitiveTopology::PATCH_LIST;
-                    d.patch_control_points = patch_vertices;
-                    d.push_constant_size = 4;
+                    d.patch_control_points = 1;
                 },
             )?;
             draws.push(TessDraws {
                 pipeline,
                 bindings,
                 table: table.clone(),
-                patch_vertices,
             });
         }
         Ok(TessPass {
             draws,
             guides: buffers,
-            segments_per_patch: spp,
         })
-    }
-
-    pub fn segments_per_patch(&self) -> u32 {
-        self.segments_per_patch
     }
 
     /// The guide control points the patches read.
@@ -373,10 +369,8 @@ impl TessPass {
             cmd.bind_pipeline(&d.pipeline);
             cmd.bind_descriptor_set(&d.pipeline, 0, frame.set);
             cmd.bind_descriptor_set(&d.pipeline, 1, &d.bindings.set);
-            // Push constants again after every bind (Mesa 25 loses them for tessellation stages).
-            cmd.push_constants(&d.pipeline, bytemuck::bytes_of(&d.patch_vertices));
             for &(first, count) in &d.table.draws {
-                cmd.draw(count * d.patch_vertices, 1, first * d.patch_vertices, 0);
+                cmd.draw(count, 1, first, 0);
             }
         }
     }
