@@ -9,7 +9,7 @@ use super::raster_depth_pass::RasterDepthPass;
 use super::renderer::{Frame, HairPass};
 use super::shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
 use super::targets::TargetFormats;
-use super::{RenderSettings, Result};
+use super::{RenderSettings, Result, Technique};
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet,
     GraphicsPipelineDesc, Image, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage,
@@ -119,6 +119,15 @@ impl ShadowPass {
         let mut light_settings = settings.clone();
         light_settings.tess.strands = shadows.strands.or(settings.tess.strands);
         light_settings.tess.segments = shadows.segments;
+        if settings.technique == Technique::Tess
+            && shadows.mode != ShadowMode::Dom
+            && fibers_under_a_texel(scene, settings, maps.size)
+        {
+            // Depth ribbons about a texel wide are one-texel lines: the isolines drawn as lines
+            // leave nearly the same map and skip the geometry shader (thesis scene: the
+            // light's pass 143 -> 82-89 ms, frames 485/500 -> 423/442 ms alternated).
+            light_settings.technique = Technique::TessLines;
+        }
         let main = Some(main_hair);
         let hair = match (main_hair, guides) {
             // Rasterized in compute as the main pass is, at the light's detail.
@@ -292,5 +301,41 @@ impl ShadowPass {
         if let Some(opacity) = &self.opacity {
             color_scope(&maps.opacity, &|| opacity.record(cmd, &frame));
         }
+    }
+}
+
+/// True when the widest ribbon the hair draws (fiber diameter times the ribbon width scale) is
+/// within half a texel of a one-texel line at the scene's center: the light's frustum holds the
+/// scene's bounding sphere, so a texel there is about the sphere's diameter over the map size.
+/// Measured with the light's tess hair drawn either way (`render --technique tess --shadows
+/// pcf --shading marschner`, 512²): the pictures differ by a mean of 0.12 levels of 255 on
+/// hair pixels for the built-in scene (ribbons 1.16 texels wide), 0.16 for the TressFX ponytail
+/// (0.64), 0.58 for the bear.
+fn fibers_under_a_texel(scene: &Scene, settings: &RenderSettings, map_size: u32) -> bool {
+    let (lo, hi) = scene.bounds();
+    let texel = (hi - lo).length() / map_size.max(1) as f32;
+    let widest = scene.groom.thickness.iter().fold(0.0f32, |a, &b| a.max(b));
+    widest * settings.tess.ribbon.width_scale <= 1.5 * texel
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hair::generate::GroomParams;
+
+    #[test]
+    fn the_lights_tess_hair_is_lines_only_where_ribbons_are_about_a_texel_wide() {
+        let params = GroomParams {
+            strands: 200,
+            ..GroomParams::default()
+        };
+        let (_, groom) = crate::scene::default_scene_data(&params);
+        let mut scene = Scene { head: None, groom };
+        let settings = RenderSettings::default();
+        // The built-in groom's ribbons: about a texel wide in a 1024² map, several in a 4096² one.
+        assert!(fibers_under_a_texel(&scene, &settings, 1024));
+        assert!(!fibers_under_a_texel(&scene, &settings, 4096));
+        scene.groom.thickness.iter_mut().for_each(|t| *t *= 3.0);
+        assert!(!fibers_under_a_texel(&scene, &settings, 1024));
     }
 }
