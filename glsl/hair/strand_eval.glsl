@@ -70,14 +70,15 @@ struct StrandVertex {
     uint line;
 };
 
-StrandVertex evaluate_strand_vertex() {
+// The follow-strand vertex at `along` (0..1) along this patch's isolines.
+StrandVertex evaluate_strand_vertex_at(float along) {
     uvec4 p = patch_at(patch_index);
     // The patch's own line count: the table's, or fewer under distance LOD.
     float lines = gl_TessLevelOuter[0];
     uint line = p.z + uint(round(gl_TessCoord.y * lines));
     // Position along the patch in guide segments: segment `first + seg`, parameter t in it.
     uint span = patch_span(p.y);
-    float u = gl_TessCoord.x * float(span);
+    float u = along * float(span);
     uint seg = min(uint(u), span - 1u);
     float t = u - float(seg);
     uint first = p.y + seg;
@@ -138,5 +139,21 @@ StrandVertex evaluate_strand_vertex() {
     v.thickness *= float(p.w) / max(lines, 1.0);
     // Per-strand brightness variation so neighbouring strands read as separate fibers.
     v.color *= 1.0 + hair.ribbon.y * (strand_random(v.seed, 3u) - 0.5);
+    return v;
+}
+
+StrandVertex evaluate_strand_vertex() {
+    return evaluate_strand_vertex_at(gl_TessCoord.x);
+}
+
+// The vertex at gl_TessCoord, or, past the strand's (jittered) end, at its end: for passes with
+// no fragment shader to discard what lies past it (the light's depth lines).
+StrandVertex evaluate_strand_vertex_to_end() {
+    StrandVertex v = evaluate_strand_vertex();
+    if (v.s > v.keep) {
+        uvec4 p = patch_at(patch_index);
+        float end = (v.keep * float(hair.counts.x - 1u) - float(p.y)) / float(patch_span(p.y));
+        v = evaluate_strand_vertex_at(clamp(end, 0.0, 1.0));
+    }
     return v;
 }
