@@ -44,7 +44,7 @@ fn compute_generation_matches_the_cpu_reference() {
     for strands in [2000u32, 3001] {
         let p = params(strands, 30);
         let generated = GeneratedStrands::new(&ctx, &guides, &p, true, None).unwrap();
-        let spp = p.segments_per_patch(guides.points_per_guide);
+        let spp = p.segments_per_guide_segment(guides.points_per_guide);
         let per_strand = spp * (guides.points_per_guide as u32 - 1) + 1;
         assert_eq!(generated.strand_count, strands);
         assert_eq!(generated.vertices_per_strand, per_strand);
@@ -122,7 +122,7 @@ fn hair_statistics(technique: Technique) -> Option<PipelineStatistics> {
 #[test]
 fn generated_draws_take_every_segment_without_tessellation_or_geometry_shaders() {
     let (_, guides) = scene_and_guides();
-    let spp = params(3000, 30).segments_per_patch(guides.points_per_guide) as u64;
+    let spp = params(3000, 30).segments_per_guide_segment(guides.points_per_guide) as u64;
     let segments = spp * (guides.points_per_guide as u64 - 1);
     for (technique, primitives_per_segment) in [(Technique::Lines, 1), (Technique::Ribbons, 2)] {
         let Some(stats) = hair_statistics(technique) else {

@@ -5,14 +5,16 @@
 layout(set = 1, binding = 0, std140) uniform Hair {
     vec4 follow;    // x: disc radius (scene units; < 0: each guide's own), y: tip spread, z: length jitter, w: width scale
     vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
-    uvec4 counts;   // x: points per guide, y: segments per patch, z: FOLLOW_* kind of the patch table, w: unused
+    uvec4 counts;   // x: points per guide, y: isoline segments of a full patch, z: FOLLOW_* kind of the patch table,
+                    // w: guide segments per patch (render::patch_shape::PatchShape; generate.comp: 1)
     vec4 lod;       // x: 1 = distance LOD, y: full-detail distance, z: minimum fraction, w: 1 = frustum culling
     vec4 coverage;  // x: least opacity of a ribbon widened to the minimum width
 } hair;
 
 // Padded guide control points: points_per_guide + 2 per guide; xyz position, w fiber diameter.
 layout(set = 1, binding = 1, std430) readonly buffer ControlPoints { vec4 control_points[]; };
-// One entry per patch: x owner (guide or triangle), y segment, z first line id, w line count.
+// One entry per patch: x owner (guide or triangle), y first guide segment, z first line id,
+// w line count.
 layout(set = 1, binding = 2, std430) readonly buffer Patches { uvec4 patches[]; };
 // Per guide: [2g] growth-mesh normal and (w) culling margin, [2g + 1] linear RGB color and (w)
 // single-strand disc radius, scene units.

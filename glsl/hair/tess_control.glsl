@@ -10,35 +10,26 @@
 layout(location = 0) flat in uint patch_id[];
 layout(location = 0) patch out uint patch_index;
 
-// True when every control point of the patch's span on guide `g` lies more than `margin`
-// outside `plane`.
-bool guide_outside(uint g, uint first, uint span, vec4 plane, float margin) {
-    uint base = g * (hair.counts.x + 2u) + first;
-    for (uint i = 0u; i < span + 3u; ++i) {
-        if (dot(plane.xyz, control_point_at(base + i).xyz) + plane.w >= -margin) {
-            return false;
-        }
-    }
-    return true;
-}
-
 // True when the patch's control points on every guide of `tri` (`guides` of them) lie more than
 // `margin` outside one frustum plane (planes from the rows of view_proj, Gribb & Hartmann 2001;
-// Vulkan depth in [0, w]).
+// Vulkan depth in [0, w]). Each control point is read once and tested against all six planes.
 bool outside_frustum(uvec4 tri, uint guides, uint first, uint span, float margin) {
     mat4 m = transpose(frame.view_proj);
     vec4 planes[6] = vec4[6](m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[2], m[3] - m[2]);
     for (int k = 0; k < 6; ++k) {
-        vec4 plane = planes[k] / length(planes[k].xyz);
-        bool all_out = true;
-        for (uint j = 0u; j < guides; ++j) {
-            all_out = all_out && guide_outside(tri[j], first, span, plane, margin);
-        }
-        if (all_out) {
-            return true;
+        planes[k] /= length(planes[k].xyz);
+    }
+    bool all_out[6] = bool[6](true, true, true, true, true, true);
+    for (uint j = 0u; j < guides; ++j) {
+        uint base = tri[j] * (hair.counts.x + 2u) + first;
+        for (uint i = 0u; i < span + 3u; ++i) {
+            vec3 c = control_point_at(base + i).xyz;
+            for (int k = 0; k < 6; ++k) {
+                all_out[k] = all_out[k] && dot(planes[k].xyz, c) + planes[k].w < -margin;
+            }
         }
     }
-    return false;
+    return all_out[0] || all_out[1] || all_out[2] || all_out[3] || all_out[4] || all_out[5];
 }
 
 void main() {

@@ -124,7 +124,7 @@ impl GeneratedStrands {
                 what: "the follow strands",
                 source,
             })?;
-        let spp = params.segments_per_patch(guides.points_per_guide);
+        let spp = params.segments_per_guide_segment(guides.points_per_guide);
         let vertices_per_strand = spp * (guides.points_per_guide as u32 - 1) + 1;
         let strand_count = follow.strand_count() as u32;
         let total = strand_count as u64 * vertices_per_strand as u64;

@@ -162,31 +162,33 @@ impl TessPlan {
 
     /// Patches [`patch_table`] makes for `lines` per owner.
     pub fn patches(&self, lines: &[u32]) -> u64 {
-        let layers: u64 = lines
-            .iter()
-            .map(|&l| l.div_ceil(MAX_LINES_PER_PATCH) as u64)
-            .sum();
-        layers * self.shape.patches() as u64
+        layers(lines) * self.shape.patches() as u64
     }
+}
+
+/// Patch layers [`patch_table`] makes for `lines` per owner (64 lines a layer at most).
+fn layers(lines: &[u32]) -> u64 {
+    lines
+        .iter()
+        .map(|&l| l.div_ceil(MAX_LINES_PER_PATCH) as u64)
+        .sum()
 }
 
 /// How many follow strands each owner of each table gets, and the patch shape for `output`
 /// (see [`TessPlan`]).
 pub fn tess_plan(guides: &GuideSet, params: &TessParams, output: PatchOutput) -> TessPlan {
     let mut plan = plan_lines(guides, params);
-    let (mut lines, mut layers) = (0u64, 0u64);
+    let (mut lines, mut patch_layers) = (0u64, 0u64);
     for (_, owners) in plan.each() {
         lines += owners.iter().map(|&l| l as u64).sum::<u64>();
-        layers += owners
-            .iter()
-            .map(|&l| l.div_ceil(MAX_LINES_PER_PATCH) as u64)
-            .sum::<u64>();
+        patch_layers += layers(owners);
     }
-    let per_patch = PatchShape::segments_per_patch_for(output, lines, layers);
+    let per_patch = PatchShape::segments_per_patch_for(output, lines, patch_layers);
     plan.shape = PatchShape::new(guides.points_per_guide, params.segments, per_patch);
     plan
 }
 
+/// The lines of every table, with whole-curve patches ([`tess_plan`] sets the output's shape).
 fn plan_lines(guides: &GuideSet, params: &TessParams) -> TessPlan {
     let input = guides.follow.strand_count();
     let mut plan = TessPlan {

@@ -134,7 +134,7 @@ pub struct TessParams {
     pub strands: Option<u32>,
     /// Segments per follow strand: exactly, for tess and tess-lines (see [`PatchShape`]);
     /// rounded to a whole number per guide segment for the compute-generated
-    /// strands ([`TessParams::segments_per_patch`]).
+    /// strands ([`TessParams::segments_per_guide_segment`]).
     pub segments: u32,
     pub interpolation: Interpolation,
     /// Fraction of strands that are multi-strand in `Mix`.
@@ -162,7 +162,7 @@ impl Default for TessParams {
 impl TessParams {
     /// Segments per guide segment of the compute-generated strands, for guides of `points`
     /// points.
-    pub fn segments_per_patch(&self, points: usize) -> u32 {
+    pub fn segments_per_guide_segment(&self, points: usize) -> u32 {
         let patches = points.saturating_sub(1).max(1) as f32;
         ((self.segments as f32 / patches).round() as u32).clamp(1, MAX_LINES_PER_PATCH)
     }
