@@ -340,8 +340,8 @@ fn cpu_raster_mask(
 
 /// The raster technique (compute-rasterized lines): its pixels are those the same line rule
 /// covers on the CPU from the CPU-checked generated strands; its picture is the lines
-/// technique's within a few levels and matches its golden; the main pass draws one
-/// fullscreen triangle and no line.
+/// technique's within a few levels and matches its golden; the main pass draws two triangles
+/// over a rectangle that holds the covered pixels, and no line.
 #[test]
 fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
     use vkhair::render::ShadingModel;
@@ -411,7 +411,10 @@ fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
     check_golden("raster_wavy_groom", &raster.image, &GOLDEN_TOLERANCE);
 
     if let Some(stats) = hair_statistics(Technique::Raster) {
-        assert_eq!(stats.input_primitives, 1, "one fullscreen triangle");
+        assert_eq!(
+            stats.input_primitives, 2,
+            "two triangles over the covered rectangle"
+        );
         assert_eq!(stats.tess_control_patches + stats.geometry_invocations, 0);
     }
     assert_validation_clean(&ctx);

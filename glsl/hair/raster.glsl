@@ -30,6 +30,11 @@
 
 // raster.comp enables GL_EXT_shader_atomic_int64 for the 64-bit atomics.
 #include "raster_words.glsl"
+#ifndef RASTER_DEPTH_ONLY
+// The main pass gathers the pixels its strands reach (covered_min, covered_max), which the
+// resolve draws (raster_resolve.vert).
+#include "raster_points.glsl"
+#endif
 
 layout(local_size_x = 64) in;
 
@@ -67,8 +72,9 @@ End vertex_end(uint index, float param) {
     return End(frame.view_proj * vec4(position, 1.0), param);
 }
 
-// Plots segment a -> b, whose first vertex is `first`, into the words (see the line rule).
-void rasterize(End a, End b, uint first) {
+// Plots segment a -> b, whose first vertex is `first`, into the words (see the line rule),
+// and widens `reach` (pixels: min xy, max xy) to hold every pixel it plots.
+void rasterize(End a, End b, uint first, inout vec4 reach) {
     // Near (z >= 0), then far (z <= w) plane, the far distances taken after the near clip;
     // x and y are bounded by the pixel range below.
     if (!clip_plane(a, b, a.clip.z, b.clip.z)
@@ -79,6 +85,10 @@ void rasterize(End a, End b, uint first) {
     // Window coordinates (pixels, y down as Vulkan's) and depth.
     vec3 wa = vec3((a.clip.xy / a.clip.w * 0.5 + 0.5) * size, a.clip.z / a.clip.w);
     vec3 wb = vec3((b.clip.xy / b.clip.w * 0.5 + 0.5) * size, b.clip.z / b.clip.w);
+    // A plotted pixel's major coordinate is within half a pixel of the ends' range and its
+    // minor one the floor of a point between them: one pixel around the ends holds it.
+    reach.xy = min(reach.xy, min(wa.xy, wb.xy) - 1.0);
+    reach.zw = max(reach.zw, max(wa.xy, wb.xy) + 1.0);
     vec2 d = wb.xy - wa.xy;
     bool x_major = abs(d.x) >= abs(d.y);
     uint major = x_major ? 0u : 1u;
@@ -141,13 +151,37 @@ void rasterize_strands() {
     uint vertex_step = max(strand_layout.vertex_step, 1u);
     uint at = first;
     End a = vertex_end(at, 0.0);
+    vec4 reach = vec4(vec2(1e30), vec2(-1e30));
     for (uint k = vertex_step; k < per_strand + vertex_step - 1u; k += vertex_step) {
         uint next = first + min(k, per_strand - 1u);
         End b = vertex_end(next, 1.0);
-        rasterize(a, b, at);
+        rasterize(a, b, at, reach);
         a = End(b.clip, 0.0);
         at = next;
     }
+#ifndef RASTER_DEPTH_ONLY
+    // Nothing plotted (every segment clipped or a point) leaves the bounds alone.
+    if (reach.x > reach.z) {
+        return;
+    }
+    // Clamped to the frame: pixels outside it are never plotted.
+    uvec2 lo = uvec2(clamp(floor(reach.xy), vec2(0.0), frame.viewport.xy - 1.0));
+    uvec2 hi = uvec2(clamp(floor(reach.zw), vec2(0.0), frame.viewport.xy - 1.0));
+    // A plain load first, as for the words: the bounds only grow, so a stale value is inside
+    // the current one, and once they hold the hair few strands still take an atomic.
+    if (lo.x < covered_min.x) {
+        atomicMin(covered_min.x, lo.x);
+    }
+    if (lo.y < covered_min.y) {
+        atomicMin(covered_min.y, lo.y);
+    }
+    if (hi.x > covered_max.x) {
+        atomicMax(covered_max.x, hi.x);
+    }
+    if (hi.y > covered_max.y) {
+        atomicMax(covered_max.y, hi.y);
+    }
+#endif
 }
 
 #endif

@@ -5,7 +5,8 @@
 // segment covered are discarded. The color was stored sRGB encoded in 8 bits (the target's own
 // precision) and is decoded to the linear value the sRGB target encodes again.
 #include "frame.glsl"
-// Read through the texel view where it covers them: this draw runs for every pixel.
+// Read through the texel view where it covers them: this draw runs for every pixel of the
+// covered bounds (raster_resolve.vert).
 #define RASTER_WORDS_READONLY
 #include "raster_words.glsl"
 

@@ -1,9 +1,9 @@
 //! The `raster` technique's main pass (issue 13): the strands rasterized into 64-bit words
 //! (`raster_words`: window depth and the nearest strand point per pixel), the covered pixels
 //! listed and each point shaded once per pixel in compute (`glsl/hair/raster_collect.comp`,
-//! `raster_shade.comp`), and a fullscreen draw in the main pass
-//! (`glsl/hair/raster_resolve.frag`) that writes them with their depth, depth tested against the
-//! head.
+//! `raster_shade.comp`), and a draw over a rectangle holding the covered pixels in the main pass
+//! (`glsl/hair/raster_resolve.{vert,frag}`) that writes them with their depth, depth tested
+//! against the head.
 
 use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
 use super::raster_words::{RasterLayout, StrandRaster, Visibility, Words};
@@ -68,7 +68,7 @@ impl RasterPass {
             &constants,
         )?;
         let stages = [
-            (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
+            (ShaderStage::Vertex, shaders::HAIR_RASTER_RESOLVE_VERT),
             (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
         ];
         let mut desc = GraphicsPipelineDesc::new("raster resolve", &stages);
@@ -110,33 +110,28 @@ impl RasterPass {
             .covered
             .as_ref()
             .expect("the main pass lists covered pixels");
-        // The count restarts at 0 with a (0, 1, 1) dispatch, after the previous frame's
-        // shading read it; the rasterizer's dispatch orders the fill before the collection.
+        // The count restarts at 0 with a (0, 1, 1) dispatch and an empty rectangle (~0, ~0,
+        // 0, 0), after the previous frame's shading and resolve read them; the barrier before
+        // the rasterizer orders the fill before it and the collection.
         cmd.memory_barrier(
             (
-                S::COMPUTE_SHADER | S::DRAW_INDIRECT,
+                S::COMPUTE_SHADER | S::DRAW_INDIRECT | S::VERTEX_SHADER,
                 storage | A::INDIRECT_COMMAND_READ,
             ),
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
         );
         cmd.fill_buffer(&covered.count, 0, 8, 0);
         cmd.fill_buffer(&covered.count, 8, 8, 1);
+        cmd.fill_buffer(&covered.count, 16, 8, u32::MAX);
+        cmd.fill_buffer(&covered.count, 24, 8, 0);
         self.core.dispatch(
             cmd,
             frame.set,
             (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
         );
 
-        let s = &self.core.strands;
-        let bind = |pipeline: &Pipeline| {
-            cmd.bind_pipeline(pipeline);
-            cmd.bind_descriptor_set(pipeline, 0, frame.set);
-            cmd.bind_descriptor_set(pipeline, 1, &s.hair.set);
-            cmd.bind_descriptor_set(pipeline, 2, &s.set);
-            cmd.bind_descriptor_set(pipeline, 3, &v.set);
-        };
         // Every word of the buffer: those past this frame's pixels are empty.
-        bind(&self.collect);
+        self.bind(cmd, &self.collect, frame);
         let pixels = u32::try_from(v.pixels).expect("fewer than 2^32 pixels");
         cmd.push_constants(&self.collect, bytemuck::bytes_of(&pixels));
         let (x, y) = dispatch_grid(v.pixels);
@@ -148,16 +143,27 @@ impl RasterPass {
                 storage | A::INDIRECT_COMMAND_READ,
             ),
         );
-        bind(&self.shade);
+        self.bind(cmd, &self.shade, frame);
         cmd.push_constants(&self.shade, bytemuck::bytes_of(&self.core.layout()));
         cmd.dispatch_indirect(&covered.count, 4);
+        // The resolve's vertices read the rectangle, its fragments the words.
         cmd.memory_barrier(
             (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
             (
-                S::FRAGMENT_SHADER,
+                S::VERTEX_SHADER | S::FRAGMENT_SHADER,
                 A::SHADER_STORAGE_READ | A::SHADER_SAMPLED_READ,
             ),
         );
+    }
+
+    /// Binds `pipeline` (one of the compute passes over the words) with its four sets.
+    fn bind(&self, cmd: &Cmd, pipeline: &Pipeline, frame: &Frame) {
+        let s = &self.core.strands;
+        cmd.bind_pipeline(pipeline);
+        cmd.bind_descriptor_set(pipeline, 0, frame.set);
+        cmd.bind_descriptor_set(pipeline, 1, &s.hair.set);
+        cmd.bind_descriptor_set(pipeline, 2, &s.set);
+        cmd.bind_descriptor_set(pipeline, 3, &self.core.visibility.set);
     }
 
     /// In the main pass, after the head: the rasterized hair, depth tested.
@@ -165,6 +171,7 @@ impl RasterPass {
         cmd.bind_pipeline(&self.resolve);
         cmd.bind_descriptor_set(&self.resolve, 0, frame.set);
         cmd.bind_descriptor_set(&self.resolve, 3, &self.core.visibility.set);
-        cmd.draw(3, 1, 0, 0);
+        // Two triangles over the covered rectangle (`glsl/hair/raster_resolve.vert`).
+        cmd.draw(6, 1, 0, 0);
     }
 }

@@ -42,6 +42,11 @@ pub fn param_bits(vertex_count: u64) -> Option<u32> {
     (bits >= 4).then_some(bits)
 }
 
+/// Bytes of the main pass's covered count (`CoveredCount` in `glsl/hair/raster_points.glsl`),
+/// 8 u32: the count, the shading's dispatch, and a rectangle holding every covered pixel (its
+/// min and max corners, `uvec2` each), which the rasterizer gathers and the resolve draws.
+pub(super) const COVERED_COUNT_BYTES: u64 = 32;
+
 /// What the words hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Words {
@@ -72,7 +77,8 @@ impl Words {
 /// The covered pixels' list and count of the main pass (`glsl/hair/raster_points.glsl`).
 pub(super) struct CoveredPixels {
     pub(super) list: Buffer,
-    /// The count and the shading's `VkDispatchIndirectCommand`.
+    /// The count, the shading's `VkDispatchIndirectCommand` and a rectangle holding the
+    /// covered pixels ([`COVERED_COUNT_BYTES`]).
     pub(super) count: Buffer,
 }
 
@@ -123,7 +129,7 @@ impl Visibility {
                 count: Buffer::new(
                     ctx,
                     "raster covered count",
-                    16,
+                    COVERED_COUNT_BYTES,
                     vk::BufferUsageFlags::STORAGE_BUFFER
                         | vk::BufferUsageFlags::INDIRECT_BUFFER
                         | vk::BufferUsageFlags::TRANSFER_DST,
@@ -132,8 +138,11 @@ impl Visibility {
             }),
             Words::Depth => None,
         };
-        // Compute: the rasterizer, the collection and the shading; fragment: the resolve.
-        let stages = vk::ShaderStageFlags::COMPUTE | vk::ShaderStageFlags::FRAGMENT;
+        // Compute: the rasterizer, the collection and the shading; vertex and fragment: the
+        // resolve (its vertices read the covered rectangle).
+        let stages = vk::ShaderStageFlags::COMPUTE
+            | vk::ShaderStageFlags::VERTEX
+            | vk::ShaderStageFlags::FRAGMENT;
         let mut bindings = vec![
             Binding {
                 binding: 0,
@@ -243,7 +252,8 @@ impl StrandRaster {
         );
         let words = &self.visibility.buffer;
         cmd.fill_buffer(words, 0, words.size(), self.words.empty());
-        // The rasterizer reads the words through the storage buffer and the texel view.
+        // The rasterizer reads the words through the storage buffer and the texel view (and,
+        // in the main pass, the covered rectangle filled before).
         cmd.memory_barrier(
             (S::ALL_TRANSFER, A::TRANSFER_WRITE),
             (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
