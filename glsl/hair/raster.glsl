@@ -160,7 +160,7 @@ void rasterize_strands() {
         at = next;
     }
 #ifndef RASTER_DEPTH_ONLY
-    // Nothing plotted (every segment clipped or a point) leaves the bounds alone.
+    // A strand clipped away entirely leaves the rectangle alone.
     if (reach.x > reach.z) {
         return;
     }
