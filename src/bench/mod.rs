@@ -154,15 +154,16 @@ impl FrameProbe {
     pub fn sample(&self, ctx: &Context, cpu_ms: f64) -> Result<FrameSample, RenderError> {
         let ticks = self.timer.timestamp_ticks()?;
         let ns = ctx.info().timestamp_period_ns as f64;
-        let ms = |a: usize, b: usize| ticks[b].wrapping_sub(ticks[a]) as f64 * ns * 1e-6;
+        let ms = |ticks: u64| ticks as f64 * ns * 1e-6;
+        let marks: [u64; Mark::COUNT as usize] = std::array::from_fn(|m| ticks[m]);
         let statistics = match &self.statistics {
             Some(q) => q.statistics_results()?.first().copied(),
             None => None,
         };
         Ok(FrameSample {
             cpu_ms,
-            gpu_ms: ms(0, Mark::COUNT as usize - 1),
-            passes_ms: std::array::from_fn(|p| ms(p, p + 1)),
+            gpu_ms: ms(marks[Mark::End as usize].wrapping_sub(marks[Mark::Start as usize])),
+            passes_ms: Mark::passes(&marks).map(ms),
             statistics,
         })
     }

@@ -112,8 +112,11 @@ pub struct Frame<'a> {
     pub state: &'a FrameState,
 }
 
-/// GPU timestamps of one frame, in order; the time between two marks is the pass that ends at
-/// the second (e.g. `Head - Shadow` is the head pass).
+/// GPU timestamps of one frame. The time between a mark and the one recorded just before it is
+/// the pass that ends at it (e.g. `Head - Shade` is the head pass); the marks are recorded in
+/// this order, except that the main pass may draw the hair before the head (and then `Hair -
+/// Shade` is the hair pass, `Head - Hair` the head's), so the passes are told apart by time
+/// ([`Mark::passes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mark {
     Start,
@@ -133,10 +136,27 @@ pub enum Mark {
 
 impl Mark {
     pub const COUNT: u32 = 8;
-    /// Pass names between consecutive marks.
+    /// The pass that ends at each mark after `Start`.
     pub const PASSES: [&'static str; 7] = [
         "simulate", "generate", "shadow", "shade", "head", "hair", "resolve",
     ];
+
+    /// The duration of each pass in [`Mark::PASSES`], in ticks, from one frame's timestamps
+    /// (indexed by mark): each mark's time since the latest mark at or before it, other than
+    /// itself (a pass that recorded nothing takes 0). Timestamps may wrap around; they are
+    /// taken relative to `Start`.
+    pub fn passes(ticks: &[u64; Mark::COUNT as usize]) -> [u64; Mark::PASSES.len()] {
+        let at = ticks.map(|t| t.wrapping_sub(ticks[0]));
+        std::array::from_fn(|p| {
+            let end = p + 1;
+            let since = (0..at.len())
+                .filter(|&m| m != end && at[m] <= at[end])
+                .map(|m| at[m])
+                .max()
+                .unwrap_or(0);
+            at[end] - since
+        })
+    }
 }
 
 /// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
@@ -187,5 +207,19 @@ mod tests {
         assert_eq!(std::mem::offset_of!(FrameUniforms, time), 256);
         assert_eq!(std::mem::offset_of!(FrameUniforms, shadows), 272);
         assert_eq!(std::mem::size_of::<ShadowUniforms>(), 64 + 5 * 16);
+    }
+
+    #[test]
+    fn passes_are_told_apart_by_time_in_either_main_pass_order() {
+        // Start, simulate, generate, shadow, shade, head, hair, end; the simulation and the
+        // generation record nothing.
+        let in_order = [100, 100, 100, 130, 150, 160, 190, 191];
+        assert_eq!(Mark::passes(&in_order), [0, 0, 30, 20, 10, 30, 1]);
+        // The hair drawn before the head: Hair at 180, Head at 190.
+        let hair_first = [100, 100, 100, 130, 150, 190, 180, 191];
+        assert_eq!(Mark::passes(&hair_first), [0, 0, 30, 20, 10, 30, 1]);
+        // Timestamps that wrap around between Start and the shadow pass.
+        let wrapped = [u64::MAX - 9, u64::MAX - 9, u64::MAX - 9, 20, 40, 50, 80, 81];
+        assert_eq!(Mark::passes(&wrapped), [0, 0, 30, 20, 10, 30, 1]);
     }
 }

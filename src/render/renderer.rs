@@ -10,7 +10,7 @@ use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
 use super::targets::{RenderTargets, ShadingSpec, TargetFormats};
-use super::{RenderSettings, Result};
+use super::{RenderSettings, Result, Technique};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
@@ -53,6 +53,8 @@ pub struct Renderer {
     sim: Option<Simulation>,
     /// The composite or resolve of the transparency modes (none when opaque).
     oit: Option<OitPass>,
+    /// The main pass draws the hair before the head ([`hair_before_head`]).
+    hair_first: bool,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -177,6 +179,7 @@ impl Renderer {
             shadow,
             sim,
             oit,
+            hair_first: hair_before_head(scene, settings),
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -321,12 +324,31 @@ impl Renderer {
         self.hair.shade(cmd, &frame);
         mark(Mark::Shade);
         self.begin_main_pass(cmd, targets);
-        if let Some(head) = &self.head {
-            head.record(cmd, &frame);
+        if self.hair_first {
+            self.record_hair(cmd, targets, &frame);
+            mark(Mark::Hair);
+            self.record_head(cmd, &frame);
+            mark(Mark::Head);
+        } else {
+            self.record_head(cmd, &frame);
+            mark(Mark::Head);
+            self.record_hair(cmd, targets, &frame);
+            mark(Mark::Hair);
         }
-        mark(Mark::Head);
+        cmd.end_rendering(); // the MSAA resolve happens here
+        mark(Mark::End);
+    }
+
+    fn record_head(&self, cmd: &Cmd, frame: &Frame) {
+        if let Some(head) = &self.head {
+            head.record(cmd, frame);
+        }
+    }
+
+    /// The hair in the main pass, through the transparency mode's targets.
+    fn record_hair(&self, cmd: &Cmd, targets: &RenderTargets, frame: &Frame) {
         match &self.oit {
-            None => self.hair.record(cmd, &frame),
+            None => self.hair.record(cmd, frame),
             Some(oit) => {
                 let inputs = match &self.kbuffer {
                     Some(k) => OitInputs::KBuffer(k, &self.frame_set),
@@ -338,13 +360,10 @@ impl Renderer {
                     ),
                 };
                 oit.begin_hair(cmd, targets, inputs);
-                self.hair.record(cmd, &frame);
+                self.hair.record(cmd, frame);
                 oit.composite(cmd, targets, inputs);
             }
         }
-        mark(Mark::Hair);
-        cmd.end_rendering(); // the MSAA resolve happens here
-        mark(Mark::End);
     }
 
     /// The light's passes (nothing when shadows are off).
@@ -409,5 +428,49 @@ impl Renderer {
                 resolve: None,
             }),
         );
+    }
+}
+
+/// Whether the main pass draws the hair before the head: for the raster technique, whose
+/// resolve writes one fragment per pixel with its depth, when every strand is opaque (the
+/// groom's transparency 0, the ribbons' opacity 1). The head then loses its fragments under
+/// the hair to the early depth test, and the picture is the same: an opaque fragment replaces
+/// what is behind it in either order. Thesis scene at 1280x720: the main pass 11.6-17.0 ->
+/// 8.6-12.9 ms, alternated four times.
+fn hair_before_head(scene: &Scene, settings: &RenderSettings) -> bool {
+    settings.technique == Technique::Raster
+        && settings.tess.ribbon.opacity >= 1.0
+        && scene.groom.transparency.iter().all(|&t| t <= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hair::generate::GroomParams;
+
+    #[test]
+    fn only_opaque_raster_hair_is_drawn_before_the_head() {
+        let params = GroomParams {
+            strands: 50,
+            ..GroomParams::default()
+        };
+        let (_, groom) = crate::scene::default_scene_data(&params);
+        let mut scene = Scene { head: None, groom };
+        let mut settings = RenderSettings {
+            technique: Technique::Raster,
+            ..RenderSettings::default()
+        };
+        assert!(hair_before_head(&scene, &settings));
+        settings.technique = Technique::Lines;
+        assert!(
+            !hair_before_head(&scene, &settings),
+            "lines blend in draw order"
+        );
+        settings.technique = Technique::Raster;
+        settings.tess.ribbon.opacity = 0.5;
+        assert!(!hair_before_head(&scene, &settings), "translucent ribbons");
+        settings.tess.ribbon.opacity = 1.0;
+        scene.groom.transparency[7] = 0.25;
+        assert!(!hair_before_head(&scene, &settings), "a translucent strand");
     }
 }
