@@ -2,6 +2,7 @@
 
 use super::frame::{hair_free_path, FrameState, FrameUniforms};
 pub use super::frame::{Frame, Mark};
+use super::hair_pass::hair_before_head;
 pub use super::hair_pass::HairPass;
 use super::head_pass::HeadPass;
 use super::kbuffer::{KBuffer, KBufferStats};
@@ -10,7 +11,7 @@ use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use super::shadow_pass::{frame_bindings, ShadowPass};
 use super::simulation::Simulation;
 use super::targets::{RenderTargets, ShadingSpec, TargetFormats};
-use super::{RenderSettings, Result, Technique};
+use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
@@ -428,49 +429,5 @@ impl Renderer {
                 resolve: None,
             }),
         );
-    }
-}
-
-/// Whether the main pass draws the hair before the head: for the raster technique, whose
-/// resolve writes one fragment per pixel with its depth, when every strand is opaque (the
-/// groom's transparency 0, the ribbons' opacity 1). The head then loses its fragments under
-/// the hair to the early depth test, and the picture is the same: an opaque fragment replaces
-/// what is behind it in either order. Thesis scene at 1280x720: the main pass 11.6-17.0 ->
-/// 8.6-12.9 ms, alternated four times.
-fn hair_before_head(scene: &Scene, settings: &RenderSettings) -> bool {
-    settings.technique == Technique::Raster
-        && settings.tess.ribbon.opacity >= 1.0
-        && scene.groom.transparency.iter().all(|&t| t <= 0.0)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::hair::generate::GroomParams;
-
-    #[test]
-    fn only_opaque_raster_hair_is_drawn_before_the_head() {
-        let params = GroomParams {
-            strands: 50,
-            ..GroomParams::default()
-        };
-        let (_, groom) = crate::scene::default_scene_data(&params);
-        let mut scene = Scene { head: None, groom };
-        let mut settings = RenderSettings {
-            technique: Technique::Raster,
-            ..RenderSettings::default()
-        };
-        assert!(hair_before_head(&scene, &settings));
-        settings.technique = Technique::Lines;
-        assert!(
-            !hair_before_head(&scene, &settings),
-            "lines blend in draw order"
-        );
-        settings.technique = Technique::Raster;
-        settings.tess.ribbon.opacity = 0.5;
-        assert!(!hair_before_head(&scene, &settings), "translucent ribbons");
-        settings.tess.ribbon.opacity = 1.0;
-        scene.groom.transparency[7] = 0.25;
-        assert!(!hair_before_head(&scene, &settings), "a translucent strand");
     }
 }
