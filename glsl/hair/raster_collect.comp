@@ -1,18 +1,21 @@
 #version 450
 // Lists the pixels the raster technique's strands cover (raster_points.glsl), one invocation
-// per pixel, and counts the workgroups of the shading dispatch as it goes: the invocation that
-// takes the first slot of a group adds the group.
+// per pixel of the rectangle they reached (raster_collect_groups.comp sizes the dispatch: every
+// covered pixel is inside it, so the rest of the frame is not read), and counts the workgroups
+// of the shading dispatch as it goes: the invocation that takes the first slot of a group adds
+// the group.
+#include "frame.glsl"
 #include "raster_points.glsl"
 
-layout(local_size_x = 64) in;
-
-layout(push_constant) uniform Pixels {
-    uint pixel_count;
-};
+layout(local_size_x = RASTER_COLLECT_TILE, local_size_y = RASTER_COLLECT_TILE) in;
 
 void main() {
-    uint pixel = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u;
-    if (pixel >= pixel_count || raster_word(pixel) == RASTER_EMPTY_WORD) {
+    uvec2 px = covered_min + gl_GlobalInvocationID.xy;
+    if (any(greaterThan(px, covered_max))) {
+        return;
+    }
+    uint pixel = px.y * uint(frame.viewport.x) + px.x;
+    if (raster_word(pixel) == RASTER_EMPTY_WORD) {
         return;
     }
     uint slot = atomicAdd(covered_count, 1u);

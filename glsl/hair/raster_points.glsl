@@ -12,10 +12,12 @@ layout(set = 3, binding = 2, std430) RASTER_WORDS_ACCESS buffer CoveredPixels {
     uint covered_pixels[];
 };
 // The count, the shading's VkDispatchIndirectCommand (x = workgroups of RASTER_POINTS_GROUP
-// listed pixels, at most RASTER_POINTS_MAX_GROUPS; y = z = 1), and a rectangle of pixels
+// listed pixels, at most RASTER_POINTS_MAX_GROUPS; y = z = 1), a rectangle of pixels
 // (inclusive) that holds every covered one, as the rasterizer's strands reach (raster.glsl; the
-// resolve draws only it). Cleared to (0, 0, 1, 1), (~0, ~0), (0, 0) before the rasterization
-// (render::raster_pass, COVERED_COUNT_BYTES).
+// collection and the resolve cover only it), and the collection's VkDispatchIndirectCommand
+// over the rectangle (raster_collect_groups.comp; w unused). The first three are cleared to
+// (0, 0, 1, 1), (~0, ~0), (0, 0) before the rasterization (render::raster_pass,
+// COVERED_COUNT_BYTES).
 layout(set = 3, binding = 3, std430) RASTER_WORDS_ACCESS buffer CoveredCount {
     uint covered_count;
     uint shade_groups_x;
@@ -23,7 +25,11 @@ layout(set = 3, binding = 3, std430) RASTER_WORDS_ACCESS buffer CoveredCount {
     uint shade_groups_z;
     uvec2 covered_min;
     uvec2 covered_max;
+    uvec4 collect_groups;
 };
+
+// The collection's workgroups: RASTER_COLLECT_TILE^2 pixels of the rectangle each.
+const uint RASTER_COLLECT_TILE = 8u;
 
 const uint RASTER_POINTS_GROUP = 64u;
 // maxComputeWorkGroupCount[0]'s minimum; the shading strides over the rest.

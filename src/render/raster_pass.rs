@@ -5,8 +5,8 @@
 //! (`glsl/hair/raster_resolve.{vert,frag}`) that writes them with their depth, depth tested
 //! against the head.
 
-use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
-use super::raster_words::{RasterLayout, StrandRaster, Visibility, Words};
+use super::generate_pass::{Detail, GeneratedStrands};
+use super::raster_words::{RasterLayout, StrandRaster, Visibility, Words, COLLECT_GROUPS_OFFSET};
 use super::renderer::Frame;
 use super::targets::TargetFormats;
 use crate::gpu::{
@@ -18,8 +18,10 @@ use std::sync::Arc;
 /// The main pass: the strands' nearest point per pixel, shaded and resolved over the head.
 pub struct RasterPass {
     core: StrandRaster,
-    /// Lists the covered pixels (`glsl/hair/raster_collect.comp`).
+    /// Lists the covered pixels (`glsl/hair/raster_collect.comp`), over the workgroups that
+    /// `collect_groups` counts (`glsl/hair/raster_collect_groups.comp`).
     collect: Pipeline,
+    collect_groups: Pipeline,
     /// Shades each listed pixel's point (`glsl/hair/raster_shade.comp`).
     shade: Pipeline,
     resolve: Pipeline,
@@ -53,9 +55,11 @@ impl RasterPass {
             ctx,
             shaders::HAIR_RASTER_COLLECT_COMP,
             &sets,
-            4,
+            0,
             &texel_reads,
         )?;
+        let collect_groups =
+            Pipeline::compute(ctx, shaders::HAIR_RASTER_COLLECT_GROUPS_COMP, &sets, 0)?;
         // The shading's constants, the strands' texel reads and the words'.
         let [hair_texels, strand_texels] = s.texel_constants();
         let constants =
@@ -80,6 +84,7 @@ impl RasterPass {
         Ok(RasterPass {
             core,
             collect,
+            collect_groups,
             shade,
             resolve,
         })
@@ -130,12 +135,18 @@ impl RasterPass {
             (S::COMPUTE_SHADER, storage | A::SHADER_SAMPLED_READ),
         );
 
-        // Every word of the buffer: those past this frame's pixels are empty.
+        // The collection covers the rectangle the rasterizer gathered: its workgroups first.
+        self.bind(cmd, &self.collect_groups, frame);
+        cmd.dispatch(1, 1, 1);
+        cmd.memory_barrier(
+            (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
+            (
+                S::COMPUTE_SHADER | S::DRAW_INDIRECT,
+                A::SHADER_STORAGE_READ | A::INDIRECT_COMMAND_READ,
+            ),
+        );
         self.bind(cmd, &self.collect, frame);
-        let pixels = u32::try_from(v.pixels).expect("fewer than 2^32 pixels");
-        cmd.push_constants(&self.collect, bytemuck::bytes_of(&pixels));
-        let (x, y) = dispatch_grid(v.pixels);
-        cmd.dispatch(x, y, 1);
+        cmd.dispatch_indirect(&covered.count, COLLECT_GROUPS_OFFSET);
         cmd.memory_barrier(
             (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE),
             (

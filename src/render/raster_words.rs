@@ -43,9 +43,11 @@ pub fn param_bits(vertex_count: u64) -> Option<u32> {
 }
 
 /// Bytes of the main pass's covered count (`CoveredCount` in `glsl/hair/raster_points.glsl`),
-/// 8 u32: the count, the shading's dispatch, and a rectangle holding every covered pixel (its
-/// min and max corners, `uvec2` each), which the rasterizer gathers and the resolve draws.
-pub(super) const COVERED_COUNT_BYTES: u64 = 32;
+/// 12 u32: the count, the shading's dispatch, a rectangle holding every covered pixel (its min
+/// and max corners, `uvec2` each), which the rasterizer gathers and the collection and the
+/// resolve cover, and the collection's dispatch over it (at [`COLLECT_GROUPS_OFFSET`]).
+pub(super) const COVERED_COUNT_BYTES: u64 = 48;
+pub(super) const COLLECT_GROUPS_OFFSET: u64 = 32;
 
 /// What the words hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
