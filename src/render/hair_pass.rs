@@ -235,16 +235,10 @@ pub(super) fn hair_before_head(scene: &Scene, settings: &RenderSettings) -> bool
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hair::generate::GroomParams;
 
     #[test]
     fn only_opaque_raster_hair_is_drawn_before_the_head() {
-        let params = GroomParams {
-            strands: 50,
-            ..GroomParams::default()
-        };
-        let (_, groom) = crate::scene::default_scene_data(&params);
-        let mut scene = Scene { head: None, groom };
+        let mut scene = crate::scene::built_in_groom(50);
         let mut settings = RenderSettings {
             technique: Technique::Raster,
             ..RenderSettings::default()

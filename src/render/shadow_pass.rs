@@ -321,16 +321,10 @@ fn fibers_under_a_texel(scene: &Scene, settings: &RenderSettings, map_size: u32)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hair::generate::GroomParams;
 
     #[test]
     fn the_lights_tess_hair_is_lines_only_where_ribbons_are_about_a_texel_wide() {
-        let params = GroomParams {
-            strands: 200,
-            ..GroomParams::default()
-        };
-        let (_, groom) = crate::scene::default_scene_data(&params);
-        let mut scene = Scene { head: None, groom };
+        let mut scene = crate::scene::built_in_groom(200);
         let settings = RenderSettings::default();
         // The built-in groom's ribbons: about a texel wide in a 1024² map, several in a 4096² one.
         assert!(fibers_under_a_texel(&scene, &settings, 1024));

@@ -50,7 +50,10 @@ impl PatchTable {
 
     /// Evaluation-shader invocations over all patches (`segments + 1` per isoline).
     pub fn tes_vertices_total(&self, shape: &PatchShape) -> u64 {
-        self.segments(shape) + self.lines()
+        self.patches
+            .iter()
+            .map(|p| patch_tes_vertices(p, shape))
+            .sum()
     }
 
     /// Evaluation-shader invocations of one draw.
@@ -58,9 +61,14 @@ impl PatchTable {
         let (first, count) = self.draws[draw];
         self.patches[first as usize..(first + count) as usize]
             .iter()
-            .map(|p| p[3] as u64 * (shape.segments_at(p[1]) as u64 + 1))
+            .map(|p| patch_tes_vertices(p, shape))
             .sum()
     }
+}
+
+/// Evaluation-shader invocations of patch entry `p`: `segments + 1` for each of its lines.
+fn patch_tes_vertices(p: &[u32; 4], shape: &PatchShape) -> u64 {
+    p[3] as u64 * (shape.segments_at(p[1]) as u64 + 1)
 }
 
 /// Builds the patch table: `owner_lines[o]` follow strands for owner `o`, each owner's curve
@@ -83,7 +91,7 @@ pub fn patch_table(owner_lines: &[u32], shape: &PatchShape, max_tes_vertices: u6
     }
     let (mut start, mut vertices) = (0u32, 0u64);
     for (i, p) in table.patches.iter().enumerate() {
-        let v = p[3] as u64 * (shape.segments_at(p[1]) as u64 + 1);
+        let v = patch_tes_vertices(p, shape);
         if vertices + v > max_tes_vertices && i as u32 > start {
             table.draws.push((start, i as u32 - start));
             start = i as u32;
@@ -283,7 +291,7 @@ mod tests {
 
     #[test]
     fn owners_above_64_lines_get_layers_with_continuing_ids() {
-        // 4 points, 6 segments: 3 patches of one guide segment, 2 isoline segments each.
+        // 4 points, 130 segments: 3 patches of one guide segment, 43 isoline segments each.
         let shape = PatchShape::new(4, 130, 64);
         assert_eq!(
             (shape.guide_segments, shape.segments, shape.patches()),

@@ -270,9 +270,10 @@ impl TessPass {
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit, not an abort or a driver failure.
         super::tess_budget::check(ctx, guides, params)?;
-        let output = match ribbons && !formats.is_depth_only() {
-            true => PatchOutput::Ribbons,
-            false => PatchOutput::Lines,
+        let output = if ribbons && !formats.is_depth_only() {
+            PatchOutput::Ribbons
+        } else {
+            PatchOutput::Lines
         };
         let tables =
             tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {

@@ -278,6 +278,19 @@ pub fn load_scene_with(
 /// Mesh resolution of the committed head (see `HeadShape::mesh`).
 pub const HEAD_RESOLUTION: usize = head::DEFAULT_MESH_RESOLUTION;
 
+/// The built-in groom with `strands` strands and no head mesh: a small scene for unit tests.
+#[cfg(test)]
+pub(crate) fn built_in_groom(strands: usize) -> Scene {
+    let params = crate::hair::generate::GroomParams {
+        strands,
+        ..Default::default()
+    };
+    Scene {
+        head: None,
+        groom: default_scene_data(&params).1,
+    }
+}
+
 /// The default head shape and a groom generated on it.
 pub fn default_scene_data(params: &crate::hair::generate::GroomParams) -> (head::HeadShape, Groom) {
     let shape = head::HeadShape::default();
