@@ -14,6 +14,7 @@
 pub mod bench;
 #[cfg(feature = "renderer")]
 pub mod cli;
+pub mod geometry;
 #[cfg(feature = "renderer")]
 pub mod gpu;
 pub mod hair;

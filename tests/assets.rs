@@ -2,9 +2,10 @@
 
 mod common;
 
+use vkhair::geometry::mesh::Mesh;
 use vkhair::hair::generate::GroomParams;
 use vkhair::hair::read_hair_file;
-use vkhair::scene::{self, mesh::Mesh};
+use vkhair::scene;
 
 #[test]
 fn committed_assets_match_the_generator() {

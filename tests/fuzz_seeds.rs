@@ -10,9 +10,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use glam::Vec3;
+use vkhair::geometry::mesh::Mesh;
 use vkhair::hair::import::{decode, encode, GroomFormat, ImportOptions};
 use vkhair::hair::Groom;
-use vkhair::scene::mesh::Mesh;
 
 fn groom(lengths: &[usize]) -> Groom {
     let mut g = Groom::new();

@@ -3,11 +3,11 @@
 use std::collections::HashMap;
 
 use glam::Vec3;
+use vkhair::geometry::head::{HeadShape, DEFAULT_MESH_RESOLUTION};
+use vkhair::geometry::mesh::Mesh;
+use vkhair::geometry::rng::Rng;
 use vkhair::hair::generate::*;
-use vkhair::hair::rng::Rng;
 use vkhair::hair::Groom;
-use vkhair::scene::head::{HeadShape, DEFAULT_MESH_RESOLUTION};
-use vkhair::scene::mesh::Mesh;
 
 fn params(style: HairStyle, strands: usize, points: usize) -> GroomParams {
     GroomParams {

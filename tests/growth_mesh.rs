@@ -233,7 +233,7 @@ fn floating_and_turned_meshes_still_cover_and_sit_on_roots() {
         std::fs::create_dir_all(&dir).unwrap();
         let (hair, obj, _) = hand_made(&dir, 5.0, z_up);
         let groom = vkhair::scene::load_scene(Some(&hair), None).unwrap().groom;
-        let mesh = vkhair::scene::mesh::Mesh::load_obj(&obj).unwrap();
+        let mesh = vkhair::geometry::mesh::Mesh::load_obj(&obj).unwrap();
         let p = vkhair::hair::prep::guides_from_mesh(&groom, &mesh, &PrepParams::default(), None)
             .unwrap();
         assert!(p.summary.coverage >= 0.9, "z-up {z_up}: {}", p.summary);

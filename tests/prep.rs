@@ -5,14 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
+use vkhair::geometry::head::HeadShape;
+use vkhair::geometry::mesh::Mesh;
 use vkhair::hair::generate::{generate_groom, GroomParams, HairStyle};
 use vkhair::hair::prep::{
     guides_from_growth_mesh, prep, reconstruction_error_multi, reconstruction_error_single,
     write_outputs, PrepError, PrepParams, Prepared,
 };
 use vkhair::hair::{read_hair_file, Groom};
-use vkhair::scene::head::HeadShape;
-use vkhair::scene::mesh::Mesh;
 
 /// A groom from explicit strands (root first); thickness 0.5, opaque, brown.
 fn groom_from_strands(strands: &[Vec<Vec3>]) -> Groom {

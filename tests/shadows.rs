@@ -193,7 +193,7 @@ fn each_shadow_mode_matches_golden() {
 /// opaque occluder whose shadow must touch its base (no peter-panning) and a lit plane that
 /// must stay lit (no acne).
 fn cube_on_ground() -> Scene {
-    let mut m = vkhair::scene::mesh::Mesh::default();
+    let mut m = vkhair::geometry::mesh::Mesh::default();
     let mut quad = |corners: [Vec3; 4], normal: Vec3| {
         let base = m.positions.len() as u32;
         m.positions.extend(corners);

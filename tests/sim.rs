@@ -314,7 +314,7 @@ fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
     use vkhair::render::TessParams;
     let ctx = context();
     let (scene, guides) = scene_and_guides();
-    let head = vkhair::scene::head::HeadShape::default();
+    let head = vkhair::geometry::head::HeadShape::default();
     let setup = SimSetup::new(&scene, &guides, &SimSettings::default());
     let params = TessParams {
         segments: 15,

@@ -2,7 +2,7 @@
 #![no_main]
 
 use std::path::Path;
-use vkhair::scene::mesh::Mesh;
+use vkhair::geometry::mesh::Mesh;
 
 #[global_allocator]
 static ALLOC: vkhair_fuzz::Counting = vkhair_fuzz::Counting;

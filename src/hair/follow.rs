@@ -9,7 +9,7 @@
 
 use super::bspline::{eval_strand, interpolating_control_points, resample};
 use super::follow_groom::FollowStrands;
-use super::rng::{pcg_hash, unit_float};
+use crate::geometry::rng::{pcg_hash, unit_float};
 use glam::{Vec2, Vec3};
 
 /// Guide strands ready for the GPU: all resampled to the same point count, with the growth mesh

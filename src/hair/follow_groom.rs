@@ -14,8 +14,8 @@
 use super::bspline::{eval_strand, interpolating_control_points, resample};
 use super::follow::GuideSet;
 use super::prep::KdTree;
-use super::rng::{pcg_hash, unit_float};
 use super::Groom;
+use crate::geometry::rng::{pcg_hash, unit_float};
 use glam::Vec3;
 use half::f16;
 use std::collections::TryReserveError;

@@ -11,9 +11,9 @@ use std::str::FromStr;
 
 use glam::Vec3;
 
-use super::rng::Rng;
 use super::Groom;
-use crate::scene::head::HeadShape;
+use crate::geometry::head::HeadShape;
+use crate::geometry::rng::Rng;
 
 /// Seed of the built-in default scene (the ASCII bytes of "hair").
 pub const DEFAULT_SEED: u64 = 0x6861_6972;

@@ -13,7 +13,6 @@ mod groom;
 pub mod import;
 pub mod orient;
 pub mod prep;
-pub mod rng;
 pub mod sim;
 
 pub use format::{read_hair_file, write_hair_file, HairError, HairFile};

@@ -2,12 +2,12 @@
 
 use super::renderer::Frame;
 use super::targets::{OutputKind, TargetFormats};
+use crate::geometry::head::SKIN_ALBEDO;
+use crate::geometry::mesh::Mesh;
 use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
-use crate::scene::head::SKIN_ALBEDO;
-use crate::scene::mesh::Mesh;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 

@@ -1,13 +1,12 @@
-//! CPU scene data: meshes, the procedural head, camera and light. No Vulkan here.
+//! CPU scene data: what one frame shows (a head mesh and a groom), its camera and light. No
+//! Vulkan here.
 
 pub mod camera;
-pub mod head;
 pub mod light;
-pub mod mesh;
 
+use crate::geometry::{head, mesh, mesh::Mesh};
 use crate::hair::Groom;
 use glam::Vec3;
-use mesh::Mesh;
 
 /// What one frame shows: an optional head mesh and a groom.
 #[derive(Debug, Clone)]

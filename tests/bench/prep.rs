@@ -7,9 +7,9 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use vkhair::geometry::head::HeadShape;
 use vkhair::hair::generate::{generate_groom, GroomParams};
 use vkhair::hair::prep::{guides_from_growth_mesh, prep, PrepParams};
-use vkhair::scene::head::HeadShape;
 
 fn groom(strands: usize, points: usize) -> vkhair::hair::Groom {
     let params = GroomParams {

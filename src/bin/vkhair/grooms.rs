@@ -220,7 +220,7 @@ pub(crate) fn prep(args: &PrepArgs) -> Result<()> {
     };
     let prepared = match &args.growth_mesh {
         Some(mesh) => {
-            let mesh = scene::mesh::Mesh::load_obj(mesh)?;
+            let mesh = vkhair::geometry::mesh::Mesh::load_obj(mesh)?;
             prep::guides_from_mesh(&groom, &mesh, &params, Some(&progress))?
         }
         None => prep::prep(&groom, &params, Some(&progress))?,

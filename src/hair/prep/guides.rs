@@ -311,7 +311,7 @@ pub(crate) fn match_unused(tree: &KdTree, vertices: &[Vec3]) -> Vec<(usize, f32)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hair::rng::Rng;
+    use crate::geometry::rng::Rng;
 
     /// The textbook O(n × roots) loop, for comparison.
     fn naive_fps(roots: &[Vec3], first: usize, n: usize) -> Vec<usize> {

@@ -205,7 +205,7 @@ fn build(items: &mut [(Vec3, u32)], offset: usize, axis: &mut [u8]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hair::rng::Rng;
+    use crate::geometry::rng::Rng;
 
     fn cloud(n: usize, seed: u64) -> Vec<Vec3> {
         let mut rng = Rng::new(seed);

@@ -36,8 +36,8 @@ pub(crate) use kdtree::KdTree;
 pub use quality::PrepSummary;
 pub use user_mesh::{guides_from_growth_mesh, guides_from_mesh};
 
+use crate::geometry::mesh::Mesh;
 use crate::hair::Groom;
-use crate::scene::mesh::Mesh;
 use quality::summarize;
 
 /// Tuning of the preprocessing. `Default` gives the thesis' 418 guides.

@@ -9,8 +9,8 @@ use super::{
     bounds_diagonal, check_groom, growth_hint, guides, quality::summarize, GrowthMesh, Guide,
     PrepError, PrepParams, Prepared,
 };
+use crate::geometry::mesh::Mesh;
 use crate::hair::Groom;
-use crate::scene::mesh::Mesh;
 
 /// The thesis workflow: guides for a user-made growth mesh (e.g. an OBJ edited in Blender).
 ///

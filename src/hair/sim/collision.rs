@@ -9,8 +9,8 @@
 //! pushed off a scalp it rests on; [`CollisionShape::margin`] lifts pushed vertices a little
 //! above the spheres so follow strands between guides stay clear of the surface.
 
+use crate::geometry::mesh::Mesh;
 use crate::hair::prep::KdTree;
-use crate::scene::mesh::Mesh;
 use glam::{DVec3, Vec3, Vec4};
 
 /// The most spheres a shape has (the simulation's uniform block holds this many).
@@ -135,7 +135,7 @@ mod tests {
 
     #[test]
     fn spheres_fit_inside_the_procedural_head() {
-        let head = crate::scene::head::HeadShape::default();
+        let head = crate::geometry::head::HeadShape::default();
         let mesh = head.mesh(48);
         let shape = CollisionShape::fit_mesh(&mesh, 0.0).expect("a closed head");
         assert!(!shape.spheres.is_empty() && shape.spheres.len() <= MAX_SPHERES);

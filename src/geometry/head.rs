@@ -8,7 +8,7 @@
 use glam::{Vec2, Vec3};
 
 use super::mesh::Mesh;
-use crate::hair::rng::Rng;
+use super::rng::Rng;
 
 /// Cube-sphere subdivisions per cube-face edge for the head written to disk and rendered:
 /// `12 * 28^2` = 9408 triangles.
