@@ -1,6 +1,6 @@
 //! Compiles every GLSL stage under `glsl/` to SPIR-V with shaderc (glslang) and generates
-//! `$OUT_DIR/shaders.rs` with one `pub const` per stage, e.g. `glsl/hair/strands.tese` becomes
-//! `HAIR_STRANDS_TESE: &[u32]`. A renamed or deleted shader is therefore a Rust compile error.
+//! `$OUT_DIR/shaders.rs` with one `pub const` per stage, e.g. `glsl/tess/ribbons.tese` becomes
+//! `TESS_RIBBONS_TESE: &[u32]`. A renamed or deleted shader is therefore a Rust compile error.
 //!
 //! `#include "x.glsl"` resolves against the including file's folder, then `glsl/common`.
 //! A GLSL error fails the build with `glsl/<file>:<line>: error: ...` lines.
@@ -103,7 +103,7 @@ mod shaders {
         STAGES.iter().find(|(e, _)| *e == ext).map(|(_, k)| *k)
     }
 
-    /// `hair/strands.tese` -> `HAIR_STRANDS_TESE`.
+    /// `tess/ribbons.tese` -> `TESS_RIBBONS_TESE`.
     fn const_name(rel: &Path) -> String {
         rel.to_string_lossy()
             .chars()

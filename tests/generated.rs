@@ -277,7 +277,7 @@ fn per_vertex_shading_gives_the_per_fragment_picture() {
     assert_validation_clean(&ctx);
 }
 
-/// The raster technique's rule (`glsl/hair/raster.comp`) on the CPU: which pixels of a
+/// The raster technique's rule (`glsl/raster/rasterize.comp`) on the CPU: which pixels of a
 /// `width` x `height` frame the segments of `vertices` (strands of `per_strand` points) cover.
 fn cpu_raster_mask(
     vertices: &[glam::Vec4],

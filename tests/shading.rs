@@ -1,5 +1,5 @@
 //! Hair shading: `glsl/common/hair_shading.glsl` run on the Vulkan device through
-//! `glsl/tests/shading_probe.comp`, compared with the f64 CPU reference in
+//! `glsl/probes/shading.comp`, compared with the f64 CPU reference in
 //! `vkhair::render::shading`, plus the models' own properties (lobe peaks, finiteness, energy,
 //! Kajiya-Kay geometry).
 //!

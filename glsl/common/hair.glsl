@@ -6,7 +6,7 @@ layout(set = 1, binding = 0, std140) uniform Hair {
     vec4 follow;    // x: disc radius (scene units; < 0: each guide's own), y: tip spread, z: length jitter, w: width scale
     vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
     uvec4 counts;   // x: points per guide, y: isoline segments of a full patch, z: FOLLOW_* kind of the patch table,
-                    // w: guide segments per patch (render::patch_shape::PatchShape; generate.comp: 1)
+                    // w: guide segments per patch (render::patch_shape::PatchShape; generated/strands.comp: 1)
     vec4 lod;       // x: 1 = distance LOD, y: full-detail distance, z: minimum fraction, w: 1 = frustum culling
     vec4 coverage;  // x: least opacity of a ribbon widened to the minimum width
 } hair;
@@ -29,7 +29,7 @@ layout(set = 1, binding = 6, std430) readonly buffer FollowOffsets { uvec2 follo
 // Per strand: packUnorm4x8 of its linear RGB and opacity.
 layout(set = 1, binding = 7, std430) readonly buffer FollowColors { uint follow_colors[]; };
 // Per guide control point: the rotation (quaternion xyzw) from the rest pose that its follow
-// strands' offsets turn by; identity unless the guides are simulated (`glsl/sim/step.comp`).
+// strands' offsets turn by; identity unless the guides are simulated (`glsl/simulation/step.comp`).
 layout(set = 1, binding = 8, std430) readonly buffer GuideFrames { vec4 guide_frames[]; };
 
 // Texel views of the buffers read per vertex (render::hair_data::HairBindings; see

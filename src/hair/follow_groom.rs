@@ -9,7 +9,7 @@
 //! More strands than the groom has densify between real ones: a generated strand blends two
 //! neighbouring input strands (root included) with a weight in [¼, ¾]. Fewer strands keep an
 //! even subset per guide (each guide's strands are in a hashed order, so any prefix is spread)
-//! and widen to keep the coverage. Mirrored by `glsl/hair/strand_eval.glsl`.
+//! and widen to keep the coverage. Mirrored by `glsl/tess/eval.glsl`.
 
 use super::bspline::{eval_strand, interpolating_control_points, resample};
 use super::follow::GuideSet;

@@ -127,16 +127,16 @@ impl BrutePass {
         frame_set: &DescriptorSet,
         geometry: Arc<StrandGeometry>,
     ) -> Result<BrutePass> {
-        let mut stages = vec![(ShaderStage::Vertex, shaders::HAIR_BRUTE_VERT)];
+        let mut stages = vec![(ShaderStage::Vertex, shaders::BRUTE_LINES_VERT)];
         stages.extend(
             formats
                 .fragment(
-                    shaders::HAIR_BRUTE_FRAG,
+                    shaders::BRUTE_LINES_FRAG,
                     [
-                        shaders::HAIR_BRUTE_WBOIT_FRAG,
-                        shaders::HAIR_BRUTE_KBUFFER_FRAG,
+                        shaders::BRUTE_LINES_WBOIT_FRAG,
+                        shaders::BRUTE_LINES_KBUFFER_FRAG,
                     ],
-                    shaders::SHADOW_OPACITY_LINES_FRAG,
+                    shaders::BRUTE_LINES_OPACITY_FRAG,
                 )
                 .map(|f| (ShaderStage::Fragment, f)),
         );

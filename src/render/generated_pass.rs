@@ -43,17 +43,17 @@ impl GeneratedPass {
     ) -> Result<GeneratedPass> {
         let (vertex, topology, edges) = match primitive {
             StrandPrimitive::Lines => (
-                shaders::HAIR_LINES_VERT,
+                shaders::GENERATED_LINES_VERT,
                 vk::PrimitiveTopology::LINE_STRIP,
                 1,
             ),
             StrandPrimitive::Ribbons => (
-                shaders::HAIR_RIBBONS_VERT,
+                shaders::GENERATED_RIBBONS_VERT,
                 vk::PrimitiveTopology::TRIANGLE_STRIP,
                 2,
             ),
         };
-        // Both vertex shaders write the ribbons' outputs (strands.geom's). The light's passes
+        // Both vertex shaders write the ribbons' outputs (camera_ribbons/expand.geom's). The light's passes
         // (depth, opacity) take no color.
         let lit = strands.lit()
             && matches!(
@@ -62,22 +62,25 @@ impl GeneratedPass {
             );
         let (fragment, oit) = if lit {
             (
-                shaders::HAIR_LIT_FRAG,
-                [shaders::HAIR_LIT_WBOIT_FRAG, shaders::HAIR_LIT_KBUFFER_FRAG],
+                shaders::GENERATED_LIT_FRAG,
+                [
+                    shaders::GENERATED_LIT_WBOIT_FRAG,
+                    shaders::GENERATED_LIT_KBUFFER_FRAG,
+                ],
             )
         } else {
             (
-                shaders::HAIR_STRANDS_FRAG,
+                shaders::CAMERA_RIBBONS_SHADE_FRAG,
                 [
-                    shaders::HAIR_STRANDS_WBOIT_FRAG,
-                    shaders::HAIR_STRANDS_KBUFFER_FRAG,
+                    shaders::CAMERA_RIBBONS_SHADE_WBOIT_FRAG,
+                    shaders::CAMERA_RIBBONS_SHADE_KBUFFER_FRAG,
                 ],
             )
         };
         let mut stages = vec![(ShaderStage::Vertex, vertex)];
         stages.extend(
             formats
-                .fragment(fragment, oit, shaders::SHADOW_OPACITY_RIBBONS_FRAG)
+                .fragment(fragment, oit, shaders::CAMERA_RIBBONS_OPACITY_FRAG)
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let sets = [frame_set, &strands.hair.set, &strands.set];

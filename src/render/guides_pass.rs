@@ -15,7 +15,7 @@ use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
 use bytemuck::{Pod, Zeroable};
 
-/// One guide point (24 bytes), as `glsl/hair/guides.vert` reads it.
+/// One guide point (24 bytes), as `glsl/guides/guides.vert` reads it.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GuideVertex {
@@ -85,9 +85,9 @@ impl GuidesPass {
             HairUniforms::new(guides, &params, &shape, &LodParams::OFF, FollowKind::Single);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
-            (ShaderStage::Vertex, shaders::HAIR_GUIDES_VERT),
+            (ShaderStage::Vertex, shaders::GUIDES_GUIDES_VERT),
             (ShaderStage::Geometry, ribbons_geometry(formats)),
-            (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
+            (ShaderStage::Fragment, shaders::CAMERA_RIBBONS_SHADE_FRAG),
         ];
         let pipeline = ribbon_pipeline(
             ctx,
@@ -95,9 +95,9 @@ impl GuidesPass {
             "guide ribbons",
             &stages,
             [
-                shaders::HAIR_STRANDS_WBOIT_FRAG,
-                shaders::HAIR_STRANDS_KBUFFER_FRAG,
-                shaders::SHADOW_OPACITY_RIBBONS_FRAG,
+                shaders::CAMERA_RIBBONS_SHADE_WBOIT_FRAG,
+                shaders::CAMERA_RIBBONS_SHADE_KBUFFER_FRAG,
+                shaders::CAMERA_RIBBONS_OPACITY_FRAG,
             ],
             &[frame_set, &bindings.set],
             // The guides' vertices come as attributes: no per-vertex reads of the hair set.

@@ -5,10 +5,10 @@
 //! - Weighted blended OIT (McGuire & Bavoil 2013): the hair draws into the [`OitTargets`]
 //!   (accumulation and weight, `glsl/common/hair_output.glsl`) and the fullscreen pass
 //!   composites the weighted mean color with opacity 1 - revealage
-//!   (`glsl/hair/oit_composite.frag`).
+//!   (`glsl/transparency/oit_composite.frag`).
 //! - k-buffer (TressFX): the hair draws into no attachment but pushes its fragments onto
 //!   per-pixel lists ([`KBuffer`], cleared between the head's scope and the hair's), and the
-//!   fullscreen pass resolves them (`glsl/hair/kbuffer_resolve.frag`).
+//!   fullscreen pass resolves them (`glsl/transparency/kbuffer_resolve.frag`).
 
 use super::kbuffer::KBuffer;
 use super::targets::{OitTargets, RenderTargets, TargetFormats};
@@ -46,11 +46,11 @@ impl OitPass {
             _ => None,
         };
         let (fragment, set) = match &template {
-            Some(t) => (shaders::HAIR_OIT_COMPOSITE_FRAG, &t.set),
-            None => (shaders::HAIR_KBUFFER_RESOLVE_FRAG, frame_set),
+            Some(t) => (shaders::TRANSPARENCY_OIT_COMPOSITE_FRAG, &t.set),
+            None => (shaders::TRANSPARENCY_KBUFFER_RESOLVE_FRAG, frame_set),
         };
         let stages = [
-            (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
+            (ShaderStage::Vertex, shaders::SHADOWS_FULLSCREEN_VERT),
             (ShaderStage::Fragment, fragment),
         ];
         let mut desc = GraphicsPipelineDesc::new("oit composite", &stages);

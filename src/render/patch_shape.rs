@@ -1,6 +1,6 @@
 //! How the tessellated techniques cut each follow strand's curve into patches: a few long
 //! patches, as long as the pass's output allows on llvmpipe. Pure CPU code, mirrored by
-//! `glsl/hair/patch_span.glsl`.
+//! `glsl/tess/patch_span.glsl`.
 
 use super::tess_layout::MAX_LINES_PER_PATCH;
 
@@ -25,7 +25,7 @@ pub enum PatchOutput {
 /// into `segments` isoline segments (proportionally fewer for a shorter last patch). Why long
 /// patches: every patch evaluates its end points once more, and on llvmpipe a tessellated
 /// frame costs about the same per evaluation (thesis scene: 45 -> 31 evaluations per strand
-/// for lines and the light's 10 segments at 30 -> 11). Mirrored by `glsl/hair/patch_span.glsl`.
+/// for lines and the light's 10 segments at 30 -> 11). Mirrored by `glsl/tess/patch_span.glsl`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PatchShape {
     /// Segments of the owner's curve (points per guide - 1), `Hair::counts.x - 1`.
@@ -61,7 +61,7 @@ impl PatchShape {
     }
 
     /// One guide segment per patch, `segments` isoline segments each (the compute generation's
-    /// layout: `glsl/hair/generate.comp` reads `Hair::counts.y` as segments per guide segment).
+    /// layout: `glsl/generated/strands.comp` reads `Hair::counts.y` as segments per guide segment).
     pub fn per_guide_segment(points_per_guide: usize, segments: u32) -> PatchShape {
         PatchShape {
             curve: points_per_guide.saturating_sub(1).max(1) as u32,

@@ -1,8 +1,8 @@
 //! The `raster` technique's main pass (issue 13): the strands rasterized into 64-bit words
 //! (`raster_words`: window depth and the nearest strand point per pixel), the covered pixels
-//! listed and each point shaded once per pixel in compute (`glsl/hair/raster_collect.comp`,
-//! `raster_shade.comp`), and a draw over a rectangle holding the covered pixels in the main pass
-//! (`glsl/hair/raster_resolve.{vert,frag}`) that writes them with their depth, depth tested
+//! listed and each point shaded once per pixel in compute (`glsl/raster/collect.comp`,
+//! `raster/shade.comp`), and a draw over a rectangle holding the covered pixels in the main pass
+//! (`glsl/hair/raster/resolve.{vert,frag}`) that writes them with their depth, depth tested
 //! against the head.
 
 use super::generate_pass::{Detail, GeneratedStrands};
@@ -18,11 +18,11 @@ use std::sync::Arc;
 /// The main pass: the strands' nearest point per pixel, shaded and resolved over the head.
 pub struct RasterPass {
     core: StrandRaster,
-    /// Lists the covered pixels (`glsl/hair/raster_collect.comp`), over the workgroups that
-    /// `collect_groups` counts (`glsl/hair/raster_collect_groups.comp`).
+    /// Lists the covered pixels (`glsl/raster/collect.comp`), over the workgroups that
+    /// `collect_groups` counts (`glsl/raster/collect_groups.comp`).
     collect: Pipeline,
     collect_groups: Pipeline,
-    /// Shades each listed pixel's point (`glsl/hair/raster_shade.comp`).
+    /// Shades each listed pixel's point (`glsl/raster/shade.comp`).
     shade: Pipeline,
     resolve: Pipeline,
 }
@@ -53,27 +53,26 @@ impl RasterPass {
         let texel_reads = [(0, core.visibility.texel_reads as u32)];
         let collect = Pipeline::compute_specialized(
             ctx,
-            shaders::HAIR_RASTER_COLLECT_COMP,
+            shaders::RASTER_COLLECT_COMP,
             &sets,
             0,
             &texel_reads,
         )?;
-        let collect_groups =
-            Pipeline::compute(ctx, shaders::HAIR_RASTER_COLLECT_GROUPS_COMP, &sets, 0)?;
+        let collect_groups = Pipeline::compute(ctx, shaders::RASTER_COLLECT_GROUPS_COMP, &sets, 0)?;
         // The shading's constants, the strands' texel reads and the words'.
         let [hair_texels, strand_texels] = s.texel_constants();
         let constants =
             formats.shading_constants_with(&[hair_texels, strand_texels, texel_reads[0]]);
         let shade = Pipeline::compute_specialized(
             ctx,
-            shaders::HAIR_RASTER_SHADE_COMP,
+            shaders::RASTER_SHADE_COMP,
             &sets,
             std::mem::size_of::<RasterLayout>() as u32,
             &constants,
         )?;
         let stages = [
-            (ShaderStage::Vertex, shaders::HAIR_RASTER_RESOLVE_VERT),
-            (ShaderStage::Fragment, shaders::HAIR_RASTER_RESOLVE_FRAG),
+            (ShaderStage::Vertex, shaders::RASTER_RESOLVE_VERT),
+            (ShaderStage::Fragment, shaders::RASTER_RESOLVE_FRAG),
         ];
         let mut desc = GraphicsPipelineDesc::new("raster resolve", &stages);
         formats.configure(&mut desc, BlendMode::Alpha);
@@ -182,7 +181,7 @@ impl RasterPass {
         cmd.bind_pipeline(&self.resolve);
         cmd.bind_descriptor_set(&self.resolve, 0, frame.set);
         cmd.bind_descriptor_set(&self.resolve, 3, &self.core.visibility.set);
-        // Two triangles over the covered rectangle (`glsl/hair/raster_resolve.vert`).
+        // Two triangles over the covered rectangle (`glsl/raster/resolve.vert`).
         cmd.draw(6, 1, 0, 0);
     }
 }

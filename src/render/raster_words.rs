@@ -1,6 +1,6 @@
 //! The `raster` technique's words and rasterizer (issue 13), shared by its main pass
 //! (`raster_pass`) and its light's pass (`raster_depth_pass`): the follow strands generated this
-//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/hair/raster.glsl`),
+//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/raster/rasterize.glsl`),
 //! each covered pixel taking an atomic minimum of its word.
 //! - Main pass: 64-bit words, the window depth in the high half and in the low half the
 //!   nearest strand point ([`param_bits`]), plus the covered-pixel list the shading reads.
@@ -17,7 +17,7 @@ use crate::gpu::{
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
-/// Mirrors `RasterLayout` in `glsl/hair/raster_layout.glsl` (push constants).
+/// Mirrors `RasterLayout` in `glsl/raster/layout.glsl` (push constants).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct RasterLayout {
@@ -42,7 +42,7 @@ pub fn param_bits(vertex_count: u64) -> Option<u32> {
     (bits >= 4).then_some(bits)
 }
 
-/// Bytes of the main pass's covered count (`CoveredCount` in `glsl/hair/raster_points.glsl`),
+/// Bytes of the main pass's covered count (`CoveredCount` in `glsl/raster/points.glsl`),
 /// 12 u32: the count, the shading's dispatch, a rectangle holding every covered pixel (its min
 /// and max corners, `uvec2` each), which the rasterizer gathers and the collection and the
 /// resolve cover, and the collection's dispatch over it (at [`COLLECT_GROUPS_OFFSET`]).
@@ -76,7 +76,7 @@ impl Words {
     }
 }
 
-/// The covered pixels' list and count of the main pass (`glsl/hair/raster_points.glsl`).
+/// The covered pixels' list and count of the main pass (`glsl/raster/points.glsl`).
 pub(super) struct CoveredPixels {
     pub(super) list: Buffer,
     /// The count, the shading's `VkDispatchIndirectCommand` and a rectangle holding the
@@ -91,7 +91,7 @@ pub(super) struct Visibility {
     /// The words read as texels (the rasterizer's test before each atomic, the collection,
     /// the shading, the resolve); dropped before the buffer.
     _view: BufferView,
-    /// Whether the view covers every word (`TEXEL_READS` in `glsl/hair/raster_words.glsl`;
+    /// Whether the view covers every word (`TEXEL_READS` in `glsl/raster/words.glsl`;
     /// else the readers read the storage buffer).
     pub(super) texel_reads: bool,
     pub(super) buffer: Buffer,
@@ -208,8 +208,8 @@ impl StrandRaster {
         };
         let sets = [frame_set, &strands.hair.set, &strands.set, &visibility.set];
         let code = match words {
-            Words::DepthColor => shaders::HAIR_RASTER_COMP,
-            Words::Depth => shaders::HAIR_RASTER_DEPTH_COMP,
+            Words::DepthColor => shaders::RASTER_RASTERIZE_COMP,
+            Words::Depth => shaders::RASTER_RASTERIZE_DEPTH_COMP,
         };
         let size = std::mem::size_of::<RasterLayout>() as u32;
         let [hair_texels, strand_texels] = strands.texel_constants();

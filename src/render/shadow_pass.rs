@@ -78,7 +78,7 @@ fn fullscreen(
     push: u32,
 ) -> Result<Pipeline> {
     let stages = [
-        (ShaderStage::Vertex, shaders::SHADOW_FULLSCREEN_VERT),
+        (ShaderStage::Vertex, shaders::SHADOWS_FULLSCREEN_VERT),
         (ShaderStage::Fragment, fragment),
     ];
     let mut desc = GraphicsPipelineDesc::new(name, &stages);
@@ -153,7 +153,7 @@ impl ShadowPass {
             let pipeline = fullscreen(
                 ctx,
                 "vsm moments",
-                shaders::SHADOW_MOMENTS_FRAG,
+                shaders::SHADOWS_MOMENTS_FRAG,
                 maps.moments.desc().format,
                 &[&light_set],
                 0,
@@ -173,7 +173,7 @@ impl ShadowPass {
             let blur = fullscreen(
                 ctx,
                 "vsm blur",
-                shaders::SHADOW_BLUR_FRAG,
+                shaders::SHADOWS_BLUR_FRAG,
                 maps.moments.desc().format,
                 &[&horizontal],
                 16,

@@ -51,7 +51,7 @@ impl Renderer {
         )?;
         let pipeline = Pipeline::compute(
             ctx,
-            shaders::TESTS_SHADOW_PROBE_COMP,
+            shaders::PROBES_SHADOWS_COMP,
             &[self.frame_set(), &set],
             0,
         )?;

@@ -1,4 +1,4 @@
-//! Guide strands simulated on the GPU (`glsl/sim/step.comp`, the TressFX model of
+//! Guide strands simulated on the GPU (`glsl/simulation/step.comp`, the TressFX model of
 //! `hair::sim`): one dispatch per 60 Hz step, one invocation per guide, writing the control
 //! points and frames every hair pass of the renderer reads ([`GuidePoints`]), so the
 //! tessellated and compute-generated follow strands follow the simulated guides. No readback:
@@ -16,7 +16,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec3, Vec4};
 use std::sync::Arc;
 
-/// Mirrors `Sim` in `glsl/common/sim.glsl` (std140, vec4s only).
+/// Mirrors `Sim` in `glsl/simulation/sim.glsl` (std140, vec4s only).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct SimUniforms {
@@ -61,7 +61,7 @@ impl SimUniforms {
     }
 }
 
-/// Mirrors `Step` in `glsl/common/sim.glsl` (push constants).
+/// Mirrors `Step` in `glsl/simulation/sim.glsl` (push constants).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct StepPush {
@@ -82,7 +82,7 @@ impl StepPush {
     }
 }
 
-/// Invocations per workgroup of `glsl/sim/step.comp`.
+/// Invocations per workgroup of `glsl/simulation/step.comp`.
 const WORKGROUP: u32 = 32;
 const MAX_GROUPS_X: u32 = 65_535;
 
@@ -202,7 +202,7 @@ impl SimPass {
             stages,
             resource: BindingResource::UniformBuffer(&uniforms),
         }];
-        // Binding order of `glsl/common/sim.glsl`.
+        // Binding order of `glsl/simulation/sim.glsl`.
         let storage_buffers = [
             &positions,
             &previous,
@@ -227,7 +227,7 @@ impl SimPass {
         let spheres = shape.spheres.len().clamp(1, MAX_SPHERES) as u32;
         let pipeline = Pipeline::compute_specialized(
             ctx,
-            shaders::SIM_STEP_COMP,
+            shaders::SIMULATION_STEP_COMP,
             &[&set],
             std::mem::size_of::<StepPush>() as u32,
             &[

@@ -173,8 +173,8 @@ impl TargetFormats {
     }
 
     /// True for a depth-only output (the light's shadow map): no fragment shader, and the
-    /// vertex stages that pass no fragment data on (`HAIR_STRANDS_DEPTH_GEOM`,
-    /// `HAIR_STRANDS_LINES_DEPTH_TESE`), as llvmpipe copies every output slot of every vertex.
+    /// vertex stages that pass no fragment data on (`CAMERA_RIBBONS_EXPAND_DEPTH_GEOM`,
+    /// `TESS_LINES_DEPTH_TESE`), as llvmpipe copies every output slot of every vertex.
     pub fn is_depth_only(&self) -> bool {
         self.kind == OutputKind::DepthOnly
     }
@@ -182,7 +182,7 @@ impl TargetFormats {
     /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT` or
     /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
     /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
-    /// pass's vertex-stage outputs, `SHADOW_OPACITY_LINES_FRAG` or `_RIBBONS_FRAG`).
+    /// pass's vertex-stage outputs, `BRUTE_LINES_OPACITY_FRAG` or `_RIBBONS_FRAG`).
     pub(super) fn fragment<'a>(
         &self,
         shaded: &'a [u32],
@@ -259,7 +259,7 @@ impl TargetFormats {
 
 /// The weighted blended OIT images of a frame and the set the composite pass reads them by.
 pub struct OitTargets {
-    /// Binding 0: `accum`, 1: `weight` (nearest), fragment stage (`glsl/hair/oit_composite.frag`).
+    /// Binding 0: `accum`, 1: `weight` (nearest), fragment stage (`glsl/transparency/oit_composite.frag`).
     /// First: dropped before the images and the sampler it refers to.
     pub set: DescriptorSet,
     pub accum: Image,

@@ -88,7 +88,7 @@ pub fn capture_tess_vertices(
         // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
         let uniforms = HairUniforms::new(guides, params, &shape, &LodParams::OFF, kind);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
-        // Slots as glsl/tests/strands_capture.tese numbers them: a full patch's vertices each.
+        // Slots as glsl/probes/tess_capture.tese numbers them: a full patch's vertices each.
         let per_line = shape.segments as u64 + 1;
         let slots = table.patches.len() as u64 * MAX_LINES_PER_PATCH as u64 * per_line;
         let capture = Buffer::new(
@@ -107,13 +107,13 @@ pub fn capture_tess_vertices(
             }],
         )?;
         let stages = [
-            (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-            (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
+            (ShaderStage::Vertex, shaders::TESS_PATCH_VERT),
+            (ShaderStage::TessControl, shaders::TESS_PATCH_TESC),
             (
                 ShaderStage::TessEvaluation,
-                shaders::TESTS_STRANDS_CAPTURE_TESE,
+                shaders::PROBES_TESS_CAPTURE_TESE,
             ),
-            (ShaderStage::Fragment, shaders::TESTS_CAPTURE_FRAG),
+            (ShaderStage::Fragment, shaders::PROBES_CAPTURE_FRAG),
         ];
         let mut desc = GraphicsPipelineDesc::new("tess capture", &stages);
         desc.topology = vk::PrimitiveTopology::PATCH_LIST;

@@ -111,7 +111,7 @@ impl LodParams {
 }
 
 /// CPU mirror of the control shader's LOD: `(lines, segments)` of a patch whose owner root is
-/// `distance` away (same f32 arithmetic as `glsl/hair/tess_control.glsl`).
+/// `distance` away (same f32 arithmetic as `glsl/tess/control.glsl`).
 pub fn lod_levels(
     lines: u32,
     segments_per_patch: u32,
@@ -247,8 +247,8 @@ pub(super) fn ribbon_pipeline(
 /// The ribbon geometry shader for this output: without fragment data when depth-only.
 pub(super) fn ribbons_geometry(formats: &TargetFormats) -> &'static [u32] {
     match formats.is_depth_only() {
-        true => shaders::HAIR_STRANDS_DEPTH_GEOM,
-        false => shaders::HAIR_STRANDS_GEOM,
+        true => shaders::CAMERA_RIBBONS_EXPAND_DEPTH_GEOM,
+        false => shaders::CAMERA_RIBBONS_EXPAND_GEOM,
     }
 }
 
@@ -294,35 +294,35 @@ impl TessPass {
             // and deep-opacity variants of their fragment shaders.
             let variants = if ribbons {
                 [
-                    shaders::HAIR_STRANDS_WBOIT_FRAG,
-                    shaders::HAIR_STRANDS_KBUFFER_FRAG,
-                    shaders::SHADOW_OPACITY_RIBBONS_FRAG,
+                    shaders::CAMERA_RIBBONS_SHADE_WBOIT_FRAG,
+                    shaders::CAMERA_RIBBONS_SHADE_KBUFFER_FRAG,
+                    shaders::CAMERA_RIBBONS_OPACITY_FRAG,
                 ]
             } else {
                 [
-                    shaders::HAIR_STRANDS_LINES_WBOIT_FRAG,
-                    shaders::HAIR_STRANDS_LINES_KBUFFER_FRAG,
-                    shaders::SHADOW_OPACITY_TESS_LINES_FRAG,
+                    shaders::TESS_LINES_WBOIT_FRAG,
+                    shaders::TESS_LINES_KBUFFER_FRAG,
+                    shaders::TESS_LINES_OPACITY_FRAG,
                 ]
             };
             let lines_evaluation = match formats.is_depth_only() {
-                true => shaders::HAIR_STRANDS_LINES_DEPTH_TESE,
-                false => shaders::HAIR_STRANDS_LINES_TESE,
+                true => shaders::TESS_LINES_DEPTH_TESE,
+                false => shaders::TESS_LINES_TESE,
             };
             let stages: &[(ShaderStage, &[u32])] = if ribbons {
                 &[
-                    (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-                    (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
-                    (ShaderStage::TessEvaluation, shaders::HAIR_STRANDS_TESE),
+                    (ShaderStage::Vertex, shaders::TESS_PATCH_VERT),
+                    (ShaderStage::TessControl, shaders::TESS_PATCH_TESC),
+                    (ShaderStage::TessEvaluation, shaders::TESS_RIBBONS_TESE),
                     (ShaderStage::Geometry, ribbons_geometry(formats)),
-                    (ShaderStage::Fragment, shaders::HAIR_STRANDS_FRAG),
+                    (ShaderStage::Fragment, shaders::CAMERA_RIBBONS_SHADE_FRAG),
                 ]
             } else {
                 &[
-                    (ShaderStage::Vertex, shaders::HAIR_STRANDS_VERT),
-                    (ShaderStage::TessControl, shaders::HAIR_STRANDS_TESC),
+                    (ShaderStage::Vertex, shaders::TESS_PATCH_VERT),
+                    (ShaderStage::TessControl, shaders::TESS_PATCH_TESC),
                     (ShaderStage::TessEvaluation, lines_evaluation),
-                    (ShaderStage::Fragment, shaders::HAIR_STRANDS_LINES_FRAG),
+                    (ShaderStage::Fragment, shaders::TESS_LINES_FRAG),
                 ]
             };
             let pipeline = ribbon_pipeline(

@@ -1,4 +1,4 @@
-//! The shading probe (`glsl/tests/shading_probe.comp`): hair shading evaluated on the GPU for a
+//! The shading probe (`glsl/probes/shading.comp`): hair shading evaluated on the GPU for a
 //! list of cases, and the comparison with the f64 CPU reference (`tests/shading.rs`,
 //! `tests/scattering.rs`).
 //!
@@ -113,7 +113,7 @@ pub fn gpu(ctx: &Context, params: &[HairShadingParams], cases: &[ProbeCase]) -> 
     };
     let bindings = [bind(0, &input), bind(1, &p), bind(2, &out), bind(3, &t)];
     let set = DescriptorSet::new(ctx, &bindings).unwrap();
-    let pipeline = Pipeline::compute(ctx, shaders::TESTS_SHADING_PROBE_COMP, &[&set], 4).unwrap();
+    let pipeline = Pipeline::compute(ctx, shaders::PROBES_SHADING_COMP, &[&set], 4).unwrap();
     let count = cases.len() as u32;
     ctx.submit_and_wait(|cmd| {
         cmd.bind_pipeline(&pipeline);

@@ -114,7 +114,7 @@ impl CollisionShape {
 }
 
 /// Pushes `p` out of every sphere (already moved to the head's current pose) in order, to the
-/// sphere's radius + `margin`; mirrored by `push_out` in `glsl/sim/step.comp`. One pass: a
+/// sphere's radius + `margin`; mirrored by `push_out` in `glsl/simulation/step.comp`. One pass: a
 /// point pushed into an overlapping sphere stays there (callers pass again).
 pub fn push_out(p: Vec3, spheres: &[Vec4], margin: f32) -> Vec3 {
     let mut p = p;

@@ -6,7 +6,7 @@
 //! step of [`SimParams::substeps`] substeps, so the result of frame `n` does not depend on the
 //! frame rate.
 //!
-//! This is the CPU reference of `glsl/sim/step.comp`: the same data layout ([`SimState`]'s
+//! This is the CPU reference of `glsl/simulation/step.comp`: the same data layout ([`SimState`]'s
 //! vectors are the GPU buffers), the same operations in the same order, one strand at a time.
 
 pub mod collision;

@@ -41,7 +41,7 @@ impl HeadPose {
     }
 
     /// The pose a fraction `f` of the way from `self` to `to`: normalized quaternion lerp
-    /// (shortest arc) and linear translation, exactly as `glsl/sim/step.comp` does per substep.
+    /// (shortest arc) and linear translation, exactly as `glsl/simulation/step.comp` does per substep.
     pub fn lerp(&self, to: &HeadPose, f: f32) -> HeadPose {
         let a: Vec4 = self.rotation.into();
         let mut b: Vec4 = to.rotation.into();

@@ -1,4 +1,4 @@
-//! One substep of one guide strand: the CPU mirror of `glsl/sim/step.comp`'s `main`.
+//! One substep of one guide strand: the CPU mirror of `glsl/simulation/step.comp`'s `main`.
 
 use super::collision::push_out;
 use super::motion::{quat_mul, rotate, rotation_between, HeadPose};

@@ -1,0 +1,16 @@
+#version 450
+// vkhair: keep-interface
+// The deep-opacity pass of the brute-force line strips (`brute/lines.vert`): declares every output of those stages as an input,
+// unread, and build.rs keeps the unread inputs in the SPIR-V (it compiles files with the
+// `keep-interface` marker unoptimized), so no output goes unconsumed: on devices without
+// maintenance4 (Vulkan 1.1/1.2) an unconsumed output is a validation warning.
+#include "opacity.glsl"
+
+layout(location = 0) in vec3 world_pos;
+layout(location = 1) in vec3 tangent;
+layout(location = 2) in vec4 color;
+layout(location = 3) flat in uint seed;
+
+void main() {
+    write_opacity();
+}

@@ -1,0 +1,5 @@
+#version 450
+// vkhair: keep-interface
+// Hair shaded per vertex into the WBOIT targets: generated/lit_frag.glsl.
+#define HAIR_WBOIT
+#include "lit_frag.glsl"

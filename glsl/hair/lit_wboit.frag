@@ -1,5 +1,0 @@
-#version 450
-// vkhair: keep-interface
-// Hair shaded per vertex into the WBOIT targets: lit_frag.glsl.
-#define HAIR_WBOIT
-#include "lit_frag.glsl"

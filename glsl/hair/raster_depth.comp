@@ -1,9 +1,0 @@
-#version 450
-// The raster technique's light pass: the strands' nearest depth per pixel of the hair depth
-// map (raster.glsl), copied into the map by render::raster_depth_pass.
-#define RASTER_DEPTH_ONLY
-#include "raster.glsl"
-
-void main() {
-    rasterize_strands();
-}

@@ -1,4 +1,0 @@
-#version 450
-// Hair ribbons (and generated strands shaded per fragment) into the k-buffer (per-pixel lists).
-#define HAIR_KBUFFER
-#include "strands_frag.glsl"

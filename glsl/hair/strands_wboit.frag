@@ -1,4 +1,0 @@
-#version 450
-// Hair ribbons (and generated strands shaded per fragment) into the WBOIT targets.
-#define HAIR_WBOIT
-#include "strands_frag.glsl"
