@@ -113,7 +113,7 @@ pub struct HairArgs {
     pub transparency: Transparency,
     /// The k-buffer's node pool in nodes per pixel (1..=64, 16 bytes each; fragments past it
     /// are dropped and counted).
-    #[arg(long, default_value_t = crate::render::kbuffer::DEFAULT_NODES_PER_PIXEL)]
+    #[arg(long, default_value_t = crate::render::transparency::kbuffer::DEFAULT_NODES_PER_PIXEL)]
     pub kbuffer_nodes: u32,
     /// Marschner: single scattering only (no dual-scattering approximation).
     #[arg(long)]

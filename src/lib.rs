@@ -19,6 +19,8 @@ pub mod geometry;
 pub mod gpu;
 pub mod hair;
 #[cfg(feature = "renderer")]
+pub mod metrics;
+#[cfg(feature = "renderer")]
 pub mod render;
 pub mod scene;
 #[cfg(feature = "renderer")]

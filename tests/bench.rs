@@ -8,7 +8,7 @@ use vkhair::scene::GuideSource;
 use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::tess_pass::{max_tes_vertices, tess_tables, PatchOutput};
+use vkhair::render::tess::pass::{max_tes_vertices, tess_tables, PatchOutput};
 use vkhair::render::{RenderSettings, Technique, TessParams};
 
 #[test]

@@ -8,7 +8,8 @@ use common::*;
 use std::process::Command;
 use vkhair::gpu::{Context, ContextOptions, DeviceSelector, FeatureMask, QueryPool, Validation};
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::{render_offscreen, tess_budget, RenderSettings, ShadowMode, Technique};
+use vkhair::render::tess::budget as tess_budget;
+use vkhair::render::{render_offscreen, RenderSettings, ShadowMode, Technique};
 use vkhair::scene::Scene;
 
 fn masked(mask: FeatureMask) -> Context {

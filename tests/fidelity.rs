@@ -9,7 +9,7 @@ use glam::Vec3;
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::import::{read_groom_with, ImportOptions};
 use vkhair::hair::Groom;
-use vkhair::render::fidelity::{measure_fidelity, FidelityReport, View, VIEWS};
+use vkhair::metrics::fidelity::{measure_fidelity, FidelityReport, View, VIEWS};
 use vkhair::render::{RenderSettings, Technique};
 use vkhair::scene::{GuideSource, Scene};
 
@@ -136,7 +136,7 @@ fn the_ponytail_keeps_its_tail() {
     let side = [VIEWS[1]];
     let (_, images) = measure_fidelity(&ctx, &scene, Some(&guides), &s, &side).unwrap();
     let (input, tess) = &images[0];
-    let opacity = |img: &image::RgbaImage| vkhair::render::fidelity::opacity(img);
+    let opacity = |img: &image::RgbaImage| vkhair::metrics::fidelity::opacity(img);
     let (a, b) = (opacity(input), opacity(tess));
     let rows: Vec<u32> = (0..s.height)
         .filter(|&y| (0..s.width).any(|x| a[(y * s.width + x) as usize] > 0.25))

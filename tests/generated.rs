@@ -9,8 +9,8 @@ use vkhair::gpu::PipelineStatistics;
 use vkhair::hair::follow::GuideSet;
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::generate_pass::GeneratedStrands;
-use vkhair::render::tess_pass::{tess_tables, PatchOutput, TessTables};
+use vkhair::render::generated::strands::GeneratedStrands;
+use vkhair::render::tess::pass::{tess_tables, PatchOutput, TessTables};
 use vkhair::render::{
     render_offscreen, Interpolation, RenderSettings, ShadowMode, Technique, TessParams,
 };

@@ -11,7 +11,7 @@ use glam::Vec3;
 use vkhair::gpu::{Context, ImageUse};
 use vkhair::hair::generate::HairStyle;
 use vkhair::hair::Groom;
-use vkhair::render::kbuffer::{KBufferStats, KBUFFER_K};
+use vkhair::render::transparency::kbuffer::{KBufferStats, KBUFFER_K};
 use vkhair::render::{
     FrameState, RenderSettings, RenderTargets, Renderer, ShadingModel, ShadowMode, TargetFormats,
     Technique, Transparency, BACKGROUND,

@@ -1,5 +1,5 @@
 //! Multiple scattering for Marschner hair (`glsl/common/hair_scattering.glsl`, the CPU reference
-//! `vkhair::render::scattering`): GPU against CPU through the shading probe, the model's own
+//! `vkhair::render::shading::scattering`): GPU against CPU through the shading probe, the model's own
 //! properties (single scattering when off, fewer fibers toward the light let more through, the
 //! energy a white hair volume returns), and light-blond hair rendered through the app's path
 //! staying light against Kajiya-Kay.
@@ -11,7 +11,7 @@ use common::{assert_validation_clean, context, small_scene};
 use glam::{DVec3, Vec3};
 use std::f64::consts::{FRAC_PI_2, PI};
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::scattering::{back_scatter, marschner_scattered};
+use vkhair::render::shading::scattering::{back_scatter, marschner_scattered};
 use vkhair::render::shading::{self, HairShadingParams};
 use vkhair::render::{render_offscreen, RenderSettings, ShadingModel, ShadowMode, Technique};
 use vkhair::scene::GuideSource;

@@ -10,7 +10,7 @@ use glam::{Vec3, Vec4};
 use vkhair::hair::follow::GuideSet;
 use vkhair::hair::generate::HairStyle;
 use vkhair::hair::sim::{Motion, SimSettings, SimState, STEP_HZ};
-use vkhair::render::sim_pass::{SimPass, SimPassOptions, StepPush};
+use vkhair::render::simulation::pass::{SimPass, SimPassOptions, StepPush};
 use vkhair::render::simulation::SimSetup;
 use vkhair::render::{render_offscreen, RenderSettings, Technique};
 use vkhair::scene::{GuideSource, Scene};
@@ -310,7 +310,7 @@ fn a_nodding_frame_on_vulkan_1_1_matches_the_default_path() {
 /// head (its signed distance) no more often than at rest, where the groom itself decides.
 #[test]
 fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
-    use vkhair::render::generate_pass::GeneratedStrands;
+    use vkhair::render::generated::strands::GeneratedStrands;
     use vkhair::render::TessParams;
     let ctx = context();
     let (scene, guides) = scene_and_guides();

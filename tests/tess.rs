@@ -11,9 +11,9 @@ use glam::Vec3;
 use vkhair::hair::follow::{multi_strand_point, single_strand_point, GuideSet, FAN_SIZE};
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::tess_capture::{capture_tess_vertices, CapturedVertex};
-use vkhair::render::tess_layout::RIBBON_VERTICES_PER_PATCH;
-use vkhair::render::tess_pass::{
+use vkhair::render::probes::tess_capture::{capture_tess_vertices, CapturedVertex};
+use vkhair::render::tess::layout::RIBBON_VERTICES_PER_PATCH;
+use vkhair::render::tess::pass::{
     max_tes_vertices, tess_tables, FollowKind, PatchOutput, TessTables,
 };
 use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique, TessParams};
@@ -373,7 +373,7 @@ fn ribbons_taper_from_root_to_tip() {
 
 #[test]
 fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
-    use vkhair::render::tess_pass::lod_levels;
+    use vkhair::render::tess::pass::lod_levels;
     use vkhair::render::{default_frame_state, LodParams};
     let Some(ctx) = statistics_context() else {
         return;

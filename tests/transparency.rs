@@ -1,5 +1,5 @@
 //! Analytic strand coverage with order-independent transparency (issue 14): the error of
-//! weighted blended OIT against the supersampled reference (`vkhair::render::aa_error`) against
+//! weighted blended OIT against the supersampled reference (`vkhair::metrics::aa_error`) against
 //! opaque hair at 1x and 4x MSAA, every technique drawn with WBOIT and with the k-buffer free of
 //! validation and synchronization hazards across frames, on the Vulkan 1.1 render-pass path
 //! too, and goldens of both (the k-buffer's exact order is in tests/kbuffer.rs).
@@ -8,7 +8,7 @@ mod common;
 
 use common::*;
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::aa_error::{AaReference, ReferenceWidth};
+use vkhair::metrics::aa_error::{AaReference, ReferenceWidth};
 use vkhair::render::{
     render_offscreen, RenderSettings, ShadowMode, ShadowSettings, TargetFormats, Technique,
     Transparency,

@@ -1,8 +1,8 @@
 //! Per-frame uniforms and the CPU-side state they are made from.
 
-use super::shading::HairShadingParams;
-use super::volume_color::VolumeTable;
 use crate::gpu::DescriptorSet;
+use crate::render::shading::volume_color::VolumeTable;
+use crate::render::shading::HairShadingParams;
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use bytemuck::{Pod, Zeroable};
@@ -30,7 +30,7 @@ pub struct FrameUniforms {
     pub oit: Vec4,
     /// The head's rigid transform (the simulation's head pose; identity at rest).
     pub head_model: Mat4,
-    /// Multiple scattering's volume color -> fiber color table ([`super::volume_color`]).
+    /// Multiple scattering's volume color -> fiber color table ([`crate::render::shading::volume_color`]).
     pub hair_volume: VolumeTable,
 }
 
@@ -163,7 +163,7 @@ impl Mark {
 /// volume x strand width), for the drawn strands (the follow-strand count when it differs from
 /// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
 /// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
-pub(super) fn hair_free_path(
+pub(crate) fn hair_free_path(
     scene: &crate::scene::Scene,
     settings: &super::RenderSettings,
     radius: f32,

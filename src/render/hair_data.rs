@@ -1,13 +1,13 @@
 //! GPU copies of the guide strands and the uniforms of the hair passes (descriptor set 1,
 //! `glsl/common/hair.glsl`).
 
-use super::tess_pass::{FollowKind, LodParams, PatchShape, TessParams};
 use crate::gpu::{
     vk, Binding, BindingResource, Buffer, BufferView, Context, DescriptorSet, MemoryLocation,
     Result,
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
+use crate::render::tess::pass::{FollowKind, LodParams, PatchShape, TessParams};
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec4};
 use std::sync::Arc;

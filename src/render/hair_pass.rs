@@ -1,18 +1,18 @@
 //! The hair pass of the chosen technique: brute force, guides, tessellated or
 //! compute-generated follow strands, built sharing the main pass's buffers where it can.
 
-use super::brute_pass::{BrutePass, StrandGeometry};
-use super::generate_pass::{Detail, GeneratedStrands};
-use super::generated_pass::{GeneratedPass, StrandPrimitive};
-use super::guides_pass::GuidesPass;
-use super::hair_data::GuidePoints;
-use super::raster_pass::RasterPass;
-use super::renderer::Frame;
-use super::targets::TargetFormats;
-use super::tess_pass::TessPass;
 use super::{RenderSettings, Result, Technique};
 use crate::gpu::{Cmd, Context, DescriptorSet};
 use crate::hair::follow::GuideSet;
+use crate::render::brute::{BrutePass, StrandGeometry};
+use crate::render::generated::draw::{GeneratedPass, StrandPrimitive};
+use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::guides::GuidesPass;
+use crate::render::hair_data::GuidePoints;
+use crate::render::raster::main_pass::RasterPass;
+use crate::render::renderer::Frame;
+use crate::render::targets::TargetFormats;
+use crate::render::tess::pass::TessPass;
 use crate::scene::Scene;
 use std::sync::Arc;
 
@@ -183,7 +183,7 @@ impl HairPass {
     }
 
     /// Work before any pass draws the hair: the compute generation of follow strands.
-    pub(super) fn generate(&self, cmd: &Cmd) {
+    pub(crate) fn generate(&self, cmd: &Cmd) {
         if let Some(s) = self.generated() {
             s.record(cmd);
         }
@@ -191,7 +191,7 @@ impl HairPass {
 
     /// Work between the light's passes and the main pass: per-vertex shading, then the
     /// raster technique's rasterization.
-    pub(super) fn shade(&self, cmd: &Cmd, frame: &Frame) {
+    pub(crate) fn shade(&self, cmd: &Cmd, frame: &Frame) {
         if let Some(s) = self.generated() {
             s.shade(cmd, frame.set);
         }
@@ -209,7 +209,7 @@ impl HairPass {
         }
     }
 
-    pub(super) fn record(&self, cmd: &Cmd, frame: &Frame) {
+    pub(crate) fn record(&self, cmd: &Cmd, frame: &Frame) {
         match self {
             HairPass::Brute(p) => p.record(cmd, frame),
             HairPass::Guides(p) => p.record(cmd, frame),
@@ -226,7 +226,7 @@ impl HairPass {
 /// the hair to the early depth test, and the picture is the same: an opaque fragment replaces
 /// what is behind it in either order. Thesis scene at 1280x720: the main pass 11.6-17.0 ->
 /// 8.6-12.9 ms, alternated four times.
-pub(super) fn hair_before_head(scene: &Scene, settings: &RenderSettings) -> bool {
+pub(crate) fn hair_before_head(scene: &Scene, settings: &RenderSettings) -> bool {
     settings.technique == Technique::Raster
         && settings.tess.ribbon.opacity >= 1.0
         && scene.groom.transparency.iter().all(|&t| t <= 0.0)

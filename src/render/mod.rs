@@ -1,37 +1,23 @@
 //! Render passes built from safe `gpu` types, and the frame that strings them together.
 
-pub mod aa_error;
-mod brute_pass;
-pub mod fidelity;
+mod brute;
 mod frame;
-pub mod generate_pass;
-mod generated_pass;
-mod guides_pass;
+pub mod generated;
+mod guides;
 mod hair_data;
 mod hair_pass;
-mod head_pass;
-pub mod kbuffer;
+mod head;
 mod offscreen;
-mod oit_pass;
-pub mod overlay_pass;
-pub mod patch_shape;
-mod raster_depth_pass;
-mod raster_pass;
-mod raster_words;
+pub mod overlay;
+pub mod probes;
+mod raster;
 mod renderer;
-pub mod scattering;
 pub mod shading;
-mod shadow_maps;
-mod shadow_pass;
-mod shadow_probe;
-pub mod sim_pass;
+mod shadows;
 pub mod simulation;
 mod targets;
-pub mod tess_budget;
-pub mod tess_capture;
-pub mod tess_layout;
-pub mod tess_pass;
-pub mod volume_color;
+pub mod tess;
+pub mod transparency;
 
 pub use frame::{FrameState, FrameUniforms};
 pub use hair_data::{GuidePoints, HairUniforms, RibbonParams};
@@ -41,9 +27,9 @@ pub use offscreen::{render_offscreen, OffscreenFrame};
 pub use renderer::CLEAR as BACKGROUND;
 pub use renderer::{HairPass, Mark, Renderer};
 pub use shading::{HairShadingParams, ShadingModel};
-pub use shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
+pub use shadows::maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use targets::{OitTargets, RenderTargets, TargetFormats};
-pub use tess_pass::{Interpolation, LodParams, TessParams};
+pub use tess::pass::{Interpolation, LodParams, TessParams};
 
 use crate::gpu::GpuError;
 use std::fmt;
@@ -215,7 +201,7 @@ pub enum Transparency {
     /// Bavoil 2013): accumulation and revealage targets composited over the head. One sample.
     Wboit,
     /// Analytic coverage as alpha, per-pixel linked lists resolved as a k-buffer (TressFX):
-    /// the [`kbuffer::KBUFFER_K`] nearest fragments of a pixel sorted and blended exactly, the
+    /// the [`transparency::kbuffer::KBUFFER_K`] nearest fragments of a pixel sorted and blended exactly, the
     /// farther ones order-independently under them, node memory bounded
     /// (`RenderSettings::kbuffer_nodes`). One sample; needs `fragmentStoresAndAtomics`.
     KBuffer,
@@ -390,11 +376,11 @@ impl RenderSettings {
                     .into(),
             ));
         }
-        if !(1..=kbuffer::MAX_NODES_PER_PIXEL).contains(&self.kbuffer_nodes) {
+        if !(1..=transparency::kbuffer::MAX_NODES_PER_PIXEL).contains(&self.kbuffer_nodes) {
             return Err(RenderError::Invalid(format!(
                 "{} k-buffer nodes per pixel: use 1 to {}",
                 self.kbuffer_nodes,
-                kbuffer::MAX_NODES_PER_PIXEL
+                transparency::kbuffer::MAX_NODES_PER_PIXEL
             )));
         }
         Ok(())
@@ -410,7 +396,7 @@ impl Default for RenderSettings {
             technique: Technique::Brute,
             samples: 4,
             transparency: Transparency::Opaque,
-            kbuffer_nodes: kbuffer::DEFAULT_NODES_PER_PIXEL,
+            kbuffer_nodes: transparency::kbuffer::DEFAULT_NODES_PER_PIXEL,
             guides: crate::scene::GuideSource::default(),
             tess: TessParams::default(),
             shading: ShadingModel::default(),

@@ -1,10 +1,10 @@
 //! One frame rendered offscreen and read back: the path of `vkhair render` and of the tests.
 
-use super::frame::FrameState;
-use super::renderer::Renderer;
-use super::targets::{RenderTargets, TargetFormats};
 use super::{RenderSettings, Result};
 use crate::gpu::{Context, ImageUse, PipelineStatistics, QueryPool};
+use crate::render::frame::FrameState;
+use crate::render::renderer::Renderer;
+use crate::render::targets::{RenderTargets, TargetFormats};
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
@@ -15,7 +15,7 @@ pub struct OffscreenFrame {
     /// Pipeline statistics of the whole frame (`None` without `pipelineStatisticsQuery`).
     pub statistics: Option<PipelineStatistics>,
     /// The k-buffer's use of its node pool (the `kbuffer` transparency mode).
-    pub kbuffer: Option<super::kbuffer::KBufferStats>,
+    pub kbuffer: Option<crate::render::transparency::kbuffer::KBufferStats>,
 }
 
 /// The frame state at `settings.time` with the camera framed on the scene and the light

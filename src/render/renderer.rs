@@ -1,21 +1,21 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::frame::{hair_free_path, FrameState, FrameUniforms};
-pub use super::frame::{Frame, Mark};
-use super::hair_pass::hair_before_head;
-pub use super::hair_pass::HairPass;
-use super::head_pass::HeadPass;
-use super::kbuffer::{KBuffer, KBufferStats};
-use super::oit_pass::{OitInputs, OitPass};
-use super::shadow_maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
-use super::shadow_pass::{frame_bindings, ShadowPass};
-use super::simulation::Simulation;
-use super::targets::{RenderTargets, ShadingSpec, TargetFormats};
 use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
 use crate::hair::follow::GuideSet;
+use crate::render::frame::{hair_free_path, FrameState, FrameUniforms};
+pub use crate::render::frame::{Frame, Mark};
+use crate::render::hair_pass::hair_before_head;
+pub use crate::render::hair_pass::HairPass;
+use crate::render::head::HeadPass;
+use crate::render::shadows::maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
+use crate::render::shadows::{frame_bindings, ShadowPass};
+use crate::render::simulation::Simulation;
+use crate::render::targets::{RenderTargets, ShadingSpec, TargetFormats};
+use crate::render::transparency::kbuffer::{KBuffer, KBufferStats};
+use crate::render::transparency::{OitInputs, OitPass};
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
 
@@ -46,7 +46,7 @@ pub struct Renderer {
     /// The mean free path of a view ray in the hair, scene units (WBOIT's depth weight).
     free_path: f32,
     /// Multiple scattering's volume color table for the settings' shading parameters.
-    hair_volume: super::volume_color::VolumeTable,
+    hair_volume: crate::render::shading::volume_color::VolumeTable,
     // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
     hair: HairPass,
@@ -174,7 +174,7 @@ impl Renderer {
             center: (lo + hi) * 0.5,
             radius,
             free_path: hair_free_path(scene, settings, radius),
-            hair_volume: super::volume_color::table(&settings.shading_params),
+            hair_volume: crate::render::shading::volume_color::table(&settings.shading_params),
             head,
             hair,
             shadow,
@@ -368,7 +368,7 @@ impl Renderer {
     }
 
     /// The light's passes (nothing when shadows are off).
-    pub(super) fn record_shadows(&self, cmd: &Cmd, frame: &Frame) {
+    pub(crate) fn record_shadows(&self, cmd: &Cmd, frame: &Frame) {
         if let Some(shadow) = &self.shadow {
             shadow.record(cmd, &self.shadow_maps, frame);
         }
@@ -379,7 +379,7 @@ impl Renderer {
         &self.shadow_maps
     }
 
-    pub(super) fn frame_set(&self) -> &DescriptorSet {
+    pub(crate) fn frame_set(&self) -> &DescriptorSet {
         &self.frame_set
     }
 

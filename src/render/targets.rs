@@ -16,7 +16,7 @@ pub enum OutputKind {
     /// Hair only, shaded into the weighted blended OIT targets ([`OIT_FORMATS`]), depth tested
     /// against the head without writing depth.
     Wboit,
-    /// Hair only, shaded into the k-buffer's per-pixel lists (`super::kbuffer`): no color
+    /// Hair only, shaded into the k-buffer's per-pixel lists (`crate::render::transparency::kbuffer`): no color
     /// attachment, depth tested against the head without writing depth.
     KBuffer,
 }
@@ -183,7 +183,7 @@ impl TargetFormats {
     /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
     /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
     /// pass's vertex-stage outputs, `BRUTE_LINES_OPACITY_FRAG` or `_RIBBONS_FRAG`).
-    pub(super) fn fragment<'a>(
+    pub(crate) fn fragment<'a>(
         &self,
         shaded: &'a [u32],
         [wboit, kbuffer]: [&'a [u32]; 2],
@@ -200,7 +200,7 @@ impl TargetFormats {
 
     /// Sets attachments, samples, blending and depth state of `desc` for this output.
     /// `shaded_blend` is the pass's own blending when it writes color.
-    pub(super) fn configure<'a>(
+    pub(crate) fn configure<'a>(
         &'a self,
         desc: &mut GraphicsPipelineDesc<'a>,
         shaded_blend: BlendMode,
@@ -236,7 +236,7 @@ impl TargetFormats {
     /// means coverage); the light's passes and the OIT modes keep aliased lines (the latter
     /// compute their own coverage, which the rasterizer's would not reach: WBOIT premultiplies
     /// and the k-buffer writes no attachment).
-    pub(super) fn line_mode(&self) -> LineMode {
+    pub(crate) fn line_mode(&self) -> LineMode {
         if self.smooth_lines && self.kind == OutputKind::Shaded {
             LineMode::Smooth
         } else {

@@ -2,7 +2,7 @@
 //! panel (as overlay text) and the window title; plus screenshot file names.
 
 use super::keys;
-use crate::render::overlay_pass::{TextLine, TextPanel};
+use crate::render::overlay::{TextLine, TextPanel};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 /// Weight of the newest frame in the exponential moving average of the frame time.
@@ -119,7 +119,7 @@ impl Hud {
         };
         let mut panels = vec![status];
         if self.show_help {
-            let (_, h) = crate::render::overlay_pass::panel_size(&panels[0]);
+            let (_, h) = crate::render::overlay::panel_size(&panels[0]);
             let lines = keys::help_lines()
                 .into_iter()
                 .map(|l| TextLine::new(l, WHITE))

@@ -9,9 +9,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Vec4};
 use vkhair::gpu::{shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet};
 use vkhair::gpu::{MemoryLocation, Pipeline};
-use vkhair::render::scattering;
+use vkhair::render::shading::scattering;
+use vkhair::render::shading::volume_color::{self, VolumeTable};
 use vkhair::render::shading::{self, HairShadingParams, ShadingModel};
-use vkhair::render::volume_color::{self, VolumeTable};
 
 pub const REL_TOL: f64 = 1e-3;
 pub const FLOOR: f64 = 1e-3;

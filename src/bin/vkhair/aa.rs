@@ -1,13 +1,13 @@
 //! `vkhair aa-error`: issue 14's anti-aliasing metric for the transparency modes. The frame
 //! (default: tess, Kajiya-Kay, 256 x 256) drawn opaque at 1x and 4x MSAA and with each coverage
 //! mode at one sample, against the same frame at 4x the size with 4x MSAA, box-filtered down:
-//! the mean absolute RGB difference over the hair pixels (`vkhair::render::aa_error`).
+//! the mean absolute RGB difference over the hair pixels (`vkhair::metrics::aa_error`).
 
 use super::{scene_and_context, SceneArgs};
 use anyhow::Result;
 use clap::Args;
 use vkhair::cli::HairArgs;
-use vkhair::render::aa_error::{AaReference, ReferenceWidth, SUPERSAMPLE};
+use vkhair::metrics::aa_error::{AaReference, ReferenceWidth, SUPERSAMPLE};
 use vkhair::render::{RenderSettings, Technique, Transparency};
 
 #[derive(Args)]

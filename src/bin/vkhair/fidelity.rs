@@ -5,7 +5,7 @@ use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
 use vkhair::cli::{HairArgs, ImportArgs};
-use vkhair::render::fidelity::{measure_fidelity, View, VIEWS};
+use vkhair::metrics::fidelity::{measure_fidelity, View, VIEWS};
 use vkhair::render::{RenderSettings, Technique};
 use vkhair::scene;
 

@@ -16,7 +16,7 @@ use crate::gpu::{
     Swapchain,
 };
 use crate::hair::follow::GuideSet;
-use crate::render::overlay_pass::OverlayPass;
+use crate::render::overlay::OverlayPass;
 use crate::render::{
     default_frame_state, FrameState, RenderSettings, RenderTargets, Renderer, TargetFormats,
 };

@@ -2,16 +2,18 @@
 //! the same vertex, control and evaluation stages as the tess technique, with an evaluation
 //! shader that also stores every vertex in a buffer.
 
-use super::frame::FrameUniforms;
-use super::hair_data::{GuideBuffers, HairBindings, HairUniforms};
-use super::tess_pass::{max_tes_vertices, tess_tables, FollowKind, LodParams, PatchOutput};
-use super::{RenderError, Result, TessParams};
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Context, DescriptorSet,
     GraphicsPipelineDesc, Image, ImageDesc, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage,
 };
 use crate::hair::follow::GuideSet;
-use crate::render::tess_layout::MAX_LINES_PER_PATCH;
+use crate::render::frame::FrameUniforms;
+use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms};
+use crate::render::tess::layout::MAX_LINES_PER_PATCH;
+use crate::render::tess::pass::{
+    max_tes_vertices, tess_tables, FollowKind, LodParams, PatchOutput,
+};
+use crate::render::{RenderError, Result, TessParams};
 use glam::Vec3;
 
 /// One generated follow-strand vertex.
@@ -45,7 +47,7 @@ pub fn capture_tess_vertices(
             "capturing needs vertexPipelineStoresAndAtomics".into(),
         ));
     }
-    super::tess_budget::check(ctx, guides, params)?;
+    crate::render::tess::budget::check(ctx, guides, params)?;
     let tables = tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {
         crate::gpu::GpuError::HostAlloc {
             what: "the follow strands",

@@ -1,13 +1,13 @@
 //! The head mesh with Blinn-Phong under the orbiting point light.
 
-use super::renderer::Frame;
-use super::targets::{OutputKind, TargetFormats};
 use crate::geometry::head::SKIN_ALBEDO;
 use crate::geometry::mesh::Mesh;
 use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
+use crate::render::renderer::Frame;
+use crate::render::targets::{OutputKind, TargetFormats};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 

@@ -2,12 +2,12 @@
 //! a frame, then a compute shader that calls the same `shadow_visibility` as the fragment
 //! shaders. For tests and diagnostics.
 
-use super::frame::FrameState;
-use super::renderer::{Frame, Renderer};
-use super::Result;
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Pipeline,
 };
+use crate::render::frame::FrameState;
+use crate::render::renderer::{Frame, Renderer};
+use crate::render::Result;
 use glam::Vec3;
 
 impl Renderer {

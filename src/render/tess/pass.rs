@@ -3,16 +3,20 @@
 //! follow strands, and camera-facing ribbons from the geometry shader (`tess`) or the isolines
 //! rasterized as lines (`tess-lines`).
 
-use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms, RibbonParams};
-use super::renderer::Frame;
-use super::targets::TargetFormats;
-pub use super::tess_layout::{tess_tables, FollowKind, PatchOutput, PatchShape, TessTables};
-use super::tess_layout::{PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GpuError, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage,
 };
 use crate::hair::follow::{FollowParams, GuideSet};
+use crate::render::hair_data::{
+    GuideBuffers, GuidePoints, HairBindings, HairUniforms, RibbonParams,
+};
+use crate::render::renderer::Frame;
+use crate::render::targets::TargetFormats;
+pub use crate::render::tess::layout::{
+    tess_tables, FollowKind, PatchOutput, PatchShape, TessTables,
+};
+use crate::render::tess::layout::{PatchTable, LAVAPIPE_MAX_TES_VERTICES, MAX_LINES_PER_PATCH};
 use std::fmt;
 use std::str::FromStr;
 
@@ -216,7 +220,7 @@ pub struct TessPass {
 /// deep-opacity fragment shader matching the last vertex stage's outputs; `constants`: specialization constants besides the shading's
 /// (e.g. [`HairBindings::texel_constant`]).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn ribbon_pipeline(
+pub(crate) fn ribbon_pipeline(
     ctx: &Context,
     formats: &TargetFormats,
     name: &str,
@@ -245,7 +249,7 @@ pub(super) fn ribbon_pipeline(
 }
 
 /// The ribbon geometry shader for this output: without fragment data when depth-only.
-pub(super) fn ribbons_geometry(formats: &TargetFormats) -> &'static [u32] {
+pub(crate) fn ribbons_geometry(formats: &TargetFormats) -> &'static [u32] {
     match formats.is_depth_only() {
         true => shaders::CAMERA_RIBBONS_EXPAND_DEPTH_GEOM,
         false => shaders::CAMERA_RIBBONS_EXPAND_GEOM,
@@ -269,7 +273,7 @@ impl TessPass {
         }
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit, not an abort or a driver failure.
-        super::tess_budget::check(ctx, guides, params)?;
+        crate::render::tess::budget::check(ctx, guides, params)?;
         let output = if ribbons && !formats.is_depth_only() {
             PatchOutput::Ribbons
         } else {

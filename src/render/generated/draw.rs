@@ -3,13 +3,13 @@
 //! tessellation or geometry shader. One indexed draw with primitive restart; the light's
 //! passes draw the same buffer through their own, sparser index buffer.
 
-use super::generate_pass::{strip_indices, Detail, GeneratedStrands};
-use super::renderer::Frame;
-use super::targets::{OutputKind, TargetFormats};
 use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage,
 };
+use crate::render::generated::strands::{strip_indices, Detail, GeneratedStrands};
+use crate::render::renderer::Frame;
+use crate::render::targets::{OutputKind, TargetFormats};
 use std::sync::Arc;
 
 /// How a generated strand is rasterized.
@@ -95,7 +95,8 @@ impl GeneratedPass {
             desc.line_mode = formats.line_mode();
         }
         desc.sets = &sets;
-        desc.push_constant_size = std::mem::size_of::<super::generate_pass::StrandLayout>() as u32;
+        desc.push_constant_size =
+            std::mem::size_of::<crate::render::generated::strands::StrandLayout>() as u32;
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         let idx = strip_indices(
             strands.strand_count,

@@ -20,8 +20,8 @@
 //! `glsl/common/hair_scattering.glsl` does. Only multiple scattering uses it: single
 //! scattering keeps the per-fiber color (the thesis's model).
 
-use super::scattering::back_scatter;
-use super::shading::HairShadingParams;
+use crate::render::shading::scattering::back_scatter;
+use crate::render::shading::HairShadingParams;
 use glam::{DVec3, Vec4};
 
 /// Values in the table (GLSL `HAIR_VOLUME_ENTRIES`), at volume colors (k / (ENTRIES - 1))^2.

@@ -2,10 +2,10 @@
 //! rasterized into 32-bit depth words (`raster_words`) and copied into the hair depth map (the
 //! deep opacity layers and VSM moments are then drawn as for `lines`).
 
-use super::generate_pass::{Detail, GeneratedStrands};
-use super::raster_words::{StrandRaster, Words};
-use super::renderer::Frame;
 use crate::gpu::{vk, Cmd, Context, DescriptorSet, Image, ImageUse, Result};
+use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::raster::words::{StrandRaster, Words};
+use crate::render::renderer::Frame;
 use std::sync::Arc;
 
 /// The light's pass: the strands' nearest depth per texel of the hair depth map.

@@ -10,13 +10,15 @@
 //!   per-pixel lists ([`KBuffer`], cleared between the head's scope and the hair's), and the
 //!   fullscreen pass resolves them (`glsl/transparency/kbuffer_resolve.frag`).
 
-use super::kbuffer::KBuffer;
-use super::targets::{OitTargets, RenderTargets, TargetFormats};
-use super::{Result, Transparency};
+pub mod kbuffer;
+
 use crate::gpu::{
     shaders, vk, Attachment, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc,
     ImageUse, Load, Pipeline, ShaderStage,
 };
+use crate::render::targets::{OitTargets, RenderTargets, TargetFormats};
+use crate::render::transparency::kbuffer::KBuffer;
+use crate::render::{Result, Transparency};
 
 /// What the hair of one transparency mode draws into.
 #[derive(Clone, Copy)]

@@ -10,6 +10,9 @@
 //! al. 2003, "Light scattering from human hair fibers"; Scheuermann 2004, "Practical real-time
 //! hair rendering and shading"; Karis 2016, "Physically Based Hair Shading in Unreal".
 
+pub mod scattering;
+pub mod volume_color;
+
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, DVec3, Vec4};
 use std::f64::consts::PI;
@@ -32,7 +35,7 @@ pub struct HairShadingParams {
     /// x: ambient fraction (`hair_ambient`), y: Kajiya-Kay diffuse weight, z: Kajiya-Kay
     /// primary highlight weight, w: Kajiya-Kay secondary (tinted) highlight weight.
     pub extra: Vec4,
-    /// Marschner's multiple scattering ([`super::scattering`]). x: 1 = dual scattering, 0 =
+    /// Marschner's multiple scattering ([`crate::render::shading::scattering`]). x: 1 = dual scattering, 0 =
     /// single scattering times the shadowing; y: d_f, z: d_b (Zinke's density factors).
     pub scatter: Vec4,
 }

@@ -6,14 +6,14 @@
 //! then shaded once per vertex, after the light's pass (`shade`), so the draws' fragments only
 //! interpolate colors.
 
-use super::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
-use super::tess_pass::{FollowKind, Interpolation, PatchShape, TessParams};
-use super::{RenderError, Result};
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
     GpuError, MemoryLocation, Pipeline,
 };
 use crate::hair::follow::GuideSet;
+use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
+use crate::render::tess::pass::{FollowKind, Interpolation, PatchShape, TessParams};
+use crate::render::{RenderError, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
@@ -26,7 +26,7 @@ const MAX_GROUPS_X: u64 = 65_535;
 /// Workgroups for `invocations` invocations of [`WORKGROUP`] (the 64 of `local_size_x` in
 /// generated/strands.comp, generated/shade.comp and raster/rasterize.glsl), in rows of at most [`MAX_GROUPS_X`]: the shaders
 /// take their index as `x + y * gl_NumWorkGroups.x * 64`.
-pub(super) fn dispatch_grid(invocations: u64) -> (u32, u32) {
+pub(crate) fn dispatch_grid(invocations: u64) -> (u32, u32) {
     let groups = invocations.div_ceil(WORKGROUP).max(1);
     if groups <= MAX_GROUPS_X {
         (groups as u32, 1)
@@ -57,10 +57,10 @@ pub struct GeneratedStrands {
     shade: Option<Pipeline>,
     /// Set 1 (`glsl/common/hair.glsl`): hair uniforms, guide control points, follow offsets
     /// and colors; read by the generation and the draws.
-    pub(super) hair: HairBindings,
+    pub(crate) hair: HairBindings,
     /// Set 2 (`glsl/generated/vertices.glsl`): strand owners, the generated vertices, their
     /// lit colors and tangents, and texel views of the last three.
-    pub(super) set: DescriptorSet,
+    pub(crate) set: DescriptorSet,
     /// Vertices, tangents, lit colors as texels (bindings 4-6); dropped before the buffers.
     _views: [BufferView; 3],
     texel_reads: bool,
@@ -115,7 +115,7 @@ impl GeneratedStrands {
         }
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit (the generated vertices' own buffer is checked when it is made).
-        super::tess_budget::check(ctx, guides, params)?;
+        crate::render::tess::budget::check(ctx, guides, params)?;
         let input = guides.follow.strand_count();
         let follow = guides
             .follow

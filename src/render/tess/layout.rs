@@ -7,16 +7,16 @@
 //! whose line ids continue where the previous layer stopped. The groom interpolation's owners
 //! are guides and its line ids global strand ids. Pure CPU code.
 
-use super::tess_pass::{Interpolation, TessParams};
 use crate::hair::apportion::distribute;
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
+use crate::render::tess::pass::{Interpolation, TessParams};
 
 /// Isolines per patch, and isoline segments per patch, at most (Vulkan's guaranteed
 /// tessellation level).
 pub const MAX_LINES_PER_PATCH: u32 = 64;
 
-pub use super::patch_shape::{PatchOutput, PatchShape, RIBBON_VERTICES_PER_PATCH};
+pub use crate::render::tess::patch_shape::{PatchOutput, PatchShape, RIBBON_VERTICES_PER_PATCH};
 
 /// Lavapipe (Mesa 22.3–25) silently corrupts tessellated draws above ~65.5k evaluation vertices
 /// per draw; draws there are split to stay at or below this many.

@@ -13,10 +13,10 @@
 //! hair flat in two different colors, box-filtered alike; a pixel where the two differ has hair
 //! in it (any coverage above about 1/255 of a pixel).
 
-use super::fidelity::srgb_to_linear;
-use super::{render_offscreen, Result, ShadingModel, Transparency};
-use super::{RenderSettings, ShadowMode};
 use crate::gpu::Context;
+use crate::metrics::fidelity::srgb_to_linear;
+use crate::render::{render_offscreen, Result, ShadingModel, Transparency};
+use crate::render::{RenderSettings, ShadowMode};
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -106,7 +106,7 @@ impl AaReference {
             let s = RenderSettings {
                 shading: ShadingModel::Flat,
                 hair_color: Some(color),
-                shadows: super::ShadowSettings {
+                shadows: crate::render::ShadowSettings {
                     mode: ShadowMode::None,
                     ..reference.shadows
                 },

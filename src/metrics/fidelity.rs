@@ -6,12 +6,12 @@
 //! the known background: `(c − bg) / (1 − bg)`. A pixel is hair at opacity ≥ [`HAIR_OPACITY`];
 //! an 8×8 block is hair when at least a quarter of its pixels are.
 
-use super::frame::FrameState;
-use super::renderer::Renderer;
-use super::targets::{RenderTargets, TargetFormats};
-use super::{RenderSettings, Result, ShadingModel, ShadowMode, Technique};
 use crate::gpu::{Context, ImageUse};
 use crate::hair::follow::GuideSet;
+use crate::render::FrameState;
+use crate::render::Renderer;
+use crate::render::{RenderSettings, Result, ShadingModel, ShadowMode, Technique};
+use crate::render::{RenderTargets, TargetFormats};
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
@@ -128,8 +128,8 @@ pub fn fidelity_settings(settings: &RenderSettings) -> RenderSettings {
         shading: ShadingModel::Flat,
         hair_color: Some(Vec3::ONE),
         samples: 1,
-        transparency: super::Transparency::Opaque,
-        shadows: super::ShadowSettings {
+        transparency: crate::render::Transparency::Opaque,
+        shadows: crate::render::ShadowSettings {
             mode: ShadowMode::None,
             ..settings.shadows
         },
@@ -207,7 +207,7 @@ pub(crate) fn srgb_to_linear(c: u8) -> f32 {
 /// Per-pixel hair opacity of a flat-white hair render over the renderer's background.
 pub fn opacity(image: &image::RgbaImage) -> Vec<f32> {
     // The green channel: white hair, and the background's green is its middle value.
-    let bg = super::renderer::CLEAR[1];
+    let bg = crate::render::BACKGROUND[1];
     image
         .pixels()
         .map(|p| ((srgb_to_linear(p.0[1]) - bg) / (1.0 - bg)).clamp(0.0, 1.0))
@@ -285,7 +285,7 @@ mod tests {
     use super::*;
 
     fn image(w: u32, h: u32, hair: impl Fn(u32, u32) -> bool) -> image::RgbaImage {
-        let bg = (super::super::renderer::CLEAR[1].powf(1.0 / 2.4) * 1.055 - 0.055) * 255.0;
+        let bg = (crate::render::BACKGROUND[1].powf(1.0 / 2.4) * 1.055 - 0.055) * 255.0;
         image::RgbaImage::from_fn(w, h, |x, y| {
             let v = if hair(x, y) { 255 } else { bg.round() as u8 };
             image::Rgba([v, v, v, 255])

@@ -2,7 +2,7 @@
 //! patches, as long as the pass's output allows on llvmpipe. Pure CPU code, mirrored by
 //! `glsl/tess/patch_span.glsl`.
 
-use super::tess_layout::MAX_LINES_PER_PATCH;
+use crate::render::tess::layout::MAX_LINES_PER_PATCH;
 
 /// Ribbon vertices one patch's geometry shader may emit. Measured on llvmpipe (thesis scene,
 /// tess, flat, no shadows, 30 strands a patch): patches of 8 segments (960 ribbon vertices)
@@ -102,7 +102,7 @@ impl PatchShape {
 
     /// Isoline segments per patch for `output`, when the patches hold `lines` isolines in `layers`
     /// patch layers in total.
-    pub(super) fn segments_per_patch_for(output: PatchOutput, lines: u64, layers: u64) -> u32 {
+    pub(crate) fn segments_per_patch_for(output: PatchOutput, lines: u64, layers: u64) -> u32 {
         match output {
             PatchOutput::Lines => MAX_LINES_PER_PATCH,
             PatchOutput::Ribbons => {

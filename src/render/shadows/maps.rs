@@ -1,7 +1,7 @@
 //! Shadow settings, the light's projection, and the shadow-map images every main pass samples.
 
-use super::frame::{FrameUniforms, ShadowUniforms};
 use crate::gpu::{vk, Attachment, Context, Image, ImageDesc, ImageUse, Load, Result, Sampler};
+use crate::render::frame::{FrameUniforms, ShadowUniforms};
 use glam::{Mat4, Vec3, Vec4};
 use std::fmt;
 use std::str::FromStr;
@@ -47,7 +47,7 @@ impl ShadowMode {
     }
 
     /// An error naming the missing capability when this device cannot run the mode.
-    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> super::Result<()> {
+    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> crate::render::Result<()> {
         match self.required_feature(info) {
             None => Ok(()),
             Some(feature) => Err(crate::gpu::GpuError::Unsupported {

@@ -2,17 +2,17 @@
 //! (primitive restart between guides, so no segment joins two strands) into the ribbon geometry
 //! shader.
 
-use super::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
-use super::renderer::Frame;
-use super::targets::TargetFormats;
-use super::tess_pass::{
-    ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, PatchShape, TessParams,
-};
 use crate::gpu::{
     shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
+use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
+use crate::render::renderer::Frame;
+use crate::render::targets::TargetFormats;
+use crate::render::tess::pass::{
+    ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, PatchShape, TessParams,
+};
 use bytemuck::{Pod, Zeroable};
 
 /// One guide point (24 bytes), as `glsl/guides/guides.vert` reads it.

@@ -4,7 +4,6 @@
 //! tessellated and compute-generated follow strands follow the simulated guides. No readback:
 //! the state stays on the GPU from frame to frame.
 
-use super::hair_data::GuidePoints;
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
     MemoryLocation, Pipeline, Result,
@@ -12,6 +11,7 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::hair::sim::collision::MAX_SPHERES;
 use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimState, STEP_HZ};
+use crate::render::hair_data::GuidePoints;
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec3, Vec4};
 use std::sync::Arc;

@@ -2,19 +2,21 @@
 //! main pass, with its own strand count and segments), then VSM moments with a separable blur,
 //! or the deep-opacity layers. Leaves every map in `ShaderRead` use.
 
-use super::frame::FrameUniforms;
-use super::generate_pass::Detail;
-use super::head_pass::HeadPass;
-use super::raster_depth_pass::RasterDepthPass;
-use super::renderer::{Frame, HairPass};
-use super::shadow_maps::{ShadowMaps, ShadowMode, ShadowSettings};
-use super::targets::TargetFormats;
-use super::{RenderSettings, Result, Technique};
+pub mod maps;
+
 use crate::gpu::{
     shaders, vk, Attachment, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet,
     GraphicsPipelineDesc, Image, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage,
 };
 use crate::hair::follow::GuideSet;
+use crate::render::frame::FrameUniforms;
+use crate::render::generated::strands::Detail;
+use crate::render::head::HeadPass;
+use crate::render::raster::light_pass::RasterDepthPass;
+use crate::render::renderer::{Frame, HairPass};
+use crate::render::shadows::maps::{ShadowMaps, ShadowMode, ShadowSettings};
+use crate::render::targets::TargetFormats;
+use crate::render::{RenderSettings, Result, Technique};
 use crate::scene::Scene;
 
 /// Bindings of descriptor set 0 (`frame.glsl` + `shadows.glsl`): the frame uniforms and the maps.

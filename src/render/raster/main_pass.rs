@@ -5,14 +5,16 @@
 //! (`glsl/hair/raster/resolve.{vert,frag}`) that writes them with their depth, depth tested
 //! against the head.
 
-use super::generate_pass::{Detail, GeneratedStrands};
-use super::raster_words::{RasterLayout, StrandRaster, Visibility, Words, COLLECT_GROUPS_OFFSET};
-use super::renderer::Frame;
-use super::targets::TargetFormats;
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result,
     ShaderStage,
 };
+use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::raster::words::{
+    RasterLayout, StrandRaster, Visibility, Words, COLLECT_GROUPS_OFFSET,
+};
+use crate::render::renderer::Frame;
+use crate::render::targets::TargetFormats;
 use std::sync::Arc;
 
 /// The main pass: the strands' nearest point per pixel, shaded and resolved over the head.

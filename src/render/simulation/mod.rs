@@ -3,11 +3,13 @@
 //! step `round(t · 60)`, whatever the frame rate: a frame that falls behind runs several steps,
 //! and the viewer caps them (the hair then runs slower than the clock, never unstably).
 
-use super::sim_pass::{SimPass, SimPassOptions, StepPush};
-use super::Result;
+pub mod pass;
+
 use crate::gpu::{Cmd, Context};
 use crate::hair::follow::GuideSet;
 use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimSettings, STEP_HZ};
+use crate::render::simulation::pass::{SimPass, SimPassOptions, StepPush};
+use crate::render::Result;
 use crate::scene::Scene;
 use glam::Vec3;
 use std::cell::{Cell, RefCell};

@@ -3,11 +3,11 @@
 //! so a huge count is a one-line error naming the resource, its size and the limit instead of
 //! an abort, an out-of-memory kill or a driver failure halfway through.
 
-use super::tess_layout::{tess_plan, PatchOutput, TessPlan};
-use super::tess_pass::TessParams;
 use crate::gpu::{vk, Context, GpuError, MemoryLimits};
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
+use crate::render::tess::layout::{tess_plan, PatchOutput, TessPlan};
+use crate::render::tess::pass::TessParams;
 
 /// Bytes of one patch-table entry (`[u32; 4]`).
 const PATCH_BYTES: u64 = 16;
@@ -39,7 +39,7 @@ pub fn check(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<()
     // Shaded ribbons cut strands into the most patches: the largest patch table.
     let plan = tess_plan(guides, params, PatchOutput::Ribbons);
     let info = ctx.info();
-    let lavapipe = super::tess_pass::max_tes_vertices(ctx) != u64::MAX;
+    let lavapipe = crate::render::tess::pass::max_tes_vertices(ctx) != u64::MAX;
     let (buffers, images, _) = ctx.memory_stats();
     check_plan(
         &plan,
@@ -194,7 +194,7 @@ pub fn host_available() -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::tess_pass::PatchShape;
+    use crate::render::tess::pass::PatchShape;
 
     fn lavapipe_limits() -> MemoryLimits {
         MemoryLimits {

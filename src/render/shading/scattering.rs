@@ -6,8 +6,10 @@
 //! Reference: Zinke, Yuksel, Weber & Keyser 2008, "Dual scattering approximation for fast
 //! multiple scattering in hair".
 
-use super::shading::{angles, frame, ln_color, lobes, longitudinal, marschner, marschner_bcsdf};
-use super::shading::{norm, Angles, HairShadingParams};
+use crate::render::shading::{
+    angles, frame, ln_color, lobes, longitudinal, marschner, marschner_bcsdf,
+};
+use crate::render::shading::{norm, Angles, HairShadingParams};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 

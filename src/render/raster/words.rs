@@ -9,11 +9,11 @@
 //! Why: on a CPU driver, fixed-function lines go through one thread's draw module, while a
 //! compute dispatch spreads over every core. The main pass needs `shaderBufferInt64Atomics`.
 
-use super::generate_pass::{dispatch_grid, Detail, GeneratedStrands};
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
     GpuError, MemoryLocation, Pipeline, Result,
 };
+use crate::render::generated::strands::{dispatch_grid, Detail, GeneratedStrands};
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
@@ -46,12 +46,12 @@ pub fn param_bits(vertex_count: u64) -> Option<u32> {
 /// 12 u32: the count, the shading's dispatch, a rectangle holding every covered pixel (its min
 /// and max corners, `uvec2` each), which the rasterizer gathers and the collection and the
 /// resolve cover, and the collection's dispatch over it (at [`COLLECT_GROUPS_OFFSET`]).
-pub(super) const COVERED_COUNT_BYTES: u64 = 48;
-pub(super) const COLLECT_GROUPS_OFFSET: u64 = 32;
+pub(crate) const COVERED_COUNT_BYTES: u64 = 48;
+pub(crate) const COLLECT_GROUPS_OFFSET: u64 = 32;
 
 /// What the words hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Words {
+pub(crate) enum Words {
     /// 64 bits: depth and the nearest strand point, which the shading replaces with its color
     /// (main pass).
     DepthColor,
@@ -77,32 +77,32 @@ impl Words {
 }
 
 /// The covered pixels' list and count of the main pass (`glsl/raster/points.glsl`).
-pub(super) struct CoveredPixels {
-    pub(super) list: Buffer,
+pub(crate) struct CoveredPixels {
+    pub(crate) list: Buffer,
     /// The count, the shading's `VkDispatchIndirectCommand` and a rectangle holding the
     /// covered pixels ([`COVERED_COUNT_BYTES`]).
-    pub(super) count: Buffer,
+    pub(crate) count: Buffer,
 }
 
 /// The per-pixel words and the sets that bind them.
-pub(super) struct Visibility {
+pub(crate) struct Visibility {
     /// Main pass only.
-    pub(super) covered: Option<CoveredPixels>,
+    pub(crate) covered: Option<CoveredPixels>,
     /// The words read as texels (the rasterizer's test before each atomic, the collection,
     /// the shading, the resolve); dropped before the buffer.
     _view: BufferView,
     /// Whether the view covers every word (`TEXEL_READS` in `glsl/raster/words.glsl`;
     /// else the readers read the storage buffer).
-    pub(super) texel_reads: bool,
-    pub(super) buffer: Buffer,
+    pub(crate) texel_reads: bool,
+    pub(crate) buffer: Buffer,
     /// Set 3 of every raster pipeline: the words, their texel view and (main pass) the
     /// covered-pixel list and count.
-    pub(super) set: DescriptorSet,
-    pub(super) pixels: u64,
+    pub(crate) set: DescriptorSet,
+    pub(crate) pixels: u64,
 }
 
 impl Visibility {
-    pub(super) fn new(ctx: &Context, pixels: u64, words: Words) -> Result<Visibility> {
+    pub(crate) fn new(ctx: &Context, pixels: u64, words: Words) -> Result<Visibility> {
         let buffer = Buffer::new(
             ctx,
             "raster words",
@@ -177,18 +177,18 @@ impl Visibility {
 }
 
 /// What both passes share: the rasterizer, its words and the strands at a detail.
-pub(super) struct StrandRaster {
-    pub(super) raster: Pipeline,
+pub(crate) struct StrandRaster {
+    pub(crate) raster: Pipeline,
     /// [`RasterLayout::param_bits`] (0 for depth words).
-    pub(super) param_bits: u32,
-    pub(super) words: Words,
-    pub(super) visibility: Visibility,
-    pub(super) detail: Detail,
-    pub(super) strands: Arc<GeneratedStrands>,
+    pub(crate) param_bits: u32,
+    pub(crate) words: Words,
+    pub(crate) visibility: Visibility,
+    pub(crate) detail: Detail,
+    pub(crate) strands: Arc<GeneratedStrands>,
 }
 
 impl StrandRaster {
-    pub(super) fn new(
+    pub(crate) fn new(
         ctx: &Context,
         frame_set: &DescriptorSet,
         strands: Arc<GeneratedStrands>,
@@ -230,7 +230,7 @@ impl StrandRaster {
     }
 
     /// The push constants of the rasterizer and the resolve.
-    pub(super) fn layout(&self) -> RasterLayout {
+    pub(crate) fn layout(&self) -> RasterLayout {
         RasterLayout {
             strand_count: self.strands.strand_count,
             vertices_per_strand: self.strands.vertices_per_strand,
@@ -242,7 +242,7 @@ impl StrandRaster {
 
     /// Outside rendering: empties the words (after the previous frame's reads of them) and
     /// rasterizes every drawn segment into them, visible to the compute shader's `readers`.
-    pub(super) fn dispatch(&self, cmd: &Cmd, frame_set: &DescriptorSet, readers: (Stage, Access)) {
+    pub(crate) fn dispatch(&self, cmd: &Cmd, frame_set: &DescriptorSet, readers: (Stage, Access)) {
         use vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
         let storage = A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE;
         cmd.memory_barrier(
@@ -276,8 +276,8 @@ impl StrandRaster {
     }
 }
 
-pub(super) type Stage = vk::PipelineStageFlags2;
-pub(super) type Access = vk::AccessFlags2;
+pub(crate) type Stage = vk::PipelineStageFlags2;
+pub(crate) type Access = vk::AccessFlags2;
 
 #[cfg(test)]
 mod tests {

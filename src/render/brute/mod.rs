@@ -1,14 +1,14 @@
 //! Brute-force hair (thesis chapter 3): every strand point uploaded and drawn as line strips,
 //! either one draw per strand or all strands in one indexed draw with primitive restart.
 
-use super::renderer::Frame;
-use super::targets::TargetFormats;
-use super::Technique;
 use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
 use crate::hair::Groom;
+use crate::render::renderer::Frame;
+use crate::render::targets::TargetFormats;
+use crate::render::Technique;
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 
