@@ -146,11 +146,11 @@ impl HairArgs {
             (None, Some(dir)) => GuideSource::Prepared(dir.clone()),
             (None, None) => GuideSource::Auto(self.guides),
         };
-        settings.tess.strands = self.strands;
-        settings.tess.segments = self.segments;
-        settings.tess.interpolation = self.interp;
-        settings.tess.mix_fraction = self.mix;
-        settings.tess.follow.radius = self.radius;
+        settings.strands.count = self.strands;
+        settings.strands.segments = self.segments;
+        settings.strands.interpolation = self.interp;
+        settings.strands.mix_fraction = self.mix;
+        settings.strands.follow.radius = self.radius;
         settings.shading = self.shading;
         settings.shade_per_vertex = !self.shade_per_fragment;
         settings.transparency = self.transparency;
@@ -181,9 +181,9 @@ impl HairArgs {
             return Err("--camera-distance and --lod-distance must be positive".into());
         }
         settings.camera_distance = self.camera_distance;
-        settings.tess.lod.enabled = self.lod;
-        settings.tess.lod.full_detail_distance = self.lod_distance.unwrap_or(0.0);
-        settings.tess.lod.cull = !self.no_cull;
+        settings.strands.lod.enabled = self.lod;
+        settings.strands.lod.full_detail_distance = self.lod_distance.unwrap_or(0.0);
+        settings.strands.lod.cull = !self.no_cull;
         settings.shadows.mode = self.shadows;
         settings.shadows.size = self.shadow_size;
         settings.shadows.pcf_radius = self.pcf_radius;
@@ -258,7 +258,7 @@ mod tests {
     fn defaults_are_the_render_defaults_and_ranges_are_checked() {
         let mut s = RenderSettings::default();
         HairArgs::default().apply(&mut s).unwrap();
-        assert_eq!(s.tess.strands, RenderSettings::default().tess.strands);
+        assert_eq!(s.strands.count, RenderSettings::default().strands.count);
         assert_eq!(s.guides, GuideSource::Auto(None));
         let bad = HairArgs {
             strands: Some(0),

@@ -10,6 +10,20 @@
 //! targets build.
 #![deny(unsafe_code)]
 
+/// `Display` as the command-line name that clap's `ValueEnum` derive gives each variant, so
+/// a choice is written as it is typed.
+#[cfg(feature = "renderer")]
+macro_rules! display_as_value_name {
+    ($t:ty) => {
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                let value = clap::ValueEnum::to_possible_value(self);
+                f.write_str(value.expect("no variant is skipped").get_name())
+            }
+        }
+    };
+}
+
 #[cfg(feature = "renderer")]
 pub mod bench;
 #[cfg(feature = "renderer")]

@@ -8,8 +8,9 @@ use vkhair::scene::GuideSource;
 use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::tess::pass::{max_tes_vertices, tess_tables, PatchOutput};
-use vkhair::render::{RenderSettings, Technique, TessParams};
+use vkhair::render::tess::layout::{tess_tables, PatchOutput};
+use vkhair::render::tess::pass::max_tes_vertices;
+use vkhair::render::{RenderSettings, StrandSettings, Technique};
 
 #[test]
 fn bench_counts_timestamps_and_reports() {
@@ -19,10 +20,10 @@ fn bench_counts_timestamps_and_reports() {
         width: 96,
         height: 64,
         guides: GuideSource::Auto(Some(40)),
-        tess: TessParams {
-            strands: Some(900),
+        strands: StrandSettings {
+            count: Some(900),
             segments: 14,
-            ..TessParams::default()
+            ..StrandSettings::default()
         },
         ..RenderSettings::default()
     };
@@ -71,7 +72,8 @@ fn bench_counts_timestamps_and_reports() {
                     Technique::Tess => PatchOutput::Ribbons,
                     _ => PatchOutput::Lines,
                 };
-                let tables = tess_tables(&guides, &s.tess, output, max_tes_vertices(&ctx)).unwrap();
+                let tables =
+                    tess_tables(&guides, &s.strands, output, max_tes_vertices(&ctx)).unwrap();
                 let shape = tables.shape;
                 let tes: u64 = tables
                     .each()

@@ -136,7 +136,8 @@ fn generate_info_and_render_round_trip() {
 fn bad_arguments_are_rejected() {
     assert_one_line_error(
         &vkhair(&["render", "--technique", "raytraced"]),
-        "unknown technique",
+        "invalid value 'raytraced' for '--technique <TECHNIQUE>' [possible values: brute, \
+         brute-per-strand, guides, tess, tess-lines, lines, ribbons, raster]",
     );
     assert_one_line_error(&vkhair(&["render", "--msaa", "3"]), "not 1 or 4");
     assert_one_line_error(

@@ -31,7 +31,7 @@ fn settings(technique: Technique) -> RenderSettings {
         guides: vkhair::scene::GuideSource::Auto(Some(30)),
         ..RenderSettings::default()
     };
-    s.tess.strands = Some(300);
+    s.strands.count = Some(300);
     s.shadows.mode = ShadowMode::Pcf;
     s.shadows.size = 64;
     s
@@ -155,8 +155,8 @@ fn with_the_smallest_texel_views_the_hair_set_is_read_from_storage_and_renders_t
             continue;
         }
         let mut s = settings(technique);
-        s.tess.strands = None;
-        s.tess.segments = 16;
+        s.strands.count = None;
+        s.strands.segments = 16;
         let a = render_offscreen(&ctx, &groom, &s).unwrap();
         let b = render_offscreen(&full, &groom, &s).unwrap();
         assert!(
@@ -363,8 +363,8 @@ fn a_large_but_feasible_strand_count_passes_the_check_and_renders() {
     // has the memory lavapipe needs for that many.
     let per_strand = (guides.points_per_guide as u64 + 2) * 8;
     let most = ctx.info().memory.max_storage_buffer_range / per_strand;
-    s.tess.strands = Some((most * 9 / 10).min(u32::MAX as u64) as u32);
-    let result = tess_budget::check(&ctx, &guides, &s.tess);
+    s.strands.count = Some((most * 9 / 10).min(u32::MAX as u64) as u32);
+    let result = tess_budget::check(&ctx, &guides, &s.strands);
     match (&result, tess_budget::host_available()) {
         (Err(e), Some(host)) if e.to_string().contains("host memory") => {
             eprintln!("skipping the large count: {host} bytes of host memory free: {e}")
@@ -372,7 +372,7 @@ fn a_large_but_feasible_strand_count_passes_the_check_and_renders() {
         _ => assert!(
             result.is_ok(),
             "{} strands: {result:?}",
-            s.tess.strands.unwrap()
+            s.strands.count.unwrap()
         ),
     }
     // End to end, a count above the scene's own (150) that lavapipe draws in seconds.

@@ -65,8 +65,8 @@ fn built_in_grooms_are_faithful_at_defaults_and_the_thesis_setup() {
         );
         let mut thesis = settings();
         thesis.guides = GuideSource::Auto(Some(418));
-        thesis.tess.strands = Some(12_500);
-        thesis.tess.segments = 30;
+        thesis.strands.count = Some(12_500);
+        thesis.strands.segments = 30;
         assert_faithful(&format!("{style} thesis"), &measure(&ctx, groom, &thesis));
     }
     assert_validation_clean(&ctx);

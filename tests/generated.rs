@@ -10,9 +10,9 @@ use vkhair::hair::follow::GuideSet;
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::generated::strands::GeneratedStrands;
-use vkhair::render::tess::pass::{tess_tables, PatchOutput, TessTables};
+use vkhair::render::tess::layout::{tess_tables, PatchOutput, TessTables};
 use vkhair::render::{
-    render_offscreen, Interpolation, RenderSettings, ShadowMode, Technique, TessParams,
+    render_offscreen, Interpolation, RenderSettings, ShadowMode, StrandSettings, Technique,
 };
 use vkhair::scene::{GuideSource, Scene};
 
@@ -22,11 +22,11 @@ fn scene_and_guides() -> (Scene, GuideSet) {
     (scene, guides)
 }
 
-fn params(strands: u32, segments: u32) -> TessParams {
-    TessParams {
-        strands: Some(strands),
+fn params(strands: u32, segments: u32) -> StrandSettings {
+    StrandSettings {
+        count: Some(strands),
         segments,
-        ..TessParams::default()
+        ..StrandSettings::default()
     }
 }
 
@@ -80,7 +80,7 @@ fn compute_generation_matches_the_cpu_reference() {
 fn compute_generation_refuses_the_thesis_interpolations() {
     let ctx = context();
     let (_, guides) = scene_and_guides();
-    let p = TessParams {
+    let p = StrandSettings {
         interpolation: Interpolation::Single,
         ..params(1000, 30)
     };
@@ -99,7 +99,7 @@ fn settings(technique: Technique) -> RenderSettings {
         time: 1.5,
         technique,
         guides: GuideSource::Auto(Some(120)),
-        tess: params(3000, 30),
+        strands: params(3000, 30),
         ..RenderSettings::default()
     };
     s.shadows.mode = ShadowMode::Pcf;
@@ -355,7 +355,7 @@ fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
     let frame = render_offscreen(&ctx, &scene, &s).unwrap();
     // The guides the render made (its settings' count, not scene_and_guides' 80).
     let guides = scene.guides_from(&s.guides).unwrap();
-    let generated = GeneratedStrands::new(&ctx, &guides, &s.tess, true, None).unwrap();
+    let generated = GeneratedStrands::new(&ctx, &guides, &s.strands, true, None).unwrap();
     ctx.submit_and_wait(|cmd| {
         generated.record(cmd);
         Ok(())

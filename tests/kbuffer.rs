@@ -13,8 +13,8 @@ use vkhair::hair::generate::HairStyle;
 use vkhair::hair::Groom;
 use vkhair::render::transparency::kbuffer::{KBufferStats, KBUFFER_K};
 use vkhair::render::{
-    FrameState, RenderSettings, RenderTargets, Renderer, ShadingModel, ShadowMode, TargetFormats,
-    Technique, Transparency, BACKGROUND,
+    FrameState, RenderSettings, RenderTargets, Renderer, ShadingModel, ShadowMode, Technique,
+    Transparency, BACKGROUND,
 };
 use vkhair::scene::camera::Camera;
 use vkhair::scene::light::OrbitLight;
@@ -115,7 +115,7 @@ fn render(
     state: &FrameState,
     frames: usize,
 ) -> (image::RgbaImage, KBufferStats) {
-    let formats = TargetFormats::for_settings(s, ctx.info());
+    let formats = s.target_formats(ctx.info());
     let renderer = Renderer::new(ctx, formats, scene, None, s).unwrap();
     draw(ctx, &renderer, state, frames)
 }
@@ -323,7 +323,7 @@ fn lists_grow_to_a_larger_frame() {
     let st = state(W, H);
     let (want, stats) = render(&ctx, &scene, &settings(W, H, 2), &st, 1);
     let small = settings(16, 16, 2);
-    let formats = TargetFormats::for_settings(&small, ctx.info());
+    let formats = small.target_formats(ctx.info());
     let mut renderer = Renderer::new(&ctx, formats, &scene, None, &small).unwrap();
     renderer.fit(&ctx, W, H).unwrap();
     let (image, grown) = draw(&ctx, &renderer, &st, 1);

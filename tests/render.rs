@@ -113,7 +113,7 @@ fn each_shading_model_matches_golden() {
     for model in ShadingModel::ALL {
         let mut s = settings(Technique::Tess);
         s.guides = GuideSource::Auto(Some(120));
-        s.tess.strands = Some(3000);
+        s.strands.count = Some(3000);
         s.shading = model;
         s.hair_light_gain = model.default_light_gain();
         let frame = render_offscreen(&ctx, &scene, &s).unwrap();

@@ -222,7 +222,7 @@ fn light_blond_marschner_stays_light() {
     };
     let render = |model: ShadingModel, color: Vec3, scatter: f32| {
         let mut s = base.clone();
-        s.tess.strands = Some(3000);
+        s.strands.count = Some(3000);
         s.shadows.mode = ShadowMode::Pcf;
         s.shading = model;
         s.hair_light_gain = model.default_light_gain();

@@ -24,7 +24,7 @@ fn settings(mode: ShadowMode, technique: Technique) -> RenderSettings {
         guides: GuideSource::Auto(Some(120)),
         ..RenderSettings::default()
     };
-    s.tess.strands = Some(3000);
+    s.strands.count = Some(3000);
     s.shadows = ShadowSettings {
         mode,
         size: 512,

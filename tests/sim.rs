@@ -311,14 +311,14 @@ fn a_nodding_frame_on_vulkan_1_1_matches_the_default_path() {
 #[test]
 fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
     use vkhair::render::generated::strands::GeneratedStrands;
-    use vkhair::render::TessParams;
+    use vkhair::render::StrandSettings;
     let ctx = context();
     let (scene, guides) = scene_and_guides();
     let head = vkhair::geometry::head::HeadShape::default();
     let setup = SimSetup::new(&scene, &guides, &SimSettings::default());
-    let params = TessParams {
+    let params = StrandSettings {
         segments: 15,
-        ..TessParams::default()
+        ..StrandSettings::default()
     };
     // Vertices deeper inside than 0.2 % of the groom's size (the fibers' own scale), roots
     // excluded (they sit on the scalp).

@@ -99,7 +99,7 @@ fn settings() -> RenderSettings {
         guides: vkhair::scene::GuideSource::Auto(Some(30)),
         ..RenderSettings::default()
     };
-    settings.tess.strands = Some(400);
+    settings.strands.count = Some(400);
     // VSM: the most passes per frame (depth, moments, two blurs, main).
     settings.shadows = ShadowSettings {
         mode: ShadowMode::Vsm,

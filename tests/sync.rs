@@ -101,7 +101,7 @@ fn every_technique_and_shadow_mode_is_free_of_hazards_across_frames() {
                 guides: vkhair::scene::GuideSource::Auto(Some(30)),
                 ..RenderSettings::default()
             };
-            settings.tess.strands = Some(300);
+            settings.strands.count = Some(300);
             settings.shadows = ShadowSettings {
                 mode,
                 size: 64,

@@ -12,11 +12,11 @@ use vkhair::hair::follow::{multi_strand_point, single_strand_point, GuideSet, FA
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::probes::tess_capture::{capture_tess_vertices, CapturedVertex};
+use vkhair::render::strands::FollowKind;
 use vkhair::render::tess::layout::RIBBON_VERTICES_PER_PATCH;
-use vkhair::render::tess::pass::{
-    max_tes_vertices, tess_tables, FollowKind, PatchOutput, TessTables,
-};
-use vkhair::render::{render_offscreen, Interpolation, RenderSettings, Technique, TessParams};
+use vkhair::render::tess::layout::{tess_tables, PatchOutput, TessTables};
+use vkhair::render::tess::pass::max_tes_vertices;
+use vkhair::render::{render_offscreen, Interpolation, RenderSettings, StrandSettings, Technique};
 use vkhair::scene::Scene;
 
 fn scene_and_guides() -> (Scene, GuideSet) {
@@ -25,12 +25,12 @@ fn scene_and_guides() -> (Scene, GuideSet) {
     (scene, guides)
 }
 
-fn params(interpolation: Interpolation, strands: u32, segments: u32) -> TessParams {
-    TessParams {
-        strands: Some(strands),
+fn params(interpolation: Interpolation, strands: u32, segments: u32) -> StrandSettings {
+    StrandSettings {
+        count: Some(strands),
         segments,
         interpolation,
-        ..TessParams::default()
+        ..StrandSettings::default()
     }
 }
 
@@ -44,7 +44,7 @@ fn reference(
     guides: &GuideSet,
     tables: &TessTables,
     fans: &[[u32; FAN_SIZE + 1]],
-    p: &TessParams,
+    p: &StrandSettings,
     v: &CapturedVertex,
 ) -> Vec3 {
     match v.kind {
@@ -168,7 +168,7 @@ fn multi_strand_generation_matches_cpu_reference() {
 fn mixed_generation_matches_cpu_reference_and_splits_strands() {
     check_against_reference(Interpolation::Mix);
     let (_, guides) = scene_and_guides();
-    let p = TessParams {
+    let p = StrandSettings {
         mix_fraction: 0.25,
         ..params(Interpolation::Mix, 4000, 30)
     };
@@ -270,7 +270,7 @@ fn pipeline_statistics_match_the_patch_layout() {
             height: 128,
             technique: Technique::Tess,
             guides: GuideSource::Auto(Some(80)),
-            tess: params(interpolation, 2000, 30),
+            strands: params(interpolation, 2000, 30),
             ..RenderSettings::default()
         };
         let frame = render_offscreen(&ctx, &scene, &settings).unwrap();
@@ -278,7 +278,7 @@ fn pipeline_statistics_match_the_patch_layout() {
         // The main pass's shaded ribbons.
         let tables = tess_tables(
             &guides,
-            &settings.tess,
+            &settings.strands,
             PatchOutput::Ribbons,
             max_tes_vertices(&ctx),
         )
@@ -309,7 +309,7 @@ fn technique_settings(technique: Technique) -> RenderSettings {
         time: 1.5,
         technique,
         guides: GuideSource::Auto(Some(120)),
-        tess: params(Interpolation::Single, 3000, 30),
+        strands: params(Interpolation::Single, 3000, 30),
         ..RenderSettings::default()
     }
 }
@@ -329,7 +329,7 @@ fn tessellated_hair_matches_golden_for_each_interpolation() {
     let scene = small_scene(HairStyle::Wavy, 2000, 16);
     for interpolation in Interpolation::ALL {
         let mut s = technique_settings(Technique::Tess);
-        s.tess.interpolation = interpolation;
+        s.strands.interpolation = interpolation;
         let frame = render_offscreen(&ctx, &scene, &s).unwrap();
         check_golden(
             &format!("tess_wavy_{interpolation}"),
@@ -353,10 +353,10 @@ fn ribbons_taper_from_root_to_tip() {
     s.height = 128;
     s.guides = GuideSource::Auto(Some(60));
     // Ribbons several pixels wide, so the taper shows in coverage rather than in fading.
-    s.tess.ribbon.width_scale = 150.0;
+    s.strands.ribbon.width_scale = 150.0;
     let coverage = |taper: f32| {
         let mut s = s.clone();
-        s.tess.ribbon.taper = taper;
+        s.strands.ribbon.taper = taper;
         let img = render_offscreen(&ctx, &scene, &s).unwrap().image;
         let bg = img.get_pixel(0, 0).0;
         img.pixels()
@@ -373,7 +373,7 @@ fn ribbons_taper_from_root_to_tip() {
 
 #[test]
 fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
-    use vkhair::render::tess::pass::lod_levels;
+    use vkhair::render::strands::lod_levels;
     use vkhair::render::{default_frame_state, LodParams};
     let Some(ctx) = statistics_context() else {
         return;
@@ -384,7 +384,7 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
         height: 128,
         technique: Technique::Tess,
         guides: GuideSource::Auto(Some(80)),
-        tess: params(Interpolation::Mix, 2000, 30),
+        strands: params(Interpolation::Mix, 2000, 30),
         ..RenderSettings::default()
     };
     s.camera_distance = 4.0;
@@ -392,7 +392,7 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
         .unwrap()
         .statistics
         .unwrap();
-    s.tess.lod = LodParams {
+    s.strands.lod = LodParams {
         enabled: true,
         ..LodParams::default()
     };
@@ -406,12 +406,12 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
     let framed = vkhair::scene::camera::Camera::frame_bounds(lo, hi, 1.0);
     let lod = LodParams {
         full_detail_distance: (framed.eye - framed.target).length(),
-        ..s.tess.lod
+        ..s.strands.lod
     };
     let eye = default_frame_state(&scene, &s).camera.eye;
     let tables = tess_tables(
         &guides,
-        &s.tess,
+        &s.strands,
         PatchOutput::Ribbons,
         max_tes_vertices(&ctx),
     )
@@ -455,7 +455,7 @@ fn frustum_culling_drops_patches_out_of_view_only() {
         height: 96,
         technique: Technique::Tess,
         guides: GuideSource::Auto(Some(80)),
-        tess: params(Interpolation::Single, 1000, 15),
+        strands: params(Interpolation::Single, 1000, 15),
         ..RenderSettings::default()
     };
     let stats = |s: &RenderSettings, look_away: bool| {
@@ -478,7 +478,7 @@ fn frustum_culling_drops_patches_out_of_view_only() {
     };
     let visible = stats(&s, false);
     let away = stats(&s, true);
-    s.tess.lod.cull = false;
+    s.strands.lod.cull = false;
     let away_uncul = stats(&s, true);
     let visible_uncul = stats(&s, false);
     assert_eq!(

@@ -26,7 +26,7 @@ fn settings(technique: Technique, transparency: Transparency, samples: u32) -> R
         guides: GuideSource::Auto(Some(120)),
         ..RenderSettings::default()
     };
-    s.tess.strands = Some(3000);
+    s.strands.count = Some(3000);
     s.shadows.mode = ShadowMode::Pcf;
     s
 }
@@ -88,13 +88,13 @@ fn every_technique_draws_each_oit_mode_without_hazards_across_frames() {
             let mut s = settings(technique, transparency, 1);
             (s.width, s.height, s.time) = (48, 40, 1.0);
             s.guides = GuideSource::Auto(Some(30));
-            s.tess.strands = Some(300);
+            s.strands.count = Some(300);
             s.shadows = ShadowSettings {
                 mode,
                 size: 64,
                 ..ShadowSettings::default()
             };
-            let formats = TargetFormats::for_settings(&s, ctx.info());
+            let formats = s.target_formats(ctx.info());
             let messages = two_frames_and_readback(&ctx, &scene, guides.as_ref(), &s, formats);
             assert!(
                 messages.is_empty(),

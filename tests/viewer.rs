@@ -144,7 +144,7 @@ fn every_technique_in_the_viewer_matches_vkhair_render() {
             "--head",
             &scene.1,
             "--technique",
-            technique.name(),
+            &technique.to_string(),
             "--width",
             "160",
             "--height",
@@ -156,7 +156,7 @@ fn every_technique_in_the_viewer_matches_vkhair_render() {
             "--no-overlay",
         ]);
         let reference = render(&dir, &scene, technique, (160, 120), script_time(0.0, 1));
-        assert_same_frame(&shot, &reference, technique.name());
+        assert_same_frame(&shot, &reference, &technique.to_string());
     }
 }
 
@@ -299,7 +299,7 @@ fn the_viewer_on_vulkan_1_1_matches_vkhair_render_on_the_default_path() {
             "--head",
             &scene.1,
             "--technique",
-            technique.name(),
+            &technique.to_string(),
             "--shadows",
             shadows,
             "--width",
@@ -315,7 +315,7 @@ fn the_viewer_on_vulkan_1_1_matches_vkhair_render_on_the_default_path() {
         // The reference on the default path, whatever VKHAIR_VULKAN says.
         let mut default_path = vkhair();
         default_path.env_remove("VKHAIR_VULKAN");
-        let args = ["--technique", technique.name(), "--shadows", shadows];
+        let args = ["--technique", &technique.to_string(), "--shadows", shadows];
         let size = ["--width", "160", "--height", "120"];
         let name = format!("render-{technique}");
         let time = script_time(0.0, 1);

@@ -55,7 +55,7 @@ fn settings(technique: Technique, mode: ShadowMode, samples: u32) -> RenderSetti
         guides: vkhair::scene::GuideSource::Auto(Some(30)),
         ..RenderSettings::default()
     };
-    s.tess.strands = Some(600);
+    s.strands.count = Some(600);
     s.shadows.mode = mode;
     s.shadows.size = 64;
     s
@@ -248,7 +248,7 @@ fn vkhair_render_with_vulkan_1_1_matches_the_default_path() {
         .unwrap();
     assert!(out.status.success(), "{}", text(&out.stderr));
     for technique in Technique::ALL {
-        let t = technique.name();
+        let t = &technique.to_string();
         let shadows = ["--shadows", "dom", "--shadow-size", "128"];
         let base = [&["--technique", t][..], &shadows[..]].concat();
         let default = cli_render(&dir, &format!("{t}-default"), &base);

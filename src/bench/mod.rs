@@ -13,7 +13,7 @@ pub use report::{write_reports, Report};
 use crate::gpu::{Context, PipelineStatistics, QueryPool};
 use crate::hair::follow::GuideSet;
 use crate::render::{
-    default_frame_state, Mark, RenderError, RenderSettings, RenderTargets, Renderer, TargetFormats,
+    default_frame_state, Mark, RenderError, RenderSettings, RenderTargets, Renderer,
 };
 use crate::scene::Scene;
 use glam::{Quat, Vec3};
@@ -206,17 +206,11 @@ pub fn prepare(
     }
     let guide_set = guides[config.scene].as_ref().map(|(_, g)| g);
     let (b0, i0, u0) = ctx.memory_stats();
-    let formats = TargetFormats::for_settings(s, ctx.info());
+    let formats = s.target_formats(ctx.info());
     let renderer = Renderer::new(ctx, formats, scene, guide_set, s)?;
     let targets = RenderTargets::new(ctx, s.width, s.height, formats)?;
     let (b1, i1, u1) = ctx.memory_stats();
-    let strands_drawn = match renderer.hair_pass() {
-        crate::render::HairPass::Tess(t) => t.counts().0,
-        crate::render::HairPass::Generated(p) => p.strands().strand_count as u64,
-        crate::render::HairPass::Raster(p) => p.strands().strand_count as u64,
-        crate::render::HairPass::Guides(_) => guide_set.map_or(0, |g| g.guide_count() as u64),
-        crate::render::HairPass::Brute(_) => scene.groom.strand_count() as u64,
-    };
+    let strands_drawn = renderer.strands_drawn();
     Ok(Live {
         renderer,
         targets,

@@ -65,6 +65,24 @@ impl Sweep {
                 })
                 .collect()
         };
+        // Values of a choice, by their command-line names.
+        fn choices<T: clap::ValueEnum>(name: &str, list: &[&str]) -> Result<Vec<T>, String> {
+            list.iter()
+                .map(|v| {
+                    T::from_str(v, false).map_err(|_| {
+                        let names: Vec<String> = T::value_variants()
+                            .iter()
+                            .filter_map(|t| t.to_possible_value())
+                            .map(|p| p.get_name().to_string())
+                            .collect();
+                        format!(
+                            "--sweep {name}: unknown value `{v}` (expected one of: {})",
+                            names.join(", ")
+                        )
+                    })
+                })
+                .collect()
+        }
         match name {
             "strands" => Ok(Sweep::Strands(numbers()?)),
             "detail" => Ok(Sweep::Detail(pairs(
@@ -73,12 +91,8 @@ impl Sweep {
                 4096,
             )?)),
             "segments" => Ok(Sweep::Segments(numbers()?)),
-            "technique" => Ok(Sweep::Technique(
-                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
-            )),
-            "shadows" => Ok(Sweep::Shadows(
-                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
-            )),
+            "technique" => Ok(Sweep::Technique(choices(name, &list)?)),
+            "shadows" => Ok(Sweep::Shadows(choices(name, &list)?)),
             "lod" => Ok(Sweep::Lod(
                 list.iter()
                     .map(|v| match *v {
@@ -88,13 +102,9 @@ impl Sweep {
                     })
                     .collect::<Result<_, _>>()?,
             )),
-            "shading" => Ok(Sweep::Shading(
-                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
-            )),
+            "shading" => Ok(Sweep::Shading(choices(name, &list)?)),
             "resolution" => Ok(Sweep::Resolution(pairs("WxH", 16384, 16384)?)),
-            "transparency" => Ok(Sweep::Transparency(
-                list.iter().map(|v| v.parse()).collect::<Result<_, _>>()?,
-            )),
+            "transparency" => Ok(Sweep::Transparency(choices(name, &list)?)),
             _ => Err(format!(
                 "--sweep: unknown variable `{name}` (strands, segments, detail, technique, \
                  resolution, shadows, shading, lod or transparency)"
@@ -141,8 +151,8 @@ fn each<T: Copy + 'static>(
 fn points(sweep: &Sweep) -> Vec<(String, Apply)> {
     match sweep {
         Sweep::Technique(_) => Vec::new(),
-        Sweep::Strands(v) => each(v, |n| n.to_string(), |s, n| s.tess.strands = Some(n)),
-        Sweep::Segments(v) => each(v, |n| n.to_string(), |s, n| s.tess.segments = n),
+        Sweep::Strands(v) => each(v, |n| n.to_string(), |s, n| s.strands.count = Some(n)),
+        Sweep::Segments(v) => each(v, |n| n.to_string(), |s, n| s.strands.segments = n),
         Sweep::Resolution(v) => each(
             v,
             |(w, h)| format!("{w}x{h}"),
@@ -160,12 +170,12 @@ fn points(sweep: &Sweep) -> Vec<(String, Apply)> {
         Sweep::Lod(v) => each(
             v,
             |on| if on { "on" } else { "off" }.to_string(),
-            |s, on| s.tess.lod.enabled = on,
+            |s, on| s.strands.lod.enabled = on,
         ),
         Sweep::Detail(v) => each(
             v,
             |(n, k)| format!("{n}x{k}"),
-            |s, (n, k)| (s.tess.strands, s.tess.segments) = (Some(n), k),
+            |s, (n, k)| (s.strands.count, s.strands.segments) = (Some(n), k),
         ),
         Sweep::Transparency(v) => each(v, |t| t.to_string(), |s, t| s.transparency = t),
     }
@@ -288,7 +298,7 @@ mod tests {
             },
         );
         assert_eq!(configs.len(), 4);
-        assert_eq!(configs[1].settings.tess.strands, Some(100));
+        assert_eq!(configs[1].settings.strands.count, Some(100));
         assert_eq!(
             (configs[0].scene, configs[2].scene, configs[1].scene),
             (1, 2, 0)
@@ -305,7 +315,7 @@ mod tests {
             assert_eq!(c[0].label, format!("tess {spec}"));
             c[0].settings.clone()
         };
-        assert_eq!(one("segments=8").tess.segments, 8);
+        assert_eq!(one("segments=8").strands.segments, 8);
         assert_eq!(
             (
                 one("resolution=320x200").width,
@@ -322,14 +332,14 @@ mod tests {
                 ShadingModel::Marschner.default_light_gain()
             )
         );
-        assert!(one("lod=on").tess.lod.enabled);
+        assert!(one("lod=on").strands.lod.enabled);
         assert_eq!(one("transparency=wboit").transparency, Transparency::Wboit);
         assert_eq!(
             one("transparency=kbuffer").transparency,
             Transparency::KBuffer
         );
         let d = one("detail=100000x16");
-        assert_eq!((d.tess.strands, d.tess.segments), (Some(100_000), 16));
+        assert_eq!((d.strands.count, d.strands.segments), (Some(100_000), 16));
         let t = plan(
             &base,
             &[],

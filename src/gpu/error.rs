@@ -50,7 +50,7 @@ pub enum GpuError {
         device: String,
         feature: &'static str,
         what: String,
-        alternative: &'static str,
+        alternative: String,
     },
 
     #[error("{call} failed: {result}")]

@@ -52,7 +52,7 @@ impl QueryPool {
                 device: info.name.clone(),
                 feature: "timestamps on the graphics queue (timestampValidBits)",
                 what: "GPU timing (`vkhair bench`)".into(),
-                alternative: "`vkhair render` and `vkhair view` run without it",
+                alternative: "`vkhair render` and `vkhair view` run without it".into(),
             });
         }
         Self::new(

@@ -11,12 +11,10 @@ use ash::{khr, vk};
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use std::any::Any;
 use std::ffi::CStr;
-use std::fmt;
-use std::str::FromStr;
 use std::sync::Arc;
 
 /// How presented images are queued. Unsupported modes fall back to `Fifo` (always available).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum PresentMode {
     /// Vsync: every image is shown, the application waits for the display.
     Fifo,
@@ -33,14 +31,6 @@ impl PresentMode {
         PresentMode::Immediate,
     ];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            PresentMode::Fifo => "fifo",
-            PresentMode::Mailbox => "mailbox",
-            PresentMode::Immediate => "immediate",
-        }
-    }
-
     pub(super) fn vk(self) -> vk::PresentModeKHR {
         match self {
             PresentMode::Fifo => vk::PresentModeKHR::FIFO,
@@ -50,23 +40,7 @@ impl PresentMode {
     }
 }
 
-impl fmt::Display for PresentMode {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for PresentMode {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
-        PresentMode::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                format!("unknown present mode `{s}` (expected fifo, mailbox or immediate)")
-            })
-    }
-}
+display_as_value_name!(PresentMode);
 
 fn handle_error(e: raw_window_handle::HandleError) -> GpuError {
     GpuError::Invalid(format!("the window has no usable native handle: {e}"))
@@ -218,9 +192,11 @@ mod tests {
 
     #[test]
     fn present_modes_parse_and_print() {
+        use clap::ValueEnum;
+        assert_eq!(PresentMode::ALL.as_slice(), PresentMode::value_variants());
         for m in PresentMode::ALL {
-            assert_eq!(m.name().parse::<PresentMode>(), Ok(m));
+            assert_eq!(PresentMode::from_str(&m.to_string(), false), Ok(m));
         }
-        assert!("vsync".parse::<PresentMode>().is_err());
+        assert!(PresentMode::from_str("vsync", false).is_err());
     }
 }

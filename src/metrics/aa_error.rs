@@ -99,7 +99,7 @@ impl AaReference {
             ..settings.clone()
         };
         if width == ReferenceWidth::TrueArea {
-            reference.tess.ribbon.min_opacity = 0.0;
+            reference.strands.ribbon.min_opacity = 0.0;
         }
         let shaded = render_offscreen(ctx, scene, &reference)?.image;
         let flat = |color: Vec3| {

@@ -159,37 +159,6 @@ impl Mark {
     }
 }
 
-/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
-/// volume x strand width), for the drawn strands (the follow-strand count when it differs from
-/// the groom's) at their mean drawn width (fiber diameter x width scale x the mean taper),
-/// spread over the scene's bounding sphere (so an upper bound: the hair fills less than it).
-pub(crate) fn hair_free_path(
-    scene: &crate::scene::Scene,
-    settings: &super::RenderSettings,
-    radius: f32,
-) -> f32 {
-    let groom = &scene.groom;
-    let n = groom.strand_count().max(1);
-    let length: f32 = (0..n)
-        .map(|i| {
-            groom
-                .strand(i)
-                .windows(2)
-                .map(|w| w[0].distance(w[1]))
-                .sum::<f32>()
-        })
-        .sum();
-    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
-    let ribbon = &settings.tess.ribbon;
-    let drawn = match settings.tess.strands {
-        Some(k) if settings.technique.draws_follow_strands() => k as f32 / n as f32,
-        _ => 1.0,
-    };
-    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
-    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@ use crate::gpu::{
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
-use crate::render::tess::pass::{FollowKind, LodParams, PatchShape, TessParams};
+use crate::render::strands::{FollowKind, LodParams, StrandSettings};
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec4, Vec4};
 use std::sync::Arc;
@@ -28,34 +28,22 @@ pub struct HairUniforms {
     pub coverage: Vec4,
 }
 
-/// How ribbons look.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RibbonParams {
-    /// Multiplies the fiber diameter.
-    pub width_scale: f32,
-    /// Ribbons are at least this wide, in pixels (narrower ones are widened and fade).
-    pub min_pixels: f32,
-    /// The fade of a widened ribbon stops at this opacity. 1 (the default) draws every strand
-    /// at least a pixel wide and opaque, as brute-force lines are, so the tessellated hair
-    /// covers what the input covers; 0 fades in proportion to the true width.
-    pub min_opacity: f32,
-    /// Relative per-strand brightness variation.
-    pub color_jitter: f32,
-    pub opacity: f32,
-    /// Fraction of the width the ribbon loses from root (s = 0) to tip (s = 1), on top of the
-    /// groom's own thickness taper.
-    pub taper: f32,
+/// How much of a strand's curve one patch (or one compute evaluation) covers: `Hair::counts.w`
+/// and `.y` in `glsl/common/hair.glsl`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PatchSpan {
+    /// Guide segments per patch.
+    pub guide_segments: u32,
+    /// Isoline segments of a full patch.
+    pub segments: u32,
 }
 
-impl Default for RibbonParams {
-    fn default() -> Self {
-        RibbonParams {
-            width_scale: 2.5,
-            min_pixels: 1.0,
-            min_opacity: 1.0,
-            color_jitter: 0.3,
-            opacity: 1.0,
-            taper: 0.5,
+impl PatchSpan {
+    /// One guide segment cut into `segments` (the compute generation's and the guides' span).
+    pub fn per_guide_segment(segments: u32) -> PatchSpan {
+        PatchSpan {
+            guide_segments: 1,
+            segments,
         }
     }
 }
@@ -63,8 +51,8 @@ impl Default for RibbonParams {
 impl HairUniforms {
     pub fn new(
         guides: &GuideSet,
-        params: &TessParams,
-        shape: &PatchShape,
+        params: &StrandSettings,
+        span: PatchSpan,
         lod: &LodParams,
         kind: FollowKind,
     ) -> Self {
@@ -84,9 +72,9 @@ impl HairUniforms {
             ),
             counts: UVec4::new(
                 guides.points_per_guide as u32,
-                shape.segments,
+                span.segments,
                 kind as u32,
-                shape.guide_segments,
+                span.guide_segments,
             ),
             lod: lod.uniform(),
             coverage: Vec4::new(ribbon.min_opacity.clamp(0.0, 1.0), 0.0, 0.0, 0.0),
@@ -97,7 +85,12 @@ impl HairUniforms {
 /// How far outside the frustum a patch of guide `g` may start and still show: its follow
 /// strands' reach (stored offsets, or the disc grown by the tip spread) plus a ribbon's width
 /// (its widest fiber) and a hundredth of the guide's length for pixel-wide ribbons.
-fn cull_margin(guides: &GuideSet, follow: &FollowStrands, params: &TessParams, g: usize) -> f32 {
+fn cull_margin(
+    guides: &GuideSet,
+    follow: &FollowStrands,
+    params: &StrandSettings,
+    g: usize,
+) -> f32 {
     let reach = if follow.strand_count() > 0 {
         follow.reach(g)
     } else {
@@ -172,7 +165,7 @@ impl GuideBuffers {
         ctx: &Context,
         guides: &GuideSet,
         follow: &FollowStrands,
-        params: &TessParams,
+        params: &StrandSettings,
         points: Option<&GuidePoints>,
     ) -> Result<GuideBuffers> {
         // Bound as storage buffers and as texel views (HairBindings), as the points are.

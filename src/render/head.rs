@@ -6,7 +6,7 @@ use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
-use crate::render::renderer::Frame;
+use crate::render::frame::Frame;
 use crate::render::targets::{OutputKind, TargetFormats};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;

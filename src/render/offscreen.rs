@@ -4,7 +4,7 @@ use super::{RenderSettings, Result};
 use crate::gpu::{Context, ImageUse, PipelineStatistics, QueryPool};
 use crate::render::frame::FrameState;
 use crate::render::renderer::Renderer;
-use crate::render::targets::{RenderTargets, TargetFormats};
+use crate::render::targets::RenderTargets;
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
@@ -40,7 +40,7 @@ pub fn render_offscreen(
     settings: &RenderSettings,
 ) -> Result<OffscreenFrame> {
     settings.validate()?;
-    let formats = TargetFormats::for_settings(settings, ctx.info());
+    let formats = settings.target_formats(ctx.info());
     let guides = if settings.technique.uses_guides() {
         Some(scene.guides_from(&settings.guides)?)
     } else {

@@ -1,42 +1,27 @@
 //! The renderer: owns the passes and records one frame.
 
-use super::{RenderSettings, Result};
 use crate::gpu::{
     vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
 };
 use crate::hair::follow::GuideSet;
-use crate::render::frame::{hair_free_path, FrameState, FrameUniforms};
-pub use crate::render::frame::{Frame, Mark};
-use crate::render::hair_pass::hair_before_head;
-pub use crate::render::hair_pass::HairPass;
+use crate::render::frame::{Frame, FrameState, FrameUniforms, Mark};
+use crate::render::hair_technique::{HairInputs, MainHair, PassTarget};
 use crate::render::head::HeadPass;
+use crate::render::shading::volume_color;
 use crate::render::shadows::maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use crate::render::shadows::{frame_bindings, ShadowPass};
 use crate::render::simulation::Simulation;
-use crate::render::targets::{RenderTargets, ShadingSpec, TargetFormats};
+use crate::render::targets::{RenderTargets, TargetFormats};
 use crate::render::transparency::kbuffer::{KBuffer, KBufferStats};
-use crate::render::transparency::{OitInputs, OitPass};
+use crate::render::transparency::{self, OitInputs, OitPass};
+use crate::render::{RenderError, RenderSettings, Result, Transparency};
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
 
-/// The main pass's frame set: the uniforms and the light's maps, and the k-buffer's lists when
-/// the mode has them.
-fn main_frame_set(
-    ctx: &Context,
-    uniforms: &Buffer,
-    maps: &ShadowMaps,
-    kbuffer: Option<&KBuffer>,
-) -> Result<DescriptorSet> {
-    let mut bindings = frame_bindings(uniforms, maps);
-    if let Some(k) = kbuffer {
-        bindings.extend(k.bindings());
-    }
-    Ok(DescriptorSet::new(ctx, &bindings)?)
-}
+/// The frame's background, linear RGB (what hair is blended over where there is no head).
+pub const BACKGROUND: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
-/// Background: a dark blue-grey, linear RGB.
-pub const CLEAR: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
-
+/// Every pass of one frame, built for one [`RenderSettings`].
 pub struct Renderer {
     formats: TargetFormats,
     settings: RenderSettings,
@@ -46,16 +31,14 @@ pub struct Renderer {
     /// The mean free path of a view ray in the hair, scene units (WBOIT's depth weight).
     free_path: f32,
     /// Multiple scattering's volume color table for the settings' shading parameters.
-    hair_volume: crate::render::shading::volume_color::VolumeTable,
+    hair_volume: volume_color::VolumeTable,
     // Passes first: they are dropped before the uniform buffer and maps their sets refer to.
     head: Option<HeadPass>,
-    hair: HairPass,
+    hair: Box<dyn MainHair>,
     shadow: Option<ShadowPass>,
     sim: Option<Simulation>,
     /// The composite or resolve of the transparency modes (none when opaque).
     oit: Option<OitPass>,
-    /// The main pass draws the hair before the head ([`hair_before_head`]).
-    hair_first: bool,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -64,7 +47,8 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// `guides` is required by the guides and tess techniques (see `Scene::guides`).
+    /// The passes of `settings` for `scene`, drawing into targets of `formats`. `guides` is
+    /// required by every technique but brute force (see `Scene::guides_from`).
     pub fn new(
         ctx: &Context,
         formats: TargetFormats,
@@ -72,22 +56,31 @@ impl Renderer {
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
     ) -> Result<Renderer> {
-        // Distance LOD at "auto": full detail at the automatically framed camera's distance.
-        let mut resolved = settings.clone();
-        if resolved.tess.lod.full_detail_distance <= 0.0 {
-            let (lo, hi) = scene.bounds();
-            let aspect = settings.width as f32 / settings.height.max(1) as f32;
-            let framed = crate::scene::camera::Camera::frame_bounds(lo, hi, aspect);
-            resolved.tess.lod.full_detail_distance = (framed.eye - framed.target).length();
-        }
-        let settings = &resolved;
-        settings.shadows.mode.check_device(ctx.info())?;
-        settings.transparency.check_device(ctx.info())?;
-        if settings.smooth_lines_apply() && !ctx.info().smooth_lines {
+        let settings = &resolved(scene, settings);
+        let info = ctx.info();
+        settings.technique.check_device(info)?;
+        settings.shadows.mode.check_device(info)?;
+        settings.transparency.check_device(info)?;
+        if settings.smooth_lines_apply() && !info.smooth_lines {
             log::warn!(
                 "{}: no VK_EXT_line_rasterization smoothLines, so the lines are aliased",
-                ctx.info().name
+                info.name
             );
+        }
+        let formats = TargetFormats {
+            wireframe: settings.wireframe && info.fill_mode_non_solid,
+            shading: Some(settings.shading_spec().constants()),
+            smooth_lines: settings.smooth_lines_drawn(info),
+            ..formats
+        };
+        if formats.transparency != settings.transparency
+            || (settings.transparency.coverage() && formats.multisampled())
+        {
+            return Err(RenderError::Invalid(format!(
+                "render targets made for `{}` transparency with {:?} samples cannot draw `{}` \
+                 (make them with RenderSettings::target_formats)",
+                formats.transparency, formats.samples, settings.transparency
+            )));
         }
         let frame_uniforms = Buffer::new(
             ctx,
@@ -96,24 +89,9 @@ impl Renderer {
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             MemoryLocation::CpuToGpu,
         )?;
-        let formats = TargetFormats {
-            wireframe: settings.wireframe && ctx.info().fill_mode_non_solid,
-            shading: Some(ShadingSpec::of(settings).constants()),
-            smooth_lines: settings.smooth_lines_drawn(ctx.info()),
-            ..formats
-        };
-        if formats.transparency != settings.transparency
-            || (settings.transparency.coverage() && formats.multisampled())
-        {
-            return Err(super::RenderError::Invalid(format!(
-                "render targets made for `{}` transparency with {:?} samples cannot draw `{}` \
-                 (make them with TargetFormats::for_settings)",
-                formats.transparency, formats.samples, settings.transparency
-            )));
-        }
         let shadow_maps = ShadowMaps::new(ctx, &settings.shadows)?;
         let kbuffer = match settings.transparency {
-            super::Transparency::KBuffer => Some(KBuffer::new(
+            Transparency::KBuffer => Some(KBuffer::new(
                 ctx,
                 settings.width,
                 settings.height,
@@ -127,32 +105,25 @@ impl Renderer {
             .as_ref()
             .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
             .transpose()?;
-        let sim = match (&settings.sim, guides) {
-            (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
-                Some(Simulation::new(ctx, scene, g, s)?)
-            }
-            (Some(_), _) => {
-                log::warn!(
-                    "the {} technique draws the hair in its rest pose: only the techniques \
-                     that draw follow strands (tess, tess-lines, lines, ribbons, raster) simulate",
-                    settings.technique
-                );
-                None
-            }
-            (None, _) => None,
-        };
-        let points = sim.as_ref().map(|s| s.pass.points());
-        let hair = HairPass::new(
-            ctx,
-            &formats.hair(),
-            &frame_set,
+        let sim = simulation(ctx, scene, guides, settings)?;
+        let inputs = HairInputs {
             scene,
             guides,
-            settings,
-            points,
-        )?;
+            strands: &settings.strands,
+            points: sim.as_ref().map(|s| s.pass.points()),
+            transparency: settings.transparency,
+            shade_per_vertex: settings.shade_per_vertex,
+            width: settings.width,
+            height: settings.height,
+        };
+        let hair_formats = formats.hair();
+        let target = PassTarget {
+            formats: &hair_formats,
+            frame_set: &frame_set,
+        };
+        let hair = settings.technique.room().main_hair(ctx, target, &inputs)?;
         let oit = match settings.transparency {
-            super::Transparency::Opaque => None,
+            Transparency::Opaque => None,
             _ => Some(OitPass::new(ctx, &formats, &frame_set)?),
         };
         let shadow = match settings.shadows.mode {
@@ -160,27 +131,35 @@ impl Renderer {
             _ => Some(ShadowPass::new(
                 ctx,
                 &shadow_maps,
-                &hair,
-                scene,
-                guides,
-                settings,
+                &settings.shadows,
+                hair.as_ref(),
+                &inputs,
             )?),
         };
         let (lo, hi) = scene.bounds();
         let radius = ((hi - lo).length() * 0.5).max(1e-3);
+        let follow_strands = settings
+            .technique
+            .draws_follow_strands()
+            .then_some(settings.strands.count)
+            .flatten();
         Ok(Renderer {
             formats,
             settings: settings.clone(),
             center: (lo + hi) * 0.5,
             radius,
-            free_path: hair_free_path(scene, settings, radius),
-            hair_volume: crate::render::shading::volume_color::table(&settings.shading_params),
+            free_path: transparency::free_path(
+                &scene.groom,
+                follow_strands,
+                &settings.strands.ribbon,
+                radius,
+            ),
+            hair_volume: volume_color::table(&settings.shading_params),
             head,
             hair,
             shadow,
             sim,
             oit,
-            hair_first: hair_before_head(scene, settings),
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -188,14 +167,12 @@ impl Renderer {
         })
     }
 
-    /// Makes the k-buffer's lists and the raster technique's per-pixel words cover frames of
-    /// `width` x `height` (nothing in the other modes, or when they already do), keeping the
-    /// pool's nodes per pixel. The GPU must be done with the previous frames (the lists, the
-    /// words and the frame set are replaced).
+    /// Makes the k-buffer's lists and the hair's per-pixel storage cover frames of `width` x
+    /// `height` (nothing when they already do), keeping the pool's nodes per pixel. The GPU
+    /// must be done with the previous frames (the lists, the words and the frame set are
+    /// replaced).
     pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
-        if let HairPass::Raster(r) = &mut self.hair {
-            r.fit(ctx, width, height)?;
-        }
+        self.hair.fit(ctx, width, height)?;
         let Some(k) = &self.kbuffer else {
             return Ok(());
         };
@@ -216,8 +193,15 @@ impl Renderer {
         Ok(self.kbuffer.as_ref().map(KBuffer::stats).transpose()?)
     }
 
-    pub fn hair_pass(&self) -> &HairPass {
-        &self.hair
+    /// Strands the main pass draws per frame (follow strands, guides or the groom's).
+    pub fn strands_drawn(&self) -> u64 {
+        self.hair.strands_drawn()
+    }
+
+    /// What draws the hair in the light's passes: the technique's name, which may be a
+    /// cheaper variant of the main pass's (`None` without shadows).
+    pub fn light_hair(&self) -> Option<&'static str> {
+        self.shadow.as_ref().map(ShadowPass::hair_name)
     }
 
     /// The guide simulation (`RenderSettings::sim` with a technique that draws follow strands).
@@ -227,6 +211,11 @@ impl Renderer {
 
     pub fn formats(&self) -> &TargetFormats {
         &self.formats
+    }
+
+    /// The settings the renderer draws, with "automatic" values resolved.
+    pub fn settings(&self) -> &RenderSettings {
+        &self.settings
     }
 
     /// Uploads this frame's uniforms. The GPU must not be reading the previous frame's copy
@@ -302,17 +291,7 @@ impl Renderer {
             set: &self.frame_set,
             state,
         };
-        if let Some(k) = &self.kbuffer {
-            let (e, t) = (k.extent(), targets.output().extent());
-            debug_assert!(
-                t.width <= e.width && t.height <= e.height,
-                "{}x{} targets for {}x{} k-buffer lists (Renderer::fit)",
-                t.width,
-                t.height,
-                e.width,
-                e.height
-            );
-        }
+        self.check_fits(targets);
         mark(Mark::Start);
         if let Some(sim) = &self.sim {
             sim.record(cmd);
@@ -325,7 +304,7 @@ impl Renderer {
         self.hair.shade(cmd, &frame);
         mark(Mark::Shade);
         self.begin_main_pass(cmd, targets);
-        if self.hair_first {
+        if self.hair.before_head() {
             self.record_hair(cmd, targets, &frame);
             mark(Mark::Hair);
             self.record_head(cmd, &frame);
@@ -340,6 +319,21 @@ impl Renderer {
         mark(Mark::End);
     }
 
+    /// Per-pixel storage must cover the targets ([`Renderer::fit`]).
+    fn check_fits(&self, targets: &RenderTargets) {
+        if let Some(k) = &self.kbuffer {
+            let (e, t) = (k.extent(), targets.output().extent());
+            debug_assert!(
+                t.width <= e.width && t.height <= e.height,
+                "{}x{} targets for {}x{} k-buffer lists (Renderer::fit)",
+                t.width,
+                t.height,
+                e.width,
+                e.height
+            );
+        }
+    }
+
     fn record_head(&self, cmd: &Cmd, frame: &Frame) {
         if let Some(head) = &self.head {
             head.record(cmd, frame);
@@ -349,7 +343,7 @@ impl Renderer {
     /// The hair in the main pass, through the transparency mode's targets.
     fn record_hair(&self, cmd: &Cmd, targets: &RenderTargets, frame: &Frame) {
         match &self.oit {
-            None => self.hair.record(cmd, frame),
+            None => self.hair.draw(cmd, frame),
             Some(oit) => {
                 let inputs = match &self.kbuffer {
                     Some(k) => OitInputs::KBuffer(k, &self.frame_set),
@@ -361,17 +355,28 @@ impl Renderer {
                     ),
                 };
                 oit.begin_hair(cmd, targets, inputs);
-                self.hair.record(cmd, frame);
+                self.hair.draw(cmd, frame);
                 oit.composite(cmd, targets, inputs);
             }
         }
     }
 
     /// The light's passes (nothing when shadows are off).
-    pub(crate) fn record_shadows(&self, cmd: &Cmd, frame: &Frame) {
+    fn record_shadows(&self, cmd: &Cmd, frame: &Frame) {
         if let Some(shadow) = &self.shadow {
             shadow.record(cmd, &self.shadow_maps, frame);
         }
+    }
+
+    /// A frame's work up to its light's passes, which leave the maps for `state` in
+    /// `ShaderRead` use (for probes of the maps).
+    pub(crate) fn record_light_passes(&self, cmd: &Cmd, state: &FrameState) {
+        self.hair.generate(cmd);
+        let frame = Frame {
+            set: &self.frame_set,
+            state,
+        };
+        self.record_shadows(cmd, &frame);
     }
 
     /// The light's maps (in `ShaderRead` use between frames).
@@ -406,7 +411,9 @@ impl Renderer {
             ImageUse::DepthAttachment,
         );
         let clear_color = vk::ClearValue {
-            color: vk::ClearColorValue { float32: CLEAR },
+            color: vk::ClearColorValue {
+                float32: BACKGROUND,
+            },
         };
         let clear_depth = vk::ClearValue {
             depth_stencil: vk::ClearDepthStencilValue {
@@ -430,4 +437,56 @@ impl Renderer {
             }),
         );
     }
+}
+
+/// `settings` with distance LOD at "auto" resolved: full detail at the distance of the camera
+/// framed on `scene`.
+fn resolved(scene: &Scene, settings: &RenderSettings) -> RenderSettings {
+    let mut resolved = settings.clone();
+    if resolved.strands.lod.full_detail_distance <= 0.0 {
+        let (lo, hi) = scene.bounds();
+        let aspect = settings.width as f32 / settings.height.max(1) as f32;
+        let framed = crate::scene::camera::Camera::frame_bounds(lo, hi, aspect);
+        resolved.strands.lod.full_detail_distance = (framed.eye - framed.target).length();
+    }
+    resolved
+}
+
+/// The guide simulation `settings` ask for, when the technique draws follow strands (the others
+/// draw the rest pose).
+fn simulation(
+    ctx: &Context,
+    scene: &Scene,
+    guides: Option<&GuideSet>,
+    settings: &RenderSettings,
+) -> Result<Option<Simulation>> {
+    match (&settings.sim, guides) {
+        (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
+            Ok(Some(Simulation::new(ctx, scene, g, s)?))
+        }
+        (Some(_), _) => {
+            log::warn!(
+                "the {} technique draws the hair in its rest pose: only the techniques that \
+                 draw follow strands (tess, tess-lines, lines, ribbons, raster) simulate",
+                settings.technique
+            );
+            Ok(None)
+        }
+        (None, _) => Ok(None),
+    }
+}
+
+/// The main pass's frame set: the uniforms and the light's maps, and the k-buffer's lists when
+/// the mode has them.
+fn main_frame_set(
+    ctx: &Context,
+    uniforms: &Buffer,
+    maps: &ShadowMaps,
+    kbuffer: Option<&KBuffer>,
+) -> Result<DescriptorSet> {
+    let mut bindings = frame_bindings(uniforms, maps);
+    if let Some(k) = kbuffer {
+        bindings.extend(k.bindings());
+    }
+    Ok(DescriptorSet::new(ctx, &bindings)?)
 }

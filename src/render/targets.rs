@@ -1,10 +1,12 @@
 //! The offscreen attachments one frame renders into.
 
-use super::Transparency;
 use crate::gpu::{
     vk, Binding, BindingResource, BlendMode, Context, DescriptorSet, GraphicsPipelineDesc, Image,
-    ImageDesc, LineMode, Result, Sampler,
+    ImageDesc, LineMode, Pipeline, Result, Sampler, ShaderStage,
 };
+use crate::render::shading::ShadingModel;
+use crate::render::shadows::maps::ShadowMode;
+use crate::render::transparency::mode::Transparency;
 
 /// What a pass writes: shaded color, depth only (shadow maps) or deep-opacity layers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,24 +52,15 @@ pub struct TargetFormats {
 /// shader costs each fragment or vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShadingSpec {
-    pub model: super::ShadingModel,
+    pub model: ShadingModel,
     /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
     pub scattering: bool,
-    pub shadows: super::ShadowMode,
+    pub shadows: ShadowMode,
     /// PCF taps: a (2 r + 1)^2 texel square.
     pub pcf_radius: u32,
 }
 
 impl ShadingSpec {
-    pub fn of(settings: &super::RenderSettings) -> ShadingSpec {
-        ShadingSpec {
-            model: settings.shading,
-            scattering: settings.shading_params.scatter.x >= 0.5,
-            shadows: settings.shadows.mode,
-            pcf_radius: settings.shadows.pcf_radius,
-        }
-    }
-
     /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`
     /// and `SPEC_PCF_RADIUS`.
     pub fn constants(&self) -> [(u32, u32); 4] {
@@ -96,14 +89,6 @@ impl TargetFormats {
             transparency: Transparency::Opaque,
             shading: None,
             smooth_lines: false,
-        }
-    }
-
-    /// The main pass's formats for `settings` on a device with (`msaa4`) or without 4x MSAA.
-    pub fn for_settings(settings: &super::RenderSettings, info: &crate::gpu::DeviceInfo) -> Self {
-        TargetFormats {
-            transparency: settings.transparency,
-            ..TargetFormats::new(settings.effective_samples(info))
         }
     }
 
@@ -255,6 +240,40 @@ impl TargetFormats {
     pub fn multisampled(&self) -> bool {
         self.samples != vk::SampleCountFlags::TYPE_1
     }
+}
+
+/// A hair pass's pipeline for the output of `formats`: `stages` end with the shaded fragment
+/// shader, which the output swaps for its WBOIT, k-buffer or deep-opacity variant (`variants`,
+/// in that order; the opacity one reads the last vertex stage's outputs) or drops when
+/// depth-only. `constants`: specialization constants besides the shading's (e.g. the texel-read
+/// switches of `hair_data::HairBindings::texel_constant`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hair_pipeline(
+    ctx: &Context,
+    formats: &TargetFormats,
+    name: &str,
+    stages: &[(ShaderStage, &[u32])],
+    [wboit, kbuffer, opacity]: [&[u32]; 3],
+    sets: &[&DescriptorSet],
+    constants: &[(u32, u32)],
+    configure: impl FnOnce(&mut GraphicsPipelineDesc),
+) -> Result<Pipeline> {
+    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
+    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
+    let (fragment, geometry) = stages.split_last().expect("ribbon stages");
+    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
+    all.extend(
+        formats
+            .fragment(fragment.1, [wboit, kbuffer], opacity)
+            .map(|f| (ShaderStage::Fragment, f)),
+    );
+    let specialization = formats.shading_constants_with(constants);
+    let mut desc = GraphicsPipelineDesc::new(name, &all);
+    formats.configure(&mut desc, BlendMode::Alpha);
+    desc.specialization = &specialization;
+    desc.sets = sets;
+    configure(&mut desc);
+    Pipeline::graphics(ctx, &desc)
 }
 
 /// The weighted blended OIT images of a frame and the set the composite pass reads them by.

@@ -62,13 +62,14 @@ impl Quality {
         s.samples = self.samples;
         (s.width, s.height) = self.extent(still.width, still.height);
         if self.strands < 1.0 {
-            let all = still.tess.strands.unwrap_or(groom_strands).max(1);
+            let all = still.strands.count.unwrap_or(groom_strands).max(1);
             let kept = ((all as f32 * self.strands).round() as u32).max(1);
-            s.tess.strands = Some(kept);
-            s.tess.ribbon.width_scale *= all as f32 / kept as f32;
+            s.strands.count = Some(kept);
+            s.strands.ribbon.width_scale *= all as f32 / kept as f32;
         }
         if self.segments < 1.0 {
-            s.tess.segments = ((still.tess.segments as f32 * self.segments).round() as u32).max(1);
+            s.strands.segments =
+                ((still.strands.segments as f32 * self.segments).round() as u32).max(1);
         }
         s
     }
@@ -287,9 +288,11 @@ mod tests {
         };
         let s = q.apply(&still, 1000);
         assert_eq!((s.samples, s.width, s.height), (1, 640, 360));
-        assert_eq!(s.tess.strands, Some(250));
-        assert_eq!(s.tess.segments, 15);
-        assert!((s.tess.ribbon.width_scale - 4.0 * still.tess.ribbon.width_scale).abs() < 1e-5);
+        assert_eq!(s.strands.count, Some(250));
+        assert_eq!(s.strands.segments, 15);
+        assert!(
+            (s.strands.ribbon.width_scale - 4.0 * still.strands.ribbon.width_scale).abs() < 1e-5
+        );
         assert_eq!(q.describe(4), "1x MSAA, 50% res, 25% strands, 50% segments");
         assert_eq!(Quality::full(4).describe(4), "full quality");
     }

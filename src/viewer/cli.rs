@@ -26,13 +26,13 @@ pub struct ViewArgs {
     #[arg(long, default_value_t = 720)]
     pub height: u32,
     /// Hair technique at start (T cycles through all of them).
-    #[arg(long, default_value = "tess", value_parser = technique_parser())]
+    #[arg(long, default_value = "tess")]
     pub technique: Technique,
     /// MSAA samples (1 or 4).
     #[arg(long, default_value_t = 4, value_parser = msaa_parser())]
     pub msaa: u32,
     /// Presentation: fifo (vsync), mailbox or immediate; falls back to fifo when unsupported.
-    #[arg(long, default_value = "fifo", value_parser = present_mode_parser())]
+    #[arg(long, default_value = "fifo")]
     pub present_mode: PresentMode,
     /// Scene time of the first frame, seconds (drives the orbiting light).
     #[arg(long, default_value_t = 0.0)]
@@ -79,11 +79,6 @@ pub struct ViewArgs {
     pub hair_options: crate::cli::HairArgs,
 }
 
-fn technique_parser() -> impl TypedValueParser<Value = Technique> {
-    let names: Vec<&'static str> = Technique::ALL.iter().map(|t| t.name()).collect();
-    PossibleValuesParser::new(names).try_map(|s| s.parse::<Technique>())
-}
-
 fn budget_parser(s: &str) -> Result<f32, String> {
     match s.parse::<f32>() {
         Ok(ms) if ms.is_finite() && ms >= 0.0 => Ok(ms),
@@ -95,11 +90,6 @@ fn budget_parser(s: &str) -> Result<f32, String> {
 
 fn msaa_parser() -> impl TypedValueParser<Value = u32> {
     PossibleValuesParser::new(["1", "4"]).try_map(|s| s.parse::<u32>())
-}
-
-fn present_mode_parser() -> impl TypedValueParser<Value = PresentMode> {
-    PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name()))
-        .try_map(|s| s.parse::<PresentMode>())
 }
 
 impl Default for ViewArgs {

@@ -59,29 +59,29 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             Change::Applied(format!("technique: {}", s.technique))
         }
         Action::Interpolation => {
-            s.tess.interpolation = cycle(&Interpolation::ALL, s.tess.interpolation, step);
+            s.strands.interpolation = cycle(&Interpolation::ALL, s.strands.interpolation, step);
             Change::Applied(format!(
                 "interpolation: {}{}",
-                s.tess.interpolation,
+                s.strands.interpolation,
                 uses_tess(s)
             ))
         }
         Action::MoreStrands | Action::FewerStrands => {
             // The session resolves "as many as the groom" to a number before the first key.
-            let current = s.tess.strands.unwrap_or(STRANDS.0.max(1));
+            let current = s.strands.count.unwrap_or(STRANDS.0.max(1));
             let next = scale(current, action == Action::MoreStrands, STRANDS);
             if next == current {
                 return Change::Unavailable(format!("strands: already {next}"));
             }
-            s.tess.strands = Some(next);
+            s.strands.count = Some(next);
             Change::Applied(format!("strands: {next}{}", uses_tess(s)))
         }
         Action::MoreSegments | Action::FewerSegments => {
-            let next = scale(s.tess.segments, action == Action::MoreSegments, SEGMENTS);
-            if next == s.tess.segments {
+            let next = scale(s.strands.segments, action == Action::MoreSegments, SEGMENTS);
+            if next == s.strands.segments {
                 return Change::Unavailable(format!("segments: already {next}"));
             }
-            s.tess.segments = next;
+            s.strands.segments = next;
             Change::Applied(format!("segments: {next}{}", uses_tess(s)))
         }
         Action::Shading => {
@@ -98,8 +98,8 @@ pub fn apply(action: Action, s: &mut RenderSettings, reverse: bool) -> Change {
             Change::Applied(format!("shadows: {}", s.shadows.mode))
         }
         Action::Lod => {
-            s.tess.lod.enabled = !s.tess.lod.enabled;
-            let on = if s.tess.lod.enabled { "on" } else { "off" };
+            s.strands.lod.enabled = !s.strands.lod.enabled;
+            let on = if s.strands.lod.enabled { "on" } else { "off" };
             Change::Applied(format!("distance LOD: {on}{}", uses_tess(s)))
         }
         Action::Wireframe => {
@@ -139,11 +139,11 @@ pub fn describe(s: &RenderSettings) -> String {
     if s.technique.draws_follow_strands() {
         line += &format!(
             "  {} strands x {} seg  {}",
-            s.tess
-                .strands
+            s.strands
+                .count
                 .map_or("groom's".to_string(), |n| n.to_string()),
-            s.tess.segments,
-            s.tess.interpolation
+            s.strands.segments,
+            s.strands.interpolation
         );
     }
     line
@@ -182,11 +182,11 @@ mod tests {
         ));
         assert_eq!(s, before);
         apply(Action::MoreStrands, &mut s, false);
-        assert!(s.tess.strands > before.tess.strands);
+        assert!(s.strands.count > before.strands.count);
         apply(Action::FewerSegments, &mut s, false);
-        assert!(s.tess.segments < before.tess.segments);
+        assert!(s.strands.segments < before.strands.segments);
         apply(Action::Interpolation, &mut s, false);
-        assert_ne!(s.tess.interpolation, before.tess.interpolation);
+        assert_ne!(s.strands.interpolation, before.strands.interpolation);
     }
 
     #[test]
@@ -243,7 +243,7 @@ mod tests {
         assert_eq!(scale(100, true, SEGMENTS), 125);
         assert_eq!(scale(4000, true, SEGMENTS), 4096);
         let mut s = RenderSettings::default();
-        s.tess.segments = 1;
+        s.strands.segments = 1;
         assert!(matches!(
             apply(Action::FewerSegments, &mut s, false),
             Change::Unavailable(_)

@@ -110,7 +110,7 @@ impl Rungs {
         let settings = quality.apply(still, groom_strands);
         ctx.wait_idle()?;
         let (formats, renderer) = if quality.needs_renderer(still.samples) {
-            let formats = TargetFormats::for_settings(&settings, ctx.info());
+            let formats = settings.target_formats(ctx.info());
             (formats, Some(build(&settings, formats)?))
         } else {
             (still_formats, None)

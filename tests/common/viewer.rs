@@ -114,7 +114,7 @@ pub fn render(
     let (w, h) = (w.to_string(), h.to_string());
     let args = [
         "--technique",
-        technique.name(),
+        &technique.to_string(),
         "--width",
         &w,
         "--height",

@@ -54,17 +54,10 @@ pub(crate) struct BenchArgs {
     window: bool,
     /// With --window: immediate (the default, so vsync does not cap the frame rate), mailbox
     /// or fifo; falls back to fifo when unsupported.
-    #[arg(long, value_parser = present_mode_parser())]
+    #[arg(long)]
     present_mode: Option<PresentMode>,
     #[arg(long, default_value = "bench-out")]
     out: PathBuf,
-}
-
-/// The viewer's `--present-mode` values.
-fn present_mode_parser() -> impl clap::builder::TypedValueParser<Value = PresentMode> {
-    use clap::builder::TypedValueParser as _;
-    clap::builder::PossibleValuesParser::new(PresentMode::ALL.map(|m| m.name()))
-        .try_map(|s| s.parse::<PresentMode>())
 }
 
 /// `explicit(id)`: whether the option with clap id `id` was given on the command line (the
@@ -95,10 +88,10 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
                 base.guides = vkhair::scene::GuideSource::Auto(Some(418));
             }
             if preset("strands") {
-                base.tess.strands = Some(12_500);
+                base.strands.count = Some(12_500);
             }
             if preset("segments") {
-                base.tess.segments = 30;
+                base.strands.segments = 30;
             }
             if preset("shading") {
                 base.shading = vkhair::render::ShadingModel::Marschner;
@@ -201,8 +194,8 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
     };
     let written = match window {
         Some(mode) => {
-            print!("{}", report.table_windowed(mode.name()));
-            report.write_windowed(&args.out, mode.name())
+            print!("{}", report.table_windowed(&mode.to_string()));
+            report.write_windowed(&args.out, &mode.to_string())
         }
         None => {
             print!("{}", report.table());

@@ -126,12 +126,18 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // Usage errors too are one line with exit status 1; `--help` shows the usage.
+            // Usage errors too are one line with exit status 1, with the values a choice takes;
+            // `--help` shows the usage.
             let text = e.render().to_string();
-            eprintln!(
-                "{} (see --help)",
-                text.lines().next().unwrap_or("invalid arguments")
-            );
+            let mut lines = text.lines();
+            let first = lines.next().unwrap_or("invalid arguments");
+            match lines
+                .map(str::trim)
+                .find(|l| l.starts_with("[possible values:"))
+            {
+                Some(values) => eprintln!("{first} {values} (see --help)"),
+                None => eprintln!("{first} (see --help)"),
+            }
             return ExitCode::FAILURE;
         }
     };

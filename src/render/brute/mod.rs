@@ -1,132 +1,58 @@
 //! Brute-force hair (thesis chapter 3): every strand point uploaded and drawn as line strips,
-//! either one draw per strand or all strands in one indexed draw with primitive restart.
+//! one draw per strand (`brute-per-strand`, the thesis's loop) or all strands in one indexed
+//! draw with primitive restart (`brute`). The light's passes draw the same vertices.
+
+mod geometry;
+
+pub use geometry::{StrandGeometry, StrandVertex};
 
 use crate::gpu::{
-    shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
-    Result, ShaderStage, VertexLayout,
+    shaders, vk, BlendMode, Cmd, Context, GraphicsPipelineDesc, Pipeline, ShaderStage, VertexLayout,
 };
-use crate::hair::Groom;
-use crate::render::renderer::Frame;
-use crate::render::targets::TargetFormats;
-use crate::render::Technique;
-use bytemuck::{Pod, Zeroable};
+use crate::render::frame::Frame;
+use crate::render::hair_technique::{
+    DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
+    PassTarget,
+};
+use crate::render::Result;
 use std::sync::Arc;
 
-/// One strand point as the vertex shader reads it (20 bytes).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-pub struct StrandVertex {
-    pub position: [f32; 3],
-    /// Linear RGB and opacity (1 - transparency), 8-bit unorm.
-    pub color: [u8; 4],
-    /// Unit tangent toward the tip (the segment leaving the point; the last point takes the
-    /// segment arriving), 8-bit snorm; w unused.
-    pub tangent: [i8; 4],
+/// The technique: the groom's own strands, no guides.
+pub struct Brute {
+    /// One draw call per strand instead of one for all.
+    pub per_strand: bool,
 }
 
-/// The restart index that separates strands in the single-draw index buffer.
-const RESTART: u32 = u32::MAX;
+impl HairTechnique for Brute {
+    fn needs_guides(&self) -> bool {
+        false
+    }
 
-/// The groom on the GPU, shared by the main pass and the light's pass.
-pub struct StrandGeometry {
-    vertices: Buffer,
-    /// Index buffer for the single draw (`None` in per-strand mode).
-    indices: Option<(Buffer, u32)>,
-    /// `(first point, point count)` per strand, for the per-strand draws.
-    strands: Vec<(u32, u32)>,
-}
+    fn smooths_lines(&self) -> bool {
+        true
+    }
 
-impl StrandGeometry {
-    pub fn new(ctx: &Context, groom: &Groom, technique: Technique) -> Result<StrandGeometry> {
-        let vertices = Buffer::with_data(
-            ctx,
-            "strand vertices",
-            bytemuck::cast_slice(&strand_vertices(groom)),
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-        )?;
-        let indices = match technique {
-            Technique::BrutePerStrand => None,
-            _ => {
-                let idx = strip_indices(groom);
-                let buffer = Buffer::with_data(
-                    ctx,
-                    "strand indices",
-                    bytemuck::cast_slice(&idx),
-                    vk::BufferUsageFlags::INDEX_BUFFER,
-                )?;
-                Some((buffer, idx.len() as u32))
-            }
-        };
-        let strands = (0..groom.strand_count())
-            .map(|s| {
-                let r = groom.strand_range(s);
-                (r.start as u32, r.len() as u32)
-            })
-            .collect();
-        Ok(StrandGeometry {
-            vertices,
-            indices,
-            strands,
-        })
+    fn main_hair(
+        &self,
+        ctx: &Context,
+        target: PassTarget,
+        inputs: &HairInputs,
+    ) -> Result<Box<dyn MainHair>> {
+        let geometry = StrandGeometry::new(ctx, &inputs.scene.groom, self.per_strand)?;
+        Ok(Box::new(BrutePass::new(ctx, target, Arc::new(geometry))?))
     }
 }
 
+/// The strands' line strips into one target.
 pub struct BrutePass {
     pipeline: Pipeline,
     geometry: Arc<StrandGeometry>,
 }
 
-fn unorm8(x: f32) -> u8 {
-    (x.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-/// Vertices of every strand point, in groom order.
-pub fn strand_vertices(groom: &Groom) -> Vec<StrandVertex> {
-    let snorm8 = |x: f32| (x.clamp(-1.0, 1.0) * 127.0).round() as i8;
-    let mut out = Vec::with_capacity(groom.point_count());
-    for s in 0..groom.strand_count() {
-        let r = groom.strand_range(s);
-        for i in r.clone() {
-            let (p, c) = (groom.points[i], groom.colors[i]);
-            let (a, b) = if i + 1 < r.end {
-                (p, groom.points[i + 1])
-            } else {
-                (groom.points[i - 1], p)
-            };
-            let t = (b - a).normalize_or_zero();
-            out.push(StrandVertex {
-                position: p.to_array(),
-                color: [
-                    unorm8(c.x),
-                    unorm8(c.y),
-                    unorm8(c.z),
-                    unorm8(1.0 - groom.transparency[i]),
-                ],
-                tangent: [snorm8(t.x), snorm8(t.y), snorm8(t.z), 0],
-            });
-        }
-    }
-    out
-}
-
-/// Line-strip indices for all strands, separated by the restart index.
-pub fn strip_indices(groom: &Groom) -> Vec<u32> {
-    let mut out = Vec::with_capacity(groom.point_count() + groom.strand_count());
-    for s in 0..groom.strand_count() {
-        out.extend(groom.strand_range(s).map(|i| i as u32));
-        out.push(RESTART);
-    }
-    out
-}
-
 impl BrutePass {
-    /// The pipeline for `formats` over `geometry` (made once, shared between passes).
-    pub fn new(
-        ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
-        geometry: Arc<StrandGeometry>,
-    ) -> Result<BrutePass> {
+    /// The pipeline for `target` over `geometry` (made once, shared between passes).
+    pub fn new(ctx: &Context, target: PassTarget, geometry: Arc<StrandGeometry>) -> Result<Self> {
+        let formats = target.formats;
         let mut stages = vec![(ShaderStage::Vertex, shaders::BRUTE_LINES_VERT)];
         stages.extend(
             formats
@@ -150,72 +76,45 @@ impl BrutePass {
             ],
         };
         desc.topology = vk::PrimitiveTopology::LINE_STRIP;
-        desc.primitive_restart = geometry.indices.is_some();
+        desc.primitive_restart = geometry.restarts();
         formats.configure(&mut desc, BlendMode::Alpha);
         desc.line_mode = formats.line_mode();
-        desc.sets = std::slice::from_ref(&frame_set);
+        desc.sets = std::slice::from_ref(&target.frame_set);
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         Ok(BrutePass { pipeline, geometry })
     }
+}
 
-    pub fn geometry(&self) -> Arc<StrandGeometry> {
-        self.geometry.clone()
-    }
-
-    pub fn record(&self, cmd: &Cmd, frame: &Frame) {
+impl DrawHair for BrutePass {
+    fn draw(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
-        let g = &self.geometry;
-        cmd.bind_vertex_buffers(0, &[&g.vertices]);
-        match &g.indices {
-            Some((indices, count)) => {
-                cmd.bind_index_buffer(indices);
-                cmd.draw_indexed(*count, 0, 0);
-            }
-            None => {
-                for &(first, count) in &g.strands {
-                    cmd.draw(count, 1, first, 0);
-                }
-            }
-        }
+        self.geometry.draw(cmd);
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Vec3;
-
-    fn two_strands() -> Groom {
-        Groom {
-            points: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE],
-            strand_offsets: vec![0, 2, 5],
-            thickness: vec![1.0; 5],
-            transparency: vec![0.0, 0.0, 0.5, 0.5, 1.0],
-            colors: vec![Vec3::new(1.0, 0.5, 0.0); 5],
-        }
+impl MainHair for BrutePass {
+    fn draw(&self, cmd: &Cmd, frame: &Frame) {
+        DrawHair::draw(self, cmd, frame);
     }
 
-    #[test]
-    fn strip_indices_separate_strands_with_restart() {
-        assert_eq!(
-            strip_indices(&two_strands()),
-            vec![0, 1, RESTART, 2, 3, 4, RESTART]
-        );
+    fn strands_drawn(&self) -> u64 {
+        self.geometry.strand_count()
     }
 
-    #[test]
-    fn vertices_carry_color_and_opacity() {
-        let v = strand_vertices(&two_strands());
-        assert_eq!(std::mem::size_of::<StrandVertex>(), 20);
-        assert_eq!(v[0].tangent, [127, 0, 0, 0]);
-        assert_eq!(
-            v[1].tangent,
-            [127, 0, 0, 0],
-            "the tip takes the arriving segment"
-        );
-        assert_eq!(v[0].color, [255, 128, 0, 255]);
-        assert_eq!(v[2].color[3], 128);
-        assert_eq!(v[4].color[3], 0);
+    fn light_hair(
+        &self,
+        ctx: &Context,
+        light: &LightTarget,
+        _inputs: &HairInputs,
+    ) -> Result<Box<dyn LightHair>> {
+        let name = match self.geometry.restarts() {
+            true => "brute",
+            false => "brute-per-strand",
+        };
+        let hair = DrawnLightHair::new(name, light, |target| {
+            BrutePass::new(ctx, target, self.geometry.clone())
+        })?;
+        Ok(Box::new(hair))
     }
 }

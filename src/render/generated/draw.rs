@@ -1,15 +1,17 @@
-//! Draws the follow strands generated this frame (`generate_pass`): hardware line strips (the
+//! Draws the follow strands generated this frame (`strands`): hardware line strips (the
 //! `lines` technique) or camera-facing ribbons expanded in the vertex shader (`ribbons`), no
 //! tessellation or geometry shader. One indexed draw with primitive restart; the light's
 //! passes draw the same buffer through their own, sparser index buffer.
 
 use crate::gpu::{
-    shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
-    Result, ShaderStage,
+    shaders, vk, BlendMode, Buffer, Cmd, Context, GraphicsPipelineDesc, Pipeline, Result,
+    ShaderStage,
 };
-use crate::render::generated::strands::{strip_indices, Detail, GeneratedStrands};
-use crate::render::renderer::Frame;
-use crate::render::targets::{OutputKind, TargetFormats};
+use crate::render::camera_ribbons;
+use crate::render::frame::Frame;
+use crate::render::generated::strands::{strip_indices, Detail, GeneratedStrands, StrandLayout};
+use crate::render::hair_technique::{DrawHair, PassTarget};
+use crate::render::targets::OutputKind;
 use std::sync::Arc;
 
 /// How a generated strand is rasterized.
@@ -33,14 +35,14 @@ pub struct GeneratedPass {
 }
 
 impl GeneratedPass {
-    pub fn new(
+    pub(crate) fn new(
         ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
+        target: PassTarget,
         strands: Arc<GeneratedStrands>,
         primitive: StrandPrimitive,
         detail: Detail,
     ) -> Result<GeneratedPass> {
+        let formats = target.formats;
         let (vertex, topology, edges) = match primitive {
             StrandPrimitive::Lines => (
                 shaders::GENERATED_LINES_VERT,
@@ -53,8 +55,8 @@ impl GeneratedPass {
                 2,
             ),
         };
-        // Both vertex shaders write the ribbons' outputs (camera_ribbons/expand.geom's). The light's passes
-        // (depth, opacity) take no color.
+        // Both vertex shaders write the ribbons' outputs (camera_ribbons/expand.geom's). The
+        // light's passes (depth, opacity) take no color.
         let lit = strands.lit()
             && matches!(
                 formats.kind,
@@ -69,21 +71,16 @@ impl GeneratedPass {
                 ],
             )
         } else {
-            (
-                shaders::CAMERA_RIBBONS_SHADE_FRAG,
-                [
-                    shaders::CAMERA_RIBBONS_SHADE_WBOIT_FRAG,
-                    shaders::CAMERA_RIBBONS_SHADE_KBUFFER_FRAG,
-                ],
-            )
+            let [wboit, kbuffer, _] = camera_ribbons::VARIANTS;
+            (camera_ribbons::SHADE, [wboit, kbuffer])
         };
         let mut stages = vec![(ShaderStage::Vertex, vertex)];
         stages.extend(
             formats
-                .fragment(fragment, oit, shaders::CAMERA_RIBBONS_OPACITY_FRAG)
+                .fragment(fragment, oit, camera_ribbons::VARIANTS[2])
                 .map(|f| (ShaderStage::Fragment, f)),
         );
-        let sets = [frame_set, &strands.hair.set, &strands.set];
+        let sets = [target.frame_set, &strands.hair.set, &strands.set];
         // The shading's constants and the strands' texel reads.
         let constants = formats.shading_constants_with(&strands.texel_constants());
         let mut desc = GraphicsPipelineDesc::new("generated hair", &stages);
@@ -95,8 +92,7 @@ impl GeneratedPass {
             desc.line_mode = formats.line_mode();
         }
         desc.sets = &sets;
-        desc.push_constant_size =
-            std::mem::size_of::<crate::render::generated::strands::StrandLayout>() as u32;
+        desc.push_constant_size = std::mem::size_of::<StrandLayout>() as u32;
         let pipeline = Pipeline::graphics(ctx, &desc)?;
         let idx = strip_indices(
             strands.strand_count,
@@ -124,8 +120,10 @@ impl GeneratedPass {
     pub fn strands(&self) -> &Arc<GeneratedStrands> {
         &self.strands
     }
+}
 
-    pub fn record(&self, cmd: &Cmd, frame: &Frame) {
+impl DrawHair for GeneratedPass {
+    fn draw(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
         cmd.bind_descriptor_set(&self.pipeline, 1, &self.strands.hair.set);

@@ -1,4 +1,4 @@
-//! Follow strands generated once per frame in compute (issue 13): the groom interpolation's
+//! Follow strands generated once per frame in compute: the groom interpolation's
 //! strands (`hair::follow_groom`) evaluated at every segment vertex into one storage buffer,
 //! which the main pass and the light's passes then draw (the `lines` and `ribbons`
 //! techniques). The per-strand work (which guide, the stored offsets) was done on the CPU when
@@ -11,8 +11,9 @@ use crate::gpu::{
     GpuError, MemoryLocation, Pipeline,
 };
 use crate::hair::follow::GuideSet;
-use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
-use crate::render::tess::pass::{FollowKind, Interpolation, PatchShape, TessParams};
+use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms, PatchSpan};
+use crate::render::strands::{FollowKind, Interpolation, StrandSettings};
+use crate::render::tess::budget;
 use crate::render::{RenderError, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -24,8 +25,8 @@ const WORKGROUP: u64 = 64;
 const MAX_GROUPS_X: u64 = 65_535;
 
 /// Workgroups for `invocations` invocations of [`WORKGROUP`] (the 64 of `local_size_x` in
-/// generated/strands.comp, generated/shade.comp and raster/rasterize.glsl), in rows of at most [`MAX_GROUPS_X`]: the shaders
-/// take their index as `x + y * gl_NumWorkGroups.x * 64`.
+/// `generated/strands.comp`, `generated/shade.comp` and `raster/rasterize.glsl`), in rows of at
+/// most [`MAX_GROUPS_X`]: the shaders take their index as `x + y * gl_NumWorkGroups.x * 64`.
 pub(crate) fn dispatch_grid(invocations: u64) -> (u32, u32) {
     let groups = invocations.div_ceil(WORKGROUP).max(1);
     if groups <= MAX_GROUPS_X {
@@ -83,7 +84,7 @@ impl GeneratedStrands {
     pub fn new(
         ctx: &Context,
         guides: &GuideSet,
-        params: &TessParams,
+        params: &StrandSettings,
         readable: bool,
         shade_with: Option<ShadeWith>,
     ) -> Result<GeneratedStrands> {
@@ -95,7 +96,7 @@ impl GeneratedStrands {
     pub fn with_points(
         ctx: &Context,
         guides: &GuideSet,
-        params: &TessParams,
+        params: &StrandSettings,
         readable: bool,
         shade_with: Option<ShadeWith>,
         points: Option<&GuidePoints>,
@@ -115,7 +116,7 @@ impl GeneratedStrands {
         }
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit (the generated vertices' own buffer is checked when it is made).
-        crate::render::tess::budget::check(ctx, guides, params)?;
+        budget::check(ctx, guides, params)?;
         let input = guides.follow.strand_count();
         let follow = guides
             .follow
@@ -136,8 +137,8 @@ impl GeneratedStrands {
             )));
         }
         let buffers = GuideBuffers::new(ctx, guides, &follow, params, points)?;
-        let shape = PatchShape::per_guide_segment(guides.points_per_guide, spp);
-        let uniforms = HairUniforms::new(guides, params, &shape, &params.lod, FollowKind::Groom);
+        let span = PatchSpan::per_guide_segment(spp);
+        let uniforms = HairUniforms::new(guides, params, span, &params.lod, FollowKind::Groom);
         // The set's patch table is unused by these techniques; a single zero entry binds it.
         let hair = HairBindings::new(ctx, &buffers, &uniforms, &[[0; 4]])?;
         let owners: Vec<u32> = (0..follow.strand_count())
@@ -339,7 +340,7 @@ impl Detail {
     };
 
     /// The detail `params` asks of `strands`: its strand count and segments per strand.
-    pub fn of(strands: &GeneratedStrands, input_strands: usize, params: &TessParams) -> Detail {
+    pub fn of(strands: &GeneratedStrands, input_strands: usize, params: &StrandSettings) -> Detail {
         let wanted = params.strand_count(input_strands).max(1) as f64;
         let segments = strands.vertices_per_strand.saturating_sub(1).max(1) as f64;
         Detail {

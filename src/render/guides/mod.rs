@@ -1,19 +1,43 @@
 //! Guide strands as camera-facing ribbons (thesis chapter 5): the guide polylines as line strips
 //! (primitive restart between guides, so no segment joins two strands) into the ribbon geometry
-//! shader.
+//! shader (`camera_ribbons`).
 
 use crate::gpu::{
-    shaders, vk, Buffer, Cmd, Context, DescriptorSet, Pipeline, Result, ShaderStage, VertexLayout,
+    shaders, vk, Buffer, Cmd, Context, DeviceInfo, Pipeline, ShaderStage, VertexLayout,
 };
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
-use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms, RibbonParams};
-use crate::render::renderer::Frame;
-use crate::render::targets::TargetFormats;
-use crate::render::tess::pass::{
-    ribbon_pipeline, ribbons_geometry, FollowKind, LodParams, PatchShape, TessParams,
+use crate::render::camera_ribbons;
+use crate::render::frame::Frame;
+use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms, PatchSpan};
+use crate::render::hair_technique::{
+    DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
+    PassTarget,
 };
+use crate::render::strands::{FollowKind, LodParams, RibbonParams, StrandSettings};
+use crate::render::targets::hair_pipeline;
+use crate::render::Result;
 use bytemuck::{Pod, Zeroable};
+
+/// The technique: the guides alone, drawn as they are.
+pub struct Guides;
+
+impl HairTechnique for Guides {
+    fn missing_feature(&self, info: &DeviceInfo) -> Option<&'static str> {
+        (!info.geometry_shader).then_some("geometryShader")
+    }
+
+    fn main_hair(
+        &self,
+        ctx: &Context,
+        target: PassTarget,
+        inputs: &HairInputs,
+    ) -> Result<Box<dyn MainHair>> {
+        let guides = inputs.guides("guides")?;
+        let ribbon = &inputs.strands.ribbon;
+        Ok(Box::new(GuidesPass::new(ctx, target, guides, ribbon)?))
+    }
+}
 
 /// One guide point (24 bytes), as `glsl/guides/guides.vert` reads it.
 #[repr(C)]
@@ -27,6 +51,7 @@ pub struct GuideVertex {
     pub color: [u8; 4],
 }
 
+/// The guides' ribbons into one target.
 pub struct GuidesPass {
     pipeline: Pipeline,
     vertices: Buffer,
@@ -34,13 +59,14 @@ pub struct GuidesPass {
     index_count: u32,
     bindings: HairBindings,
     _guides: GuideBuffers,
+    guide_count: u64,
+    ribbon: RibbonParams,
 }
 
 impl GuidesPass {
     pub fn new(
         ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
+        target: PassTarget,
         guides: &GuideSet,
         ribbon: &RibbonParams,
     ) -> Result<GuidesPass> {
@@ -75,31 +101,30 @@ impl GuidesPass {
         )?;
         // The ribbon shader reads the ribbon settings from the hair uniforms; guides are drawn as
         // they are, so the follow-strand settings do not apply.
-        let params = TessParams {
+        let params = StrandSettings {
             ribbon: *ribbon,
-            ..TessParams::default()
+            ..StrandSettings::default()
         };
         let buffers = GuideBuffers::new(ctx, guides, &FollowStrands::default(), &params, None)?;
-        let shape = PatchShape::per_guide_segment(guides.points_per_guide, 1);
+        let span = PatchSpan::per_guide_segment(1);
         let uniforms =
-            HairUniforms::new(guides, &params, &shape, &LodParams::OFF, FollowKind::Single);
+            HairUniforms::new(guides, &params, span, &LodParams::OFF, FollowKind::Single);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &[])?;
         let stages = [
             (ShaderStage::Vertex, shaders::GUIDES_GUIDES_VERT),
-            (ShaderStage::Geometry, ribbons_geometry(formats)),
-            (ShaderStage::Fragment, shaders::CAMERA_RIBBONS_SHADE_FRAG),
+            (
+                ShaderStage::Geometry,
+                camera_ribbons::expand(target.formats),
+            ),
+            (ShaderStage::Fragment, camera_ribbons::SHADE),
         ];
-        let pipeline = ribbon_pipeline(
+        let pipeline = hair_pipeline(
             ctx,
-            formats,
+            target.formats,
             "guide ribbons",
             &stages,
-            [
-                shaders::CAMERA_RIBBONS_SHADE_WBOIT_FRAG,
-                shaders::CAMERA_RIBBONS_SHADE_KBUFFER_FRAG,
-                shaders::CAMERA_RIBBONS_OPACITY_FRAG,
-            ],
-            &[frame_set, &bindings.set],
+            camera_ribbons::VARIANTS,
+            &[target.frame_set, &bindings.set],
             // The guides' vertices come as attributes: no per-vertex reads of the hair set.
             &[],
             |d| {
@@ -123,15 +148,42 @@ impl GuidesPass {
             index_count: indices.len() as u32,
             bindings,
             _guides: buffers,
+            guide_count: guides.guide_count() as u64,
+            ribbon: *ribbon,
         })
     }
+}
 
-    pub fn record(&self, cmd: &Cmd, frame: &Frame) {
+impl DrawHair for GuidesPass {
+    fn draw(&self, cmd: &Cmd, frame: &Frame) {
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, frame.set);
         cmd.bind_descriptor_set(&self.pipeline, 1, &self.bindings.set);
         cmd.bind_vertex_buffers(0, &[&self.vertices]);
         cmd.bind_index_buffer(&self.indices);
         cmd.draw_indexed(self.index_count, 0, 0);
+    }
+}
+
+impl MainHair for GuidesPass {
+    fn draw(&self, cmd: &Cmd, frame: &Frame) {
+        DrawHair::draw(self, cmd, frame);
+    }
+
+    fn strands_drawn(&self) -> u64 {
+        self.guide_count
+    }
+
+    fn light_hair(
+        &self,
+        ctx: &Context,
+        light: &LightTarget,
+        inputs: &HairInputs,
+    ) -> Result<Box<dyn LightHair>> {
+        let guides = inputs.guides("guides")?;
+        let hair = DrawnLightHair::new("guides", light, |target| {
+            GuidesPass::new(ctx, target, guides, &self.ribbon)
+        })?;
+        Ok(Box::new(hair))
     }
 }

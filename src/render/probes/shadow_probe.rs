@@ -6,7 +6,7 @@ use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Pipeline,
 };
 use crate::render::frame::FrameState;
-use crate::render::renderer::{Frame, Renderer};
+use crate::render::Renderer;
 use crate::render::Result;
 use glam::Vec3;
 
@@ -56,14 +56,7 @@ impl Renderer {
             0,
         )?;
         ctx.submit_and_wait(|cmd| {
-            self.hair_pass().generate(cmd);
-            self.record_shadows(
-                cmd,
-                &Frame {
-                    set: self.frame_set(),
-                    state,
-                },
-            );
+            self.record_light_passes(cmd, state);
             cmd.bind_pipeline(&pipeline);
             cmd.bind_descriptor_set(&pipeline, 0, self.frame_set());
             cmd.bind_descriptor_set(&pipeline, 1, &set);

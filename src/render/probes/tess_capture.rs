@@ -9,11 +9,10 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::render::frame::FrameUniforms;
 use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms};
-use crate::render::tess::layout::MAX_LINES_PER_PATCH;
-use crate::render::tess::pass::{
-    max_tes_vertices, tess_tables, FollowKind, LodParams, PatchOutput,
-};
-use crate::render::{RenderError, Result, TessParams};
+use crate::render::strands::{FollowKind, LodParams, StrandSettings};
+use crate::render::tess::layout::{tess_tables, PatchOutput, MAX_LINES_PER_PATCH};
+use crate::render::tess::pass::max_tes_vertices;
+use crate::render::{RenderError, Result};
 use glam::Vec3;
 
 /// One generated follow-strand vertex.
@@ -39,7 +38,7 @@ pub struct CapturedVertex {
 pub fn capture_tess_vertices(
     ctx: &Context,
     guides: &GuideSet,
-    params: &TessParams,
+    params: &StrandSettings,
     output: PatchOutput,
 ) -> Result<Vec<CapturedVertex>> {
     if !ctx.info().vertex_stores {
@@ -88,7 +87,7 @@ pub fn capture_tess_vertices(
             continue;
         }
         // Every vertex is wanted (and the capture's frame has no camera): no LOD, no culling.
-        let uniforms = HairUniforms::new(guides, params, &shape, &LodParams::OFF, kind);
+        let uniforms = HairUniforms::new(guides, params, shape.span(), &LodParams::OFF, kind);
         let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
         // Slots as glsl/probes/tess_capture.tese numbers them: a full patch's vertices each.
         let per_line = shape.segments as u64 + 1;

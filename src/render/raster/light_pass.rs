@@ -1,14 +1,16 @@
-//! The `raster` technique's light's pass (issue 13): the strands at the light's detail
-//! rasterized into 32-bit depth words (`raster_words`) and copied into the hair depth map (the
-//! deep opacity layers and VSM moments are then drawn as for `lines`).
+//! The `raster` technique's light's passes: the strands at the light's detail rasterized into
+//! 32-bit depth words (`words`) and copied into the hair depth map; deep opacity layers are
+//! drawn from the same generated strands as `lines` draws them.
 
 use crate::gpu::{vk, Cmd, Context, DescriptorSet, Image, ImageUse, Result};
+use crate::render::frame::Frame;
+use crate::render::generated::draw::GeneratedPass;
 use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::hair_technique::{DrawHair, LightHair};
 use crate::render::raster::words::{StrandRaster, Words};
-use crate::render::renderer::Frame;
 use std::sync::Arc;
 
-/// The light's pass: the strands' nearest depth per texel of the hair depth map.
+/// The light's depth: the strands' nearest depth per texel of the hair depth map.
 pub struct RasterDepthPass {
     core: StrandRaster,
 }
@@ -36,5 +38,28 @@ impl RasterDepthPass {
         cmd.discard(map, ImageUse::ShaderRead, ImageUse::TransferDst);
         cmd.copy_buffer_to_image(&self.core.visibility.buffer, map);
         cmd.transition(map, ImageUse::TransferDst, ImageUse::ShaderRead);
+    }
+}
+
+/// The raster technique's hair in the light's passes.
+pub struct RasterLightHair {
+    pub depth: RasterDepthPass,
+    /// Deep opacity maps: the generated strands drawn as lines.
+    pub opacity: Option<GeneratedPass>,
+}
+
+impl LightHair for RasterLightHair {
+    fn name(&self) -> &'static str {
+        "raster"
+    }
+
+    fn record_depth(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+        self.depth.record(cmd, frame, map);
+    }
+
+    fn draw_opacity(&self, cmd: &Cmd, frame: &Frame) {
+        if let Some(opacity) = &self.opacity {
+            opacity.draw(cmd, frame);
+        }
     }
 }

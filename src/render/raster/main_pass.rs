@@ -1,20 +1,18 @@
-//! The `raster` technique's main pass (issue 13): the strands rasterized into 64-bit words
-//! (`raster_words`: window depth and the nearest strand point per pixel), the covered pixels
-//! listed and each point shaded once per pixel in compute (`glsl/raster/collect.comp`,
-//! `raster/shade.comp`), and a draw over a rectangle holding the covered pixels in the main pass
-//! (`glsl/hair/raster/resolve.{vert,frag}`) that writes them with their depth, depth tested
-//! against the head.
+//! The `raster` technique's main pass: the strands rasterized into 64-bit words (`words`:
+//! window depth and the nearest strand point per pixel), the covered pixels listed and each
+//! point shaded once per pixel in compute (`glsl/raster/collect.comp`, `shade.comp`), and a draw
+//! over a rectangle holding the covered pixels in the main pass (`glsl/raster/resolve.vert`,
+//! `resolve.frag`) that writes them with their depth, depth tested against the head.
 
 use crate::gpu::{
-    shaders, vk, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline, Result,
-    ShaderStage,
+    shaders, vk, BlendMode, Cmd, Context, GraphicsPipelineDesc, Pipeline, Result, ShaderStage,
 };
+use crate::render::frame::Frame;
 use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::hair_technique::PassTarget;
 use crate::render::raster::words::{
     RasterLayout, StrandRaster, Visibility, Words, COLLECT_GROUPS_OFFSET,
 };
-use crate::render::renderer::Frame;
-use crate::render::targets::TargetFormats;
 use std::sync::Arc;
 
 /// The main pass: the strands' nearest point per pixel, shaded and resolved over the head.
@@ -33,8 +31,7 @@ impl RasterPass {
     /// Rasterizes `strands` for frames of up to `width` x `height`, shading per pixel.
     pub fn new(
         ctx: &Context,
-        formats: &TargetFormats,
-        frame_set: &DescriptorSet,
+        target: PassTarget,
         strands: Arc<GeneratedStrands>,
         width: u32,
         height: u32,
@@ -42,13 +39,14 @@ impl RasterPass {
         let pixels = width as u64 * height as u64;
         let core = StrandRaster::new(
             ctx,
-            frame_set,
+            target.frame_set,
             strands,
             Detail::FULL,
             pixels,
             Words::DepthColor,
         )?;
         let s = &core.strands;
+        let (formats, frame_set) = (target.formats, target.frame_set);
         let sets = [frame_set, &s.hair.set, &s.set, &core.visibility.set];
         // The collection, the shading and the resolve read the words as texels where the view
         // covers them (`TEXEL_READS`, constant 0).

@@ -16,8 +16,6 @@ pub mod volume_color;
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, DVec3, Vec4};
 use std::f64::consts::PI;
-use std::fmt;
-use std::str::FromStr;
 
 /// Mirrors `HairShadingParams` in `glsl/common/hair_shading.glsl`: six vec4, identical in
 /// std140 and std430 (96 bytes). Angles in radians.
@@ -61,12 +59,14 @@ impl Default for HairShadingParams {
 }
 
 /// How hair fragments are lit; `index()` is the GLSL `HAIR_SHADING_*` value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, clap::ValueEnum)]
 pub enum ShadingModel {
     /// The fiber color, unlit.
     Flat,
+    /// Kajiya-Kay on the strand tangent with Scheuermann's two shifted highlights.
     #[default]
     KajiyaKay,
+    /// Marschner's R, TT and TRT lobes (Karis's azimuthal fits), with multiple scattering.
     Marschner,
 }
 
@@ -76,14 +76,6 @@ impl ShadingModel {
         ShadingModel::KajiyaKay,
         ShadingModel::Marschner,
     ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ShadingModel::Flat => "flat",
-            ShadingModel::KajiyaKay => "kajiya-kay",
-            ShadingModel::Marschner => "marschner",
-        }
-    }
 
     /// `HAIR_SHADING_FLAT` (0), `HAIR_SHADING_KAJIYA_KAY` (1), `HAIR_SHADING_MARSCHNER` (2).
     pub fn index(self) -> u32 {
@@ -103,27 +95,7 @@ impl ShadingModel {
     }
 }
 
-impl fmt::Display for ShadingModel {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for ShadingModel {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        ShadingModel::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<_> = ShadingModel::ALL.iter().map(|m| m.name()).collect();
-                format!(
-                    "unknown shading model `{s}` (expected one of: {})",
-                    names.join(", ")
-                )
-            })
-    }
-}
+display_as_value_name!(ShadingModel);
 
 /// Squared length below which a vector counts as zero (GLSL `HAIR_MIN_LEN2`).
 const MIN_LEN2: f64 = 1e-12;
@@ -352,15 +324,14 @@ mod tests {
 
     #[test]
     fn model_names_round_trip() {
+        use clap::ValueEnum;
+        assert_eq!(ShadingModel::ALL.as_slice(), ShadingModel::value_variants());
         for m in ShadingModel::ALL {
-            assert_eq!(m.to_string().parse::<ShadingModel>(), Ok(m));
+            assert_eq!(ShadingModel::from_str(&m.to_string(), false), Ok(m));
         }
-        assert_eq!("kajiya-kay".parse(), Ok(ShadingModel::KajiyaKay));
+        assert_eq!(ShadingModel::KajiyaKay.to_string(), "kajiya-kay");
         assert_eq!(ShadingModel::Marschner.index(), 2);
-        assert!("phong"
-            .parse::<ShadingModel>()
-            .unwrap_err()
-            .contains("flat, kajiya-kay, marschner"));
+        assert!(ShadingModel::from_str("phong", false).is_err());
     }
 
     #[test]

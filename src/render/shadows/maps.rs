@@ -3,11 +3,11 @@
 use crate::gpu::{vk, Attachment, Context, Image, ImageDesc, ImageUse, Load, Result, Sampler};
 use crate::render::frame::{FrameUniforms, ShadowUniforms};
 use glam::{Mat4, Vec3, Vec4};
-use std::fmt;
-use std::str::FromStr;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How the light's shadows are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum ShadowMode {
+    /// No shadows.
     None,
     /// Percentage-closer filtering of the head and hair depth.
     Pcf,
@@ -54,37 +54,14 @@ impl ShadowMode {
                 device: info.name.clone(),
                 feature,
                 what: format!("`--shadows {self}`"),
-                alternative: "`--shadows pcf` and `dom` run without it",
+                alternative: "`--shadows pcf` and `dom` run without it".into(),
             }
             .into()),
         }
     }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ShadowMode::None => "none",
-            ShadowMode::Pcf => "pcf",
-            ShadowMode::Vsm => "vsm",
-            ShadowMode::Dom => "dom",
-        }
-    }
 }
 
-impl fmt::Display for ShadowMode {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for ShadowMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        ShadowMode::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown shadow mode `{s}` (expected none, pcf, vsm or dom)"))
-    }
-}
+display_as_value_name!(ShadowMode);
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowSettings {

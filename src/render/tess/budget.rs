@@ -6,8 +6,8 @@
 use crate::gpu::{vk, Context, GpuError, MemoryLimits};
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
+use crate::render::strands::StrandSettings;
 use crate::render::tess::layout::{tess_plan, PatchOutput, TessPlan};
-use crate::render::tess::pass::TessParams;
 
 /// Bytes of one patch-table entry (`[u32; 4]`).
 const PATCH_BYTES: u64 = 16;
@@ -35,7 +35,7 @@ pub struct TessFootprint {
 }
 
 /// Checks the hair that `params` asks for against `ctx`'s limits and the host's free memory.
-pub fn check(ctx: &Context, guides: &GuideSet, params: &TessParams) -> Result<(), GpuError> {
+pub fn check(ctx: &Context, guides: &GuideSet, params: &StrandSettings) -> Result<(), GpuError> {
     // Shaded ribbons cut strands into the most patches: the largest patch table.
     let plan = tess_plan(guides, params, PatchOutput::Ribbons);
     let info = ctx.info();
@@ -194,7 +194,7 @@ pub fn host_available() -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::tess::pass::PatchShape;
+    use crate::render::tess::patch_shape::PatchShape;
 
     fn lavapipe_limits() -> MemoryLimits {
         MemoryLimits {

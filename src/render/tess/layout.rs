@@ -10,11 +10,11 @@
 use crate::hair::apportion::distribute;
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
-use crate::render::tess::pass::{Interpolation, TessParams};
+use crate::render::strands::{FollowKind, Interpolation, StrandSettings};
 
 /// Isolines per patch, and isoline segments per patch, at most (Vulkan's guaranteed
 /// tessellation level).
-pub const MAX_LINES_PER_PATCH: u32 = 64;
+pub const MAX_LINES_PER_PATCH: u32 = crate::render::strands::MAX_TESS_LEVEL;
 
 pub use crate::render::tess::patch_shape::{PatchOutput, PatchShape, RIBBON_VERTICES_PER_PATCH};
 
@@ -107,17 +107,6 @@ pub fn patch_table(owner_lines: &[u32], shape: &PatchShape, max_tes_vertices: u6
     table
 }
 
-/// What a patch table's owners and lines are (`Hair::counts.z` in `glsl/common/hair.glsl`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FollowKind {
-    /// Owner: a guide; lines: disc offsets around it.
-    Single = 0,
-    /// Owner: a growth-mesh triangle; lines: barycentric blends of its guides.
-    Multi = 1,
-    /// Owner: a guide; lines: the stored strands `first line id + i` (global strand ids).
-    Groom = 2,
-}
-
 /// The patch tables of every interpolation, and the groom's follow strands they draw.
 #[derive(Debug, Clone)]
 pub struct TessTables {
@@ -184,7 +173,7 @@ fn layers(lines: &[u32]) -> u64 {
 
 /// How many follow strands each owner of each table gets, and the patch shape for `output`
 /// (see [`TessPlan`]).
-pub fn tess_plan(guides: &GuideSet, params: &TessParams, output: PatchOutput) -> TessPlan {
+pub fn tess_plan(guides: &GuideSet, params: &StrandSettings, output: PatchOutput) -> TessPlan {
     let mut plan = plan_lines(guides, params);
     let (mut lines, mut patch_layers) = (0u64, 0u64);
     for (_, owners) in plan.each() {
@@ -197,7 +186,7 @@ pub fn tess_plan(guides: &GuideSet, params: &TessParams, output: PatchOutput) ->
 }
 
 /// The lines of every table, with whole-curve patches ([`tess_plan`] sets the output's shape).
-fn plan_lines(guides: &GuideSet, params: &TessParams) -> TessPlan {
+fn plan_lines(guides: &GuideSet, params: &StrandSettings) -> TessPlan {
     let input = guides.follow.strand_count();
     let mut plan = TessPlan {
         groom: Vec::new(),
@@ -256,7 +245,7 @@ fn plan_lines(guides: &GuideSet, params: &TessParams) -> TessPlan {
 /// exceed).
 pub fn tess_tables(
     guides: &GuideSet,
-    params: &TessParams,
+    params: &StrandSettings,
     output: PatchOutput,
     max_tes_vertices: u64,
 ) -> Result<TessTables, std::collections::TryReserveError> {

@@ -2,6 +2,7 @@
 //! patches, as long as the pass's output allows on llvmpipe. Pure CPU code, mirrored by
 //! `glsl/tess/patch_span.glsl`.
 
+use crate::render::hair_data::PatchSpan;
 use crate::render::tess::layout::MAX_LINES_PER_PATCH;
 
 /// Ribbon vertices one patch's geometry shader may emit. Measured on llvmpipe (thesis scene,
@@ -67,6 +68,14 @@ impl PatchShape {
             curve: points_per_guide.saturating_sub(1).max(1) as u32,
             guide_segments: 1,
             segments,
+        }
+    }
+
+    /// What `Hair::counts` carries of the shape.
+    pub fn span(&self) -> PatchSpan {
+        PatchSpan {
+            guide_segments: self.guide_segments,
+            segments: self.segments,
         }
     }
 

@@ -11,14 +11,18 @@
 //!   fullscreen pass resolves them (`glsl/transparency/kbuffer_resolve.frag`).
 
 pub mod kbuffer;
+pub mod mode;
 
 use crate::gpu::{
     shaders, vk, Attachment, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc,
     ImageUse, Load, Pipeline, ShaderStage,
 };
+use crate::hair::Groom;
+use crate::render::strands::RibbonParams;
 use crate::render::targets::{OitTargets, RenderTargets, TargetFormats};
 use crate::render::transparency::kbuffer::KBuffer;
-use crate::render::{Result, Transparency};
+use crate::render::transparency::mode::Transparency;
+use crate::render::Result;
 
 /// What the hair of one transparency mode draws into.
 #[derive(Clone, Copy)]
@@ -156,4 +160,31 @@ impl OitPass {
         cmd.bind_descriptor_set(&self.pipeline, 0, set);
         cmd.draw(3, 1, 0, 0);
     }
+}
+/// The mean free path of a ray through the groom's hair, in scene units: 1 / (strand length per
+/// volume x strand width), for the drawn strands (`follow_strands` when the technique draws
+/// that many follow strands, else the groom's) at their mean drawn width (fiber diameter x
+/// width scale x the mean taper), spread over the scene's bounding sphere (so an upper bound:
+/// the hair fills less than it). WBOIT weighs each fragment by what a ray keeps after it.
+pub(crate) fn free_path(
+    groom: &Groom,
+    follow_strands: Option<u32>,
+    ribbon: &RibbonParams,
+    radius: f32,
+) -> f32 {
+    let n = groom.strand_count().max(1);
+    let length: f32 = (0..n)
+        .map(|i| {
+            groom
+                .strand(i)
+                .windows(2)
+                .map(|w| w[0].distance(w[1]))
+                .sum::<f32>()
+        })
+        .sum();
+    let thickness = groom.thickness.iter().sum::<f32>() / groom.thickness.len().max(1) as f32;
+    let drawn = follow_strands.map_or(1.0, |k| k as f32 / n as f32);
+    let width = thickness * ribbon.width_scale * (1.0 - 0.5 * ribbon.taper.clamp(0.0, 1.0));
+    let volume = 4.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
+    (volume / (length * drawn * width).max(1e-12)).min(1e6 * radius)
 }

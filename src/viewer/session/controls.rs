@@ -92,7 +92,7 @@ impl Session {
                     return;
                 }
                 // A transparency mode has its own targets (OIT images, sample count).
-                let formats = TargetFormats::for_settings(&next, self.ctx.info());
+                let formats = next.target_formats(self.ctx.info());
                 let targets = if formats == self.formats {
                     Ok(None)
                 } else {

@@ -133,16 +133,16 @@ impl Session {
         } else {
             1
         };
-        let formats = TargetFormats::for_settings(&settings, ctx.info());
+        let formats = settings.target_formats(ctx.info());
         let extent = swapchain.extent();
         (settings.width, settings.height) = (extent.width.max(1), extent.height.max(1));
         let framed = default_frame_state(&scene, &settings);
         let (min, max) = scene.bounds();
         // A number the +/- keys can scale.
-        settings.tess.strands = Some(
+        settings.strands.count = Some(
             settings
-                .tess
                 .strands
+                .count
                 .unwrap_or(scene.groom.strand_count() as u32),
         );
         let mut guides = None;

@@ -1,0 +1,173 @@
+//! The settings of one rendered image: what `vkhair render` and the viewer's keys choose.
+
+use crate::gpu::DeviceInfo;
+use crate::render::shading::{HairShadingParams, ShadingModel};
+use crate::render::shadows::maps::ShadowSettings;
+use crate::render::strands::StrandSettings;
+use crate::render::targets::{ShadingSpec, TargetFormats};
+use crate::render::technique::Technique;
+use crate::render::transparency::kbuffer;
+use crate::render::transparency::mode::Transparency;
+use crate::render::{RenderError, Result};
+
+/// Settings of one rendered image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Scene time in seconds: drives the orbiting light.
+    pub time: f32,
+    pub technique: Technique,
+    /// MSAA samples: 1 or 4 (transparency modes other than opaque draw one sample).
+    pub samples: u32,
+    /// How hair fragments combine: opaque, or coverage with order-independent transparency.
+    pub transparency: Transparency,
+    /// The k-buffer's node pool, in nodes per pixel of the frame (fragments past it are
+    /// dropped and counted; 16 bytes a node).
+    pub kbuffer_nodes: u32,
+    /// Where the guide strands come from (every technique but brute force).
+    pub guides: crate::scene::GuideSource,
+    /// The drawn strands: follow-strand count, segments, interpolation, ribbons, LOD.
+    pub strands: StrandSettings,
+    pub shading: ShadingModel,
+    pub shading_params: HairShadingParams,
+    /// Multiplies the light on hair (Marschner's physical albedo is darker than Kajiya-Kay's).
+    pub hair_light_gain: f32,
+    /// Linear RGB replacing the groom's colors (and so Marschner's absorption) when set.
+    pub hair_color: Option<glam::Vec3>,
+    pub shadows: ShadowSettings,
+    /// Head and hair ribbons as wireframe (devices with `fillModeNonSolid`).
+    pub wireframe: bool,
+    /// The framed camera moved this many times as far from the scene (LOD studies).
+    pub camera_distance: f32,
+    /// Lines and ribbons: shade once per strand vertex after the light's pass (the default)
+    /// rather than once per fragment. Raster shades once per covered pixel, the other
+    /// techniques per fragment.
+    pub shade_per_vertex: bool,
+    /// Simulate the guide strands (`--simulate`, `--motion`): frame time `t` shows 60 Hz step
+    /// `round(t · 60)` of a run from rest.
+    pub sim: Option<crate::hair::sim::SimSettings>,
+    /// The line techniques' lines as `VK_EXT_line_rasterization` smooth lines (coverage of a
+    /// one-pixel rectangle into alpha) in the opaque mode, where the device has them
+    /// ([`RenderSettings::smooth_lines_drawn`]).
+    pub smooth_lines: bool,
+}
+
+impl RenderSettings {
+    /// The main pass's formats on a device with (`msaa4`) or without 4x MSAA.
+    pub fn target_formats(&self, info: &DeviceInfo) -> TargetFormats {
+        TargetFormats {
+            transparency: self.transparency,
+            ..TargetFormats::new(self.effective_samples(info))
+        }
+    }
+
+    /// The shading choices the main pass's pipelines are compiled with.
+    pub fn shading_spec(&self) -> ShadingSpec {
+        ShadingSpec {
+            model: self.shading,
+            scattering: self.shading_params.scatter.x >= 0.5,
+            shadows: self.shadows.mode,
+            pcf_radius: self.shadows.pcf_radius,
+        }
+    }
+
+    /// The MSAA samples frames are drawn with: `samples`, where the device has 4x and the
+    /// transparency mode uses MSAA (coverage replaces it in the others).
+    pub fn effective_samples(&self, info: &DeviceInfo) -> u32 {
+        if self.samples >= 4 && info.msaa4 && !self.transparency.coverage() {
+            4
+        } else {
+            1
+        }
+    }
+
+    /// Whether smooth lines apply to these settings: asked for, a technique that smooths its
+    /// lines, opaque, one sample (else the lines are aliased, as in the viewer when its
+    /// technique, transparency or MSAA changes to one where smoothing does not apply).
+    pub fn smooth_lines_apply(&self) -> bool {
+        self.smooth_lines
+            && self.technique.smooths_lines()
+            && self.transparency == Transparency::Opaque
+            && self.samples == 1
+    }
+
+    /// Whether the hair's lines are drawn smooth on this device: they apply and the device has
+    /// `smoothLines`.
+    pub fn smooth_lines_drawn(&self, info: &DeviceInfo) -> bool {
+        self.smooth_lines_apply() && info.smooth_lines
+    }
+
+    /// Checks the image size (1..=16384 per side), the sample count and that the options go
+    /// together.
+    pub fn validate(&self) -> Result<()> {
+        let ok = |v: u32| (1..=16384).contains(&v);
+        if !ok(self.width) || !ok(self.height) {
+            return Err(RenderError::Invalid(format!(
+                "image size {} x {} is out of range (1 to 16384 pixels per side)",
+                self.width, self.height
+            )));
+        }
+        if !matches!(self.samples, 1 | 4) {
+            return Err(RenderError::Invalid(format!(
+                "{} MSAA samples: use 1 or 4",
+                self.samples
+            )));
+        }
+        if self.smooth_lines && !self.technique.smooths_lines() {
+            return Err(RenderError::Invalid(format!(
+                "--smooth-lines smooths line strips: the `{}` technique draws none (brute, \
+                 brute-per-strand and lines do)",
+                self.technique
+            )));
+        }
+        if self.smooth_lines && self.transparency != Transparency::Opaque {
+            return Err(RenderError::Invalid(format!(
+                "--smooth-lines puts the rasterizer's coverage into straight alpha blending: \
+                 `--transparency {}` has its own analytic coverage",
+                self.transparency
+            )));
+        }
+        if self.smooth_lines && self.samples != 1 {
+            return Err(RenderError::Invalid(
+                "--smooth-lines is the one-sample alternative to MSAA (with both, every line's \
+                 coverage counts twice): add --msaa 1"
+                    .into(),
+            ));
+        }
+        if !(1..=kbuffer::MAX_NODES_PER_PIXEL).contains(&self.kbuffer_nodes) {
+            return Err(RenderError::Invalid(format!(
+                "{} k-buffer nodes per pixel: use 1 to {}",
+                self.kbuffer_nodes,
+                kbuffer::MAX_NODES_PER_PIXEL
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 1280,
+            height: 720,
+            time: 0.0,
+            technique: Technique::Brute,
+            samples: 4,
+            transparency: Transparency::Opaque,
+            kbuffer_nodes: kbuffer::DEFAULT_NODES_PER_PIXEL,
+            guides: crate::scene::GuideSource::default(),
+            strands: StrandSettings::default(),
+            shading: ShadingModel::default(),
+            shading_params: HairShadingParams::default(),
+            hair_light_gain: 1.0,
+            hair_color: None,
+            shadows: ShadowSettings::default(),
+            wireframe: false,
+            camera_distance: 1.0,
+            shade_per_vertex: true,
+            sim: None,
+            smooth_lines: false,
+        }
+    }
+}
