@@ -8,8 +8,8 @@ use vkhair::scene::GuideSource;
 use common::*;
 use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
+use vkhair::render::tess::budget::max_tes_vertices;
 use vkhair::render::tess::layout::{tess_tables, PatchOutput};
-use vkhair::render::tess::pass::max_tes_vertices;
 use vkhair::render::{RenderSettings, StrandSettings, Technique};
 
 #[test]

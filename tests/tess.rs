@@ -13,9 +13,9 @@ use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::probes::tess_capture::{capture_tess_vertices, CapturedVertex};
 use vkhair::render::strands::FollowKind;
+use vkhair::render::tess::budget::max_tes_vertices;
 use vkhair::render::tess::layout::RIBBON_VERTICES_PER_PATCH;
 use vkhair::render::tess::layout::{tess_tables, PatchOutput, TessTables};
-use vkhair::render::tess::pass::max_tes_vertices;
 use vkhair::render::{render_offscreen, Interpolation, RenderSettings, StrandSettings, Technique};
 use vkhair::scene::Scene;
 

@@ -3,15 +3,19 @@
 //! builds the hair of the light's passes ([`LightHair`]). The renderer records a frame through
 //! these traits alone; `technique.rs` lists the techniques.
 
-use crate::gpu::{Cmd, Context, DescriptorSet, DeviceInfo, Image};
+use crate::gpu::{
+    BlendMode, Cmd, Context, DescriptorSet, DeviceInfo, GraphicsPipelineDesc, Image, Pipeline,
+    ShaderStage,
+};
 use crate::hair::follow::GuideSet;
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_data::GuidePoints;
-use crate::render::shadows::maps::{ShadowMode, ShadowSettings};
+use crate::render::map_scope;
 use crate::render::strands::StrandSettings;
 use crate::render::targets::TargetFormats;
-use crate::render::transparency::mode::Transparency;
-use crate::render::{map_scope, RenderError, Result};
+use crate::render::targets::Transparency;
 use crate::scene::Scene;
 
 /// A way of drawing hair.
@@ -93,7 +97,7 @@ pub(crate) trait LightHair {
     fn record_depth(&self, cmd: &Cmd, frame: &Frame, map: &Image);
 
     /// Draws the hair's opacity inside the deep opacity layers' rendering scope (only asked of
-    /// hair built for [`ShadowMode::Dom`]).
+    /// hair built for [`LightTarget::deep_opacity`]).
     fn draw_opacity(&self, cmd: &Cmd, frame: &Frame);
 }
 
@@ -122,7 +126,7 @@ impl<P: DrawHair> DrawnLightHair<P> {
             frame_set: light.frame_set,
         })?;
         let opacity = light
-            .deep_opacity()
+            .deep_opacity
             .then(|| {
                 build(PassTarget {
                     formats: &TargetFormats::opacity(),
@@ -167,16 +171,10 @@ pub(crate) struct LightTarget<'a> {
     pub frame_set: &'a DescriptorSet,
     /// The main pass's strand settings with the light's own count and segments.
     pub strands: StrandSettings,
-    pub shadows: &'a ShadowSettings,
     /// The maps' size, texels a side.
     pub map_size: u32,
-}
-
-impl LightTarget<'_> {
     /// Whether the hair also draws deep opacity layers.
-    pub(crate) fn deep_opacity(&self) -> bool {
-        self.shadows.mode == ShadowMode::Dom
-    }
+    pub deep_opacity: bool,
 }
 
 /// What every technique's hair is built from.
@@ -204,4 +202,38 @@ impl<'a> HairInputs<'a> {
             RenderError::Invalid(format!("the {technique} technique needs guide strands"))
         })
     }
+}
+
+/// A hair pass's pipeline for the output of `formats`: `stages` end with the shaded fragment
+/// shader, which the output swaps for its WBOIT, k-buffer or deep-opacity variant (`variants`,
+/// in that order; the opacity one reads the last vertex stage's outputs) or drops when
+/// depth-only. `constants`: specialization constants besides the shading's (e.g. the texel-read
+/// switches of `hair_data::HairBindings::texel_constant`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hair_pipeline(
+    ctx: &Context,
+    formats: &TargetFormats,
+    name: &str,
+    stages: &[(ShaderStage, &[u32])],
+    [wboit, kbuffer, opacity]: [&[u32]; 3],
+    sets: &[&DescriptorSet],
+    constants: &[(u32, u32)],
+    configure: impl FnOnce(&mut GraphicsPipelineDesc),
+) -> Result<Pipeline> {
+    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
+    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
+    let (fragment, geometry) = stages.split_last().expect("ribbon stages");
+    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
+    all.extend(
+        formats
+            .fragment(fragment.1, [wboit, kbuffer], opacity)
+            .map(|f| (ShaderStage::Fragment, f)),
+    );
+    let specialization = formats.shading_constants_with(constants);
+    let mut desc = GraphicsPipelineDesc::new(name, &all);
+    formats.configure(&mut desc, BlendMode::Alpha);
+    desc.specialization = &specialization;
+    desc.sets = sets;
+    configure(&mut desc);
+    Ok(Pipeline::graphics(ctx, &desc)?)
 }

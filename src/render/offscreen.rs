@@ -1,9 +1,10 @@
 //! One frame rendered offscreen and read back: the path of `vkhair render` and of the tests.
 
-use super::{RenderSettings, Result};
 use crate::gpu::{Context, ImageUse, PipelineStatistics, QueryPool};
+use crate::render::error::Result;
 use crate::render::frame::FrameState;
 use crate::render::renderer::Renderer;
+use crate::render::settings::RenderSettings;
 use crate::render::targets::RenderTargets;
 use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;

@@ -1,25 +1,23 @@
 //! The renderer: owns the passes and records one frame.
 
-use crate::gpu::{
-    vk, Attachment, Buffer, Cmd, Context, DescriptorSet, ImageUse, Load, MemoryLocation, QueryPool,
-};
+use crate::gpu::{vk, Buffer, Cmd, Context, DescriptorSet, MemoryLocation, QueryPool};
 use crate::hair::follow::GuideSet;
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::frame::{Frame, FrameState, FrameUniforms, Mark};
 use crate::render::hair_technique::{HairInputs, MainHair, PassTarget};
 use crate::render::head::HeadPass;
+use crate::render::settings::RenderSettings;
 use crate::render::shading::volume_color;
 use crate::render::shadows::maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use crate::render::shadows::{frame_bindings, ShadowPass};
 use crate::render::simulation::Simulation;
+use crate::render::targets::Transparency;
 use crate::render::targets::{RenderTargets, TargetFormats};
 use crate::render::transparency::kbuffer::{KBuffer, KBufferStats};
 use crate::render::transparency::{self, OitInputs, OitPass};
-use crate::render::{RenderError, RenderSettings, Result, Transparency};
 use crate::scene::Scene;
 use glam::{Vec3, Vec4};
-
-/// The frame's background, linear RGB (what hair is blended over where there is no head).
-pub const BACKGROUND: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 /// Every pass of one frame, built for one [`RenderSettings`].
 pub struct Renderer {
@@ -56,7 +54,7 @@ impl Renderer {
         guides: Option<&GuideSet>,
         settings: &RenderSettings,
     ) -> Result<Renderer> {
-        let settings = &resolved(scene, settings);
+        let settings = &settings.resolved(scene);
         let info = ctx.info();
         settings.technique.check_device(info)?;
         settings.shadows.mode.check_device(info)?;
@@ -105,7 +103,7 @@ impl Renderer {
             .as_ref()
             .map(|m| HeadPass::new(ctx, &formats, &frame_set, m))
             .transpose()?;
-        let sim = simulation(ctx, scene, guides, settings)?;
+        let sim = Simulation::for_settings(ctx, scene, guides, settings)?;
         let inputs = HairInputs {
             scene,
             guides,
@@ -303,7 +301,8 @@ impl Renderer {
         mark(Mark::Shadow);
         self.hair.shade(cmd, &frame);
         mark(Mark::Shade);
-        self.begin_main_pass(cmd, targets);
+        // The OIT hair pass tests against the head's depth in a scope of its own.
+        targets.begin_main_pass(cmd, self.oit.is_some());
         if self.hair.before_head() {
             self.record_hair(cmd, targets, &frame);
             mark(Mark::Hair);
@@ -386,93 +385,6 @@ impl Renderer {
 
     pub(crate) fn frame_set(&self) -> &DescriptorSet {
         &self.frame_set
-    }
-
-    fn begin_main_pass(&self, cmd: &Cmd, targets: &RenderTargets) {
-        // The targets are cleared, but the previous frame's accesses must finish first (a GPU
-        // may still be drawing or copying them): the output was drawn into (overlay) or copied
-        // from (readback, blit to the swapchain), the MSAA color and the depth only drawn into.
-        // A fresh target's first discard waits for nothing, which is harmless.
-        let output_uses = [ImageUse::ColorAttachment, ImageUse::TransferSrc];
-        match &targets.resolve {
-            Some(resolve) => {
-                cmd.discard(
-                    &targets.color,
-                    ImageUse::ColorAttachment,
-                    ImageUse::ColorAttachment,
-                );
-                cmd.discard_after(resolve, &output_uses, ImageUse::ColorAttachment);
-            }
-            None => cmd.discard_after(&targets.color, &output_uses, ImageUse::ColorAttachment),
-        }
-        cmd.discard(
-            &targets.depth,
-            ImageUse::DepthAttachment,
-            ImageUse::DepthAttachment,
-        );
-        let clear_color = vk::ClearValue {
-            color: vk::ClearColorValue {
-                float32: BACKGROUND,
-            },
-        };
-        let clear_depth = vk::ClearValue {
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 1.0,
-                stencil: 0,
-            },
-        };
-        cmd.begin_rendering(
-            &[Attachment {
-                image: &targets.color,
-                load: Load::Clear(clear_color),
-                store: targets.resolve.is_none(),
-                resolve: targets.resolve.as_ref(),
-            }],
-            Some(&Attachment {
-                image: &targets.depth,
-                load: Load::Clear(clear_depth),
-                // The OIT hair pass tests against the head's depth in its own scope.
-                store: self.oit.is_some(),
-                resolve: None,
-            }),
-        );
-    }
-}
-
-/// `settings` with distance LOD at "auto" resolved: full detail at the distance of the camera
-/// framed on `scene`.
-fn resolved(scene: &Scene, settings: &RenderSettings) -> RenderSettings {
-    let mut resolved = settings.clone();
-    if resolved.strands.lod.full_detail_distance <= 0.0 {
-        let (lo, hi) = scene.bounds();
-        let aspect = settings.width as f32 / settings.height.max(1) as f32;
-        let framed = crate::scene::camera::Camera::frame_bounds(lo, hi, aspect);
-        resolved.strands.lod.full_detail_distance = (framed.eye - framed.target).length();
-    }
-    resolved
-}
-
-/// The guide simulation `settings` ask for, when the technique draws follow strands (the others
-/// draw the rest pose).
-fn simulation(
-    ctx: &Context,
-    scene: &Scene,
-    guides: Option<&GuideSet>,
-    settings: &RenderSettings,
-) -> Result<Option<Simulation>> {
-    match (&settings.sim, guides) {
-        (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
-            Ok(Some(Simulation::new(ctx, scene, g, s)?))
-        }
-        (Some(_), _) => {
-            log::warn!(
-                "the {} technique draws the hair in its rest pose: only the techniques that \
-                 draw follow strands (tess, tess-lines, lines, ribbons, raster) simulate",
-                settings.technique
-            );
-            Ok(None)
-        }
-        (None, _) => Ok(None),
     }
 }
 

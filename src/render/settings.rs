@@ -1,14 +1,17 @@
 //! The settings of one rendered image: what `vkhair render` and the viewer's keys choose.
 
 use crate::gpu::DeviceInfo;
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::shading::{HairShadingParams, ShadingModel};
+use crate::render::shadows::maps::ShadowMode;
 use crate::render::shadows::maps::ShadowSettings;
 use crate::render::strands::StrandSettings;
-use crate::render::targets::{ShadingSpec, TargetFormats};
+use crate::render::targets::TargetFormats;
+use crate::render::targets::Transparency;
 use crate::render::technique::Technique;
 use crate::render::transparency::kbuffer;
-use crate::render::transparency::mode::Transparency;
-use crate::render::{RenderError, Result};
+use crate::scene::Scene;
 
 /// Settings of one rendered image.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +57,20 @@ pub struct RenderSettings {
 }
 
 impl RenderSettings {
+    /// These settings with distance LOD at "auto" resolved: full detail at the distance of the
+    /// camera framed on `scene`.
+    pub fn resolved(&self, scene: &Scene) -> RenderSettings {
+        let settings = self;
+        let mut resolved = settings.clone();
+        if resolved.strands.lod.full_detail_distance <= 0.0 {
+            let (lo, hi) = scene.bounds();
+            let aspect = settings.width as f32 / settings.height.max(1) as f32;
+            let framed = crate::scene::camera::Camera::frame_bounds(lo, hi, aspect);
+            resolved.strands.lod.full_detail_distance = (framed.eye - framed.target).length();
+        }
+        resolved
+    }
+
     /// The main pass's formats on a device with (`msaa4`) or without 4x MSAA.
     pub fn target_formats(&self, info: &DeviceInfo) -> TargetFormats {
         TargetFormats {
@@ -169,5 +186,32 @@ impl Default for RenderSettings {
             sim: None,
             smooth_lines: false,
         }
+    }
+}
+
+/// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
+/// `glsl/common/frame.glsl`), which must be the frame uniforms' (`Renderer::update` writes
+/// them from the same settings): on a SIMD CPU driver every model and shadow mode left in a
+/// shader costs each fragment or vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShadingSpec {
+    pub model: ShadingModel,
+    /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
+    pub scattering: bool,
+    pub shadows: ShadowMode,
+    /// PCF taps: a (2 r + 1)^2 texel square.
+    pub pcf_radius: u32,
+}
+
+impl ShadingSpec {
+    /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`
+    /// and `SPEC_PCF_RADIUS`.
+    pub fn constants(&self) -> [(u32, u32); 4] {
+        [
+            (10, self.model.index()),
+            (11, self.scattering as u32),
+            (12, self.shadows.index()),
+            (13, self.pcf_radius),
+        ]
     }
 }

@@ -1,12 +1,66 @@
 //! The offscreen attachments one frame renders into.
 
 use crate::gpu::{
-    vk, Binding, BindingResource, BlendMode, Context, DescriptorSet, GraphicsPipelineDesc, Image,
-    ImageDesc, LineMode, Pipeline, Result, Sampler, ShaderStage,
+    vk, Attachment, Binding, BindingResource, BlendMode, Cmd, Context, DescriptorSet,
+    GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LineMode, Load, Result, Sampler,
 };
-use crate::render::shading::ShadingModel;
-use crate::render::shadows::maps::ShadowMode;
-use crate::render::transparency::mode::Transparency;
+use crate::render::error::Result as RenderResult;
+use clap::ValueEnum;
+
+/// How hair fragments are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, ValueEnum)]
+pub enum Transparency {
+    /// Strands at least a pixel wide, depth tested and blended in draw order (MSAA for smooth
+    /// edges).
+    #[default]
+    Opaque,
+    /// Analytic coverage as alpha, weighted blended order-independent transparency (McGuire &
+    /// Bavoil 2013): accumulation and revealage targets composited over the head. One sample.
+    Wboit,
+    /// Analytic coverage as alpha, per-pixel linked lists resolved as a k-buffer (TressFX): the
+    /// 8 nearest fragments of a pixel sorted and blended exactly, the farther ones
+    /// order-independently under them, node memory bounded (`RenderSettings::kbuffer_nodes`).
+    /// One sample; needs `fragmentStoresAndAtomics`.
+    #[value(name = "kbuffer")]
+    KBuffer,
+}
+
+impl Transparency {
+    pub const ALL: [Transparency; 3] = [
+        Transparency::Opaque,
+        Transparency::Wboit,
+        Transparency::KBuffer,
+    ];
+
+    /// `frame.oit.x` in the shaders.
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+
+    /// Whether strands draw their analytic coverage as alpha (not widened to a pixel).
+    pub fn coverage(self) -> bool {
+        self != Transparency::Opaque
+    }
+
+    /// An error naming the missing feature when this device cannot draw the mode.
+    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> RenderResult<()> {
+        if self == Transparency::KBuffer && !info.fragment_stores {
+            return Err(crate::gpu::GpuError::Unsupported {
+                device: info.name.clone(),
+                feature: "fragmentStoresAndAtomics",
+                what: "the `kbuffer` transparency mode".into(),
+                alternative: "`--transparency wboit` or `opaque` run without it".into(),
+            }
+            .into());
+        }
+        Ok(())
+    }
+}
+
+display_as_value_name!(Transparency);
+
+/// The frame's background, linear RGB (what hair is blended over where there is no head).
+pub const BACKGROUND: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
 
 /// What a pass writes: shaded color, depth only (shadow maps) or deep-opacity layers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,33 +98,6 @@ pub struct TargetFormats {
     /// The hair's lines drawn smooth (`--smooth-lines`; main pass, shaded output only: see
     /// [`TargetFormats::line_mode`]).
     pub smooth_lines: bool,
-}
-
-/// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
-/// `glsl/common/frame.glsl`), which must be the frame uniforms' (`Renderer::update` writes
-/// them from the same settings): on a SIMD CPU driver every model and shadow mode left in a
-/// shader costs each fragment or vertex.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ShadingSpec {
-    pub model: ShadingModel,
-    /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
-    pub scattering: bool,
-    pub shadows: ShadowMode,
-    /// PCF taps: a (2 r + 1)^2 texel square.
-    pub pcf_radius: u32,
-}
-
-impl ShadingSpec {
-    /// `(constant_id, value)` of `SPEC_HAIR_MODEL`, `SPEC_HAIR_SCATTER`, `SPEC_SHADOW_MODE`
-    /// and `SPEC_PCF_RADIUS`.
-    pub fn constants(&self) -> [(u32, u32); 4] {
-        [
-            (10, self.model.index()),
-            (11, self.scattering as u32),
-            (12, self.shadows.index()),
-            (13, self.pcf_radius),
-        ]
-    }
 }
 
 impl TargetFormats {
@@ -242,40 +269,6 @@ impl TargetFormats {
     }
 }
 
-/// A hair pass's pipeline for the output of `formats`: `stages` end with the shaded fragment
-/// shader, which the output swaps for its WBOIT, k-buffer or deep-opacity variant (`variants`,
-/// in that order; the opacity one reads the last vertex stage's outputs) or drops when
-/// depth-only. `constants`: specialization constants besides the shading's (e.g. the texel-read
-/// switches of `hair_data::HairBindings::texel_constant`).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn hair_pipeline(
-    ctx: &Context,
-    formats: &TargetFormats,
-    name: &str,
-    stages: &[(ShaderStage, &[u32])],
-    [wboit, kbuffer, opacity]: [&[u32]; 3],
-    sets: &[&DescriptorSet],
-    constants: &[(u32, u32)],
-    configure: impl FnOnce(&mut GraphicsPipelineDesc),
-) -> Result<Pipeline> {
-    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
-    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
-    let (fragment, geometry) = stages.split_last().expect("ribbon stages");
-    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
-    all.extend(
-        formats
-            .fragment(fragment.1, [wboit, kbuffer], opacity)
-            .map(|f| (ShaderStage::Fragment, f)),
-    );
-    let specialization = formats.shading_constants_with(constants);
-    let mut desc = GraphicsPipelineDesc::new(name, &all);
-    formats.configure(&mut desc, BlendMode::Alpha);
-    desc.specialization = &specialization;
-    desc.sets = sets;
-    configure(&mut desc);
-    Pipeline::graphics(ctx, &desc)
-}
-
 /// The weighted blended OIT images of a frame and the set the composite pass reads them by.
 pub struct OitTargets {
     /// Binding 0: `accum`, 1: `weight` (nearest), fragment stage (`glsl/transparency/oit_composite.frag`).
@@ -381,6 +374,57 @@ impl RenderTargets {
             depth,
             oit,
         })
+    }
+
+    /// Begins the main pass's rendering into these targets, cleared to [`BACKGROUND`] and the
+    /// far plane; `store_depth` keeps the depth for a later scope.
+    pub(crate) fn begin_main_pass(&self, cmd: &Cmd, store_depth: bool) {
+        // The targets are cleared, but the previous frame's accesses must finish first (a GPU
+        // may still be drawing or copying them): the output was drawn into (overlay) or copied
+        // from (readback, blit to the swapchain), the MSAA color and the depth only drawn into.
+        // A fresh target's first discard waits for nothing, which is harmless.
+        let output_uses = [ImageUse::ColorAttachment, ImageUse::TransferSrc];
+        match &self.resolve {
+            Some(resolve) => {
+                cmd.discard(
+                    &self.color,
+                    ImageUse::ColorAttachment,
+                    ImageUse::ColorAttachment,
+                );
+                cmd.discard_after(resolve, &output_uses, ImageUse::ColorAttachment);
+            }
+            None => cmd.discard_after(&self.color, &output_uses, ImageUse::ColorAttachment),
+        }
+        cmd.discard(
+            &self.depth,
+            ImageUse::DepthAttachment,
+            ImageUse::DepthAttachment,
+        );
+        let clear_color = vk::ClearValue {
+            color: vk::ClearColorValue {
+                float32: BACKGROUND,
+            },
+        };
+        let clear_depth = vk::ClearValue {
+            depth_stencil: vk::ClearDepthStencilValue {
+                depth: 1.0,
+                stencil: 0,
+            },
+        };
+        cmd.begin_rendering(
+            &[Attachment {
+                image: &self.color,
+                load: Load::Clear(clear_color),
+                store: self.resolve.is_none(),
+                resolve: self.resolve.as_ref(),
+            }],
+            Some(&Attachment {
+                image: &self.depth,
+                load: Load::Clear(clear_depth),
+                store: store_depth,
+                resolve: None,
+            }),
+        );
     }
 
     /// The single-sample image holding the finished frame.

@@ -3,8 +3,9 @@
 //! technique: its folder, a variant here and its line in [`Technique::room`].
 
 use crate::gpu::{DeviceInfo, GpuError};
+use crate::render::error::Result;
 use crate::render::hair_technique::HairTechnique;
-use crate::render::{brute, generated, guides, raster, tess, Result};
+use crate::render::{brute, generated, guides, raster, tess};
 use clap::ValueEnum;
 
 /// How the groom is drawn.

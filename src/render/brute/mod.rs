@@ -9,12 +9,12 @@ pub use geometry::{StrandGeometry, StrandVertex};
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, GraphicsPipelineDesc, Pipeline, ShaderStage, VertexLayout,
 };
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
-use crate::render::Result;
 use std::sync::Arc;
 
 /// The technique: the groom's own strands, no guides.

@@ -7,12 +7,12 @@ pub mod draw;
 pub mod strands;
 
 use crate::gpu::{Cmd, Context};
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
-use crate::render::Result;
 use draw::{GeneratedPass, StrandPrimitive};
 use std::sync::Arc;
 use strands::{Detail, GeneratedStrands};

@@ -11,10 +11,11 @@ use crate::gpu::{
     GpuError, MemoryLocation, Pipeline,
 };
 use crate::hair::follow::GuideSet;
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms, PatchSpan};
 use crate::render::strands::{FollowKind, Interpolation, StrandSettings};
 use crate::render::tess::budget;
-use crate::render::{RenderError, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 

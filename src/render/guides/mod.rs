@@ -8,15 +8,15 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
 use crate::render::camera_ribbons;
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms, PatchSpan};
+use crate::render::hair_technique::hair_pipeline;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
 use crate::render::strands::{FollowKind, LodParams, RibbonParams, StrandSettings};
-use crate::render::targets::hair_pipeline;
-use crate::render::Result;
 use bytemuck::{Pod, Zeroable};
 
 /// The technique: the guides alone, drawn as they are.

@@ -5,9 +5,9 @@
 use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, Context, DescriptorSet, MemoryLocation, Pipeline,
 };
+use crate::render::error::Result;
 use crate::render::frame::FrameState;
-use crate::render::Renderer;
-use crate::render::Result;
+use crate::render::renderer::Renderer;
 use glam::Vec3;
 
 impl Renderer {

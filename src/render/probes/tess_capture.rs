@@ -7,12 +7,13 @@ use crate::gpu::{
     GraphicsPipelineDesc, Image, ImageDesc, ImageUse, Load, MemoryLocation, Pipeline, ShaderStage,
 };
 use crate::hair::follow::GuideSet;
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::frame::FrameUniforms;
 use crate::render::hair_data::{GuideBuffers, HairBindings, HairUniforms};
 use crate::render::strands::{FollowKind, LodParams, StrandSettings};
+use crate::render::tess::budget::max_tes_vertices;
 use crate::render::tess::layout::{tess_tables, PatchOutput, MAX_LINES_PER_PATCH};
-use crate::render::tess::pass::max_tes_vertices;
-use crate::render::{RenderError, Result};
 use glam::Vec3;
 
 /// One generated follow-strand vertex.

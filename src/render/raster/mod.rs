@@ -13,6 +13,8 @@ pub mod main_pass;
 pub mod words;
 
 use crate::gpu::{Cmd, Context, DeviceInfo};
+use crate::render::error::RenderError;
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::generated::draw::{GeneratedPass, StrandPrimitive};
 use crate::render::generated::strands::{Detail, GeneratedStrands};
@@ -20,8 +22,7 @@ use crate::render::hair_technique::{
     HairInputs, HairTechnique, LightHair, LightTarget, MainHair, PassTarget,
 };
 use crate::render::targets::TargetFormats;
-use crate::render::transparency::mode::Transparency;
-use crate::render::{RenderError, Result};
+use crate::render::targets::Transparency;
 use crate::scene::Scene;
 use light_pass::{RasterDepthPass, RasterLightHair};
 use main_pass::RasterPass;
@@ -121,7 +122,7 @@ impl MainHair for RasterHair {
             light.map_size,
         )?;
         let opacity = light
-            .deep_opacity()
+            .deep_opacity
             .then(|| {
                 let target = PassTarget {
                     formats: &TargetFormats::opacity(),

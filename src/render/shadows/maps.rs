@@ -47,7 +47,7 @@ impl ShadowMode {
     }
 
     /// An error naming the missing capability when this device cannot run the mode.
-    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> crate::render::Result<()> {
+    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> crate::render::error::Result<()> {
         match self.required_feature(info) {
             None => Ok(()),
             Some(feature) => Err(crate::gpu::GpuError::Unsupported {

@@ -8,13 +8,13 @@ use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, Cmd, Context, DescriptorSet,
     GraphicsPipelineDesc, Image, MemoryLocation, Pipeline, ShaderStage,
 };
+use crate::render::error::Result;
 use crate::render::frame::{Frame, FrameUniforms};
 use crate::render::hair_technique::{HairInputs, LightHair, LightTarget, MainHair};
 use crate::render::head::HeadPass;
 use crate::render::map_scope;
 use crate::render::strands::StrandSettings;
 use crate::render::targets::TargetFormats;
-use crate::render::Result;
 use maps::{ShadowMaps, ShadowMode, ShadowSettings};
 
 /// Bindings of descriptor set 0 (`frame.glsl` + `shadows.glsl`): the frame uniforms and the maps.
@@ -112,8 +112,8 @@ impl ShadowPass {
                 segments: shadows.segments,
                 ..*inputs.strands
             },
-            shadows,
             map_size: maps.size,
+            deep_opacity: shadows.mode == ShadowMode::Dom,
         };
         let hair = hair.light_hair(ctx, &light, inputs)?;
         let moments = match shadows.mode {

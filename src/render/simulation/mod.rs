@@ -8,8 +8,9 @@ pub mod pass;
 use crate::gpu::{Cmd, Context};
 use crate::hair::follow::GuideSet;
 use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimSettings, STEP_HZ};
+use crate::render::error::Result;
+use crate::render::settings::RenderSettings;
 use crate::render::simulation::pass::{SimPass, SimPassOptions, StepPush};
-use crate::render::Result;
 use crate::scene::Scene;
 use glam::Vec3;
 use std::cell::{Cell, RefCell};
@@ -79,6 +80,30 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// The guide simulation `settings` ask for, when the technique draws follow strands (the
+    /// others draw the rest pose).
+    pub(crate) fn for_settings(
+        ctx: &Context,
+        scene: &Scene,
+        guides: Option<&GuideSet>,
+        settings: &RenderSettings,
+    ) -> Result<Option<Simulation>> {
+        match (&settings.sim, guides) {
+            (Some(s), Some(g)) if settings.technique.draws_follow_strands() => {
+                Ok(Some(Simulation::new(ctx, scene, g, s)?))
+            }
+            (Some(_), _) => {
+                log::warn!(
+                    "the {} technique draws the hair in its rest pose: only the techniques that \
+                     draw follow strands (tess, tess-lines, lines, ribbons, raster) simulate",
+                    settings.technique
+                );
+                Ok(None)
+            }
+            (None, _) => Ok(None),
+        }
+    }
+
     pub fn new(
         ctx: &Context,
         scene: &Scene,

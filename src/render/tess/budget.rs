@@ -7,7 +7,7 @@ use crate::gpu::{vk, Context, GpuError, MemoryLimits};
 use crate::hair::follow::GuideSet;
 use crate::hair::follow_groom::FollowStrands;
 use crate::render::strands::StrandSettings;
-use crate::render::tess::layout::{tess_plan, PatchOutput, TessPlan};
+use crate::render::tess::layout::{tess_plan, PatchOutput, TessPlan, LAVAPIPE_MAX_TES_VERTICES};
 
 /// Bytes of one patch-table entry (`[u32; 4]`).
 const PATCH_BYTES: u64 = 16;
@@ -39,7 +39,7 @@ pub fn check(ctx: &Context, guides: &GuideSet, params: &StrandSettings) -> Resul
     // Shaded ribbons cut strands into the most patches: the largest patch table.
     let plan = tess_plan(guides, params, PatchOutput::Ribbons);
     let info = ctx.info();
-    let lavapipe = crate::render::tess::pass::max_tes_vertices(ctx) != u64::MAX;
+    let lavapipe = max_tes_vertices(ctx) != u64::MAX;
     let (buffers, images, _) = ctx.memory_stats();
     check_plan(
         &plan,
@@ -166,6 +166,19 @@ pub fn check_plan(
         ));
     }
     Ok(())
+}
+
+/// The largest tessellated draw the device renders correctly.
+pub fn max_tes_vertices(ctx: &Context) -> u64 {
+    let info = ctx.info();
+    let lavapipe = [&info.name, &info.driver_name]
+        .iter()
+        .any(|s| s.to_lowercase().contains("llvmpipe"));
+    if lavapipe {
+        LAVAPIPE_MAX_TES_VERTICES
+    } else {
+        u64::MAX
+    }
 }
 
 /// Host memory this process may still take, bytes: `MemAvailable` of `/proc/meminfo`, or less

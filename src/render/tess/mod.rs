@@ -13,13 +13,13 @@ pub mod pass;
 pub mod patch_shape;
 
 use crate::gpu::{Cmd, Context, DeviceInfo};
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
 use crate::render::strands::RibbonParams;
-use crate::render::Result;
 use crate::scene::Scene;
 use pass::TessPass;
 
@@ -89,7 +89,7 @@ impl MainHair for TessPass {
         inputs: &HairInputs,
     ) -> Result<Box<dyn LightHair>> {
         let ribbons = self.ribbons()
-            && (light.deep_opacity()
+            && (light.deep_opacity
                 || !light_draws_lines(inputs.scene, &light.strands.ribbon, light.map_size));
         let guides = inputs.guides(Tess::name(self.ribbons()))?;
         let points = Some(TessPass::points(self));

@@ -7,28 +7,14 @@
 use crate::gpu::{shaders, vk, Cmd, Context, GpuError, Pipeline, ShaderStage};
 use crate::hair::follow::GuideSet;
 use crate::render::camera_ribbons;
+use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
+use crate::render::hair_technique::hair_pipeline;
 use crate::render::hair_technique::{DrawHair, PassTarget};
 use crate::render::strands::{Interpolation, StrandSettings};
-use crate::render::targets::hair_pipeline;
-use crate::render::tess::layout::{
-    tess_tables, PatchOutput, PatchTable, LAVAPIPE_MAX_TES_VERTICES,
-};
-use crate::render::Result;
-
-/// The largest tessellated draw the device renders correctly.
-pub fn max_tes_vertices(ctx: &Context) -> u64 {
-    let info = ctx.info();
-    let lavapipe = [&info.name, &info.driver_name]
-        .iter()
-        .any(|s| s.to_lowercase().contains("llvmpipe"));
-    if lavapipe {
-        LAVAPIPE_MAX_TES_VERTICES
-    } else {
-        u64::MAX
-    }
-}
+use crate::render::tess::budget::{self, max_tes_vertices};
+use crate::render::tess::layout::{tess_tables, PatchOutput, PatchTable};
 
 struct TessDraws {
     pipeline: Pipeline,
@@ -63,7 +49,7 @@ impl TessPass {
         }
         // Before making any strand: a count too large for the device or the host is an error
         // naming the limit, not an abort or a driver failure.
-        crate::render::tess::budget::check(ctx, guides, params)?;
+        budget::check(ctx, guides, params)?;
         let formats = target.formats;
         let output = if ribbons && !formats.is_depth_only() {
             PatchOutput::Ribbons

@@ -3,7 +3,7 @@
 //! `glsl/tess/patch_span.glsl`.
 
 use crate::render::hair_data::PatchSpan;
-use crate::render::tess::layout::MAX_LINES_PER_PATCH;
+use crate::render::strands::MAX_TESS_LEVEL as MAX_LINES_PER_PATCH;
 
 /// Ribbon vertices one patch's geometry shader may emit. Measured on llvmpipe (thesis scene,
 /// tess, flat, no shadows, 30 strands a patch): patches of 8 segments (960 ribbon vertices)

@@ -11,18 +11,17 @@
 //!   fullscreen pass resolves them (`glsl/transparency/kbuffer_resolve.frag`).
 
 pub mod kbuffer;
-pub mod mode;
 
 use crate::gpu::{
     shaders, vk, Attachment, BlendMode, Cmd, Context, DescriptorSet, GraphicsPipelineDesc,
     ImageUse, Load, Pipeline, ShaderStage,
 };
 use crate::hair::Groom;
+use crate::render::error::Result;
 use crate::render::strands::RibbonParams;
+use crate::render::targets::Transparency;
 use crate::render::targets::{OitTargets, RenderTargets, TargetFormats};
 use crate::render::transparency::kbuffer::KBuffer;
-use crate::render::transparency::mode::Transparency;
-use crate::render::Result;
 
 /// What the hair of one transparency mode draws into.
 #[derive(Clone, Copy)]
