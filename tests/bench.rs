@@ -10,7 +10,7 @@ use vkhair::bench::{self, BenchOptions, Report, Sweep};
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::tess::budget::max_tes_vertices;
 use vkhair::render::tess::layout::{tess_tables, PatchOutput};
-use vkhair::render::{RenderSettings, StrandSettings, Technique};
+use vkhair::render::{RenderSettings, ShadowMode, ShadowSettings, StrandSettings, Technique};
 
 #[test]
 fn bench_counts_timestamps_and_reports() {
@@ -24,6 +24,10 @@ fn bench_counts_timestamps_and_reports() {
             count: Some(900),
             segments: 14,
             ..StrandSettings::default()
+        },
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
         },
         ..RenderSettings::default()
     };

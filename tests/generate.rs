@@ -236,11 +236,10 @@ fn hair_style_parses_from_cli_names() {
         ("wavy", HairStyle::Wavy),
         ("curly", HairStyle::Curly),
     ] {
-        assert_eq!(name.parse::<HairStyle>().unwrap(), style);
+        assert_eq!(clap::ValueEnum::from_str(name, false), Ok(style));
         assert_eq!(style.to_string(), name);
     }
-    let err = "frizzy".parse::<HairStyle>().unwrap_err();
-    assert!(err.to_string().contains("frizzy"));
+    assert!(<HairStyle as clap::ValueEnum>::from_str("frizzy", false).is_err());
 }
 
 #[test]

@@ -683,8 +683,8 @@ fn up_axis_and_scale_apply_after_reading() {
         &e.to_string(),
         &["big.hair: invalid groom after import", "not finite"],
     );
-    assert_eq!("Z".parse::<UpAxis>(), Ok(UpAxis::Z));
-    assert!("x".parse::<UpAxis>().is_err());
+    assert_eq!(clap::ValueEnum::from_str("Z", true), Ok(UpAxis::Z));
+    assert!(<UpAxis as clap::ValueEnum>::from_str("x", true).is_err());
 }
 
 fn vkhair(args: &[&str]) -> std::process::Output {

@@ -7,7 +7,7 @@ use vkhair::scene::GuideSource;
 
 use common::*;
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::{render_offscreen, RenderSettings, Technique};
+use vkhair::render::{render_offscreen, RenderSettings, ShadowMode, ShadowSettings, Technique};
 
 fn settings(technique: Technique) -> RenderSettings {
     RenderSettings {
@@ -16,6 +16,10 @@ fn settings(technique: Technique) -> RenderSettings {
         time: 1.5,
         technique,
         samples: 4,
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
+        },
         ..RenderSettings::default()
     }
 }

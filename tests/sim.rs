@@ -12,7 +12,7 @@ use vkhair::hair::generate::HairStyle;
 use vkhair::hair::sim::{Motion, SimSettings, SimState, STEP_HZ};
 use vkhair::render::simulation::pass::{SimPass, SimPassOptions, StepPush};
 use vkhair::render::simulation::SimSetup;
-use vkhair::render::{render_offscreen, RenderSettings, Technique};
+use vkhair::render::{render_offscreen, RenderSettings, ShadowMode, ShadowSettings, Technique};
 use vkhair::scene::{GuideSource, Scene};
 
 fn scene_and_guides() -> (Scene, GuideSet) {
@@ -206,6 +206,10 @@ fn nod_settings(time: f32) -> RenderSettings {
             motion: Motion::Nod,
             ..SimSettings::default()
         }),
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
+        },
         ..RenderSettings::default()
     }
 }

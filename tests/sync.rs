@@ -54,6 +54,7 @@ fn a_discard_racing_a_sampled_read_is_reported() {
     let mut settings = RenderSettings {
         width: 16,
         height: 16,
+        technique: Technique::Brute,
         ..RenderSettings::default()
     };
     settings.shadows = ShadowSettings {

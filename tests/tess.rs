@@ -16,7 +16,10 @@ use vkhair::render::strands::FollowKind;
 use vkhair::render::tess::budget::max_tes_vertices;
 use vkhair::render::tess::layout::RIBBON_VERTICES_PER_PATCH;
 use vkhair::render::tess::layout::{tess_tables, PatchOutput, TessTables};
-use vkhair::render::{render_offscreen, Interpolation, RenderSettings, StrandSettings, Technique};
+use vkhair::render::{
+    render_offscreen, Interpolation, RenderSettings, ShadowMode, ShadowSettings, StrandSettings,
+    Technique,
+};
 use vkhair::scene::Scene;
 
 fn scene_and_guides() -> (Scene, GuideSet) {
@@ -271,6 +274,10 @@ fn pipeline_statistics_match_the_patch_layout() {
             technique: Technique::Tess,
             guides: GuideSource::Auto(Some(80)),
             strands: params(interpolation, 2000, 30),
+            shadows: ShadowSettings {
+                mode: ShadowMode::None,
+                ..ShadowSettings::default()
+            },
             ..RenderSettings::default()
         };
         let frame = render_offscreen(&ctx, &scene, &settings).unwrap();
@@ -310,6 +317,10 @@ fn technique_settings(technique: Technique) -> RenderSettings {
         technique,
         guides: GuideSource::Auto(Some(120)),
         strands: params(Interpolation::Single, 3000, 30),
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
+        },
         ..RenderSettings::default()
     }
 }
@@ -385,6 +396,10 @@ fn distance_lod_follows_its_cpu_mirror_and_thins_far_hair() {
         technique: Technique::Tess,
         guides: GuideSource::Auto(Some(80)),
         strands: params(Interpolation::Mix, 2000, 30),
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
+        },
         ..RenderSettings::default()
     };
     s.camera_distance = 4.0;
@@ -456,6 +471,10 @@ fn frustum_culling_drops_patches_out_of_view_only() {
         technique: Technique::Tess,
         guides: GuideSource::Auto(Some(80)),
         strands: params(Interpolation::Single, 1000, 15),
+        shadows: ShadowSettings {
+            mode: ShadowMode::None,
+            ..ShadowSettings::default()
+        },
         ..RenderSettings::default()
     };
     let stats = |s: &RenderSettings, look_away: bool| {

@@ -7,7 +7,6 @@
 
 use std::f32::consts::TAU;
 use std::fmt;
-use std::str::FromStr;
 
 use glam::Vec3;
 
@@ -52,6 +51,7 @@ const STYLE_RAMP: f32 = 0.2;
 
 /// Strand shape of a generated groom.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "renderer", derive(clap::ValueEnum))]
 pub enum HairStyle {
     #[default]
     Straight,
@@ -77,24 +77,6 @@ impl HairStyle {
 impl fmt::Display for HairStyle {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
-    }
-}
-
-/// A hair style name that is not "straight", "wavy" or "curly".
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown hair style `{0}` (expected straight, wavy or curly)")]
-pub struct ParseHairStyleError(pub String);
-
-impl FromStr for HairStyle {
-    type Err = ParseHairStyleError;
-
-    /// Case-insensitive, surrounding whitespace ignored.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let t = s.trim();
-        HairStyle::ALL
-            .into_iter()
-            .find(|style| style.name().eq_ignore_ascii_case(t))
-            .ok_or_else(|| ParseHairStyleError(s.to_owned()))
     }
 }
 
@@ -354,12 +336,14 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg(feature = "renderer")]
     fn style_names_round_trip() {
+        use clap::ValueEnum;
         for style in HairStyle::ALL {
-            assert_eq!(style.to_string().parse::<HairStyle>(), Ok(style));
+            assert_eq!(HairStyle::from_str(&style.to_string(), false), Ok(style));
         }
-        assert_eq!(" Curly ".parse::<HairStyle>(), Ok(HairStyle::Curly));
-        assert!("afro".parse::<HairStyle>().is_err());
+        assert_eq!(HairStyle::from_str("Curly", true), Ok(HairStyle::Curly));
+        assert!(HairStyle::from_str("afro", true).is_err());
     }
 
     #[test]

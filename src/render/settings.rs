@@ -169,7 +169,7 @@ impl Default for RenderSettings {
             width: 1280,
             height: 720,
             time: 0.0,
-            technique: Technique::Brute,
+            technique: Technique::Tess,
             samples: 4,
             transparency: Transparency::Opaque,
             kbuffer_nodes: kbuffer::DEFAULT_NODES_PER_PIXEL,

@@ -1,8 +1,8 @@
 //! `vkhair view` options (parsed by the binary's clap parser) and the scripted-run helpers.
 
-use crate::gpu::{DeviceSelector, PresentMode, Validation};
-use crate::render::{RenderSettings, Technique};
-use clap::builder::{PossibleValuesParser, TypedValueParser};
+use crate::cli::{DeviceArgs, GroomArgs, RenderOptions};
+use crate::gpu::PresentMode;
+use crate::render::RenderSettings;
 use std::path::PathBuf;
 use std::str::FromStr;
 
@@ -12,31 +12,11 @@ pub const SCRIPT_TIME_STEP: f32 = 1.0 / 60.0;
 
 /// Open a window and fly around the groom; every mode switches live by key (F1 lists them).
 #[derive(Debug, Clone, clap::Args)]
+#[command(next_help_heading = "Viewer")]
 pub struct ViewArgs {
-    /// Groom file (.hair). Default: the built-in scene.
-    #[arg(long)]
-    pub hair: Option<PathBuf>,
-    /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
-    #[arg(long)]
-    pub head: Option<PathBuf>,
-    /// Window width, pixels.
-    #[arg(long, default_value_t = 1280)]
-    pub width: u32,
-    /// Window height, pixels.
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
-    /// Hair technique at start (T cycles through all of them).
-    #[arg(long, default_value = "tess")]
-    pub technique: Technique,
-    /// MSAA samples (1 or 4).
-    #[arg(long, default_value_t = 4, value_parser = msaa_parser())]
-    pub msaa: u32,
-    /// Presentation: fifo (vsync), mailbox or immediate; falls back to fifo when unsupported.
+    /// Presentation: falls back to fifo (vsync) when unsupported.
     #[arg(long, default_value = "fifo")]
     pub present_mode: PresentMode,
-    /// Scene time of the first frame, seconds (drives the orbiting light).
-    #[arg(long, default_value_t = 0.0)]
-    pub time: f32,
     /// Scripted run: render N frames, then exit. Frame i shows time --time + i/60 s.
     #[arg(long)]
     pub frames: Option<u32>,
@@ -62,21 +42,13 @@ pub struct ViewArgs {
     /// Start without the text overlay (O toggles it).
     #[arg(long)]
     pub no_overlay: bool,
-    /// Vulkan device: index or name substring (also VKHAIR_DEVICE).
-    #[arg(long)]
-    pub device: Option<String>,
-    /// Use the device as Vulkan 1.1, 1.2 or 1.3 at most (+khr: with the 1.3 features as
-    /// extensions), as a device of that version would be (also VKHAIR_VULKAN).
-    #[arg(long, value_parser = crate::cli::parse_vulkan)]
-    pub vulkan: Option<crate::gpu::VulkanCap>,
-    /// Load the Khronos validation layer (default: on in debug builds when installed); any
-    /// validation message makes the exit status 1.
-    #[arg(long)]
-    pub validation: bool,
     #[command(flatten)]
-    pub import: crate::cli::ImportArgs,
+    pub scene: GroomArgs,
     #[command(flatten)]
-    pub hair_options: crate::cli::HairArgs,
+    pub device: DeviceArgs,
+    /// The settings at start (T cycles the technique, and the other keys their modes).
+    #[command(flatten)]
+    pub render: RenderOptions,
 }
 
 fn budget_parser(s: &str) -> Result<f32, String> {
@@ -88,56 +60,29 @@ fn budget_parser(s: &str) -> Result<f32, String> {
     }
 }
 
-fn msaa_parser() -> impl TypedValueParser<Value = u32> {
-    PossibleValuesParser::new(["1", "4"]).try_map(|s| s.parse::<u32>())
-}
-
 impl Default for ViewArgs {
     /// The command-line defaults: what `vkhair` with no arguments opens.
     fn default() -> Self {
-        #[derive(clap::Parser)]
-        struct Wrapper {
-            #[command(flatten)]
-            args: ViewArgs,
-        }
-        <Wrapper as clap::Parser>::parse_from(["vkhair"]).args
+        crate::cli::defaults()
     }
 }
 
 impl ViewArgs {
-    /// The render settings at start: window size, technique, MSAA, time and the hair options.
+    /// The render settings at start. Out-of-range options are reported by `validate`, which
+    /// `run` calls first (they are the defaults here).
     pub fn settings(&self) -> RenderSettings {
-        let mut s = RenderSettings {
-            width: self.width,
-            height: self.height,
-            time: self.time,
-            technique: self.technique,
-            samples: self.msaa,
-            ..RenderSettings::default()
-        };
-        // Out-of-range options are reported by `validate`, which `run` calls first.
-        let _ = self.hair_options.apply(&mut s);
-        s
+        self.render.settings().unwrap_or_default()
     }
 
-    pub fn device(&self) -> DeviceSelector {
-        DeviceSelector::from_arg_or_env(self.device.as_deref())
-    }
-
-    pub fn validation(&self) -> Validation {
-        if self.validation {
-            Validation::Required
-        } else if cfg!(debug_assertions) {
-            Validation::IfAvailable
-        } else {
-            Validation::Off
-        }
+    /// The window's size at start.
+    pub fn size(&self) -> (u32, u32) {
+        (self.render.frame.width, self.render.frame.height)
     }
 
     /// Checks what clap cannot: the scripted options need `--frames`, and the resize must
     /// happen within the run.
     pub fn validate(&self) -> Result<(), String> {
-        self.hair_options.apply(&mut RenderSettings::default())?;
+        self.render.settings()?;
         match (self.frames, self.script_resize) {
             (Some(0), _) => Err("--frames must be at least 1".into()),
             (None, _)
@@ -164,7 +109,7 @@ impl ViewArgs {
 
     /// Scene time of scripted frame `index`.
     pub fn script_time(&self, index: u32) -> f32 {
-        self.time + index as f32 * SCRIPT_TIME_STEP
+        self.render.frame.time + index as f32 * SCRIPT_TIME_STEP
     }
 }
 
@@ -253,19 +198,10 @@ mod tests {
 
     #[test]
     fn defaults_match_the_render_defaults_and_time_steps_are_fixed() {
-        let a = ViewArgs::default();
-        let s = a.settings();
         // The thesis technique, shaded and shadowed, as `vkhair render` draws by default.
-        assert_eq!(
-            (s.width, s.height, s.technique, s.samples),
-            (1280, 720, Technique::Tess, 4)
-        );
-        assert_eq!(s.shadows.mode, crate::render::ShadowMode::Pcf);
-        assert_eq!(s.shading, crate::render::ShadingModel::KajiyaKay);
-        let a = ViewArgs {
-            time: 1.5,
-            ..ViewArgs::default()
-        };
+        assert_eq!(ViewArgs::default().settings(), RenderSettings::default());
+        let mut a = ViewArgs::default();
+        a.render.frame.time = 1.5;
         assert_eq!(a.script_time(0), 1.5);
         assert!((a.script_time(30) - 2.0).abs() < 1e-6);
     }

@@ -136,11 +136,7 @@ pub fn run(args: &ViewArgs) -> Result<Summary, ViewerError> {
     // Before loading the scene, so a missing display costs nothing.
     let event_loop =
         EventLoop::new().map_err(|e| no_display(&format!("cannot connect to the display: {e}")))?;
-    let scene = crate::scene::load_scene_with(
-        args.hair.as_deref(),
-        args.head.as_deref(),
-        &args.import.options(),
-    )?;
+    let scene = args.scene.load()?;
     let mut app = App {
         args,
         scene: Some(scene),

@@ -181,9 +181,7 @@ pub fn assert_same_frame(shot: &Path, reference: &image::RgbaImage, what: &str) 
 
 /// The scene time the viewer gives scripted frame `index` when started at `start`.
 pub fn script_time(start: f32, index: u32) -> f32 {
-    ViewArgs {
-        time: start,
-        ..ViewArgs::default()
-    }
-    .script_time(index)
+    let mut args = ViewArgs::default();
+    args.render.frame.time = start;
+    args.script_time(index)
 }

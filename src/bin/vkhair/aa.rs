@@ -1,44 +1,33 @@
-//! `vkhair aa-error`: issue 14's anti-aliasing metric for the transparency modes. The frame
+//! `vkhair aa-error`: the anti-aliasing metric of the transparency modes. The frame
 //! (default: tess, Kajiya-Kay, 256 x 256) drawn opaque at 1x and 4x MSAA and with each coverage
 //! mode at one sample, against the same frame at 4x the size with 4x MSAA, box-filtered down:
 //! the mean absolute RGB difference over the hair pixels (`vkhair::metrics::aa_error`).
 
-use super::{scene_and_context, SceneArgs};
+use super::context;
 use anyhow::Result;
 use clap::Args;
-use vkhair::cli::HairArgs;
+use vkhair::cli::{DeviceArgs, GroomArgs, RenderOptions};
 use vkhair::metrics::aa_error::{AaReference, ReferenceWidth, SUPERSAMPLE};
-use vkhair::render::{RenderSettings, Technique, Transparency};
+use vkhair::render::{RenderSettings, Transparency};
 
+/// Anti-aliasing error of the transparency modes against a supersampled reference.
 #[derive(Args)]
+#[command(mut_arg("width", |a| a.default_value("256")))]
+#[command(mut_arg("height", |a| a.default_value("256")))]
 pub struct AaArgs {
     #[command(flatten)]
-    scene: SceneArgs,
-    #[arg(long, default_value_t = 256)]
-    width: u32,
-    #[arg(long, default_value_t = 256)]
-    height: u32,
-    /// Scene time in seconds (drives the orbiting light).
-    #[arg(long, default_value_t = 0.0)]
-    time: f32,
-    /// brute | brute-per-strand | guides | tess | tess-lines | lines | ribbons | raster
-    #[arg(long, default_value = "tess")]
-    technique: Technique,
+    scene: GroomArgs,
     #[command(flatten)]
-    hair: HairArgs,
+    device: DeviceArgs,
+    #[command(flatten)]
+    render: RenderOptions,
 }
 
 pub fn aa_error(args: &AaArgs) -> Result<()> {
-    let mut base = RenderSettings {
-        width: args.width,
-        height: args.height,
-        time: args.time,
-        technique: args.technique,
-        ..RenderSettings::default()
-    };
-    args.hair.apply(&mut base).map_err(anyhow::Error::msg)?;
+    let base = args.render.settings().map_err(anyhow::Error::msg)?;
     base.validate()?;
-    let (scene, ctx) = scene_and_context(&args.scene)?;
+    let scene = args.scene.load()?;
+    let ctx = context(&args.device)?;
     for width in [ReferenceWidth::Drawn, ReferenceWidth::TrueArea] {
         let reference = AaReference::new(&ctx, &scene, &base, width)?;
         println!(

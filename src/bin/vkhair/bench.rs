@@ -1,32 +1,23 @@
 //! `vkhair bench`: offscreen, or in a window with `--window`.
 
-use super::{context, context_options, parse_msaa, SceneArgs};
+use super::context;
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
-use vkhair::cli::HairArgs;
+use vkhair::cli::{DeviceArgs, FrameArgs, GroomArgs, HairOptions};
 use vkhair::gpu::PresentMode;
 use vkhair::hair::generate::GroomParams;
-use vkhair::render::{RenderSettings, Technique};
+use vkhair::render::Technique;
 use vkhair::scene;
 
+/// Measure frame time: per-pass GPU timestamps, pipeline statistics, sweeps, CSV/JSON/SVG.
 #[derive(Args)]
+#[command(next_help_heading = "Benchmark")]
+#[command(mut_arg("msaa", |a| a.default_value("1").help(
+    "MSAA samples (1 or 4); 1 here, as the thesis measured (on lavapipe 4x costs ~10x on hair \
+     lines)"
+)))]
 pub(crate) struct BenchArgs {
-    #[command(flatten)]
-    scene: SceneArgs,
-    #[command(flatten)]
-    hair: HairArgs,
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    #[arg(long, default_value_t = 720)]
-    height: u32,
-    /// Light time of every frame, seconds.
-    #[arg(long, default_value_t = 0.0)]
-    time: f32,
-    /// MSAA samples: 1 by default here (the thesis measured without MSAA; on lavapipe 4x
-    /// costs ~10x on hair lines).
-    #[arg(long, default_value_t = 1, value_parser = parse_msaa)]
-    msaa: u32,
     /// Techniques to measure, comma separated (default: all).
     #[arg(long, value_delimiter = ',')]
     techniques: Vec<Technique>,
@@ -56,22 +47,28 @@ pub(crate) struct BenchArgs {
     /// or fifo; falls back to fifo when unsupported.
     #[arg(long)]
     present_mode: Option<PresentMode>,
+    /// Folder for the reports: CSV, JSON and SVG plots.
     #[arg(long, default_value = "bench-out")]
     out: PathBuf,
+    #[command(flatten)]
+    scene: GroomArgs,
+    #[command(flatten)]
+    device: DeviceArgs,
+    #[command(flatten)]
+    frame: FrameArgs,
+    #[command(flatten)]
+    hair: HairOptions,
 }
 
 /// `explicit(id)`: whether the option with clap id `id` was given on the command line (the
 /// preset leaves those alone).
 pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result<()> {
     use vkhair::bench::{self, BenchOptions, Sweep};
-    let mut base = RenderSettings {
-        width: args.width,
-        height: args.height,
-        time: args.time,
-        samples: args.msaa,
-        ..RenderSettings::default()
-    };
-    args.hair.apply(&mut base).map_err(anyhow::Error::msg)?;
+    // The settings of the first technique; the plan sets each configuration's own.
+    let mut base = args
+        .hair
+        .settings(&args.frame, Technique::Brute)
+        .map_err(anyhow::Error::msg)?;
     match args.preset.as_deref() {
         None => {}
         Some("thesis") => {
@@ -120,11 +117,7 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
     } else {
         args.techniques.clone()
     };
-    let base_scene = scene::load_scene_with(
-        args.scene.hair.as_deref(),
-        args.scene.head.as_deref(),
-        &args.scene.import.options(),
-    )?;
+    let base_scene = args.scene.load()?;
     let builtin = args.scene.hair.is_none();
     let mut scenes = vec![base_scene];
     let configs = bench::plan(&base, &techniques, sweep.as_ref(), &mut |strands| {
@@ -166,7 +159,7 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
     // (device, results, the present mode when windowed, validation messages)
     let (device, results, window, warnings) = if args.window {
         let run = vkhair::viewer::bench_window::run_windowed(
-            &context_options(&args.scene),
+            &args.device.context_options(),
             &scenes,
             &configs,
             &options,
@@ -180,7 +173,7 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
             run.validation,
         )
     } else {
-        let ctx = context(&args.scene)?;
+        let ctx = context(&args.device)?;
         let results = bench::run(&ctx, &scenes, &configs, &options, &mut progress)?;
         (ctx.info().clone(), results, None, ctx.validation().count())
     };

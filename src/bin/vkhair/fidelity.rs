@@ -1,41 +1,33 @@
 //! `vkhair fidelity`: how faithfully a technique draws a groom, against brute force.
 
-use super::{context, SceneArgs};
+use super::context;
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
-use vkhair::cli::{HairArgs, ImportArgs};
+use vkhair::cli::{DeviceArgs, ImportArgs, RenderOptions};
 use vkhair::metrics::fidelity::{measure_fidelity, View, VIEWS};
-use vkhair::render::{RenderSettings, Technique};
 use vkhair::scene;
 
+/// Compare a technique with the brute-force render of the groom from several views.
 #[derive(Args)]
+#[command(next_help_heading = "Fidelity")]
+#[command(mut_arg("width", |a| a.default_value("640")))]
+#[command(mut_arg("height", |a| a.default_value("360")))]
 pub(crate) struct FidelityArgs {
-    /// Groom file (.hair, .tfx, .data, .usda). Default: the built-in groom.
+    /// Groom file (.hair, .tfx, .data, .usda, .usdc, .usdz). Default: the built-in groom.
     groom: Option<PathBuf>,
-    #[command(flatten)]
-    import: ImportArgs,
-    /// Technique compared with the brute-force render of the input.
-    #[arg(long, default_value = "tess")]
-    technique: Technique,
-    #[command(flatten)]
-    hair: HairArgs,
-    #[arg(long, default_value_t = 640)]
-    width: u32,
-    #[arg(long, default_value_t = 360)]
-    height: u32,
     /// Views, comma separated: front, side, back, top.
     #[arg(long, value_delimiter = ',', default_values_t = VIEWS.map(|v| v.name.to_string()))]
     views: Vec<String>,
     /// Folder for `<view>.png`: the input (left) and the technique (right) side by side.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Vulkan device: index or name substring (also VKHAIR_DEVICE).
-    #[arg(long)]
-    device: Option<String>,
-    /// Load the Khronos validation layer.
-    #[arg(long)]
-    validation: bool,
+    #[command(flatten)]
+    import: ImportArgs,
+    #[command(flatten)]
+    device: DeviceArgs,
+    #[command(flatten)]
+    render: RenderOptions,
 }
 
 pub(crate) fn fidelity(args: &FidelityArgs) -> Result<()> {
@@ -50,24 +42,10 @@ pub(crate) fn fidelity(args: &FidelityArgs) -> Result<()> {
                 .with_context(|| format!("unknown view `{name}` (expected front, side, back, top)"))
         })
         .collect::<Result<_>>()?;
-    let scene_args = SceneArgs {
-        hair: args.groom.clone(),
-        import: args.import,
-        head: None,
-        device: args.device.clone(),
-        validation: args.validation,
-        vulkan: None, // VKHAIR_VULKAN still applies
-    };
-    let mut settings = RenderSettings {
-        width: args.width,
-        height: args.height,
-        technique: args.technique,
-        ..RenderSettings::default()
-    };
-    let scene = scene::load_scene_with(args.groom.as_deref(), None, &args.import.options())?;
-    args.hair.apply(&mut settings).map_err(anyhow::Error::msg)?;
+    let settings = args.render.settings().map_err(anyhow::Error::msg)?;
     settings.validate()?;
-    let ctx = context(&scene_args)?;
+    let scene = scene::load_scene_with(args.groom.as_deref(), None, &args.import.options())?;
+    let ctx = context(&args.device)?;
     let guides = settings
         .technique
         .uses_guides()

@@ -1,9 +1,9 @@
 //! Groom commands: `info`, `convert`, `generate` and `prep`.
 
-use super::ImportArgs;
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
+use vkhair::cli::ImportArgs;
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::import::GroomFormat;
 use vkhair::scene;
@@ -21,8 +21,8 @@ pub(crate) struct ConvertArgs {
 
 #[derive(Args)]
 pub(crate) struct GenerateArgs {
-    /// straight | wavy | curly
-    #[arg(long, default_value = "straight")]
+    /// Strand shape.
+    #[arg(long, default_value = "straight", ignore_case = true)]
     style: HairStyle,
     #[arg(long, default_value_t = 10_000)]
     strands: usize,

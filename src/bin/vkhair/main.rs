@@ -5,7 +5,7 @@ use anyhow::{bail, Context as _, Result};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vkhair::cli::{HairArgs, ImportArgs};
+use vkhair::cli::{DeviceArgs, GroomArgs, RenderOptions};
 
 mod aa;
 mod bench;
@@ -15,9 +15,8 @@ mod grooms;
 
 use bench::BenchArgs;
 use grooms::{ConvertArgs, GenerateArgs, PrepArgs};
-use vkhair::gpu::{Context, ContextOptions, DeviceSelector, Validation, VulkanCap};
-use vkhair::render::{render_offscreen, RenderSettings, Technique};
-use vkhair::scene;
+use vkhair::gpu::Context;
+use vkhair::render::render_offscreen;
 
 #[derive(Parser)]
 #[command(
@@ -58,59 +57,19 @@ enum Command {
     AaError(aa::AaArgs),
 }
 
+/// Render one frame offscreen to a PNG.
 #[derive(Args)]
-struct SceneArgs {
-    /// Groom file (.hair, .tfx, .data, .usda). Default: the built-in scene.
-    #[arg(long)]
-    hair: Option<PathBuf>,
-    #[command(flatten)]
-    import: ImportArgs,
-    /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
-    #[arg(long)]
-    head: Option<PathBuf>,
-    /// Vulkan device: index or name substring (also VKHAIR_DEVICE).
-    #[arg(long)]
-    device: Option<String>,
-    /// Use the device as Vulkan 1.1, 1.2 or 1.3 at most (+khr: with the 1.3 features as
-    /// extensions), as a device of that version would be (also VKHAIR_VULKAN).
-    #[arg(long, value_parser = vkhair::cli::parse_vulkan)]
-    vulkan: Option<VulkanCap>,
-    /// Load the Khronos validation layer (default: on in debug builds when installed).
-    #[arg(long)]
-    validation: bool,
-}
-
-#[derive(Args)]
+#[command(next_help_heading = "Output")]
 struct RenderArgs {
-    #[command(flatten)]
-    scene: SceneArgs,
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    #[arg(long, default_value_t = 720)]
-    height: u32,
-    /// Scene time in seconds (drives the orbiting light).
-    #[arg(long, default_value_t = 0.0)]
-    time: f32,
-    /// brute | brute-per-strand | guides | tess | tess-lines | lines | ribbons | raster
-    #[arg(long, default_value = "tess")]
-    technique: Technique,
-    #[command(flatten)]
-    hair: HairArgs,
-    /// MSAA samples (1 or 4).
-    #[arg(long, default_value_t = 4, value_parser = parse_msaa)]
-    msaa: u32,
+    /// The PNG written.
     #[arg(long, default_value = "vkhair.png")]
     out: PathBuf,
-}
-
-fn parse_msaa(s: &str) -> Result<u32, String> {
-    match s {
-        "1" => Ok(1),
-        "4" => Ok(4),
-        _ => Err(format!(
-            "`{s}` is not 1 or 4 (the sample counts every Vulkan device supports)"
-        )),
-    }
+    #[command(flatten)]
+    scene: GroomArgs,
+    #[command(flatten)]
+    device: DeviceArgs,
+    #[command(flatten)]
+    render: RenderOptions,
 }
 
 fn main() -> ExitCode {
@@ -179,7 +138,7 @@ fn run(cli: Cli, matches: &clap::ArgMatches) -> Result<()> {
                 }
                 Err(vkhair::viewer::ViewerError::NoDisplay(why)) => {
                     log::info!("{why}");
-                    render(&RenderArgs::parse_default())
+                    render(&vkhair::cli::defaults())
                 }
                 Err(e) => Err(e.into()),
             }
@@ -193,58 +152,16 @@ fn view(args: &vkhair::viewer::ViewArgs) -> Result<()> {
     Ok(())
 }
 
-impl RenderArgs {
-    fn parse_default() -> RenderArgs {
-        #[derive(Parser)]
-        struct Wrapper {
-            #[command(flatten)]
-            args: RenderArgs,
-        }
-        Wrapper::parse_from(["vkhair"]).args
-    }
-}
-
-/// The scene `args` name (groom, head, import options) and a context on the device they pick.
-fn scene_and_context(args: &SceneArgs) -> Result<(scene::Scene, Context)> {
-    let scene = scene::load_scene_with(
-        args.hair.as_deref(),
-        args.head.as_deref(),
-        &args.import.options(),
-    )?;
-    Ok((scene, context(args)?))
-}
-
-fn context(scene: &SceneArgs) -> Result<Context> {
-    Ok(Context::new(&context_options(scene))?)
-}
-
-/// The device and validation layer `--device` and `--validation` ask for.
-fn context_options(scene: &SceneArgs) -> ContextOptions {
-    let defaults = ContextOptions::default();
-    ContextOptions {
-        device: DeviceSelector::from_arg_or_env(scene.device.as_deref()),
-        vulkan: scene.vulkan,
-        validation: if scene.validation {
-            Validation::Required
-        } else {
-            defaults.validation
-        },
-        ..defaults
-    }
+/// A context on the device `device` picks.
+fn context(device: &DeviceArgs) -> Result<Context> {
+    Ok(Context::new(&device.context_options())?)
 }
 
 fn render(args: &RenderArgs) -> Result<()> {
-    let mut settings = RenderSettings {
-        width: args.width,
-        height: args.height,
-        time: args.time,
-        technique: args.technique,
-        samples: args.msaa,
-        ..RenderSettings::default()
-    };
-    args.hair.apply(&mut settings).map_err(anyhow::Error::msg)?;
+    let settings = args.render.settings().map_err(anyhow::Error::msg)?;
     settings.validate()?;
-    let (scene, ctx) = scene_and_context(&args.scene)?;
+    let scene = args.scene.load()?;
+    let ctx = context(&args.device)?;
     let frame = render_offscreen(&ctx, &scene, &settings)?;
     frame
         .image
@@ -254,9 +171,9 @@ fn render(args: &RenderArgs) -> Result<()> {
     println!(
         "{}: {}x{} {} ({} strands, {} points) on {}",
         args.out.display(),
-        args.width,
-        args.height,
-        args.technique,
+        settings.width,
+        settings.height,
+        settings.technique,
         scene.groom.strand_count(),
         scene.groom.point_count(),
         ctx.info().name

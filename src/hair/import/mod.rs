@@ -23,7 +23,6 @@ mod usd;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 use glam::Vec3;
 
@@ -108,6 +107,7 @@ impl fmt::Display for GroomFormat {
 
 /// Which axis of the file points up. The renderer is y-up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "renderer", derive(clap::ValueEnum))]
 pub enum UpAxis {
     /// Detected from the strands (`hair::orient::detect_up`): y or z.
     Auto,
@@ -124,19 +124,6 @@ impl fmt::Display for UpAxis {
             UpAxis::Y => "y",
             UpAxis::Z => "z",
         })
-    }
-}
-
-impl FromStr for UpAxis {
-    type Err = String;
-    /// `y` or `z`, case-insensitive.
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "auto" => Ok(UpAxis::Auto),
-            "y" => Ok(UpAxis::Y),
-            "z" => Ok(UpAxis::Z),
-            _ => Err(format!("unknown up axis `{s}` (expected auto, y or z)")),
-        }
     }
 }
 

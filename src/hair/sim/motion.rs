@@ -7,7 +7,6 @@
 
 use glam::{Quat, Vec3, Vec4};
 use std::fmt;
-use std::str::FromStr;
 
 /// A rigid transform `p ↦ R·p + t` (rotation as a unit quaternion `xyzw`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,6 +93,7 @@ pub fn rotation_between(a: Vec3, b: Vec3) -> Vec4 {
 
 /// Scripted head motions (`--motion`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "renderer", derive(clap::ValueEnum))]
 pub enum Motion {
     /// The head stays in its rest pose.
     #[default]
@@ -163,16 +163,6 @@ impl fmt::Display for Motion {
     }
 }
 
-impl FromStr for Motion {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Motion::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown motion `{s}` (expected none, nod, turn or shake)"))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,6 +192,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg(feature = "renderer")]
     fn motions_start_at_rest_and_are_deterministic() {
         for m in Motion::ALL {
             let p = m.pose(0.0, Vec3::ONE, Vec3::Y);
@@ -210,7 +201,10 @@ mod tests {
                 m.pose(1.3, Vec3::ONE, Vec3::Y),
                 m.pose(1.3, Vec3::ONE, Vec3::Y)
             );
-            assert_eq!(m.name().parse::<Motion>(), Ok(m));
+            assert_eq!(
+                <Motion as clap::ValueEnum>::from_str(m.name(), false),
+                Ok(m)
+            );
         }
         let turned = Motion::Turn.pose(0.625, Vec3::ZERO, Vec3::Y);
         assert!((turned.rotation.angle_between(Quat::IDENTITY) - 45f32.to_radians()).abs() < 1e-3);

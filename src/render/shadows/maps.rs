@@ -89,7 +89,7 @@ pub struct ShadowSettings {
 impl Default for ShadowSettings {
     fn default() -> Self {
         ShadowSettings {
-            mode: ShadowMode::None,
+            mode: ShadowMode::Pcf,
             size: 1024,
             pcf_radius: 2,
             bias: 0.003,

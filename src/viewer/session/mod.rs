@@ -99,19 +99,16 @@ impl Session {
     ) -> Result<Session, ViewerError> {
         let attributes = Window::default_attributes()
             .with_title("vkhair")
-            .with_inner_size(PhysicalSize::new(args.width, args.height));
+            .with_inner_size(PhysicalSize::new(args.size().0, args.size().1));
         let window = Arc::new(
             event_loop
                 .create_window(attributes)
                 .map_err(|e| super::no_display(&format!("cannot open a window: {e}")))?,
         );
         let options = ContextOptions {
-            validation: args.validation(),
-            device: args.device(),
-            vulkan: args.vulkan,
             instance_extensions: surface_instance_extensions(&*window)?,
             swapchain: true,
-            ..ContextOptions::default()
+            ..args.device.context_options()
         };
         let ctx = Context::new(&options)?;
         let surface = Surface::new(&ctx, window.clone())?;
@@ -173,13 +170,11 @@ impl Session {
             hud,
             overlay_on: !args.no_overlay,
             light_paused: false,
-            time: args.time,
+            time: args.render.frame.time,
             sim_time: 0.0,
             frames: 0,
             resize_requested: false,
-            storm: args
-                .script_storm
-                .map(|n| Storm::new(n, (args.width, args.height))),
+            storm: args.script_storm.map(|n| Storm::new(n, args.size())),
             last_frame: None,
             last_present: None,
             last_title: None,

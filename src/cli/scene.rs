@@ -1,0 +1,61 @@
+//! The groom, its units and axes, and the head it grows on.
+
+use crate::hair::import::{ImportOptions, UpAxis};
+use crate::scene::{Scene, SceneError};
+use clap::Args;
+use std::path::PathBuf;
+
+/// The scene's files.
+#[derive(Debug, Clone, Args)]
+#[command(next_help_heading = "Groom")]
+pub struct GroomArgs {
+    /// Groom file (.hair, .tfx, .data, .usda, .usdc, .usdz). Default: the built-in groom.
+    #[arg(long)]
+    pub hair: Option<PathBuf>,
+    /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
+    #[arg(long)]
+    pub head: Option<PathBuf>,
+    #[command(flatten)]
+    pub import: ImportArgs,
+}
+
+impl GroomArgs {
+    /// Loads the scene these options name.
+    pub fn load(&self) -> Result<Scene, SceneError> {
+        crate::scene::load_scene_with(
+            self.hair.as_deref(),
+            self.head.as_deref(),
+            &self.import.options(),
+        )
+    }
+}
+
+/// How a groom file's units and axes map to the scene's (applied to the groom only).
+#[derive(Debug, Clone, Copy, Args)]
+#[command(next_help_heading = "Groom")]
+pub struct ImportArgs {
+    /// Multiply the groom's points and thickness by this (file units to scene units, e.g. 100
+    /// for metres to the default scene's centimetres).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f32,
+    /// Up axis of the groom file: auto (detected from the groom, see `vkhair info`; a USD
+    /// stage's own upAxis is applied when reading, and auto then keeps it), y, or z (converted
+    /// to y-up: (x, y, z) -> (x, z, -y), on top of what the file declares).
+    #[arg(long, default_value_t = UpAxis::Auto, ignore_case = true)]
+    pub up: UpAxis,
+    /// Fiber diameter in scene units for every point, replacing the file's (default: the
+    /// file's, unless it is a uniform placeholder implausible for the groom's size).
+    #[arg(long)]
+    pub thickness: Option<f32>,
+}
+
+impl ImportArgs {
+    pub fn options(&self) -> ImportOptions {
+        ImportOptions {
+            scale: self.scale,
+            up: self.up,
+            thickness: self.thickness,
+            fix_placeholder_thickness: true,
+        }
+    }
+}
