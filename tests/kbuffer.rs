@@ -1,4 +1,4 @@
-//! The k-buffer transparency mode (issue 14): its blending order checked exactly against a CPU
+//! The k-buffer transparency mode: its blending order checked exactly against a CPU
 //! front-to-back blend on a hand-made groom of straight strands at known depths and opacities
 //! (more than K of them over some pixels, so the approximate tail is checked too), and a pool
 //! far too small for the frame: fragments dropped and counted, the frame a blend of the

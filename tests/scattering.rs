@@ -202,11 +202,10 @@ fn white_hair_volumes_do_not_create_energy() {
 /// Light-blond hair (`--hair-color 0.9 0.75 0.45`) under Marschner against Kajiya-Kay's mean
 /// luminance over the hair pixels of the same frame (tess, PCF shadows, the default light
 /// gains), rendered through `render_offscreen` (the path of `vkhair render`); the hair pixels
-/// are those that change between the hair drawn flat in two colors. Issue 14 asks for 0.75x on
-/// the sRGB bytes (its 0.345 / 0.835 are the bytes' means). Measured here: 0.86x with dual
-/// scattering and the color taken as the volume's (render::volume_color; 0.64x with the color
-/// as one fiber's, 0.52x single scattering, 0.45x before at the old gain of 4); multiple
-/// scattering 1.66x as bright as single scattering (asked: at least 1.2x).
+/// are those that change between the hair drawn flat in two colors. Marschner must keep at
+/// least 0.75 of Kajiya-Kay's mean on the sRGB bytes (light hair stays light: the color is the
+/// hair volume's, `render::shading::volume_color`), and multiple scattering must be at least
+/// 1.2x as bright as single scattering (the measured ratios: `docs/image-quality.md`).
 #[test]
 fn light_blond_marschner_stays_light() {
     let ctx = context();

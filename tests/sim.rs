@@ -1,4 +1,4 @@
-//! Guide simulation (issue 15): the GPU step against the CPU reference, the rest pose under
+//! Guide simulation: the GPU step against the CPU reference, the rest pose under
 //! gravity, a shaking head (inextensible, outside the head, finite), follow strands clear of
 //! the scalp, determinism and a golden frame of `--motion nod`. Small grooms: the default
 //! head with a generated groom and 400-odd guides.

@@ -44,9 +44,9 @@ fn a_missing_barrier_is_reported_as_a_hazard() {
     );
 }
 
-/// The hazard landed main had: a shadow map sampled by a fragment shader, then discarded for
-/// the next light pass by a barrier that waited for nothing. Recorded with the renderer's own
-/// passes, so this is the check that the validation layer sees such reads at all.
+/// A hazard the renderer must never have: a shadow map sampled by a fragment shader, then
+/// discarded for the next light pass by a barrier that waited for nothing. Recorded with the
+/// renderer's own passes, so this is the check that the validation layer sees such reads at all.
 #[test]
 fn a_discard_racing_a_sampled_read_is_reported() {
     let ctx = context();

@@ -1,4 +1,4 @@
-//! Analytic strand coverage with order-independent transparency (issue 14): the error of
+//! Analytic strand coverage with order-independent transparency: the error of
 //! weighted blended OIT against the supersampled reference (`vkhair::metrics::aa_error`) against
 //! opaque hair at 1x and 4x MSAA, every technique drawn with WBOIT and with the k-buffer free of
 //! validation and synchronization hazards across frames, on the Vulkan 1.1 render-pass path
@@ -31,7 +31,7 @@ fn settings(technique: Technique, transparency: Transparency, samples: u32) -> R
     s
 }
 
-/// Issue 14's metric on a small scene: tess, Kajiya-Kay, the error over hair pixels against the
+/// The anti-aliasing metric on a small scene: tess, Kajiya-Kay, the error over hair pixels against the
 /// same frame at 4x the size with 4x MSAA, box-filtered down. Against the reference whose
 /// strands keep their true area (`ReferenceWidth::TrueArea`), WBOIT and the k-buffer at one
 /// sample must be at most opaque hair's error at 4x MSAA. Against the issue's reference (strands at least a

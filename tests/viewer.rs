@@ -241,7 +241,7 @@ fn a_moving_camera_draws_cheaper_frames_and_the_still_frame_is_full_quality() {
     }
 }
 
-/// `vkhair view --motion nod` (issue 15), scripted: its last frame is `vkhair render --motion
+/// `vkhair view --motion nod`, scripted: its last frame is `vkhair render --motion
 /// nod` at the same time (the same steps from rest, however the frames split them).
 #[test]
 fn the_viewer_with_a_nodding_head_matches_vkhair_render() {

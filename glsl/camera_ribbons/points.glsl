@@ -1,8 +1,7 @@
 // The strand points the ribbon geometry shader (camera_ribbons/expand.geom) expands, as the tessellation
 // evaluation shader (tess) and the guides' vertex shader write them. Kept to gl_Position and two
-// slots (from seven) because llvmpipe's geometry front end copies every output slot of every
-// point it passes on; with camera_ribbons/expand_depth.geom it took the thesis scene's tess frame from
-// 563-624 to 535-552 ms on lavapipe (README, performance).
+// slots because llvmpipe's geometry front end copies every output slot of every point it passes
+// on (as camera_ribbons/expand_depth.geom writes no fragment data for the same reason).
 //
 // gl_Position: xyz the world position (scene units), w the fiber diameter (scene units). It is
 // not a clip position: the geometry shader makes the ribbon's clip positions itself.

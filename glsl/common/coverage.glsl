@@ -1,4 +1,4 @@
-// Analytic strand coverage (issue 14): how much of a pixel a strand of its true width covers,
+// Analytic strand coverage: how much of a pixel a strand of its true width covers,
 // so that strands thinner than a pixel become translucent instead of a pixel wide (opaque mode)
 // or aliased. Used when frame.oit.y = 1 (the transparency modes); every stage may include it.
 //

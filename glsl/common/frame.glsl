@@ -42,8 +42,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
 // pipeline is made; -1 (pipelines made without them) reads frame.hair_model.x,
 // hair_shading.scatter.x, frame.shadow.x and frame.shadow.y instead. Why: a SIMD CPU driver
 // runs a uniform branch's untaken side with every lane masked off, so each model and shadow
-// mode compiled in costs every fragment or vertex (measured: per-vertex flat shading 19 ms
-// without the other models' code, 152 ms with).
+// mode compiled in costs every fragment or vertex (docs/performance.md).
 layout(constant_id = 10) const int SPEC_HAIR_MODEL = -1;
 layout(constant_id = 11) const int SPEC_HAIR_SCATTER = -1;
 layout(constant_id = 12) const int SPEC_SHADOW_MODE = -1;

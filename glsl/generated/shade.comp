@@ -1,5 +1,5 @@
 #version 450
-// Per-vertex shading of the generated follow strands (issue 13, "cheaper pixels"): the shading
+// Per-vertex shading of the generated follow strands, so that pixels cost less: the shading
 // model and the shadow lookup of hair_fragment.glsl evaluated once per strand vertex, after the
 // light's pass, instead of once per overlapping fragment. Strands are a pixel or two wide and a
 // segment a few pixels long, so the fragments between two vertices see the same fiber.

@@ -1,5 +1,5 @@
 #version 450
-// Follow strands generated once per frame (issue 13): one invocation per strand vertex
+// Follow strands generated once per frame: one invocation per strand vertex
 // evaluates the groom interpolation exactly as tess/ribbons.tese does (the guide's control points
 // plus the strand's stored offsets, a uniform cubic B-spline) and its tangent, so every pass
 // that draws the buffer sees the same hair.

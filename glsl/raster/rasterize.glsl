@@ -1,4 +1,4 @@
-// The `raster` technique's rasterizer (issue 13): the follow strands generated this frame,
+// The `raster` technique's rasterizer: the follow strands generated this frame,
 // rasterized in compute as one-pixel lines, one invocation per strand. Every pixel a segment
 // covers takes an atomic minimum of one 64-bit word per pixel: the window depth's bits in the
 // high half (non-negative floats order as their bits) and, in the low half, which point of

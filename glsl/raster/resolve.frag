@@ -1,5 +1,5 @@
 #version 450
-// The `raster` technique's resolve (issue 13): the nearest hair fragment raster/rasterize.comp
+// The `raster` technique's resolve: the nearest hair fragment raster/rasterize.comp
 // kept for this pixel, as raster/shade.comp shaded it, drawn over the head with its depth, so
 // the main pass's depth test against the head decides as it does for drawn lines; pixels no
 // segment covered are discarded. The color was stored sRGB encoded in 8 bits (the target's own

@@ -1,9 +1,9 @@
 #version 450
 // The raster technique's resolve covers only the rectangle of pixels its strands reach (the
-// rasterizer gathers it, raster/rasterize.glsl): two triangles over the rectangle's pixel squares, none
-// when nothing was plotted (it stays inverted). A fullscreen triangle would run the resolve's
-// fragment shader on every pixel of the frame, most of them background (thesis scene: the
-// resolve 6-8 -> 2 ms). No outputs: the fragment shader addresses the words by gl_FragCoord.
+// rasterizer gathers it, raster/rasterize.glsl): two triangles over the rectangle's pixel
+// squares, none when nothing was plotted (it stays inverted). A fullscreen triangle would run
+// the resolve's fragment shader on every pixel of the frame, most of them background. No
+// outputs: the fragment shader addresses the words by gl_FragCoord.
 #include "frame.glsl"
 #define RASTER_WORDS_READONLY
 #include "points.glsl"

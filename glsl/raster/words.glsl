@@ -28,8 +28,8 @@ layout(set = 3, binding = 0, std430) RASTER_WORDS_ACCESS buffer Visibility {
 };
 // The same words read as texels (uint: r; uint64_t: rg, low half first): a CPU driver fetches
 // a texel with a gather, a storage-buffer word lane by lane (the rasterizer's plain read before
-// each atomic: the `raster` frame 224-248 -> 165-189 ms at the thesis setup). False where the
-// device's texel views cannot cover the words (render::raster_words).
+// each atomic is one). False where the device's texel views cannot cover the words
+// (render::raster::words).
 layout(set = 3, binding = 1) uniform usamplerBuffer visibility_texels;
 layout(constant_id = 0) const bool TEXEL_READS = true;
 

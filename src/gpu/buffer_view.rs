@@ -3,8 +3,9 @@
 //!
 //! Why a shader reads through one rather than through a storage buffer: on a SIMD CPU driver
 //! (lavapipe) a storage-buffer load with a different address per lane is a scalar load per lane
-//! and per component, while a texel fetch is one load per lane or a gather (measured on the
-//! guide simulation, `render::sim_pass`, and the raster technique, `render::raster_words`).
+//! and per component, while a texel fetch is one load per lane or a gather (the guide
+//! simulation, `render::simulation::pass`, and the raster technique, `render::raster::words`,
+//! read through them).
 
 use super::context::{Context, Device};
 use super::error::{GpuError, VkContext};

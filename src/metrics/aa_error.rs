@@ -1,4 +1,4 @@
-//! How far a frame's hair is from a supersampled reference (issue 14's metric): the same frame
+//! How far a frame's hair is from a supersampled reference (the anti-aliasing metric): the same frame
 //! rendered at [`SUPERSAMPLE`] times the width and height with 4x MSAA, opaque, and box-filtered
 //! down (in linear light, as an MSAA resolve averages); the error is the mean absolute difference
 //! of the sRGB-encoded RGB values (0..1) over the hair pixels.

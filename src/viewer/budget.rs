@@ -46,9 +46,9 @@ impl Quality {
     }
 
     /// Relative cost, a prior used only until the rung is measured: half fill (pixels ×
-    /// samples, a 4× MSAA pixel counted as two) and half geometry (strands × segments). The
-    /// split is llvmpipe's on the thesis scene (geometry ~340 of 374 ms flat, per-pixel
-    /// shading and shadows about as much again) and a reasonable guess for a small GPU.
+    /// samples, a 4× MSAA pixel counted as two) and half geometry (strands × segments): about
+    /// llvmpipe's split on the thesis scene (`docs/performance.md`), and a reasonable guess for
+    /// a small GPU.
     pub fn work(&self) -> f32 {
         let samples = if self.samples > 1 { 2.0 } else { 1.0 };
         let fill = self.resolution * self.resolution * samples;

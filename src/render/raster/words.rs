@@ -1,6 +1,6 @@
-//! The `raster` technique's words and rasterizer (issue 13), shared by its main pass
-//! (`raster_pass`) and its light's pass (`raster_depth_pass`): the follow strands generated this
-//! frame (`generate_pass`) rasterized in compute as one-pixel lines (`glsl/raster/rasterize.glsl`),
+//! The `raster` technique's words and rasterizer, shared by its main pass (`main_pass`) and its
+//! light's pass (`light_pass`): the follow strands generated this frame
+//! (`generated::strands`) rasterized in compute as one-pixel lines (`glsl/raster/rasterize.glsl`),
 //! each covered pixel taking an atomic minimum of its word.
 //! - Main pass: 64-bit words, the window depth in the high half and in the low half the
 //!   nearest strand point ([`param_bits`]), plus the covered-pixel list the shading reads.

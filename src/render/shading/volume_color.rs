@@ -1,5 +1,5 @@
-//! The hair color as the color of the hair *volume* under multiple scattering (issue 14, "light
-//! hair stays light"): the fiber absorption is chosen so that the dual scattering model's back
+//! The hair color as the color of the hair *volume* under multiple scattering, so that light
+//! hair stays light: the fiber absorption is chosen so that the dual scattering model's back
 //! scattering gives the requested color, as Chiang et al. 2016 ("A Practical and Controllable
 //! Hair and Fur Model for Production Path Tracing", section 4.2) choose it for a path tracer.
 //!

@@ -161,7 +161,7 @@ pub fn light_frame(
         view_proj: proj * view,
         camera_pos: camera_frame.light_pos,
         viewport: Vec4::new(s, s, 1.0 / s, 1.0 / s),
-        // The light's maps draw strands at least a texel wide and opaque, as before coverage.
+        // The light's maps draw strands at least a texel wide and opaque (no analytic coverage).
         oit: Vec4::ZERO,
         ..*camera_frame
     }

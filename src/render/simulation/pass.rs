@@ -159,8 +159,7 @@ impl SimPass {
             state_usage,
         )?;
         // A texel fetch is one 16-byte load per lane on a CPU driver; a storage-buffer load
-        // is one per lane and component, and was about half of the step's time on lavapipe
-        // before these views. Where the state has more vertices than the device's
+        // is one per lane and component. Where the state has more vertices than the device's
         // `maxTexelBufferElements` (Vulkan guarantees only 65,536: 4,096 guides of 16 points),
         // the step reads the storage buffers (`TEXEL_LOADS` in the shader); the views, clamped
         // to the limit, are still bound.

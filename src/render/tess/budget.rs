@@ -13,11 +13,10 @@ use crate::render::tess::layout::{tess_plan, PatchOutput, TessPlan, LAVAPIPE_MAX
 const PATCH_BYTES: u64 = 16;
 
 /// Host memory lavapipe itself takes per tessellated follow-strand segment while it draws
-/// (the evaluation and geometry stages' outputs and the binned ribbon triangles). Measured on
-/// Mesa 22.3 with `vkhair render --width 320 --height 240` at 30 segments: peak resident memory
-/// 1.20 GB at `--strands 50000` and 2.67 GB at 200000, 10.0 KB a strand, of which vkhair's own
-/// buffers and copies are about 0.5 KB: 9.5 KB / 30 segments, rounded up. Other drivers keep
-/// this on the GPU, inside their own memory; nothing is estimated for them.
+/// (the evaluation and geometry stages' outputs and the binned ribbon triangles), from Mesa
+/// 22.3's peak resident memory at two strand counts less vkhair's own buffers
+/// (`docs/performance.md`, memory), rounded up. Other drivers keep this on the GPU, inside
+/// their own memory; nothing is estimated for them.
 const LAVAPIPE_BYTES_PER_SEGMENT: u64 = 320;
 
 /// What building a plan of `strands` takes, bytes.

@@ -5,10 +5,9 @@
 use crate::render::hair_data::PatchSpan;
 use crate::render::strands::MAX_TESS_LEVEL as MAX_LINES_PER_PATCH;
 
-/// Ribbon vertices one patch's geometry shader may emit. Measured on llvmpipe (thesis scene,
-/// tess, flat, no shadows, 30 strands a patch): patches of 8 segments (960 ribbon vertices)
-/// 213-218 ms, 10 segments (1,200) 332-357 ms, whole 30-segment curves 342-380 ms, one guide
-/// segment (2 segments, 240 vertices) 279-285 ms.
+/// Ribbon vertices one patch's geometry shader may emit: llvmpipe's geometry stage slows down
+/// sharply past about a thousand output vertices a patch, and shorter patches evaluate their
+/// end points more often (the patch lengths tried: `docs/performance.md`).
 pub const RIBBON_VERTICES_PER_PATCH: u32 = 1024;
 
 /// What a tessellated pass makes of its isolines, which decides how long its patches are.
@@ -25,8 +24,7 @@ pub enum PatchOutput {
 /// consecutive segments of its owner's curve (the last patch what is left) and is tessellated
 /// into `segments` isoline segments (proportionally fewer for a shorter last patch). Why long
 /// patches: every patch evaluates its end points once more, and on llvmpipe a tessellated
-/// frame costs about the same per evaluation (thesis scene: 45 -> 31 evaluations per strand
-/// for lines and the light's 10 segments at 30 -> 11). Mirrored by `glsl/tess/patch_span.glsl`.
+/// frame costs about the same per evaluation. Mirrored by `glsl/tess/patch_span.glsl`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PatchShape {
     /// Segments of the owner's curve (points per guide - 1), `Hair::counts.x - 1`.
