@@ -273,3 +273,39 @@ fn shadows_touch_their_occluder_and_lit_ground_has_no_acne() {
     }
     assert_validation_clean(&ctx);
 }
+
+/// Each technique says what draws its light's hair: itself, but `tess` draws lines where its
+/// ribbons would be about a texel wide (deep opacity maps keep the ribbons, whose width is their
+/// opacity), and nothing without shadows.
+#[test]
+fn the_lights_hair_is_the_techniques_own_choice() {
+    let ctx = context();
+    let scene = small_scene(HairStyle::Straight, 600, 8);
+    let guides = scene.guides(40).unwrap();
+    let light = |technique: Technique, mode: ShadowMode, size: u32| {
+        let mut s = settings(mode, technique);
+        s.shadows.size = size;
+        let formats = TargetFormats::new(1);
+        let renderer = Renderer::new(&ctx, formats, &scene, Some(&guides), &s).unwrap();
+        renderer.light_hair()
+    };
+    assert_eq!(light(Technique::Brute, ShadowMode::Pcf, 512), Some("brute"));
+    assert_eq!(
+        light(Technique::Raster, ShadowMode::Pcf, 512),
+        Some("raster")
+    );
+    assert_eq!(light(Technique::Lines, ShadowMode::Vsm, 512), Some("lines"));
+    assert_eq!(
+        light(Technique::TessLines, ShadowMode::Dom, 512),
+        Some("tess-lines")
+    );
+    // The test groom's ribbons are about a texel of a 512² map wide, several of a 4096² one.
+    assert_eq!(
+        light(Technique::Tess, ShadowMode::Pcf, 512),
+        Some("tess-lines")
+    );
+    assert_eq!(light(Technique::Tess, ShadowMode::Pcf, 4096), Some("tess"));
+    assert_eq!(light(Technique::Tess, ShadowMode::Dom, 512), Some("tess"));
+    assert_eq!(light(Technique::Tess, ShadowMode::None, 512), None);
+    assert_validation_clean(&ctx);
+}

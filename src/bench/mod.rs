@@ -56,9 +56,11 @@ pub struct ConfigResult {
     pub uploaded_per_frame: f64,
     /// Bytes uploaded when the renderer was created (geometry, guides, tables).
     pub uploaded_at_setup: u64,
-    /// Follow strands and draw calls (tess only), strands and points of the groom.
+    /// Strands the main pass draws, and the groom's.
     pub strands_drawn: u64,
     pub groom_strands: usize,
+    /// What draws the light's hair (`Renderer::light_hair`; `None` without shadows).
+    pub light_hair: Option<&'static str>,
 }
 
 /// Order statistics of a sample set.
@@ -211,6 +213,7 @@ pub fn prepare(
     let targets = RenderTargets::new(ctx, s.width, s.height, formats)?;
     let (b1, i1, u1) = ctx.memory_stats();
     let strands_drawn = renderer.strands_drawn();
+    let light_hair = renderer.light_hair();
     Ok(Live {
         renderer,
         targets,
@@ -224,6 +227,7 @@ pub fn prepare(
             uploaded_at_setup: u1.saturating_sub(u0),
             strands_drawn,
             groom_strands: scene.groom.strand_count(),
+            light_hair,
         },
     })
 }

@@ -84,7 +84,7 @@ impl Report<'_> {
         }
         writeln!(
             out,
-            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}",
+            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}  light's hair",
             "configuration",
             "gpu med",
             "p95",
@@ -94,7 +94,7 @@ impl Report<'_> {
             "cpu med",
             "hair",
             "MiB",
-            "x brute"
+            "x brute",
         )
         .unwrap();
         for r in self.results {
@@ -105,7 +105,7 @@ impl Report<'_> {
             let mib = (r.buffer_bytes + r.image_bytes) as f64 / (1024.0 * 1024.0);
             writeln!(
                 out,
-                "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7}",
+                "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7}  {}",
                 r.config.label,
                 g.median,
                 g.p95,
@@ -115,16 +115,17 @@ impl Report<'_> {
                 c.median,
                 pass_medians(r)[Mark::Hair as usize - 1],
                 mib,
-                ratio
+                ratio,
+                r.light_hair.unwrap_or("-")
             )
             .unwrap();
         }
-        out.push_str("(milliseconds; gpu = timestamps from the first to the last pass; hair = hair pass median)\n");
+        out.push_str("(milliseconds; gpu = timestamps from the first to the last pass; hair = hair pass median; light's hair = what draws it)\n");
         out
     }
 
     pub fn csv(&self) -> String {
-        let mut out = String::from("label,technique,variable,value,width,height,groom_strands,strands_drawn,segments,gpu_median_ms,gpu_p95_ms,gpu_p99_ms,gpu_min_ms,gpu_max_ms,cpu_median_ms");
+        let mut out = String::from("label,technique,light_hair,variable,value,width,height,groom_strands,strands_drawn,segments,gpu_median_ms,gpu_p95_ms,gpu_p99_ms,gpu_min_ms,gpu_max_ms,cpu_median_ms");
         for p in Mark::PASSES {
             write!(out, ",{p}_median_ms").unwrap();
         }
@@ -134,9 +135,10 @@ impl Report<'_> {
             let (g, c) = (gpu(r), cpu(r));
             write!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
+                "{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
                 csv_field(&r.config.label),
                 s.technique,
+                r.light_hair.unwrap_or(""),
                 csv_field(&r.config.variable),
                 csv_field(&r.config.value),
                 s.width,
@@ -232,6 +234,7 @@ impl Report<'_> {
                         "wireframe": s.wireframe,
                     },
                     "groom_strands": r.groom_strands, "strands_drawn": r.strands_drawn,
+                    "light_hair": r.light_hair,
                     "gpu_ms": summary(gpu(r)), "cpu_ms": summary(cpu(r)),
                     "memory": {"buffer_bytes": r.buffer_bytes, "image_bytes": r.image_bytes},
                     "uploaded_bytes_per_frame": r.uploaded_per_frame, "uploaded_bytes_at_setup": r.uploaded_at_setup,

@@ -17,6 +17,8 @@ pub struct OffscreenFrame {
     pub statistics: Option<PipelineStatistics>,
     /// The k-buffer's use of its node pool (the `kbuffer` transparency mode).
     pub kbuffer: Option<crate::render::transparency::kbuffer::KBufferStats>,
+    /// What drew the light's hair (`Renderer::light_hair`).
+    pub light_hair: Option<&'static str>,
 }
 
 /// The frame state at `settings.time` with the camera framed on the scene and the light
@@ -76,5 +78,6 @@ pub fn render_offscreen(
         state,
         statistics,
         kbuffer: renderer.kbuffer_stats()?,
+        light_hair: renderer.light_hair(),
     })
 }

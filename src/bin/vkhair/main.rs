@@ -178,6 +178,9 @@ fn render(args: &RenderArgs) -> Result<()> {
         scene.groom.point_count(),
         ctx.info().name
     );
+    if let Some(light) = frame.light_hair {
+        println!("light's hair: {light}");
+    }
     if let Some(k) = frame.kbuffer {
         println!(
             "k-buffer: {} of {} nodes asked for, {} fragments dropped, {:.1} MiB",
