@@ -105,11 +105,10 @@ impl MainHair for GeneratedHair {
         &self,
         ctx: &Context,
         light: &LightTarget,
-        inputs: &HairInputs,
+        _inputs: &HairInputs,
     ) -> Result<Box<dyn LightHair>> {
         let strands = self.draw.strands();
-        let input = inputs.guides(self.name)?.follow.strand_count();
-        let detail = Detail::of(strands, input, &light.strands);
+        let detail = strands.detail(&light.strands);
         let hair = DrawnLightHair::new(self.name, light, |target| {
             Ok(GeneratedPass::new(
                 ctx,

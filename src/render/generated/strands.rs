@@ -74,6 +74,8 @@ pub struct GeneratedStrands {
     pub strand_count: u32,
     /// Segments per strand + 1.
     pub vertices_per_strand: u32,
+    /// The groom's strands, which a strand count of `None` stands for.
+    groom_strands: usize,
 }
 
 impl GeneratedStrands {
@@ -245,7 +247,19 @@ impl GeneratedStrands {
             _tangents: tangents,
             strand_count,
             vertices_per_strand,
+            groom_strands: input,
         })
+    }
+
+    /// The detail `params` asks of these strands (a sparser draw's): its strand count and
+    /// segments per strand.
+    pub fn detail(&self, params: &StrandSettings) -> Detail {
+        let wanted = params.strand_count(self.groom_strands).max(1) as f64;
+        let segments = self.vertices_per_strand.saturating_sub(1).max(1) as f64;
+        Detail {
+            strand_step: (self.strand_count as f64 / wanted).round().max(1.0) as u32,
+            vertex_step: (segments / params.segments.max(1) as f64).round().max(1.0) as u32,
+        }
     }
 
     /// The specialization constants of a pipeline that reads these strands (`SPEC_HAIR_TEXELS`
@@ -339,16 +353,6 @@ impl Detail {
         strand_step: 1,
         vertex_step: 1,
     };
-
-    /// The detail `params` asks of `strands`: its strand count and segments per strand.
-    pub fn of(strands: &GeneratedStrands, input_strands: usize, params: &StrandSettings) -> Detail {
-        let wanted = params.strand_count(input_strands).max(1) as f64;
-        let segments = strands.vertices_per_strand.saturating_sub(1).max(1) as f64;
-        Detail {
-            strand_step: (strands.strand_count as f64 / wanted).round().max(1.0) as u32,
-            vertex_step: (segments / params.segments.max(1) as f64).round().max(1.0) as u32,
-        }
-    }
 }
 
 /// The restart index between strips.

@@ -17,7 +17,7 @@ use crate::render::error::RenderError;
 use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::generated::draw::{GeneratedPass, StrandPrimitive};
-use crate::render::generated::strands::{Detail, GeneratedStrands};
+use crate::render::generated::strands::GeneratedStrands;
 use crate::render::hair_technique::{
     HairInputs, HairTechnique, LightHair, LightTarget, MainHair, PassTarget,
 };
@@ -109,11 +109,10 @@ impl MainHair for RasterHair {
         &self,
         ctx: &Context,
         light: &LightTarget,
-        inputs: &HairInputs,
+        _inputs: &HairInputs,
     ) -> Result<Box<dyn LightHair>> {
         let strands = self.pass.strands();
-        let input = inputs.guides("raster")?.follow.strand_count();
-        let detail = Detail::of(strands, input, &light.strands);
+        let detail = strands.detail(&light.strands);
         let depth = RasterDepthPass::new(
             ctx,
             light.frame_set,
