@@ -103,6 +103,7 @@ fn state(width: u32, height: u32) -> FrameState {
         time: 0.0,
         width,
         height,
+        matrices: None,
     }
 }
 

@@ -26,7 +26,9 @@ pub struct BenchConfig {
     pub label: String,
     /// The swept variable and its value (`("technique", "tess")` for a comparison).
     pub variable: String,
+    /// The swept value (`tess` for a comparison, `5000` for `strands=5000`).
     pub value: String,
+    /// The settings of this configuration.
     pub settings: RenderSettings,
     /// Index into the scene list passed to [`run`].
     pub scene: usize,
@@ -41,23 +43,28 @@ pub struct FrameSample {
     pub gpu_ms: f64,
     /// GPU time per pass (`Mark::PASSES`), milliseconds.
     pub passes_ms: [f64; Mark::PASSES.len()],
+    /// Pipeline statistics of the whole frame (`None` without `pipelineStatisticsQuery`).
     pub statistics: Option<PipelineStatistics>,
 }
 
 /// Everything measured for one configuration.
 #[derive(Debug, Clone)]
 pub struct ConfigResult {
+    /// What was measured.
     pub config: BenchConfig,
+    /// The measured frames, warm-up excluded.
     pub frames: Vec<FrameSample>,
-    /// GPU memory the configuration's renderer and targets allocated: buffers, images (bytes).
+    /// GPU memory the configuration's renderer and targets allocated for buffers, bytes.
     pub buffer_bytes: u64,
+    /// ... and for images, bytes.
     pub image_bytes: u64,
     /// Host-to-GPU bytes written per measured frame (uniforms; geometry is uploaded once).
     pub uploaded_per_frame: f64,
     /// Bytes uploaded when the renderer was created (geometry, guides, tables).
     pub uploaded_at_setup: u64,
-    /// Strands the main pass draws, and the groom's.
+    /// Strands the main pass draws.
     pub strands_drawn: u64,
+    /// Strands of the groom the configuration drew from.
     pub groom_strands: usize,
     /// What draws the light's hair (`Renderer::light_hair`; `None` without shadows).
     pub light_hair: Option<&'static str>,
@@ -66,10 +73,15 @@ pub struct ConfigResult {
 /// Order statistics of a sample set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
+    /// The 50th percentile.
     pub median: f64,
+    /// The 95th percentile.
     pub p95: f64,
+    /// The 99th percentile.
     pub p99: f64,
+    /// The smallest value.
     pub min: f64,
+    /// The largest value.
     pub max: f64,
 }
 
@@ -96,7 +108,9 @@ impl Summary {
 /// Frames per configuration and how they are scheduled.
 #[derive(Debug, Clone, Copy)]
 pub struct BenchOptions {
+    /// Measured frames per configuration.
     pub frames: usize,
+    /// Unmeasured frames first, per configuration.
     pub warmup: usize,
     /// Round-robin over configurations frame by frame (so drift and heat affect all alike)
     /// instead of one configuration after another.
@@ -126,6 +140,7 @@ pub struct FrameProbe {
 }
 
 impl FrameProbe {
+    /// The query pools of one frame on `ctx` (statistics where the device has them).
     pub fn new(ctx: &Context) -> Result<FrameProbe, RenderError> {
         Ok(FrameProbe {
             timer: QueryPool::timestamps(ctx, Mark::COUNT)?,
@@ -182,9 +197,13 @@ impl ConfigResult {
 
 /// One configuration being measured: its renderer, targets, probe and result so far.
 pub struct Live {
+    /// The configuration's renderer.
     pub renderer: Renderer,
+    /// Its targets, at the configuration's size.
     pub targets: RenderTargets,
+    /// The queries of its frames.
     pub probe: FrameProbe,
+    /// What was measured so far.
     pub result: ConfigResult,
 }
 

@@ -8,10 +8,15 @@ use crate::render::{RenderSettings, ShadingModel, ShadowMode, Technique, Transpa
 pub enum Sweep {
     /// Follow strands (tess); for brute force on the built-in scene, the groom's strand count.
     Strands(Vec<u32>),
+    /// Segments per follow strand.
     Segments(Vec<u32>),
+    /// Techniques (`technique=brute,tess`).
     Technique(Vec<Technique>),
+    /// Frame sizes, `WxH` each.
     Resolution(Vec<(u32, u32)>),
+    /// Shadow modes.
     Shadows(Vec<ShadowMode>),
+    /// Shading models.
     Shading(Vec<ShadingModel>),
     /// Distance LOD off or on (tess).
     Lod(Vec<bool>),
@@ -25,6 +30,7 @@ pub enum Sweep {
 }
 
 impl Sweep {
+    /// Parses `NAME=V1,V2,...`; an unknown name or value is an error naming it.
     pub fn parse(spec: &str) -> Result<Sweep, String> {
         let (name, values) = spec
             .split_once('=')
@@ -112,6 +118,7 @@ impl Sweep {
         }
     }
 
+    /// The sweep's variable name, as `--sweep` spells it.
     pub fn name(&self) -> &'static str {
         match self {
             Sweep::Strands(_) => "strands",

@@ -10,12 +10,17 @@ use std::path::{Path, PathBuf};
 
 /// A finished run, ready to print and write.
 pub struct Report<'a> {
+    /// The device measured.
     pub device: &'a DeviceInfo,
+    /// Every configuration's result, in the plan's order.
     pub results: &'a [ConfigResult],
     /// The command line, recorded in the JSON.
     pub command: String,
+    /// Measured frames per configuration.
     pub frames: usize,
+    /// Unmeasured frames first, per configuration.
     pub warmup: usize,
+    /// Whether the configurations were measured frame by frame in turn.
     pub interleaved: bool,
 }
 
@@ -124,6 +129,8 @@ impl Report<'_> {
         out
     }
 
+    /// One row per configuration: settings, GPU and CPU time statistics, per-pass medians,
+    /// the last frame's pipeline statistics and memory.
     pub fn csv(&self) -> String {
         let mut out = String::from("label,technique,light_hair,variable,value,width,height,groom_strands,strands_drawn,segments,gpu_median_ms,gpu_p95_ms,gpu_p99_ms,gpu_min_ms,gpu_max_ms,cpu_median_ms");
         for p in Mark::PASSES {
@@ -183,6 +190,7 @@ impl Report<'_> {
         out
     }
 
+    /// Every setting and measured frame, with the device and the command line.
     pub fn json(&self) -> Value {
         self.json_shown(None)
     }

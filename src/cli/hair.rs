@@ -175,16 +175,22 @@ pub struct TransparencyArgs {
 /// Every hair option: what sets a [`RenderSettings`] besides the frame and the technique.
 #[derive(Debug, Clone, Args)]
 pub struct HairOptions {
+    /// Where the guide strands come from.
     #[command(flatten)]
     pub guides: GuideArgs,
+    /// The follow strands.
     #[command(flatten)]
     pub strands: StrandArgs,
+    /// How hair is lit.
     #[command(flatten)]
     pub shading: ShadingArgs,
+    /// The light's shadows.
     #[command(flatten)]
     pub shadows: ShadowArgs,
+    /// The guide simulation.
     #[command(flatten)]
     pub sim: SimArgs,
+    /// How hair fragments combine.
     #[command(flatten)]
     pub transparency: TransparencyArgs,
 }
@@ -196,8 +202,10 @@ pub struct RenderOptions {
     /// How the groom is drawn.
     #[arg(long, default_value = "tess")]
     pub technique: Technique,
+    /// The frame and its camera.
     #[command(flatten)]
     pub frame: FrameArgs,
+    /// The hair's options.
     #[command(flatten)]
     pub hair: HairOptions,
 }

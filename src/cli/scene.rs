@@ -15,6 +15,7 @@ pub struct GroomArgs {
     /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
     #[arg(long)]
     pub head: Option<PathBuf>,
+    /// How the groom file's units and axes map to the scene's.
     #[command(flatten)]
     pub import: ImportArgs,
 }
@@ -50,6 +51,7 @@ pub struct ImportArgs {
 }
 
 impl ImportArgs {
+    /// The import options these flags ask for (the placeholder thickness fixed).
     pub fn options(&self) -> ImportOptions {
         ImportOptions {
             scale: self.scale,

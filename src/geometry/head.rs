@@ -13,9 +13,10 @@ use super::rng::Rng;
 /// Cube-sphere subdivisions per cube-face edge for the head written to disk and rendered:
 /// `12 * 28^2` = 9408 triangles.
 pub const DEFAULT_MESH_RESOLUTION: usize = 28;
-/// Linear RGB albedo of the skin, and of the scalp under the hair (a dark brown: real scalps
-/// are seen through hair, and a bright one shows as white gaps between strands).
+/// Linear RGB albedo of the skin.
 pub const SKIN_ALBEDO: Vec3 = Vec3::new(0.62, 0.44, 0.36);
+/// Linear RGB albedo of the scalp under the hair (a dark brown: real scalps are seen through
+/// hair, and a bright one shows as white gaps between strands).
 pub const SCALP_ALBEDO: Vec3 = Vec3::new(0.16, 0.09, 0.05);
 /// Finer mesh used only as the area-sampling domain for scalp roots (not rendered).
 const SAMPLING_RESOLUTION: usize = 48;
@@ -283,9 +284,6 @@ impl HeadShape {
         y0 + (y1 - y0) * ((az - a0) / (a1 - a0)).clamp(0.0, 1.0)
     }
 
-    /// Whether a surface point lies on the scalp: the upper/back cranium above the hairline
-    /// (y > ~4.5 over the forehead, above the ears at the sides, down to y > -4.5 at the nape).
-    /// The face, the ears' region and the neck are excluded.
     /// Linear RGB albedo of the surface at `p`: skin, blending over 1 cm into a darker scalp
     /// above the hairline, so the scalp between strands reads as hair-covered rather than bare.
     pub fn albedo(&self, p: Vec3) -> Vec3 {
@@ -294,6 +292,9 @@ impl HeadShape {
         SKIN_ALBEDO.lerp(SCALP_ALBEDO, t)
     }
 
+    /// Whether a surface point lies on the scalp: the upper/back cranium above the hairline
+    /// (y > ~4.5 over the forehead, above the ears at the sides, down to y > -4.5 at the nape).
+    /// The face, the ears' region and the neck are excluded.
     pub fn scalp_region(&self, p: Vec3) -> bool {
         p.y > self.hairline_y(p)
     }

@@ -15,7 +15,9 @@ use glam::Vec3;
 /// index is `< positions.len()`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Mesh {
+    /// Vertex positions, in the file's units.
     pub positions: Vec<Vec3>,
+    /// Unit vertex normals, one per position, pointing out of the surface.
     pub normals: Vec<Vec3>,
     /// Optional per-vertex linear RGB albedo (`v x y z r g b` in OBJ); empty = the renderer's
     /// default skin. When present, one per position.
@@ -27,30 +29,55 @@ pub struct Mesh {
 /// Why an OBJ file could not be read or written. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
+    /// The file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The OBJ file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// tobj rejected the file's contents.
     #[error("{path}: OBJ parse error: {source}")]
     Parse {
+        /// The OBJ file.
         path: PathBuf,
+        /// tobj's description of the problem.
         source: tobj::LoadError,
     },
+    /// The file parsed but holds no face, so there is no surface to render or grow hair from.
     #[error("{path}: the file contains no triangles")]
-    NoTriangles { path: PathBuf },
+    NoTriangles {
+        /// The OBJ file.
+        path: PathBuf,
+    },
+    /// A vertex has a NaN or infinite coordinate.
     #[error("{path}: vertex {vertex} has a non-finite position or normal")]
-    NonFinite { path: PathBuf, vertex: usize },
+    NonFinite {
+        /// The OBJ file.
+        path: PathBuf,
+        /// Index of the offending vertex in the loaded mesh (0-based).
+        vertex: usize,
+    },
+    /// A face or line index names no element: 0, a relative index before the first element, or
+    /// one larger than the file could hold.
     #[error("{path}:{line}: face index {index} refers to no vertex, texture coordinate or normal")]
     ImpossibleIndex {
+        /// The OBJ file.
         path: PathBuf,
+        /// 1-based line of the face or line element.
         line: usize,
+        /// The index as written in the file (1-based, negative for relative).
         index: i128,
     },
+    /// A triangle corner refers past the end of its model's vertices.
     #[error("{path}: index {index} is out of range ({vertex_count} vertices)")]
     IndexOutOfRange {
+        /// The OBJ file.
         path: PathBuf,
+        /// The offending index, 0-based within its model.
         index: u32,
+        /// Number of vertices in that model.
         vertex_count: usize,
     },
 }
@@ -99,10 +126,12 @@ fn check_face_indices(bytes: &[u8], path: &Path) -> Result<(), MeshError> {
 }
 
 impl Mesh {
+    /// Number of vertices (positions).
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
 
+    /// Number of triangles (a third of the indices).
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

@@ -13,13 +13,19 @@ use std::cell::{Cell, RefCell};
 /// How an image is about to be used; a transition between two uses is one barrier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageUse {
+    /// Not used yet, or contents not needed: UNDEFINED layout, nothing to wait for.
     Undefined,
+    /// Rendered to as a color attachment (blending reads it too).
     ColorAttachment,
+    /// Depth-tested and written as the depth attachment.
     DepthAttachment,
     /// Sampled in fragment or compute shaders.
     ShaderRead,
+    /// The source of a copy or blit.
     TransferSrc,
+    /// The destination of a copy, blit or clear.
     TransferDst,
+    /// Handed to the presentation engine (swapchain images only).
     Present,
     /// Read and written (atomics included) as a storage image by fragment shaders, GENERAL
     /// layout.
@@ -61,6 +67,7 @@ impl ImageUse {
         }
     }
 
+    /// The image layout an image is in during this use.
     pub fn layout(self) -> vk::ImageLayout {
         self.sync().0
     }
@@ -92,6 +99,18 @@ impl<'a> Cmd<'a> {
     /// The first recording error, if any.
     pub(crate) fn take_error(&self) -> Option<GpuError> {
         self.error.borrow_mut().take()
+    }
+
+    /// Ends vkhair's recording into an application's command buffer ([`Context::record`]):
+    /// the first error met while recording (a render pass or framebuffer of the render-pass
+    /// path that could not be made), after which the command buffer must not be submitted.
+    ///
+    /// [`Context::record`]: super::Context::record
+    pub fn finish(self) -> super::Result<()> {
+        match self.take_error() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
     }
 }
 
@@ -230,6 +249,8 @@ impl Cmd<'_> {
         self.dev.barrier(self.raw, &barrier, &[]);
     }
 
+    /// Sets the viewport (depth range 0 to 1) and the scissor to the whole of `extent`, in
+    /// pixels. Every pipeline declares both dynamic, so this must precede the first draw.
     pub fn set_viewport(&self, extent: vk::Extent2D) {
         let viewport = [vk::Viewport {
             x: 0.0,
@@ -250,6 +271,7 @@ impl Cmd<'_> {
         }
     }
 
+    /// Binds a graphics or compute pipeline at its bind point.
     pub fn bind_pipeline(&self, pipeline: &Pipeline) {
         // SAFETY: recording state; the pipeline is alive.
         unsafe {
@@ -259,6 +281,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Binds `set` as set `index` of `pipeline`'s layout; `pipeline` must have been made with
+    /// `set`'s layout at that index.
     pub fn bind_descriptor_set(&self, pipeline: &Pipeline, index: u32, set: &DescriptorSet) {
         // SAFETY: the set's layout is the pipeline layout's set `index` (checked when the
         // pipeline was made from the same DescriptorSet layouts).
@@ -292,6 +316,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Binds whole buffers (offset 0, VERTEX_BUFFER usage) to consecutive vertex input bindings
+    /// from `first_binding`.
     pub fn bind_vertex_buffers(&self, first_binding: u32, buffers: &[&Buffer]) {
         let raws: Vec<_> = buffers.iter().map(|b| b.raw).collect();
         let offsets = vec![0u64; raws.len()];
@@ -303,6 +329,7 @@ impl Cmd<'_> {
         };
     }
 
+    /// Binds a whole buffer of `u32` indices (INDEX_BUFFER usage).
     pub fn bind_index_buffer(&self, buffer: &Buffer) {
         // SAFETY: recording state; u32 indices.
         unsafe {
@@ -312,6 +339,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Draws `vertex_count` vertices of `instance_count` instances with the bound graphics
+    /// pipeline, inside a rendering scope (not recorded when the scope's begin failed).
     pub fn draw(
         &self,
         vertex_count: u32,
@@ -334,6 +363,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Draws one instance of `index_count` indices of the bound index buffer from `first_index`,
+    /// `vertex_offset` added to each; like [`Cmd::draw`] otherwise.
     pub fn draw_indexed(&self, index_count: u32, first_index: u32, vertex_offset: i32) {
         if self.skipping.get() {
             return;
@@ -346,6 +377,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Dispatches `x * y * z` workgroups of the bound compute pipeline, outside any rendering
+    /// scope; each count within `maxComputeWorkGroupCount`.
     pub fn dispatch(&self, x: u32, y: u32, z: u32) {
         // SAFETY: recording outside rendering with a bound compute pipeline.
         unsafe { self.dev.raw.cmd_dispatch(self.raw, x, y, z) };
@@ -370,6 +403,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Copies the first `size` bytes of `src` to the start of `dst`, a transfer; `src` needs
+    /// TRANSFER_SRC and `dst` TRANSFER_DST usage, and both at least `size` bytes.
     pub fn copy_buffer(&self, src: &Buffer, dst: &Buffer, size: u64) {
         let region = [vk::BufferCopy {
             src_offset: 0,
@@ -501,6 +536,8 @@ impl Cmd<'_> {
         };
     }
 
+    /// Resets every query of `pool`, outside a rendering scope; a query must be reset before each
+    /// write.
     pub fn reset_queries(&self, pool: &QueryPool) {
         // SAFETY: recording outside a rendering scope; the range is the whole pool.
         unsafe {
@@ -517,6 +554,8 @@ impl Cmd<'_> {
         self.dev.write_timestamp(self.raw, pool.raw, index);
     }
 
+    /// Starts counting into query `index` of a pipeline-statistics pool; the query must have been
+    /// reset since its last use and not be active.
     pub fn begin_query(&self, pool: &QueryPool, index: u32) {
         assert!(index < pool.count);
         // SAFETY: index in range, the query was reset, and is not active.
@@ -527,6 +566,7 @@ impl Cmd<'_> {
         };
     }
 
+    /// Stops the query `index` that [`Cmd::begin_query`] started in this command buffer.
     pub fn end_query(&self, pool: &QueryPool, index: u32) {
         // SAFETY: paired with begin_query.
         unsafe { self.dev.raw.cmd_end_query(self.raw, pool.raw, index) };

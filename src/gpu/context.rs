@@ -1,10 +1,13 @@
-//! The context: instance, chosen physical device, logical device, queue and allocator. The
-//! logical device's features and extensions are chosen in `logical.rs`.
+//! The context: instance, chosen physical device, logical device, queue and allocator, made by
+//! vkhair ([`Context::new`]) or an application's own ([`Context::from_external`]). The logical
+//! device's features and extensions are chosen in `logical.rs`.
 
+use super::commands::Cmd;
 use super::debug::ValidationReport;
 use super::error::{GpuError, VkContext};
 use super::features::FeatureMask;
 use super::instance::Instance;
+use super::logical::DeviceRequest;
 use super::physical::{choose, DeviceInfo, DeviceSelector, Probe};
 use super::render_pass::RenderPasses;
 use super::rendering::Rendering;
@@ -21,6 +24,7 @@ use std::sync::{Arc, Mutex};
 /// Whether to load the Khronos validation layer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Validation {
+    /// No validation layer (the CLI default in release builds).
     Off,
     /// On when the layer is installed (the CLI default in debug builds).
     IfAvailable,
@@ -28,9 +32,13 @@ pub enum Validation {
     Required,
 }
 
+/// How [`Context::new`] makes its context. The default takes the device from `VKHAIR_DEVICE`
+/// and enables validation where available in debug builds only.
 #[derive(Debug, Clone)]
 pub struct ContextOptions {
+    /// Whether to load the Khronos validation layer.
     pub validation: Validation,
+    /// Which physical device to use.
     pub device: DeviceSelector,
     /// Extra instance extensions, e.g. the surface extensions a window needs.
     pub instance_extensions: Vec<&'static CStr>,
@@ -62,13 +70,14 @@ impl Default for ContextOptions {
 
 /// The device and everything whose lifetime is the device's. Resources hold an `Arc` of it.
 ///
-/// Drop order (see `Drop`): allocator (reports leaks), framebuffers and render passes, device,
-/// debug messenger, instance.
+/// Drop order (see `Drop`): allocator (reports leaks), framebuffers and render passes, then,
+/// when vkhair made them, the device, the debug messenger and the instance.
 pub(crate) struct Device {
     pub(crate) raw: ash::Device,
     pub(crate) instance: ash::Instance,
     pub(crate) physical: vk::PhysicalDevice,
-    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// vkhair's own, or the application's (shared).
+    pub(crate) allocator: ManuallyDrop<Arc<Mutex<Allocator>>>,
     pub(crate) stats: MemoryStats,
     /// Dynamic rendering or render passes (see `rendering.rs`).
     pub(crate) rendering: Rendering,
@@ -76,7 +85,18 @@ pub(crate) struct Device {
     pub(crate) sync: Sync,
     /// Used only on the render-pass path.
     pub(crate) render_passes: RenderPasses,
-    vk_instance: Instance,
+    owner: Owner,
+}
+
+/// Who made the device and the instance, and so destroys them.
+enum Owner {
+    /// vkhair (with its validation messenger, if any).
+    Vkhair(Box<Instance>),
+    /// The application: it destroys them after the context.
+    Application {
+        entry: ash::Entry,
+        report: Arc<ValidationReport>,
+    },
 }
 
 /// Running totals of GPU memory and uploads, for the benchmark.
@@ -95,8 +115,10 @@ impl Drop for Device {
         unsafe {
             ManuallyDrop::drop(&mut self.allocator);
             self.render_passes.destroy(&self.raw);
-            self.raw.destroy_device(None);
-            self.vk_instance.destroy();
+            if let Owner::Vkhair(instance) = &mut self.owner {
+                self.raw.destroy_device(None);
+                instance.destroy();
+            }
         }
     }
 }
@@ -123,6 +145,8 @@ impl Drop for Context {
 }
 
 impl Context {
+    /// A context on the device `options` picks, made by vkhair: instance, device, queue,
+    /// allocator and command pool.
     pub fn new(options: &ContextOptions) -> Result<Context> {
         let cap = match options.vulkan {
             Some(c) => c,
@@ -133,74 +157,40 @@ impl Context {
         // From here on, a failure must still destroy the instance: the Device that would own it
         // needs a logical device, so clean up by hand on error.
         match Self::create_device(&instance, options, &cap, &mask) {
-            Ok((probe, raw, rendering, sync)) => {
-                let allocator = Allocator::new(&AllocatorCreateDesc {
-                    instance: instance.raw.clone(),
-                    device: raw.clone(),
-                    physical_device: probe.physical,
-                    debug_settings: {
-                        let mut d = gpu_allocator::AllocatorDebugSettings::default();
-                        d.log_leaks_on_shutdown = true;
-                        d
-                    },
-                    buffer_device_address: false,
-                    allocation_sizes: Default::default(),
-                });
-                let allocator = match allocator {
+            Ok((request, raw, rendering, sync)) => {
+                let allocator = match new_allocator(&instance.raw, &raw, request.probe.physical) {
                     Ok(a) => a,
-                    Err(source) => {
+                    Err(e) => {
                         // SAFETY: nothing was made from the device; then nothing from the
                         // instance is left.
                         unsafe {
                             raw.destroy_device(None);
                             instance.destroy();
                         }
-                        return Err(GpuError::Alloc {
-                            name: "allocator".into(),
-                            bytes: 0,
-                            source,
-                        });
+                        return Err(e);
                     }
                 };
-                let queue_family = probe.queue_family.unwrap_or_default();
-                let info = probe.info;
+                let queue_family = request.queue_family();
                 let dev = Arc::new(Device {
                     raw,
                     instance: instance.raw.clone(),
-                    physical: probe.physical,
-                    allocator: ManuallyDrop::new(Mutex::new(allocator)),
+                    physical: request.probe.physical,
+                    allocator: ManuallyDrop::new(allocator),
                     stats: MemoryStats::default(),
                     rendering,
                     sync,
                     render_passes: RenderPasses::default(),
-                    vk_instance: instance,
+                    owner: Owner::Vkhair(Box::new(instance)),
                 });
                 // SAFETY: queue family and index 0 were requested at device creation.
                 let queue = unsafe { dev.raw.get_device_queue(queue_family, 0) };
-                let pool_ci = vk::CommandPoolCreateInfo::default()
-                    .queue_family_index(queue_family)
-                    .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-                // SAFETY: valid device and create info.
-                let pool = unsafe { dev.raw.create_command_pool(&pool_ci, None) }
-                    .vk("vkCreateCommandPool")?;
-                log::info!(
-                    "vulkan device: {} ({}), {}, used as Vulkan {} (rendering: {:?}, barriers: \
-                     {:?})",
-                    info.name,
-                    info.device_type,
-                    info.driver_info,
-                    info.vulkan,
-                    info.rendering,
-                    info.synchronization
-                );
-                Ok(Context {
+                Context::on(
                     dev,
                     queue,
                     queue_family,
-                    pool,
-                    info,
-                    options: options.clone(),
-                })
+                    request.probe.info,
+                    options.clone(),
+                )
             }
             Err(e) => {
                 // SAFETY: nothing else was created from this instance.
@@ -210,12 +200,91 @@ impl Context {
         }
     }
 
+    /// A context on an application's own device, which was made with what `request` asks for
+    /// (its features, extensions and feature structures, and a queue of its queue family): vkhair
+    /// records into the application's command buffers ([`Context::record`]) and submits its own
+    /// uploads on `device.queue`. Without `device.allocator` it makes an allocator of its own on
+    /// the device.
+    ///
+    /// # Safety
+    ///
+    /// The handles must be valid and belong together (the device made from `physical_device`
+    /// of `instance`, the queue from `queue_family_index`), the device made with `request`'s
+    /// features and extensions enabled, and the instance, device and queue must outlive the
+    /// context and everything made with it (drop them first, then destroy the device). The
+    /// queue is externally synchronized: the application must not submit to it from another
+    /// thread while vkhair does (vkhair submits only inside its own calls: uploads when passes
+    /// are built, and [`Context::submit_and_wait`]).
+    pub unsafe fn from_external(
+        device: ExternalDevice,
+        request: &DeviceRequest,
+    ) -> Result<Context> {
+        let allocator = match device.allocator {
+            Some(a) => a,
+            None => new_allocator(&device.instance, &device.device, device.physical_device)?,
+        };
+        let (rendering, sync) = request.paths(&device.instance, &device.device);
+        let dev = Arc::new(Device {
+            raw: device.device,
+            instance: device.instance,
+            physical: device.physical_device,
+            allocator: ManuallyDrop::new(allocator),
+            stats: MemoryStats::default(),
+            rendering,
+            sync,
+            render_passes: RenderPasses::default(),
+            owner: Owner::Application {
+                entry: device.entry,
+                report: Arc::new(ValidationReport::default()),
+            },
+        });
+        let options = ContextOptions {
+            validation: Validation::Off,
+            ..ContextOptions::default()
+        };
+        let info = request.probe.info.clone();
+        Context::on(dev, device.queue, device.queue_family_index, info, options)
+    }
+
+    /// The context on `dev`: its command pool on `queue_family`.
+    fn on(
+        dev: Arc<Device>,
+        queue: vk::Queue,
+        queue_family: u32,
+        info: DeviceInfo,
+        options: ContextOptions,
+    ) -> Result<Context> {
+        let pool_ci = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: valid device and create info.
+        let pool =
+            unsafe { dev.raw.create_command_pool(&pool_ci, None) }.vk("vkCreateCommandPool")?;
+        log::info!(
+            "vulkan device: {} ({}), {}, used as Vulkan {} (rendering: {:?}, barriers: {:?})",
+            info.name,
+            info.device_type,
+            info.driver_info,
+            info.vulkan,
+            info.rendering,
+            info.synchronization
+        );
+        Ok(Context {
+            dev,
+            queue,
+            queue_family,
+            pool,
+            info,
+            options,
+        })
+    }
+
     fn create_device(
         instance: &Instance,
         options: &ContextOptions,
         cap: &VulkanCap,
         mask: &FeatureMask,
-    ) -> Result<(Probe, ash::Device, Rendering, Sync)> {
+    ) -> Result<(DeviceRequest, ash::Device, Rendering, Sync)> {
         // SAFETY: valid instance.
         let physicals = unsafe { instance.raw.enumerate_physical_devices() }
             .vk("vkEnumeratePhysicalDevices")?;
@@ -246,21 +315,35 @@ impl Context {
                 "{name}: no VK_EXT_line_rasterization smoothLines (only --smooth-lines needs it)"
             );
         }
-        let (raw, rendering, sync) = super::logical::create(&instance.raw, &probe, options)?;
-        Ok((probe, raw, rendering, sync))
+        let request = DeviceRequest::checked(probe)?;
+        let (raw, rendering, sync) = super::logical::create(&instance.raw, &request, options)?;
+        Ok((request, raw, rendering, sync))
     }
 
+    /// Records into `command_buffer`, an application's command buffer of this device in the
+    /// recording state, on a queue of [`DeviceRequest::queue_family`]'s family. Errors met
+    /// while recording come back from [`Cmd::finish`].
+    pub fn record(&self, command_buffer: vk::CommandBuffer) -> Cmd<'_> {
+        Cmd::new(&self.dev, command_buffer)
+    }
+
+    /// What the device is and what vkhair can use of it.
     pub fn info(&self) -> &DeviceInfo {
         &self.info
     }
 
-    /// Validation messages (warnings and errors) seen so far; empty when validation is off.
+    /// Validation messages (warnings and errors) seen so far; empty when validation is off or
+    /// the application made the instance (its own messenger sees them).
     pub fn validation(&self) -> &ValidationReport {
-        &self.dev.vk_instance.report
+        match &self.dev.owner {
+            Owner::Vkhair(instance) => &instance.report,
+            Owner::Application { report, .. } => report,
+        }
     }
 
+    /// Whether vkhair's validation messenger is on.
     pub fn validation_enabled(&self) -> bool {
-        self.dev.vk_instance.debug.is_some()
+        matches!(&self.dev.owner, Owner::Vkhair(i) if i.debug.is_some())
     }
 
     /// Bytes currently allocated for buffers and for images, and bytes uploaded from the host
@@ -286,6 +369,7 @@ impl Context {
         )
     }
 
+    /// Blocks until all work submitted to the device has completed (`vkDeviceWaitIdle`).
     pub fn wait_idle(&self) -> Result<()> {
         // SAFETY: valid device; no other thread submits to it.
         unsafe { self.dev.raw.device_wait_idle() }.vk("vkDeviceWaitIdle")
@@ -301,6 +385,55 @@ impl Context {
 
     /// The loader entry, for window-system calls (surface creation).
     pub(crate) fn entry(&self) -> &ash::Entry {
-        &self.dev.vk_instance.entry
+        match &self.dev.owner {
+            Owner::Vkhair(instance) => &instance.entry,
+            Owner::Application { entry, .. } => entry,
+        }
     }
+}
+
+/// An application's own Vulkan objects for [`Context::from_external`].
+pub struct ExternalDevice {
+    /// The loader entry the instance was made with.
+    pub entry: ash::Entry,
+    /// The instance `physical_device` was enumerated from.
+    pub instance: ash::Instance,
+    /// The physical device `device` was made on.
+    pub physical_device: vk::PhysicalDevice,
+    /// The logical device, made with what the [`DeviceRequest`] asks for.
+    pub device: ash::Device,
+    /// The family of `queue`: [`DeviceRequest::queue_family`]'s, or another with graphics and
+    /// compute.
+    pub queue_family_index: u32,
+    /// A queue of `queue_family_index`, to which vkhair submits its uploads and
+    /// [`Context::submit_and_wait`]'s work.
+    pub queue: vk::Queue,
+    /// The application's allocator, shared; `None`: vkhair makes its own on the device.
+    pub allocator: Option<Arc<Mutex<Allocator>>>,
+}
+
+/// gpu-allocator on `device`, reporting leaks when it is dropped.
+fn new_allocator(
+    instance: &ash::Instance,
+    device: &ash::Device,
+    physical: vk::PhysicalDevice,
+) -> Result<Arc<Mutex<Allocator>>> {
+    let allocator = Allocator::new(&AllocatorCreateDesc {
+        instance: instance.clone(),
+        device: device.clone(),
+        physical_device: physical,
+        debug_settings: {
+            let mut d = gpu_allocator::AllocatorDebugSettings::default();
+            d.log_leaks_on_shutdown = true;
+            d
+        },
+        buffer_device_address: false,
+        allocation_sizes: Default::default(),
+    })
+    .map_err(|source| GpuError::Alloc {
+        name: "allocator".into(),
+        bytes: 0,
+        source,
+    })?;
+    Ok(Arc::new(Mutex::new(allocator)))
 }

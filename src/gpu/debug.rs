@@ -19,6 +19,7 @@ impl ValidationReport {
             .clone()
     }
 
+    /// The number of warnings and errors reported so far (cheaper than `messages().len()`).
     pub fn count(&self) -> usize {
         self.messages
             .lock()

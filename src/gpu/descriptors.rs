@@ -9,8 +9,11 @@ use super::Result;
 use ash::vk;
 use std::sync::Arc;
 
+/// The resource one [`Binding`] points at; its variant sets the descriptor type.
 pub enum BindingResource<'a> {
+    /// A whole buffer as a uniform buffer (`uniform` block).
     UniformBuffer(&'a Buffer),
+    /// A whole buffer as a storage buffer (`buffer` block).
     StorageBuffer(&'a Buffer),
     /// A uniform texel buffer (`samplerBuffer`).
     UniformTexelBuffer(&'a BufferView),
@@ -20,12 +23,18 @@ pub enum BindingResource<'a> {
     StorageImage(&'a Image),
 }
 
+/// One binding of a [`DescriptorSet`]: a single descriptor (array size 1).
 pub struct Binding<'a> {
+    /// The `binding = N` index in the shaders' `layout` qualifier.
     pub binding: u32,
+    /// The shader stages that access it.
     pub stages: vk::ShaderStageFlags,
+    /// What it points at.
     pub resource: BindingResource<'a>,
 }
 
+/// A descriptor set with its own layout and pool, written once when made; pipelines using it
+/// are made against its layout. The resources it points at must outlive every use of it.
 pub struct DescriptorSet {
     dev: Arc<Device>,
     pub(crate) layout: vk::DescriptorSetLayout,
@@ -44,6 +53,8 @@ fn kind(r: &BindingResource) -> vk::DescriptorType {
 }
 
 impl DescriptorSet {
+    /// Makes the layout, pool and set for `bindings` and writes every descriptor. `bindings`
+    /// must not be empty and their `binding` indices must be distinct.
     pub fn new(ctx: &Context, bindings: &[Binding]) -> Result<DescriptorSet> {
         let dev = &ctx.dev;
         let layout_bindings: Vec<_> = bindings

@@ -14,6 +14,7 @@ use super::Result;
 pub struct DeviceReport {
     /// Its index for `--device`.
     pub index: usize,
+    /// What it is and what vkhair can use of it.
     pub info: DeviceInfo,
 }
 

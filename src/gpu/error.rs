@@ -4,58 +4,88 @@
 use super::limits::Bytes;
 use ash::vk;
 
+/// Every error the Vulkan layer returns; the message names the failing call or the missing
+/// piece, and where it helps, how to fix it.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
+    /// The Vulkan loader library could not be opened.
     #[error(
         "the Vulkan loader (libvulkan.so.1) could not be loaded: {0}; on Debian/Ubuntu run \
          `sudo apt-get install libvulkan1 mesa-vulkan-drivers`"
     )]
     NoLoader(#[from] ash::LoadingError),
 
+    /// The loader enumerated no physical device at all.
     #[error(
         "no Vulkan device found; for the CPU driver (lavapipe) run \
          `sudo apt-get install mesa-vulkan-drivers`"
     )]
     NoDevice,
 
+    /// A `--device`/`VKHAIR_DEVICE` selector matched none of the enumerated devices.
     #[error("no Vulkan device matches `{selector}`; available: {available}")]
-    DeviceNotFound { selector: String, available: String },
+    DeviceNotFound {
+        /// The selector as given: an index or a name substring.
+        selector: String,
+        /// The devices there are, as `index: name` separated by commas.
+        available: String,
+    },
 
+    /// The chosen device lacks a feature or extension that vkhair always needs.
     #[error(
         "Vulkan device `{device}` lacks {feature}, which vkhair requires (any GPU since ~2012 has \
          it; Mesa's lavapipe from `mesa-vulkan-drivers` does too)"
     )]
     MissingFeature {
+        /// The device's name.
         device: String,
+        /// The Vulkan feature or extension name, e.g. `VK_KHR_swapchain`.
         feature: &'static str,
     },
 
+    /// The chosen device cannot run vkhair at all (too old a Vulkan version, a missing
+    /// requirement found while probing).
     #[error("vkhair cannot use `{device}`: {why}")]
-    Unusable { device: String, why: String },
+    Unusable {
+        /// The device's name.
+        device: String,
+        /// Why, as a clause that completes the message.
+        why: String,
+    },
 
+    /// Validation was required but the Khronos validation layer is not installed.
     #[error(
         "validation layers were requested but VK_LAYER_KHRONOS_validation is not installed; run \
          `sudo apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayers,
 
+    /// Synchronization validation was requested but the installed layer cannot enable it.
     #[error(
         "the installed validation layer lacks VK_EXT_validation_features, so synchronization \
          validation cannot be enabled; install vulkan-validationlayers 1.2.131 or newer"
     )]
     NoSyncValidation,
 
+    /// An optional mode or pass needs a feature this device lacks; other modes still work.
     #[error("Vulkan device `{device}` lacks {feature}, which {what} needs; {alternative}")]
     Unsupported {
+        /// The device's name.
         device: String,
+        /// The Vulkan feature or extension name, e.g. `fragmentStoresAndAtomics`.
         feature: &'static str,
+        /// What needs it, e.g. "the `kbuffer` transparency mode".
         what: String,
+        /// What to use instead, as a clause that completes the message.
         alternative: String,
     },
 
+    /// A Vulkan call returned an error other than running out of memory.
     #[error("{call} failed: {result}")]
     Vk {
+        /// The failing call, usually a Vulkan function name such as `vkCreateDevice`.
         call: &'static str,
+        /// The result code it returned.
         result: vk::Result,
     },
 
@@ -66,15 +96,20 @@ pub enum GpuError {
         if *.result == vk::Result::ERROR_OUT_OF_HOST_MEMORY { "host" } else { "device" }
     )]
     OutOfMemory {
+        /// The failing call, as for [`GpuError::Vk`].
         call: &'static str,
+        /// Which of the two out-of-memory codes it returned.
         result: vk::Result,
     },
 
+    /// The GPU memory allocator could not place a resource (or could not be created).
     #[error("allocating {} of GPU memory for `{name}` failed: {source}", Bytes(*.bytes))]
     Alloc {
+        /// The debug name of the resource being allocated.
         name: String,
         /// Bytes requested.
         bytes: u64,
+        /// The allocator's error.
         source: gpu_allocator::AllocationError,
     },
 
@@ -85,8 +120,11 @@ pub enum GpuError {
         Bytes(*.limit)
     )]
     TooLarge {
+        /// What is too large, e.g. "buffer `positions`".
         what: String,
+        /// Bytes it needs.
         bytes: u64,
+        /// Bytes the limit allows.
         limit: u64,
         /// Which limit: a Vulkan limit's name, or e.g. "host memory available".
         limit_name: String,
@@ -98,10 +136,14 @@ pub enum GpuError {
     /// be reserved.
     #[error("reserving host memory for {what} failed: {source}; use fewer --strands")]
     HostAlloc {
+        /// What the memory was for.
         what: &'static str,
+        /// The error from `try_reserve`.
         source: std::collections::TryReserveError,
     },
 
+    /// A refused request (a bad argument, setting or environment value, a size mismatch);
+    /// the string is the whole message.
     #[error("{0}")]
     Invalid(String),
 }

@@ -28,6 +28,7 @@ pub struct FeatureMask {
 }
 
 impl FeatureMask {
+    /// The names [`FeatureMask::parse`] accepts, one per field, in field order.
     pub const NAMES: [&'static str; 6] = [
         "tessellation",
         "geometry",
@@ -85,11 +86,15 @@ impl FeatureMask {
 /// The optional features of a device as vkhair uses them, after the mask.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Optional {
+    /// `tessellationShader`: the `tess` technique.
     pub tessellation: bool,
+    /// `geometryShader`: the `guides` and `tess` techniques.
     pub geometry: bool,
     /// `VK_EXT_line_rasterization` with `smoothLines`.
     pub smooth_lines: bool,
+    /// `pipelineStatisticsQuery`: invocation counters in benchmarks and tests.
     pub pipeline_statistics: bool,
+    /// `shaderInt64` and `shaderBufferInt64Atomics`: the `raster` technique.
     pub int64_atomics: bool,
 }
 

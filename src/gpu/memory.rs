@@ -139,6 +139,7 @@ impl Buffer {
         Ok(buffer)
     }
 
+    /// The size in bytes, after the 16-byte minimum of [`Buffer::new`].
     pub fn size(&self) -> u64 {
         self.size
     }
@@ -205,16 +206,22 @@ impl Drop for Buffer {
 /// How an image is made.
 #[derive(Debug, Clone, Copy)]
 pub struct ImageDesc {
+    /// Width in texels (an image of width 0 is made 1 wide).
     pub width: u32,
+    /// Height in texels (an image of height 0 is made 1 high).
     pub height: u32,
+    /// The texel format, also the view's.
     pub format: vk::Format,
+    /// Every way the image is used, including as a transfer source or destination.
     pub usage: vk::ImageUsageFlags,
+    /// Samples per texel (`TYPE_1` unless multisampled).
     pub samples: vk::SampleCountFlags,
     /// Array layers (a 2D-array view when > 1).
     pub layers: u32,
 }
 
 impl ImageDesc {
+    /// A single-sampled, single-layer image description.
     pub fn new(width: u32, height: u32, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
         ImageDesc {
             width,
@@ -232,6 +239,7 @@ pub struct Image {
     dev: Arc<Device>,
     pub(crate) raw: vk::Image,
     pub(crate) view: vk::ImageView,
+    /// `None` for an application's image ([`Image::from_raw`]): vkhair destroys only its view.
     allocation: Option<Allocation>,
     pub(crate) desc: ImageDesc,
 }
@@ -298,6 +306,9 @@ fn check_resource_size(ctx: &Context, name: &str, desc: &ImageDesc) -> Result<()
 }
 
 impl Image {
+    /// A device-local image made as `desc` says, with undefined contents (in `Undefined` use),
+    /// and a view of all its layers; `name` labels its memory in errors and leak reports. An
+    /// image larger than the device's `maxResourceSize` is refused before allocating.
     pub fn new(ctx: &Context, name: &str, desc: ImageDesc) -> Result<Image> {
         let dev = &ctx.dev;
         check_resource_size(ctx, name, &desc)?;
@@ -333,23 +344,15 @@ impl Image {
                 .bind_image_memory(raw, allocation.memory(), allocation.offset())
         }
         .vk("vkBindImageMemory")?;
-        let view_ci = vk::ImageViewCreateInfo::default()
-            .image(raw)
-            .view_type(if desc.layers > 1 {
-                vk::ImageViewType::TYPE_2D_ARRAY
-            } else {
-                vk::ImageViewType::TYPE_2D
-            })
-            .format(desc.format)
-            .subresource_range(vk::ImageSubresourceRange {
-                aspect_mask: aspect_of(desc.format),
-                base_mip_level: 0,
-                level_count: 1,
-                base_array_layer: 0,
-                layer_count: desc.layers.max(1),
-            });
-        // SAFETY: the image is bound to memory; the view matches its format and layers.
-        let view = unsafe { dev.raw.create_image_view(&view_ci, None) }.vk("vkCreateImageView")?;
+        let view = match create_view(dev, raw, &desc) {
+            Ok(v) => v,
+            Err(e) => {
+                // SAFETY: the image is not in use; its memory goes with it.
+                unsafe { dev.raw.destroy_image(raw, None) };
+                free(dev, Some(allocation));
+                return Err(e);
+            }
+        };
         dev.stats
             .image_bytes
             .fetch_add(allocation.size(), Ordering::Relaxed);
@@ -362,10 +365,31 @@ impl Image {
         })
     }
 
+    /// An application's image, which vkhair draws into through a view of its own: for
+    /// `RenderTargets::from_images`.
+    ///
+    /// # Safety
+    ///
+    /// `image` must be a valid image of `ctx`'s device made with `desc`'s extent, format,
+    /// samples and usage (one mip level, `desc.layers` layers), and it must outlive the returned
+    /// [`Image`] and every command recorded with it.
+    pub unsafe fn from_raw(ctx: &Context, image: vk::Image, desc: ImageDesc) -> Result<Image> {
+        let view = create_view(&ctx.dev, image, &desc)?;
+        Ok(Image {
+            dev: ctx.dev.clone(),
+            raw: image,
+            view,
+            allocation: None,
+            desc,
+        })
+    }
+
+    /// How the image was made.
     pub fn desc(&self) -> &ImageDesc {
         &self.desc
     }
 
+    /// The size in texels from [`ImageDesc`]'s width and height.
     pub fn extent(&self) -> vk::Extent2D {
         vk::Extent2D {
             width: self.desc.width,
@@ -384,13 +408,37 @@ impl Drop for Image {
         }
         // Framebuffers of the render-pass path that use the view go first.
         self.dev.render_passes.forget_view(&self.dev.raw, self.view);
-        // SAFETY: owners drop images only when no pending GPU work uses them.
+        // SAFETY: owners drop images only when no pending GPU work uses them; an
+        // application's image is the application's to destroy.
         unsafe {
             self.dev.raw.destroy_image_view(self.view, None);
-            self.dev.raw.destroy_image(self.raw, None);
+            if self.allocation.is_some() {
+                self.dev.raw.destroy_image(self.raw, None);
+            }
         }
         free(&self.dev, self.allocation.take());
     }
+}
+
+/// A view of the whole of `image`, of `desc`'s format and layers.
+fn create_view(dev: &Device, image: vk::Image, desc: &ImageDesc) -> Result<vk::ImageView> {
+    let view_ci = vk::ImageViewCreateInfo::default()
+        .image(image)
+        .view_type(if desc.layers > 1 {
+            vk::ImageViewType::TYPE_2D_ARRAY
+        } else {
+            vk::ImageViewType::TYPE_2D
+        })
+        .format(desc.format)
+        .subresource_range(vk::ImageSubresourceRange {
+            aspect_mask: aspect_of(desc.format),
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: 0,
+            layer_count: desc.layers.max(1),
+        });
+    // SAFETY: the image is bound to memory; the view matches its format and layers.
+    unsafe { dev.raw.create_image_view(&view_ci, None) }.vk("vkCreateImageView")
 }
 
 /// A sampler: clamp to edge, nearest or linear filtering.
@@ -400,6 +448,7 @@ pub struct Sampler {
 }
 
 impl Sampler {
+    /// A sampler with linear filtering when `linear`, else nearest, reading mip level 0 only.
     pub fn new(ctx: &Context, linear: bool) -> Result<Sampler> {
         let filter = if linear {
             vk::Filter::LINEAR

@@ -11,8 +11,12 @@ use std::ffi::{CStr, CString};
 /// Which physical device to use: by index in enumeration order or by a name substring.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum DeviceSelector {
+    /// Automatic: the most capable usable device (a discrete GPU before an integrated one,
+    /// before the CPU driver), the highest Vulkan version breaking ties.
     Auto,
+    /// The device at this index in the loader's enumeration order.
     Index(usize),
+    /// The first device whose name contains this, compared case-insensitively.
     Name(String),
 }
 
@@ -40,13 +44,18 @@ impl DeviceSelector {
 /// What a device is and can do, as vkhair uses it (after the version cap and feature mask).
 #[derive(Debug, Clone)]
 pub struct DeviceInfo {
+    /// The device's name as the driver reports it, e.g. `llvmpipe (LLVM 15.0.7, 256 bits)`.
     pub name: String,
+    /// The device's kind, as `vk::PhysicalDeviceType` prints it, e.g. `DISCRETE_GPU`.
     pub device_type: String,
     /// The version the device reports, e.g. `1.3.230`.
     pub api_version: String,
     /// The version vkhair uses it as (its own, capped by `--vulkan` and at 1.3), e.g. `1.1`.
     pub vulkan: String,
+    /// The driver's name (`VkPhysicalDeviceDriverProperties`), or `unknown` below Vulkan 1.2
+    /// without `VK_KHR_driver_properties`.
     pub driver_name: String,
+    /// The driver's version string, or `unknown` as for [`DeviceInfo::driver_name`].
     pub driver_info: String,
     /// How rendering scopes are recorded: dynamic rendering or (fallback) render passes.
     pub rendering: Via,
@@ -56,6 +65,7 @@ pub struct DeviceInfo {
     pub timestamp_period_ns: f32,
     /// Timestamps on the graphics queue (`vkhair bench` needs them).
     pub timestamps: bool,
+    /// `maxTessellationGenerationLevel`: the largest tessellation factor the device accepts.
     pub max_tessellation_level: u32,
     /// `tessellationShader` (the `tess` technique), after the mask.
     pub tessellation: bool,
@@ -65,11 +75,18 @@ pub struct DeviceInfo {
     pub smooth_lines: bool,
     /// `shaderInt64` and `shaderBufferInt64Atomics` (after the mask): the `raster` technique.
     pub int64_atomics: bool,
+    /// `pipelineStatisticsQuery` (the invocation counters of [`QueryPool`]), after the mask.
+    ///
+    /// [`QueryPool`]: super::QueryPool
     pub pipeline_statistics: bool,
+    /// `fillModeNonSolid`: line polygon mode, for wireframe views.
     pub fill_mode_non_solid: bool,
+    /// `vertexPipelineStoresAndAtomics`: storage writes from vertex, tessellation and geometry
+    /// stages (capturing tessellated strands needs it).
     pub vertex_stores: bool,
     /// `fragmentStoresAndAtomics` (the k-buffer transparency mode's per-pixel lists).
     pub fragment_stores: bool,
+    /// 4x MSAA for both color and depth framebuffer attachments.
     pub msaa4: bool,
     /// R32G32_SFLOAT images can be filtered linearly (VSM shadows need it).
     pub rg32f_linear: bool,

@@ -8,13 +8,20 @@ use super::Result;
 use ash::vk;
 use std::sync::Arc;
 
+/// The shader stage a SPIR-V module is made for; its entry point is always `main`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShaderStage {
+    /// Vertex shader.
     Vertex,
+    /// Tessellation control shader (needs `DeviceInfo::tessellation`).
     TessControl,
+    /// Tessellation evaluation shader (needs `DeviceInfo::tessellation`).
     TessEvaluation,
+    /// Geometry shader (needs `DeviceInfo::geometry_shader`).
     Geometry,
+    /// Fragment shader.
     Fragment,
+    /// Compute shader, the only stage of a compute pipeline.
     Compute,
 }
 
@@ -35,15 +42,22 @@ impl ShaderStage {
 /// `(location, binding, format, offset)`.
 #[derive(Debug, Clone, Default)]
 pub struct VertexLayout {
+    /// The stride in bytes of each binding; binding `i` is the `i`-th entry.
     pub bindings: Vec<u32>,
+    /// `(location, binding, format, offset)` of each attribute, the offset in bytes within an
+    /// element of its binding.
     pub attributes: Vec<(u32, u32, vk::Format, u32)>,
 }
 
+/// How a pipeline's fragments combine with its color attachments; the same blend state
+/// applies to every attachment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BlendMode {
+    /// No blending: the fragment replaces what is there.
     Opaque,
     /// Straight alpha: `src.a * src + (1 - src.a) * dst`.
     Alpha,
+    /// Color and alpha added: `src + dst`.
     Additive,
     /// Weighted blended order-independent transparency on every attachment: color added
     /// (`src + dst`), alpha multiplied by the source's transparency (`(1 - src.a) * dst.a`), so
@@ -66,25 +80,41 @@ pub enum LineMode {
 
 /// Everything that defines a graphics pipeline. Viewport and scissor are always dynamic.
 pub struct GraphicsPipelineDesc<'a> {
+    /// A name for logs.
     pub name: &'a str,
+    /// Every shader stage with its SPIR-V words.
     pub stages: &'a [(ShaderStage, &'a [u32])],
+    /// The vertex buffer bindings and attributes (none by default).
     pub vertex: VertexLayout,
+    /// How vertices assemble into primitives.
     pub topology: vk::PrimitiveTopology,
+    /// Whether the index `0xFFFF_FFFF` restarts a strip (indexed draws of strip topologies).
     pub primitive_restart: bool,
     /// Control points per patch (for `PATCH_LIST`).
     pub patch_control_points: u32,
+    /// Filled or line polygons (`LINE` needs `DeviceInfo::fill_mode_non_solid`).
     pub polygon_mode: vk::PolygonMode,
+    /// Which faces to cull; front faces wind counter-clockwise.
     pub cull_mode: vk::CullModeFlags,
+    /// Whether fragments are depth-tested (`LESS_OR_EQUAL`).
     pub depth_test: bool,
+    /// Whether fragments that pass write depth.
     pub depth_write: bool,
     /// Constant and slope-scaled depth bias (shadow maps).
     pub depth_bias: Option<(f32, f32)>,
+    /// How fragments blend with every color attachment.
     pub blend: BlendMode,
+    /// How line primitives are rasterized.
     pub line_mode: LineMode,
+    /// The formats of the color attachments it draws to, in attachment order.
     pub color_formats: &'a [vk::Format],
+    /// The depth attachment's format, if it has one.
     pub depth_format: Option<vk::Format>,
+    /// Samples per pixel of every attachment.
     pub samples: vk::SampleCountFlags,
+    /// Descriptor sets whose layouts make the pipeline layout: set `i` is the `i`-th entry.
     pub sets: &'a [&'a DescriptorSet],
+    /// Bytes of push constants at offset 0 for all stages (a multiple of 4; 0: none).
     pub push_constant_size: u32,
     /// 32-bit specialization constants `(constant_id, value)` given to every stage (a stage
     /// without that id ignores it).
@@ -177,6 +207,8 @@ fn layout(
 }
 
 impl Pipeline {
+    /// A graphics pipeline for dynamic rendering, or for a compatible render pass on devices
+    /// without it; fails with [`GpuError::MissingFeature`] for smooth lines the device lacks.
     pub fn graphics(ctx: &Context, d: &GraphicsPipelineDesc) -> Result<Pipeline> {
         let dev = &ctx.dev;
         if d.line_mode == LineMode::Smooth && !ctx.info().smooth_lines {
@@ -374,6 +406,8 @@ impl Pipeline {
         })
     }
 
+    /// A compute pipeline of one SPIR-V module; `sets` and `push_constant_size` as in
+    /// [`GraphicsPipelineDesc`].
     pub fn compute(
         ctx: &Context,
         code: &[u32],

@@ -12,8 +12,11 @@ use gpu_allocator::MemoryLocation;
 /// closure in `TransferDst` use and presents it afterwards.
 pub struct SwapchainImage {
     pub(crate) raw: vk::Image,
+    /// The image's index among the swapchain's images.
     pub index: u32,
+    /// Its size in pixels: the swapchain's current extent.
     pub extent: vk::Extent2D,
+    /// Its color format, the swapchain's.
     pub format: vk::Format,
 }
 
@@ -21,7 +24,10 @@ pub struct SwapchainImage {
 pub enum FrameOutcome {
     /// The frame was submitted and queued for presentation; `captured` holds the presented
     /// pixels (RGBA8) when a capture was asked for and the swapchain supports it.
-    Presented { captured: Option<image::RgbaImage> },
+    Presented {
+        /// The presented pixels (RGBA8), if captured.
+        captured: Option<image::RgbaImage>,
+    },
     /// Nothing was drawn: the window is minimized (zero extent) or the swapchain was out of
     /// date and is recreated on the next call.
     Skipped,

@@ -23,18 +23,35 @@ pub const STATISTICS: vk::QueryPipelineStatisticFlags = vk::QueryPipelineStatist
 /// One pipeline-statistics result.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PipelineStatistics {
+    /// Vertices the input assembler read.
     pub input_vertices: u64,
+    /// Primitives the input assembler assembled.
     pub input_primitives: u64,
+    /// Vertex shader invocations.
     pub vertex_invocations: u64,
+    /// Geometry shader invocations.
     pub geometry_invocations: u64,
+    /// Primitives the geometry shaders emitted.
     pub geometry_primitives: u64,
+    /// Primitives that reached the clipping stage.
     pub clipping_invocations: u64,
+    /// Primitives that clipping passed on to rasterization.
     pub clipping_primitives: u64,
+    /// Fragment shader invocations.
     pub fragment_invocations: u64,
+    /// Patches the tessellation control shaders processed.
     pub tess_control_patches: u64,
+    /// Tessellation evaluation shader invocations.
     pub tess_evaluation_invocations: u64,
 }
 
+/// A pool of timestamp or pipeline-statistics queries ([`PipelineStatistics`]), written with
+/// [`Cmd::reset_queries`], [`Cmd::timestamp`] and [`Cmd::begin_query`]; its results are read
+/// back once the submission that wrote them has completed.
+///
+/// [`Cmd::reset_queries`]: super::Cmd::reset_queries
+/// [`Cmd::timestamp`]: super::Cmd::timestamp
+/// [`Cmd::begin_query`]: super::Cmd::begin_query
 pub struct QueryPool {
     dev: Arc<Device>,
     pub(crate) raw: vk::QueryPool,
@@ -91,6 +108,7 @@ impl QueryPool {
         })
     }
 
+    /// The number of queries in the pool.
     pub fn count(&self) -> u32 {
         self.count
     }
@@ -113,6 +131,8 @@ impl QueryPool {
         Ok(out)
     }
 
+    /// The statistics of every query of a pipeline-statistics pool, in query order, waiting for
+    /// them to be available.
     pub fn statistics_results(&self) -> Result<Vec<PipelineStatistics>> {
         assert_eq!(self.kind, vk::QueryType::PIPELINE_STATISTICS);
         let mut raw = vec![[0u64; 10]; self.count as usize];

@@ -39,8 +39,11 @@ pub(crate) fn attachment_layout(depth: bool) -> vk::ImageLayout {
 /// What to do with an attachment at the start of rendering.
 #[derive(Clone, Copy)]
 pub enum Load {
+    /// Clear to this value (color or depth, as the attachment is).
     Clear(vk::ClearValue),
+    /// Keep the contents from before.
     Keep,
+    /// The contents are undefined: for an attachment that is about to be fully overwritten.
     DontCare,
 }
 
@@ -55,9 +58,14 @@ pub(crate) fn load_op(load: Load) -> (vk::AttachmentLoadOp, vk::ClearValue) {
 
 /// One attachment of a rendering scope; `resolve` receives the MSAA resolve.
 pub struct Attachment<'a> {
+    /// The image, in `ColorAttachment` or `DepthAttachment` use as its format is.
     pub image: &'a Image,
+    /// What happens to its contents at the start.
     pub load: Load,
+    /// Whether its contents are kept at the end (else they are undefined afterwards).
     pub store: bool,
+    /// A single-sampled image of the same format and use that receives the resolve at the
+    /// end: the average of the samples for color, sample 0 for depth.
     pub resolve: Option<&'a Image>,
 }
 
@@ -149,6 +157,7 @@ impl Cmd<'_> {
         begin(&ri);
     }
 
+    /// Ends the rendering scope [`Cmd::begin_rendering`] began.
     pub fn end_rendering(&self) {
         if self.skipping.replace(false) {
             return;

@@ -25,6 +25,7 @@ pub enum PresentMode {
 }
 
 impl PresentMode {
+    /// Every mode, in declaration order.
     pub const ALL: [PresentMode; 3] = [
         PresentMode::Fifo,
         PresentMode::Mailbox,

@@ -177,10 +177,12 @@ impl Swapchain {
         self.created
     }
 
+    /// The size of the current images in pixels; zero while the window is minimized.
     pub fn extent(&self) -> vk::Extent2D {
         self.extent
     }
 
+    /// The color format of the images (an sRGB format where the surface offers one).
     pub fn format(&self) -> vk::Format {
         self.format.format
     }

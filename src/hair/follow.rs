@@ -37,14 +37,17 @@ pub struct GuideSet {
 }
 
 impl GuideSet {
+    /// Number of guide strands.
     pub fn guide_count(&self) -> usize {
         self.colors.len()
     }
 
+    /// The `points_per_guide` points of guide `g`, root first.
     pub fn guide(&self, g: usize) -> &[Vec3] {
         &self.points[g * self.points_per_guide..(g + 1) * self.points_per_guide]
     }
 
+    /// Root point of guide `g` (its first point).
     pub fn root(&self, g: usize) -> Vec3 {
         self.points[g * self.points_per_guide]
     }

@@ -38,6 +38,7 @@ pub struct FollowStrands {
 }
 
 impl FollowStrands {
+    /// Number of follow strands over all guides (one color per strand).
     pub fn strand_count(&self) -> usize {
         self.colors.len()
     }

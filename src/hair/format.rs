@@ -35,15 +35,22 @@ use glam::Vec3;
 
 use super::groom::Groom;
 
+/// Size of the header, bytes; the arrays start right after it.
 pub const HEADER_SIZE: usize = 128;
+/// The four bytes every `.hair` file starts with.
 pub const SIGNATURE: [u8; 4] = *b"HAIR";
 /// Size of the header's info field, bytes.
 pub const INFO_SIZE: usize = 88;
 
+/// `arrays` bit: a segments array (u16 per strand) is present.
 pub const HAS_SEGMENTS: u32 = 1;
+/// `arrays` bit: a points array (3×f32 per point) is present; required.
 pub const HAS_POINTS: u32 = 2;
+/// `arrays` bit: a thickness array (f32 per point) is present.
 pub const HAS_THICKNESS: u32 = 4;
+/// `arrays` bit: a transparency array (f32 per point) is present.
 pub const HAS_TRANSPARENCY: u32 = 8;
+/// `arrays` bit: a colors array (3×f32 per point) is present.
 pub const HAS_COLORS: u32 = 16;
 const KNOWN_ARRAYS: u32 = 31;
 
@@ -55,85 +62,179 @@ const MEMORY_PATH: &str = "<in-memory groom>";
 /// the point index in the whole file.
 #[derive(thiserror::Error, Debug)]
 pub enum HairError {
+    /// The file could not be read or written.
     #[error("{}: cannot {op} file: {source}", .path.display())]
     Io {
+        /// The `.hair` file.
         path: PathBuf,
+        /// What was attempted: `"read"` or `"write"`.
         op: &'static str,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file is shorter than the 128-byte header.
     #[error("{}: file is {len} bytes, too short for the {HEADER_SIZE}-byte header", .path.display())]
-    TooShort { path: PathBuf, len: usize },
+    TooShort {
+        /// The `.hair` file.
+        path: PathBuf,
+        /// The file's length, bytes.
+        len: usize,
+    },
+    /// The first four bytes are not `HAIR`.
     #[error("{}: bad signature \"{}\", expected \"HAIR\"", .path.display(), .found.escape_ascii())]
-    BadSignature { path: PathBuf, found: [u8; 4] },
+    BadSignature {
+        /// The `.hair` file.
+        path: PathBuf,
+        /// The four bytes found instead.
+        found: [u8; 4],
+    },
+    /// The `arrays` bitfield has bits beyond the five known arrays, whose sizes are unknown.
     #[error("{}: unknown bits {bits:#x} in the arrays field (known bits: {KNOWN_ARRAYS:#x})", .path.display())]
-    UnknownArrays { path: PathBuf, bits: u32 },
+    UnknownArrays {
+        /// The `.hair` file.
+        path: PathBuf,
+        /// The unknown bits alone.
+        bits: u32,
+    },
+    /// The points array is flagged absent, so the file holds no geometry.
     #[error("{}: no points array (arrays bit 2 clear): the file holds no geometry", .path.display())]
-    NoPoints { path: PathBuf },
+    NoPoints {
+        /// The `.hair` file.
+        path: PathBuf,
+    },
+    /// The header (or groom) has no strands.
     #[error("{}: hair_count is 0: the file holds no strands", .path.display())]
-    ZeroStrands { path: PathBuf },
+    ZeroStrands {
+        /// The `.hair` file, or `<in-memory groom>`.
+        path: PathBuf,
+    },
+    /// A header default is non-finite, or `d_thickness` is negative.
     #[error("{}: header default {field} is {value}: {problem}", .path.display())]
     BadDefault {
+        /// The `.hair` file.
         path: PathBuf,
+        /// The header field, e.g. `"d_thickness"` or `"d_color.g"`.
         field: &'static str,
+        /// The value stored there.
         value: f32,
+        /// Which rule it breaks.
         problem: &'static str,
     },
+    /// There is no segments array and `d_segments` is 0, so every strand would be one point.
     #[error("{}: no segments array and d_segments is 0: every strand would be a single point", .path.display())]
-    ZeroDefaultSegments { path: PathBuf },
+    ZeroDefaultSegments {
+        /// The `.hair` file.
+        path: PathBuf,
+    },
+    /// A strand in the segments array has 0 segments (a single point cannot be drawn).
     #[error("{}: strand {strand} has 0 segments (1 point); every strand needs at least one segment", .path.display())]
-    ZeroSegmentStrand { path: PathBuf, strand: u32 },
+    ZeroSegmentStrand {
+        /// The `.hair` file.
+        path: PathBuf,
+        /// The strand, 0-based.
+        strand: u32,
+    },
+    /// The header's `point_count` disagrees with the points the strand sizes add up to.
     #[error("{}: header point_count is {point_count} but {basis} is {implied}{}", .path.display(),
         .strand.map(|s| format!(" (the points run out at strand {s})")).unwrap_or_default())]
     CountMismatch {
+        /// The `.hair` file.
         path: PathBuf,
+        /// The header's `point_count`.
         point_count: u64,
+        /// The point count the strand sizes give.
         implied: u64,
+        /// How `implied` was computed, in words, for the message.
         basis: String,
+        /// The first strand that ends past `point_count`, if any does.
         strand: Option<u32>,
     },
+    /// An array the header flags ends past the end of the file.
     #[error("{}: truncated {array} array at byte {offset}: needs {expected_bytes} bytes, file has {available} (strand {strand} onward missing)", .path.display())]
     Truncated {
+        /// The `.hair` file.
         path: PathBuf,
+        /// The array's name, e.g. `"points"`.
         array: &'static str,
+        /// Byte offset in the file where the array starts.
         offset: u64,
+        /// Bytes the array needs.
         expected_bytes: u64,
+        /// Bytes left in the file from `offset`.
         available: u64,
+        /// The first strand whose data is missing.
         strand: u32,
     },
+    /// Bytes follow the last array.
     #[error("{}: {count} unexpected trailing bytes after the last array, which ends at byte {end}", .path.display())]
-    TrailingBytes { path: PathBuf, count: u64, end: u64 },
+    TrailingBytes {
+        /// The `.hair` file.
+        path: PathBuf,
+        /// Number of extra bytes.
+        count: u64,
+        /// Byte offset where the last array ends (and the extra bytes begin).
+        end: u64,
+    },
+    /// A per-point value is NaN or infinite.
     #[error("{}: non-finite {array} value {value} at strand {strand}, point {point} (point {index} of the file)", .path.display())]
     NonFinite {
+        /// The `.hair` file, or `<in-memory groom>`.
         path: PathBuf,
+        /// The array's name, e.g. `"points"`.
         array: &'static str,
+        /// The strand, 0-based.
         strand: u32,
+        /// The point within the strand, 0 at the root.
         point: u64,
+        /// The point within the whole file.
         index: u64,
+        /// The offending value.
         value: f32,
     },
+    /// A per-point thickness is negative.
     #[error("{}: negative thickness {value} at strand {strand}, point {point} (point {index} of the file)", .path.display())]
     NegativeThickness {
+        /// The `.hair` file, or `<in-memory groom>`.
         path: PathBuf,
+        /// The strand, 0-based.
         strand: u32,
+        /// The point within the strand, 0 at the root.
         point: u64,
+        /// The point within the whole file.
         index: u64,
+        /// The offending thickness, scene units.
         value: f32,
     },
+    /// An in-memory array has the wrong number of entries (one per strand or one per point).
     #[error("{}: {array} array has {len} entries, expected {expected}", .path.display())]
     ArrayLength {
+        /// The `.hair` file, or `<in-memory groom>`.
         path: PathBuf,
+        /// The array's name, e.g. `"thickness"`.
         array: &'static str,
+        /// Entries it has.
         len: u64,
+        /// Entries it should have (or, for points, the most the format allows).
         expected: u64,
     },
+    /// Strands differ in length and one has more segments than the u16 segments array holds.
     #[error("{}: strand {strand} has {segments} segments; the segments array stores at most 65535", .path.display())]
     TooManySegments {
+        /// The file being written, or `<in-memory groom>`.
         path: PathBuf,
+        /// The strand, 0-based.
         strand: u32,
+        /// Its segment count.
         segments: usize,
     },
+    /// The groom to be written breaks the [`Groom`] invariants.
     #[error("{}: invalid groom: {reason}", .path.display())]
-    InvalidGroom { path: PathBuf, reason: String },
+    InvalidGroom {
+        /// The file being written, or `<in-memory groom>`.
+        path: PathBuf,
+        /// What [`Groom::validate`] reported.
+        reason: String,
+    },
 }
 
 /// A `.hair` file exactly as stored: absent arrays are `None` and their defaults apply.
@@ -144,6 +245,7 @@ pub enum HairError {
 /// never panic, but their output is garbage in, garbage out.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HairFile {
+    /// Number of strands (the header's `hair_count`); at least 1 in a valid file.
     pub hair_count: u32,
     /// Segments per strand (points = segments + 1); `None`: every strand has `d_segments`.
     pub segments: Option<Vec<u16>>,
@@ -155,9 +257,13 @@ pub struct HairFile {
     pub transparency: Option<Vec<f32>>,
     /// Per-point linear RGB.
     pub colors: Option<Vec<[f32; 3]>>,
+    /// Segments of every strand when `segments` is `None`; ignored otherwise.
     pub d_segments: u32,
+    /// Thickness of every point when `thickness` is `None`, scene units.
     pub d_thickness: f32,
+    /// Transparency of every point when `transparency` is `None`.
     pub d_transparency: f32,
+    /// Linear RGB of every point when `colors` is `None`.
     pub d_color: [f32; 3],
     /// Header text up to its first NUL.
     pub info: String,

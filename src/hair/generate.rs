@@ -53,6 +53,7 @@ const STYLE_RAMP: f32 = 0.2;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "renderer", derive(clap::ValueEnum))]
 pub enum HairStyle {
+    /// Strands follow the comb flow and gravity alone, with no wave or curl (the default).
     #[default]
     Straight,
     /// A sinusoidal offset across the strand, tangent to the scalp.
@@ -62,6 +63,7 @@ pub enum HairStyle {
 }
 
 impl HairStyle {
+    /// Every style, in declaration order.
     pub const ALL: [HairStyle; 3] = [HairStyle::Straight, HairStyle::Wavy, HairStyle::Curly];
 
     /// The CLI spelling: "straight", "wavy" or "curly".
@@ -83,6 +85,7 @@ impl fmt::Display for HairStyle {
 /// Parameters of [`generate_groom`]; lengths in cm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroomParams {
+    /// Strand shape (default straight).
     pub style: HairStyle,
     /// Number of strands (default 10 000).
     pub strands: usize,
@@ -91,6 +94,8 @@ pub struct GroomParams {
     /// Mean fiber length (default 25 cm), jittered ±15 % per strand. For wavy and curly hair this
     /// is the length along the wave/helix, so they hang shorter than straight hair.
     pub length_cm: f32,
+    /// Seed of every random choice: root placement, length, color and shape jitter (default
+    /// [`DEFAULT_SEED`]).
     pub seed: u64,
     /// Base linear RGB color in [0, 1] (default a medium brown); each strand varies by ±5 %.
     pub color: Vec3,
@@ -99,6 +104,7 @@ pub struct GroomParams {
     /// stands for many real hairs, and a head-filling 1080p view has ~0.03 cm per pixel, so
     /// strands render as ~1 px lines.
     pub root_thickness: f32,
+    /// Fiber diameter at the tip, in cm (see `root_thickness`).
     pub tip_thickness: f32,
 }
 

@@ -34,12 +34,19 @@ impl Default for Groom {
 /// Summary figures of a groom, for `vkhair info` and tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroomStats {
+    /// Number of strands.
     pub strand_count: usize,
+    /// Number of points over all strands.
     pub point_count: usize,
+    /// Minimum corner of the points' axis-aligned bounds (zero for an empty groom).
     pub bounds_min: Vec3,
+    /// Maximum corner of the points' axis-aligned bounds (zero for an empty groom).
     pub bounds_max: Vec3,
+    /// Fewest segments of any strand (0 for an empty groom).
     pub min_segments: usize,
+    /// Most segments of any strand (0 for an empty groom).
     pub max_segments: usize,
+    /// Mean segments per strand.
     pub mean_segments: f64,
     /// Mean strand length (sum of segment lengths), scene units.
     pub mean_length: f64,
@@ -63,10 +70,12 @@ impl Groom {
         self.strand_offsets.push(self.points.len() as u32);
     }
 
+    /// Number of strands.
     pub fn strand_count(&self) -> usize {
         self.strand_offsets.len().saturating_sub(1)
     }
 
+    /// Number of points over all strands.
     pub fn point_count(&self) -> usize {
         self.points.len()
     }
@@ -128,6 +137,7 @@ impl Groom {
         Ok(())
     }
 
+    /// Counts, bounds and strand-length figures of the whole groom.
     pub fn stats(&self) -> GroomStats {
         let (bounds_min, bounds_max) = self.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
         let count = self.strand_count();

@@ -33,6 +33,7 @@ const Z_UP_MARGIN: f64 = 0.25;
 pub struct UpDetection {
     /// `true`: the file is z-up (convert with `(x, y, z) -> (x, z, -y)`).
     pub z_up: bool,
+    /// The cues and scores behind the decision, in words, for the log.
     pub reason: String,
 }
 

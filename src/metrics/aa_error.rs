@@ -37,6 +37,7 @@ pub enum ReferenceWidth {
 pub struct AaError {
     /// Mean absolute RGB difference (sRGB, 0..1) over the hair pixels.
     pub error: f64,
+    /// Pixels the reference's hair covers (the error's denominator).
     pub hair_pixels: usize,
 }
 
@@ -46,7 +47,9 @@ pub struct AaReference {
     /// Linear RGB per pixel, box-filtered.
     pixels: Vec<[f32; 3]>,
     mask: Vec<bool>,
+    /// The frame's width, pixels (the reference is `SUPERSAMPLE` times as large).
     pub width: u32,
+    /// The frame's height, pixels.
     pub height: u32,
 }
 

@@ -28,8 +28,11 @@ pub const BLOCK_FILL: f32 = 0.25;
 /// A named camera direction (from the groom's center toward the eye) and its image up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
+    /// `front`, `side`, `back` or `top`.
     pub name: &'static str,
+    /// From the groom's center toward the eye.
     pub dir: Vec3,
+    /// The image's up.
     pub up: Vec3,
 }
 
@@ -60,6 +63,7 @@ pub const VIEWS: [View; 4] = [
 /// The comparison of one view.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ViewMetrics {
+    /// The view's name.
     pub view: &'static str,
     /// IoU of the hair pixels.
     pub pixel_iou: f32,
@@ -75,7 +79,9 @@ pub struct ViewMetrics {
 /// Every view of one technique against the input.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FidelityReport {
+    /// The technique compared with brute force.
     pub technique: Technique,
+    /// One comparison per view, in the order asked.
     pub views: Vec<ViewMetrics>,
 }
 
@@ -171,6 +177,7 @@ pub fn measure_fidelity(
             time: settings.time,
             width: settings.width,
             height: settings.height,
+            matrices: None,
         };
         let render = |r: &Renderer| -> Result<image::RgbaImage> {
             r.update(&state)?;

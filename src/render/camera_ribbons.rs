@@ -4,7 +4,7 @@
 //! it; the `ribbons` technique expands its own in the vertex shader and shades them here too.
 
 use crate::gpu::shaders;
-use crate::render::targets::TargetFormats;
+use crate::render::formats::TargetFormats;
 
 /// The ribbons' shaded fragment shader.
 pub(crate) const SHADE: &[u32] = shaders::CAMERA_RIBBONS_SHADE_FRAG;

@@ -13,17 +13,27 @@ use glam::{Mat4, Vec4};
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct FrameUniforms {
+    /// World to eye.
     pub view: Mat4,
+    /// Eye to clip (Vulkan's: depth 0 to 1, y down).
     pub proj: Mat4,
+    /// `proj * view`.
     pub view_proj: Mat4,
+    /// The eye's world position, w 1.
     pub camera_pos: Vec4,
+    /// The light's world position; w its intensity.
     pub light_pos: Vec4,
+    /// The light's linear RGB color; w the ambient fraction.
     pub light_color: Vec4,
+    /// `(width, height, 1 / width, 1 / height)`, pixels.
     pub viewport: Vec4,
+    /// x: the scene time, seconds.
     pub time: Vec4,
+    /// The light's shadow maps and their parameters.
     pub shadows: ShadowUniforms,
     /// Hair shading parameters and `(model index, light gain, strand shift, 0)`.
     pub hair_shading: HairShadingParams,
+    /// `(model index, light gain, strand shift, 1 = the hair color override)`.
     pub hair_model: Vec4,
     /// Transparency (`glsl/common/frame.glsl`): x mode, y 1 = analytic coverage, z the WBOIT
     /// near depth (scene units), w 1 / the hair's mean free path (per scene unit).
@@ -48,6 +58,7 @@ pub struct ShadowUniforms {
 }
 
 impl FrameUniforms {
+    /// These uniforms with `shadows` in place of their shadow part.
     pub fn with_shadows(self, shadows: &ShadowUniforms) -> FrameUniforms {
         FrameUniforms {
             shadows: *shadows,
@@ -59,12 +70,29 @@ impl FrameUniforms {
 /// What changes from frame to frame.
 #[derive(Debug, Clone, Copy)]
 pub struct FrameState {
+    /// The camera (for [`FrameState::from_matrices`], the application's eye and direction).
     pub camera: Camera,
+    /// The point light.
     pub light: OrbitLight,
-    /// Seconds.
+    /// Seconds: the light's orbit and the simulation's clock.
     pub time: f32,
+    /// The frame's size, pixels.
     pub width: u32,
+    /// (see `width`)
     pub height: u32,
+    /// An application's view and projection (Vulkan's clip space: depth 0 to 1, y down),
+    /// drawn instead of `camera`'s; `camera` then stands for the same eye and view direction
+    /// ([`FrameState::from_matrices`]).
+    pub matrices: Option<ViewMatrices>,
+}
+
+/// A view matrix (world to eye, right-handed, looking down -z) and a projection matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewMatrices {
+    /// World to eye.
+    pub view: Mat4,
+    /// Eye to clip.
+    pub proj: Mat4,
 }
 
 impl FrameUniforms {
@@ -86,10 +114,54 @@ impl FrameUniforms {
 }
 
 impl FrameState {
+    /// The frame an application's `view` and `proj` see, lit by `light` at `time`.
+    pub fn from_matrices(
+        view: Mat4,
+        proj: Mat4,
+        light: OrbitLight,
+        time: f32,
+        (width, height): (u32, u32),
+    ) -> FrameState {
+        let to_world = view.inverse();
+        let eye = to_world.transform_point3(glam::Vec3::ZERO);
+        let forward = to_world
+            .transform_vector3(-glam::Vec3::Z)
+            .normalize_or_zero();
+        let up = to_world
+            .transform_vector3(glam::Vec3::Y)
+            .normalize_or_zero();
+        FrameState {
+            camera: Camera {
+                eye,
+                target: eye + forward,
+                up,
+                // Stand-ins: the projection is the application's.
+                fov_y: 1.0,
+                near: 0.01,
+                far: 100.0,
+            },
+            light,
+            time,
+            width,
+            height,
+            matrices: Some(ViewMatrices { view, proj }),
+        }
+    }
+
+    /// The view and projection matrices drawn.
+    pub fn view_matrices(&self) -> ViewMatrices {
+        self.matrices.unwrap_or_else(|| {
+            let aspect = self.width as f32 / self.height.max(1) as f32;
+            ViewMatrices {
+                view: self.camera.view(),
+                proj: self.camera.projection(aspect),
+            }
+        })
+    }
+
+    /// The frame uniforms of this state (without the renderer's shading and shadow parts).
     pub fn uniforms(&self) -> FrameUniforms {
-        let aspect = self.width as f32 / self.height.max(1) as f32;
-        let view = self.camera.view();
-        let proj = self.camera.projection(aspect);
+        let ViewMatrices { view, proj } = self.view_matrices();
         let (w, h) = (self.width as f32, self.height as f32);
         FrameUniforms {
             view,
@@ -119,22 +191,27 @@ pub struct Frame<'a> {
 /// ([`Mark::passes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mark {
+    /// Before anything.
     Start,
     /// After the guide simulation's steps (nothing without `--simulate`).
     Simulate,
     /// After the compute generation of follow strands (nothing for the other techniques).
     Generate,
+    /// After the light's passes (nothing without shadows).
     Shadow,
     /// After per-vertex shading (lines and ribbons), or the raster technique's rasterization,
     /// covered-pixel list and per-pixel shading.
     Shade,
+    /// After the head (its pass in the main pass).
     Head,
+    /// After the hair (its pass in the main pass).
     Hair,
     /// After rendering ends, including the MSAA resolve.
     End,
 }
 
 impl Mark {
+    /// The number of marks (timestamps per frame).
     pub const COUNT: u32 = 8;
     /// The pass that ends at each mark after `Start`.
     pub const PASSES: [&'static str; 7] = [

@@ -49,6 +49,8 @@ impl PatchSpan {
 }
 
 impl HairUniforms {
+    /// The uniforms of a hair pass over `guides` with `params`, cutting curves as `span` says,
+    /// LOD as `lod`, the patch table's owners `kind`.
     pub fn new(
         guides: &GuideSet,
         params: &StrandSettings,
@@ -114,18 +116,21 @@ fn cull_margin(
 /// (`render::sim_pass`), which every pass of a renderer then shares.
 #[derive(Clone)]
 pub struct GuidePoints {
+    /// `vec4` per guide control point: position (scene units), w the fiber diameter.
     pub control_points: Arc<Buffer>,
+    /// `vec4` quaternion per guide control point: its rotation from the rest pose.
     pub frames: Arc<Buffer>,
 }
 
 impl GuidePoints {
     /// What the control-point and frame buffers are bound as (storage buffers, and texel
-    /// views: [`HairBindings`]); the set's other per-vertex buffers are made the same way.
+    /// views: `HairBindings`); the set's other per-vertex buffers are made the same way.
     pub const USAGE: vk::BufferUsageFlags = vk::BufferUsageFlags::from_raw(
         vk::BufferUsageFlags::STORAGE_BUFFER.as_raw()
             | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER.as_raw(),
     );
 
+    /// `guides`' control points in the rest pose, with identity frames.
     pub fn rest(ctx: &Context, guides: &GuideSet) -> Result<GuidePoints> {
         let storage = GuidePoints::USAGE;
         let control_points = guides.control_points();

@@ -10,12 +10,12 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
+use crate::render::formats::Transparency;
 use crate::render::frame::Frame;
 use crate::render::hair_data::GuidePoints;
 use crate::render::map_scope;
 use crate::render::strands::StrandSettings;
-use crate::render::targets::TargetFormats;
-use crate::render::targets::Transparency;
 use crate::scene::Scene;
 
 /// A way of drawing hair.

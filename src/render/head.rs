@@ -6,8 +6,8 @@ use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
+use crate::render::formats::{OutputKind, TargetFormats};
 use crate::render::frame::Frame;
-use crate::render::targets::{OutputKind, TargetFormats};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 

@@ -11,7 +11,9 @@
 mod brute;
 mod camera_ribbons;
 mod error;
+mod formats;
 mod frame;
+#[doc(hidden)]
 pub mod generated;
 mod guides;
 mod hair_data;
@@ -19,7 +21,8 @@ mod hair_technique;
 mod head;
 mod map_scope;
 mod offscreen;
-pub mod overlay;
+pub(crate) mod overlay;
+#[doc(hidden)]
 pub mod probes;
 mod raster;
 mod renderer;
@@ -30,11 +33,13 @@ pub mod simulation;
 pub mod strands;
 mod targets;
 mod technique;
+#[doc(hidden)]
 pub mod tess;
 pub mod transparency;
 
 pub use error::{RenderError, Result};
-pub use frame::{FrameState, FrameUniforms, Mark};
+pub use formats::{TargetFormats, Transparency, BACKGROUND};
+pub use frame::{FrameState, FrameUniforms, Mark, ViewMatrices};
 pub use hair_data::{GuidePoints, HairUniforms};
 pub use offscreen::{default_frame_state, render_offscreen, OffscreenFrame};
 pub use renderer::Renderer;
@@ -42,5 +47,5 @@ pub use settings::{RenderSettings, ShadingSpec};
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadows::maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use strands::{Interpolation, LodParams, RibbonParams, StrandSettings};
-pub use targets::{OitTargets, RenderTargets, TargetFormats, Transparency, BACKGROUND};
+pub use targets::{OitTargets, RenderTargets};
 pub use technique::Technique;

@@ -10,8 +10,11 @@ use crate::scene::camera::Camera;
 use crate::scene::light::OrbitLight;
 use crate::scene::Scene;
 
+/// One frame rendered offscreen and read back ([`render_offscreen`]).
 pub struct OffscreenFrame {
+    /// The frame's output, sRGB bytes.
     pub image: image::RgbaImage,
+    /// The camera, light and time it was drawn at.
     pub state: FrameState,
     /// Pipeline statistics of the whole frame (`None` without `pipelineStatisticsQuery`).
     pub statistics: Option<PipelineStatistics>,
@@ -34,9 +37,12 @@ pub fn default_frame_state(scene: &Scene, settings: &RenderSettings) -> FrameSta
         time: settings.time,
         width: settings.width,
         height: settings.height,
+        matrices: None,
     }
 }
 
+/// Renders one frame of `scene` with `settings` on `ctx` (the guide strands picked when the
+/// technique draws them) and reads it back: what `vkhair render` does.
 pub fn render_offscreen(
     ctx: &Context,
     scene: &Scene,
@@ -44,11 +50,7 @@ pub fn render_offscreen(
 ) -> Result<OffscreenFrame> {
     settings.validate()?;
     let formats = settings.target_formats(ctx.info());
-    let guides = if settings.technique.uses_guides() {
-        Some(scene.guides_from(&settings.guides)?)
-    } else {
-        None
-    };
+    let guides = settings.guides_for(scene)?;
     let renderer = Renderer::new(ctx, formats, scene, guides.as_ref(), settings)?;
     let targets = RenderTargets::new(ctx, settings.width, settings.height, formats)?;
     let state = default_frame_state(scene, settings);

@@ -4,6 +4,8 @@ use crate::gpu::{vk, Buffer, Cmd, Context, DescriptorSet, MemoryLocation, QueryP
 use crate::hair::follow::GuideSet;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
+use crate::render::formats::Transparency;
 use crate::render::frame::{Frame, FrameState, FrameUniforms, Mark};
 use crate::render::hair_technique::{HairInputs, MainHair, PassTarget};
 use crate::render::head::HeadPass;
@@ -12,8 +14,7 @@ use crate::render::shading::volume_color;
 use crate::render::shadows::maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use crate::render::shadows::{frame_bindings, ShadowPass};
 use crate::render::simulation::Simulation;
-use crate::render::targets::Transparency;
-use crate::render::targets::{RenderTargets, TargetFormats};
+use crate::render::targets::RenderTargets;
 use crate::render::transparency::kbuffer::{KBuffer, KBufferStats};
 use crate::render::transparency::{self, OitInputs, OitPass};
 use crate::scene::Scene;
@@ -207,6 +208,7 @@ impl Renderer {
         self.sim.as_ref()
     }
 
+    /// The formats the renderer's pipelines were made for.
     pub fn formats(&self) -> &TargetFormats {
         &self.formats
     }

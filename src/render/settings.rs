@@ -1,14 +1,15 @@
 //! The settings of one rendered image: what `vkhair render` and the viewer's keys choose.
 
 use crate::gpu::DeviceInfo;
+use crate::hair::follow::GuideSet;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
+use crate::render::formats::Transparency;
 use crate::render::shading::{HairShadingParams, ShadingModel};
 use crate::render::shadows::maps::ShadowMode;
 use crate::render::shadows::maps::ShadowSettings;
 use crate::render::strands::StrandSettings;
-use crate::render::targets::TargetFormats;
-use crate::render::targets::Transparency;
 use crate::render::technique::Technique;
 use crate::render::transparency::kbuffer;
 use crate::scene::Scene;
@@ -16,10 +17,13 @@ use crate::scene::Scene;
 /// Settings of one rendered image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {
+    /// Frame width, pixels.
     pub width: u32,
+    /// Frame height, pixels.
     pub height: u32,
     /// Scene time in seconds: drives the orbiting light.
     pub time: f32,
+    /// How the hair is drawn.
     pub technique: Technique,
     /// MSAA samples: 1 or 4 (transparency modes other than opaque draw one sample).
     pub samples: u32,
@@ -32,12 +36,15 @@ pub struct RenderSettings {
     pub guides: crate::scene::GuideSource,
     /// The drawn strands: follow-strand count, segments, interpolation, ribbons, LOD.
     pub strands: StrandSettings,
+    /// The hair's shading model.
     pub shading: ShadingModel,
+    /// The shading model's parameters.
     pub shading_params: HairShadingParams,
     /// Multiplies the light on hair (Marschner's physical albedo is darker than Kajiya-Kay's).
     pub hair_light_gain: f32,
     /// Linear RGB replacing the groom's colors (and so Marschner's absorption) when set.
     pub hair_color: Option<glam::Vec3>,
+    /// The light's shadows.
     pub shadows: ShadowSettings,
     /// Head and hair ribbons as wireframe (devices with `fillModeNonSolid`).
     pub wireframe: bool,
@@ -57,6 +64,16 @@ pub struct RenderSettings {
 }
 
 impl RenderSettings {
+    /// The guide strands this technique draws from, picked from `scene` as `self.guides` says
+    /// (`None` for brute force, which draws every strand of the groom itself); what
+    /// [`Renderer::new`](crate::render::Renderer::new) takes with these settings.
+    pub fn guides_for(&self, scene: &Scene) -> Result<Option<GuideSet>> {
+        if !self.technique.uses_guides() {
+            return Ok(None);
+        }
+        Ok(Some(scene.guides_from(&self.guides)?))
+    }
+
     /// These settings with distance LOD at "auto" resolved: full detail at the distance of the
     /// camera framed on `scene`.
     pub fn resolved(&self, scene: &Scene) -> RenderSettings {
@@ -195,9 +212,11 @@ impl Default for RenderSettings {
 /// shader costs each fragment or vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShadingSpec {
+    /// The shading model.
     pub model: ShadingModel,
     /// Marschner's multiple scattering (`HairShadingParams::scatter.x >= 0.5`).
     pub scattering: bool,
+    /// The shadow mode.
     pub shadows: ShadowMode,
     /// PCF taps: a (2 r + 1)^2 texel square.
     pub pcf_radius: u32,

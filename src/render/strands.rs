@@ -25,6 +25,7 @@ pub enum Interpolation {
 }
 
 impl Interpolation {
+    /// Every mode, in the command line's order.
     pub const ALL: [Interpolation; 4] = [
         Interpolation::Groom,
         Interpolation::Single,
@@ -59,6 +60,7 @@ pub struct RibbonParams {
     pub min_opacity: f32,
     /// Relative per-strand brightness variation.
     pub color_jitter: f32,
+    /// Opacity of every ribbon.
     pub opacity: f32,
     /// Fraction of the width the ribbon loses from root (s = 0) to tip (s = 1), on top of the
     /// groom's own thickness taper.
@@ -86,6 +88,7 @@ pub struct LodParams {
     pub enabled: bool,
     /// Scene units; 0 = the distance of the automatically framed camera.
     pub full_detail_distance: f32,
+    /// The smallest fraction of strands and segments LOD keeps.
     pub min_fraction: f32,
     /// Drop patches outside the view frustum (never changes what is visible).
     pub cull: bool,
@@ -149,12 +152,15 @@ pub struct StrandSettings {
     /// `tess::patch_shape::PatchShape`); rounded to a whole number per guide segment for the
     /// compute-generated strands ([`StrandSettings::segments_per_guide_segment`]).
     pub segments: u32,
+    /// How follow strands are made from the guides.
     pub interpolation: Interpolation,
     /// Fraction of strands that are multi-strand in `Mix`.
     pub mix_fraction: f32,
     /// The single-strand disc around each guide.
     pub follow: FollowParams,
+    /// How ribbons look.
     pub ribbon: RibbonParams,
+    /// Level of detail and culling.
     pub lod: LodParams,
 }
 

@@ -1,285 +1,26 @@
-//! The offscreen attachments one frame renders into.
+//! The attachments one frame renders into: vkhair's own offscreen images, or an application's
+//! (its color and depth, which the hair is drawn over and depth tested against).
 
 use crate::gpu::{
-    vk, Attachment, Binding, BindingResource, BlendMode, Cmd, Context, DescriptorSet,
-    GraphicsPipelineDesc, Image, ImageDesc, ImageUse, LineMode, Load, Result, Sampler,
+    vk, Attachment, Binding, BindingResource, Cmd, Context, DescriptorSet, Image, ImageDesc,
+    ImageUse, Load, Result, Sampler,
 };
-use crate::render::error::Result as RenderResult;
-use clap::ValueEnum;
-
-/// How hair fragments are combined.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, ValueEnum)]
-pub enum Transparency {
-    /// Strands at least a pixel wide, depth tested and blended in draw order (MSAA for smooth
-    /// edges).
-    #[default]
-    Opaque,
-    /// Analytic coverage as alpha, weighted blended order-independent transparency (McGuire &
-    /// Bavoil 2013): accumulation and revealage targets composited over the head. One sample.
-    Wboit,
-    /// Analytic coverage as alpha, per-pixel linked lists resolved as a k-buffer (TressFX): the
-    /// 8 nearest fragments of a pixel sorted and blended exactly, the farther ones
-    /// order-independently under them, node memory bounded (`RenderSettings::kbuffer_nodes`).
-    /// One sample; needs `fragmentStoresAndAtomics`.
-    #[value(name = "kbuffer")]
-    KBuffer,
-}
-
-impl Transparency {
-    pub const ALL: [Transparency; 3] = [
-        Transparency::Opaque,
-        Transparency::Wboit,
-        Transparency::KBuffer,
-    ];
-
-    /// `frame.oit.x` in the shaders.
-    pub fn index(self) -> u32 {
-        self as u32
-    }
-
-    /// Whether strands draw their analytic coverage as alpha (not widened to a pixel).
-    pub fn coverage(self) -> bool {
-        self != Transparency::Opaque
-    }
-
-    /// An error naming the missing feature when this device cannot draw the mode.
-    pub fn check_device(self, info: &crate::gpu::DeviceInfo) -> RenderResult<()> {
-        if self == Transparency::KBuffer && !info.fragment_stores {
-            return Err(crate::gpu::GpuError::Unsupported {
-                device: info.name.clone(),
-                feature: "fragmentStoresAndAtomics",
-                what: "the `kbuffer` transparency mode".into(),
-                alternative: "`--transparency wboit` or `opaque` run without it".into(),
-            }
-            .into());
-        }
-        Ok(())
-    }
-}
-
-display_as_value_name!(Transparency);
-
-/// The frame's background, linear RGB (what hair is blended over where there is no head).
-pub const BACKGROUND: [f32; 4] = [0.045, 0.05, 0.06, 1.0];
-
-/// What a pass writes: shaded color, depth only (shadow maps) or deep-opacity layers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OutputKind {
-    Shaded,
-    DepthOnly,
-    /// Hair only: additive opacity into `color`, no depth test.
-    Opacity,
-    /// Hair only, shaded into the weighted blended OIT targets ([`OIT_FORMATS`]), depth tested
-    /// against the head without writing depth.
-    Wboit,
-    /// Hair only, shaded into the k-buffer's per-pixel lists (`crate::render::transparency::kbuffer`): no color
-    /// attachment, depth tested against the head without writing depth.
-    KBuffer,
-}
-
-/// The WBOIT targets: accumulation (rgb: sum of color x alpha x weight, a: revealage) and the
-/// sum of alpha x weight. Half floats: every Vulkan device renders to and blends them.
-pub const OIT_FORMATS: [vk::Format; 2] = [vk::Format::R16G16B16A16_SFLOAT, vk::Format::R16_SFLOAT];
-
-/// Formats and sample count shared by a pass's pipelines and their attachments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TargetFormats {
-    pub color: vk::Format,
-    pub depth: vk::Format,
-    pub samples: vk::SampleCountFlags,
-    pub kind: OutputKind,
-    /// Triangles as lines (main pass only; needs `fillModeNonSolid`).
-    pub wireframe: bool,
-    /// How hair combines in the main pass: the targets hold the OIT images it needs.
-    pub transparency: Transparency,
-    /// The main pass's shading choices as specialization constants of its pipelines
-    /// ([`ShadingSpec::constants`]; `None`: the shaders read them from the frame uniforms).
-    pub shading: Option<[(u32, u32); 4]>,
-    /// The hair's lines drawn smooth (`--smooth-lines`; main pass, shaded output only: see
-    /// [`TargetFormats::line_mode`]).
-    pub smooth_lines: bool,
-}
-
-impl TargetFormats {
-    /// sRGB color so blending happens in linear space and PNGs get sRGB bytes; 32-bit depth.
-    pub fn new(samples: u32) -> TargetFormats {
-        TargetFormats {
-            color: vk::Format::R8G8B8A8_SRGB,
-            depth: vk::Format::D32_SFLOAT,
-            samples: if samples >= 4 {
-                vk::SampleCountFlags::TYPE_4
-            } else {
-                vk::SampleCountFlags::TYPE_1
-            },
-            kind: OutputKind::Shaded,
-            wireframe: false,
-            transparency: Transparency::Opaque,
-            shading: None,
-            smooth_lines: false,
-        }
-    }
-
-    /// The hair pass's formats in the main pass: the OIT targets' when the transparency mode
-    /// has them.
-    pub fn hair(&self) -> TargetFormats {
-        match self.transparency {
-            Transparency::Wboit => TargetFormats {
-                kind: OutputKind::Wboit,
-                ..*self
-            },
-            Transparency::KBuffer => TargetFormats {
-                kind: OutputKind::KBuffer,
-                ..*self
-            },
-            Transparency::Opaque => *self,
-        }
-    }
-
-    /// Shadow-map depth: no color, single sample.
-    pub fn depth_only() -> TargetFormats {
-        TargetFormats {
-            color: vk::Format::UNDEFINED,
-            depth: vk::Format::D32_SFLOAT,
-            samples: vk::SampleCountFlags::TYPE_1,
-            kind: OutputKind::DepthOnly,
-            wireframe: false,
-            transparency: Transparency::Opaque,
-            shading: None,
-            smooth_lines: false,
-        }
-    }
-
-    /// Deep opacity layers: four half-float channels, single sample.
-    pub fn opacity() -> TargetFormats {
-        TargetFormats {
-            color: vk::Format::R16G16B16A16_SFLOAT,
-            depth: vk::Format::D32_SFLOAT,
-            samples: vk::SampleCountFlags::TYPE_1,
-            kind: OutputKind::Opacity,
-            wireframe: false,
-            transparency: Transparency::Opaque,
-            shading: None,
-            smooth_lines: false,
-        }
-    }
-
-    /// [`TargetFormats::shading`] as a slice (empty when `None`).
-    pub fn shading_constants(&self) -> &[(u32, u32)] {
-        self.shading.as_ref().map_or(&[], |c| c.as_slice())
-    }
-
-    /// [`TargetFormats::shading_constants`] followed by a pass's own `extra` constants (e.g.
-    /// the texel-read switches of `render::hair_data`), for `GraphicsPipelineDesc::specialization`
-    /// after [`TargetFormats::configure`].
-    pub fn shading_constants_with(&self, extra: &[(u32, u32)]) -> Vec<(u32, u32)> {
-        [self.shading_constants(), extra].concat()
-    }
-
-    /// Color formats of the pipelines (none for depth-only passes).
-    pub fn color_formats(&self) -> &[vk::Format] {
-        match self.kind {
-            OutputKind::DepthOnly | OutputKind::KBuffer => &[],
-            OutputKind::Wboit => &OIT_FORMATS,
-            _ => std::slice::from_ref(&self.color),
-        }
-    }
-
-    /// True for a depth-only output (the light's shadow map): no fragment shader, and the
-    /// vertex stages that pass no fragment data on (`CAMERA_RIBBONS_EXPAND_DEPTH_GEOM`,
-    /// `TESS_LINES_DEPTH_TESE`), as llvmpipe copies every output slot of every vertex.
-    pub fn is_depth_only(&self) -> bool {
-        self.kind == OutputKind::DepthOnly
-    }
-
-    /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT` or
-    /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
-    /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
-    /// pass's vertex-stage outputs, `BRUTE_LINES_OPACITY_FRAG` or `_RIBBONS_FRAG`).
-    pub(crate) fn fragment<'a>(
-        &self,
-        shaded: &'a [u32],
-        [wboit, kbuffer]: [&'a [u32]; 2],
-        opacity: &'a [u32],
-    ) -> Option<&'a [u32]> {
-        match self.kind {
-            OutputKind::Shaded => Some(shaded),
-            OutputKind::Wboit => Some(wboit),
-            OutputKind::KBuffer => Some(kbuffer),
-            OutputKind::DepthOnly => None,
-            OutputKind::Opacity => Some(opacity),
-        }
-    }
-
-    /// Sets attachments, samples, blending and depth state of `desc` for this output.
-    /// `shaded_blend` is the pass's own blending when it writes color.
-    pub(crate) fn configure<'a>(
-        &'a self,
-        desc: &mut GraphicsPipelineDesc<'a>,
-        shaded_blend: BlendMode,
-    ) {
-        desc.color_formats = self.color_formats();
-        desc.depth_format = self.depth_format();
-        desc.specialization = self.shading_constants();
-        desc.samples = self.samples;
-        if self.wireframe {
-            desc.polygon_mode = vk::PolygonMode::LINE;
-        }
-        match self.kind {
-            OutputKind::Shaded => desc.blend = shaded_blend,
-            // Slope-scaled bias against shadow acne on surfaces facing away from the light.
-            OutputKind::DepthOnly => desc.depth_bias = Some((1.25, 1.75)),
-            OutputKind::Opacity => {
-                desc.blend = BlendMode::Additive;
-                desc.depth_test = false;
-                desc.depth_write = false;
-            }
-            // Tested against the head's depth; hair behind hair is blended, not hidden.
-            OutputKind::Wboit => {
-                desc.blend = BlendMode::WeightedOit;
-                desc.depth_write = false;
-            }
-            // No attachment to blend: the fragments go into the lists.
-            OutputKind::KBuffer => desc.depth_write = false,
-        }
-    }
-
-    /// How a pass that draws hair as lines rasterizes them: smooth where asked for, in the
-    /// shaded output (straight alpha blending, where the coverage the rasterizer puts in alpha
-    /// means coverage); the light's passes and the OIT modes keep aliased lines (the latter
-    /// compute their own coverage, which the rasterizer's would not reach: WBOIT premultiplies
-    /// and the k-buffer writes no attachment).
-    pub(crate) fn line_mode(&self) -> LineMode {
-        if self.smooth_lines && self.kind == OutputKind::Shaded {
-            LineMode::Smooth
-        } else {
-            LineMode::Aliased
-        }
-    }
-
-    /// The depth format, if the pass has a depth attachment.
-    pub fn depth_format(&self) -> Option<vk::Format> {
-        match self.kind {
-            OutputKind::Opacity => None,
-            _ => Some(self.depth),
-        }
-    }
-
-    pub fn multisampled(&self) -> bool {
-        self.samples != vk::SampleCountFlags::TYPE_1
-    }
-}
+use crate::render::formats::{TargetFormats, Transparency, BACKGROUND, OIT_FORMATS};
 
 /// The weighted blended OIT images of a frame and the set the composite pass reads them by.
 pub struct OitTargets {
     /// Binding 0: `accum`, 1: `weight` (nearest), fragment stage (`glsl/transparency/oit_composite.frag`).
     /// First: dropped before the images and the sampler it refers to.
     pub set: DescriptorSet,
+    /// rgb: the sum of color × alpha × weight; a: the revealage.
     pub accum: Image,
+    /// The sum of alpha × weight.
     pub weight: Image,
     _sampler: Sampler,
 }
 
 impl OitTargets {
+    /// The OIT images of a `width` × `height` frame.
     pub fn new(ctx: &Context, width: u32, height: u32) -> Result<OitTargets> {
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
         let image =
@@ -311,14 +52,23 @@ impl OitTargets {
 /// Color (+ its single-sample resolve when multisampled) and depth, and the OIT images when the
 /// transparency mode draws through them.
 pub struct RenderTargets {
+    /// The formats the images were made with.
     pub formats: TargetFormats,
+    /// The color attachment (multisampled when `resolve` is given).
     pub color: Image,
+    /// The single-sample resolve of a multisampled `color`.
     pub resolve: Option<Image>,
+    /// The depth attachment.
     pub depth: Image,
+    /// WBOIT's accumulation images.
     pub oit: Option<OitTargets>,
+    /// The application's frame ([`RenderTargets::from_images`]): the main pass draws over its
+    /// color and depth instead of clearing them, and stores both.
+    pub loads: bool,
 }
 
 impl RenderTargets {
+    /// vkhair's own offscreen targets of `width` × `height` for `formats`.
     pub fn new(
         ctx: &Context,
         width: u32,
@@ -373,12 +123,71 @@ impl RenderTargets {
             resolve,
             depth,
             oit,
+            loads: false,
+        })
+    }
+
+    /// An application's frame as the targets: the hair is drawn over `color`'s contents and
+    /// depth tested against `depth`'s (so the application's geometry hides the hair behind
+    /// it), with the `transparency` mode's images made here. `color` and `depth` share their
+    /// extent and samples; a multisampled `color` is resolved into `resolve`. The images go in
+    /// and come back in the layouts the frame documents (`Renderer::render_frame`):
+    /// `COLOR_ATTACHMENT_OPTIMAL` for color and resolve, `DEPTH_STENCIL_ATTACHMENT_OPTIMAL`
+    /// for depth.
+    pub fn from_images(
+        ctx: &Context,
+        color: Image,
+        resolve: Option<Image>,
+        depth: Image,
+        transparency: Transparency,
+    ) -> Result<RenderTargets> {
+        let (c, d) = (color.desc(), depth.desc());
+        let mismatch = (c.width, c.height, c.samples) != (d.width, d.height, d.samples)
+            || resolve.as_ref().is_some_and(|r| {
+                let r = r.desc();
+                (r.width, r.height, r.format) != (c.width, c.height, c.format)
+            })
+            || (c.samples != vk::SampleCountFlags::TYPE_1) != resolve.is_some();
+        if mismatch {
+            return Err(crate::gpu::GpuError::Invalid(format!(
+                "the frame's images do not go together: color {}x{} {:?}, depth {}x{} {:?},                  resolve {}: a multisampled color needs a single-sample resolve of its size                  and format, and depth the color's size and samples",
+                c.width,
+                c.height,
+                c.samples,
+                d.width,
+                d.height,
+                d.samples,
+                if resolve.is_some() { "given" } else { "none" }
+            )));
+        }
+        let formats = TargetFormats {
+            color: c.format,
+            depth: d.format,
+            samples: c.samples,
+            transparency,
+            ..TargetFormats::new(1)
+        };
+        let oit = match transparency {
+            Transparency::Wboit => Some(OitTargets::new(ctx, c.width, c.height)?),
+            Transparency::Opaque | Transparency::KBuffer => None,
+        };
+        Ok(RenderTargets {
+            formats,
+            color,
+            resolve,
+            depth,
+            oit,
+            loads: true,
         })
     }
 
     /// Begins the main pass's rendering into these targets, cleared to [`BACKGROUND`] and the
-    /// far plane; `store_depth` keeps the depth for a later scope.
+    /// far plane (or, for an application's frame, loaded); `store_depth` keeps the depth for
+    /// a later scope.
     pub(crate) fn begin_main_pass(&self, cmd: &Cmd, store_depth: bool) {
+        if self.loads {
+            return self.begin_over_application_frame(cmd);
+        }
         // The targets are cleared, but the previous frame's accesses must finish first (a GPU
         // may still be drawing or copying them): the output was drawn into (overlay) or copied
         // from (readback, blit to the swapchain), the MSAA color and the depth only drawn into.
@@ -422,6 +231,42 @@ impl RenderTargets {
                 image: &self.depth,
                 load: Load::Clear(clear_depth),
                 store: store_depth,
+                resolve: None,
+            }),
+        );
+    }
+
+    /// [`RenderTargets::begin_main_pass`] over an application's color and depth: they stay as
+    /// they are, after the application's writes to them (in the layouts `from_images` says).
+    fn begin_over_application_frame(&self, cmd: &Cmd) {
+        cmd.transition(
+            &self.color,
+            ImageUse::ColorAttachment,
+            ImageUse::ColorAttachment,
+        );
+        if let Some(resolve) = &self.resolve {
+            cmd.discard(
+                resolve,
+                ImageUse::ColorAttachment,
+                ImageUse::ColorAttachment,
+            );
+        }
+        cmd.transition(
+            &self.depth,
+            ImageUse::DepthAttachment,
+            ImageUse::DepthAttachment,
+        );
+        cmd.begin_rendering(
+            &[Attachment {
+                image: &self.color,
+                load: Load::Keep,
+                store: true,
+                resolve: self.resolve.as_ref(),
+            }],
+            Some(&Attachment {
+                image: &self.depth,
+                load: Load::Keep,
+                store: true,
                 resolve: None,
             }),
         );

@@ -36,6 +36,7 @@ pub enum Technique {
 display_as_value_name!(Technique);
 
 impl Technique {
+    /// Every technique, in the command line's order.
     pub const ALL: [Technique; 8] = [
         Technique::Brute,
         Technique::BrutePerStrand,

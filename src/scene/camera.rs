@@ -5,12 +5,17 @@ use glam::{Mat4, Vec3};
 /// A right-handed, y-up perspective camera. Projection is Vulkan's: depth in [0, 1], NDC y down.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// Eye position, world (scene) units.
     pub eye: Vec3,
+    /// The point looked at, at the image centre.
     pub target: Vec3,
+    /// The direction that appears up in the image; need not be unit or orthogonal to the view.
     pub up: Vec3,
     /// Vertical field of view, radians.
     pub fov_y: f32,
+    /// Near clipping plane distance from the eye, scene units (> 0).
     pub near: f32,
+    /// Far clipping plane distance from the eye, scene units.
     pub far: f32,
 }
 
@@ -56,10 +61,12 @@ impl Camera {
         }
     }
 
+    /// World-to-view matrix (right-handed, looking down -z).
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up)
     }
 
+    /// View-to-clip matrix for `aspect` (width / height): Vulkan depth in [0, 1], NDC y down.
     pub fn projection(&self, aspect: f32) -> Mat4 {
         glam::camera::rh::proj::vulkan::perspective(self.fov_y, aspect, self.near, self.far)
     }

@@ -3,8 +3,11 @@
 
 use glam::Vec3;
 
+/// A point light circling `center` in the horizontal plane at a fixed height, one turn per
+/// `period` seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitLight {
+    /// The point the orbit circles, world (scene) units.
     pub center: Vec3,
     /// Orbit radius in the horizontal plane, scene units.
     pub radius: f32,
@@ -12,6 +15,7 @@ pub struct OrbitLight {
     pub height: f32,
     /// Seconds per revolution.
     pub period: f32,
+    /// Linear RGB intensity of the light.
     pub color: Vec3,
     /// Ambient term added to every lit surface, as a fraction of `color`.
     pub ambient: f32,
@@ -25,6 +29,19 @@ impl OrbitLight {
             radius: scene_radius * 2.5,
             height: scene_radius * 1.2,
             period: 12.0,
+            color: Vec3::ONE,
+            ambient: 0.12,
+        }
+    }
+
+    /// A light that stays at `position` (an orbit of radius 0), with vkhair's default color and
+    /// ambient term.
+    pub fn fixed(position: Vec3) -> OrbitLight {
+        OrbitLight {
+            center: position,
+            radius: 0.0,
+            height: 0.0,
+            period: 1.0,
             color: Vec3::ONE,
             ambient: 0.12,
         }

@@ -11,7 +11,9 @@ use glam::Vec3;
 /// What one frame shows: an optional head mesh and a groom.
 #[derive(Debug, Clone)]
 pub struct Scene {
+    /// The head (or other growth surface) drawn under the hair; `None`: the groom alone.
     pub head: Option<Mesh>,
+    /// The strands to render.
     pub groom: Groom,
 }
 
@@ -211,18 +213,24 @@ pub fn default_asset_dir() -> std::path::PathBuf {
         .unwrap_or(here)
 }
 
-/// File names of the default scene inside [`default_asset_dir`].
+/// File name of the default scene's groom inside [`default_asset_dir`].
 pub const DEFAULT_HAIR: &str = "default.hair";
+/// File name of the default scene's head mesh inside [`default_asset_dir`].
 pub const DEFAULT_HEAD: &str = "head.obj";
 
+/// Why a scene could not be loaded or its guide strands prepared.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// A `.hair` file could not be read or written.
     #[error(transparent)]
     Hair(#[from] crate::hair::HairError),
+    /// The groom file could not be read (any supported format).
     #[error(transparent)]
     Import(#[from] crate::hair::import::ImportError),
+    /// Reading an OBJ mesh (the head or a growth mesh) failed.
     #[error(transparent)]
     Mesh(#[from] mesh::MeshError),
+    /// Building the guide strands and growth mesh failed.
     #[error(transparent)]
     Prep(#[from] crate::hair::prep::PrepError),
 }

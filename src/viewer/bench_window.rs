@@ -35,6 +35,7 @@ const SETTLE_TIMEOUT: Duration = Duration::from_secs(2);
 /// What a windowed run measured.
 #[derive(Debug, Clone)]
 pub struct WindowedBench {
+    /// The device measured.
     pub device: DeviceInfo,
     /// In the order of the configurations.
     pub results: Vec<ConfigResult>,

@@ -42,8 +42,10 @@ pub struct ViewArgs {
     /// Start without the text overlay (O toggles it).
     #[arg(long)]
     pub no_overlay: bool,
+    /// The groom, its head and import options.
     #[command(flatten)]
     pub scene: GroomArgs,
+    /// The device.
     #[command(flatten)]
     pub device: DeviceArgs,
     /// The settings at start (T cycles the technique, and the other keys their modes).
@@ -116,8 +118,11 @@ impl ViewArgs {
 /// `WxH@F`: resize the window to W x H pixels before frame F (0-based) of a scripted run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ScriptResize {
+    /// New window width, pixels.
     pub width: u32,
+    /// New window height, pixels.
     pub height: u32,
+    /// The frame before which the window is resized (0-based).
     pub at_frame: u32,
 }
 

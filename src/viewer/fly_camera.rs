@@ -68,10 +68,6 @@ impl FlyCamera {
         self.speed
     }
 
-    pub fn moved(&self) -> bool {
-        self.moved
-    }
-
     /// A new framed camera (e.g. after a resize changed the aspect ratio); the view follows
     /// only if the user has not moved.
     pub fn set_home(&mut self, home: Camera) {
@@ -143,7 +139,7 @@ mod tests {
         assert_eq!(fly.camera(), home());
         fly.fly(Vec3::ZERO, 1.0);
         fly.look(0.0, 0.0);
-        assert!(!fly.moved());
+        assert!(!fly.moved);
         let other = Camera::frame_bounds(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5);
         fly.set_home(other);
         assert_eq!(fly.camera(), other);
@@ -171,7 +167,7 @@ mod tests {
         ));
         assert_eq!(fly.camera().eye, eye);
         fly.reset();
-        assert!(!fly.moved());
+        assert!(!fly.moved);
         assert_eq!(
             fly.camera().eye,
             Camera::frame_bounds(Vec3::splat(-1.0), Vec3::splat(1.0), 0.5).eye

@@ -1,17 +1,18 @@
 //! The windowed viewer (`vkhair view`): a winit 0.30 application that renders the offscreen
 //! frame of [`crate::render`] every frame, blits it to a swapchain image and presents it.
 //!
-//! Controls are in [`keys::BINDINGS`] (F1 shows them). `--frames N` makes a scripted run with
+//! Controls are in `keys::BINDINGS` (F1 shows them). `--frames N` makes a scripted run with
 //! a fixed time step, so its last frame can be compared with `vkhair render`.
 
 pub mod bench_window;
+#[doc(hidden)]
 pub mod budget;
 mod cli;
-pub mod fly_camera;
-pub mod hud;
-pub mod input;
-pub mod keys;
-pub mod modes;
+mod fly_camera;
+mod hud;
+mod input;
+mod keys;
+mod modes;
 mod rungs;
 mod session;
 mod sim_controls;
@@ -34,19 +35,25 @@ use winit::window::WindowId;
 /// Pixels of touchpad scrolling that count as one wheel notch.
 const PIXELS_PER_NOTCH: f64 = 40.0;
 
+/// Why the viewer stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum ViewerError {
     /// No window can be opened here; `vkhair` with no arguments then renders a PNG instead.
     #[error("{0}")]
     NoDisplay(String),
+    /// A Vulkan call, a resource or a device feature.
     #[error(transparent)]
     Gpu(#[from] GpuError),
+    /// Building or drawing a frame.
     #[error(transparent)]
     Render(#[from] RenderError),
+    /// Loading the scene's files.
     #[error(transparent)]
     Scene(#[from] SceneError),
+    /// The run had validation messages.
     #[error("{0} validation message(s) (see the log above)")]
     Validation(usize),
+    /// Anything else (the window system's errors).
     #[error("{0}")]
     Other(String),
 }
@@ -73,12 +80,17 @@ pub struct Summary {
     pub frames: u32,
     /// Final swapchain size, pixels.
     pub width: u32,
+    /// (see `width`)
     pub height: u32,
+    /// The settings shown at the end (technique, shading, shadows, ...).
     pub modes: String,
+    /// The present mode the swapchain got.
     pub present_mode: String,
+    /// The device's name.
     pub device: String,
     /// Smoothed frame time at the end, milliseconds.
     pub mean_ms: f32,
+    /// The screenshot written, if any.
     pub screenshot: Option<PathBuf>,
     /// Validation messages of the run (before the device was destroyed).
     pub validation: usize,

@@ -46,11 +46,7 @@ pub(crate) fn fidelity(args: &FidelityArgs) -> Result<()> {
     settings.validate()?;
     let scene = scene::load_scene_with(args.groom.as_deref(), None, &args.import.options())?;
     let ctx = context(&args.device)?;
-    let guides = settings
-        .technique
-        .uses_guides()
-        .then(|| scene.guides_from(&settings.guides))
-        .transpose()?;
+    let guides = settings.guides_for(&scene)?;
     let (report, images) = measure_fidelity(&ctx, &scene, guides.as_ref(), &settings, &views)?;
     print!("{report}");
     if let Some(dir) = &args.out {

@@ -55,6 +55,7 @@ pub enum GroomFormat {
 }
 
 impl GroomFormat {
+    /// Every format, in declaration order.
     pub const ALL: [GroomFormat; 7] = [
         GroomFormat::Hair,
         GroomFormat::Tfx3,
@@ -111,6 +112,7 @@ impl fmt::Display for GroomFormat {
 pub enum UpAxis {
     /// Detected from the strands (`hair::orient::detect_up`): y or z.
     Auto,
+    /// The file is y-up, like the renderer: kept as written.
     #[default]
     Y,
     /// Converted to y-up by a rotation about x: `(x, y, z) -> (x, z, -y)`.
@@ -135,6 +137,7 @@ pub struct ImportOptions {
     /// Multiplies every point and thickness: file units -> scene units (e.g. 100 for metres to
     /// the default scene's centimetres). Must be finite and > 0.
     pub scale: f32,
+    /// Which axis of the file is up; the groom is rotated to y-up before scaling.
     pub up: UpAxis,
     /// Fiber diameter of every point, scene units, replacing the file's.
     pub thickness: Option<f32>,
@@ -170,44 +173,87 @@ impl ImportOptions {
 /// file path; `strand` is a 0-based strand index in the file, `line` a 1-based line number.
 #[derive(thiserror::Error, Debug)]
 pub enum ImportError {
+    /// A `.hair` file (read, or written from the groom) failed its own checks.
     #[error(transparent)]
     Hair(#[from] HairError),
+    /// The file could not be read or written.
     #[error("{}: cannot {op} file: {source}", .path.display())]
     Io {
+        /// The groom file.
         path: PathBuf,
+        /// What was attempted: `"read"` or `"write"`.
         op: &'static str,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// Neither the file's contents nor its extension identify a supported format.
     #[error("{}: unknown groom format: {reason}", .path.display())]
-    UnknownFormat { path: PathBuf, reason: String },
+    UnknownFormat {
+        /// The groom file.
+        path: PathBuf,
+        /// What was looked at and why it did not match.
+        reason: String,
+    },
+    /// A TressFX `.tfx` file is malformed.
     #[error("{}: TressFX .tfx: {}{problem}", .path.display(), at_strand(*.strand))]
     Tfx {
+        /// The groom file.
         path: PathBuf,
+        /// The strand the problem is in, when it is in one.
         strand: Option<u64>,
+        /// What is wrong.
         problem: String,
     },
+    /// A USC-HairSalon `.data` file is malformed.
     #[error("{}: USC-HairSalon .data: {}{problem}", .path.display(), at_strand(*.strand))]
     UscData {
+        /// The groom file.
         path: PathBuf,
+        /// The strand the problem is in, when it is in one.
         strand: Option<u64>,
+        /// What is wrong.
         problem: String,
     },
+    /// A USD layer or package is malformed or holds no usable `BasisCurves`.
+    ///
     /// `format` is `USD .usda`, `USD .usdc` or `USD .usdz`; `line` is known for `.usda` syntax.
     #[error("{}{}: {format}: {problem}", .path.display(), .line.map(|l| format!(":{l}")).unwrap_or_default())]
     Usd {
+        /// The groom file.
         path: PathBuf,
+        /// Which USD container, as `USD .usda`, `USD .usdc` or `USD .usdz`.
         format: &'static str,
+        /// 1-based line of a `.usda` syntax error.
         line: Option<usize>,
+        /// What is wrong, naming the prim when the problem is in one.
         problem: String,
     },
+    /// An [`ImportOptions`] value is out of range (scale or thickness not finite and > 0).
     #[error("{}: bad import option: {problem}", .path.display())]
-    BadOption { path: PathBuf, problem: String },
+    BadOption {
+        /// The groom file the options were applied to.
+        path: PathBuf,
+        /// Which option and why.
+        problem: String,
+    },
+    /// The groom read breaks the [`Groom`] invariants once options are applied (e.g. a scale
+    /// that overflows the points).
     #[error("{}: invalid groom after import: {reason}", .path.display())]
-    InvalidGroom { path: PathBuf, reason: String },
+    InvalidGroom {
+        /// The groom file.
+        path: PathBuf,
+        /// The first violation found.
+        reason: String,
+    },
+    /// The groom cannot be written in the requested format (an invalid or empty groom, or one
+    /// the format cannot represent).
     #[error("{}: cannot write the groom as {format}: {reason}", .path.display())]
     Unencodable {
+        /// The file being written.
         path: PathBuf,
+        /// The requested format.
         format: GroomFormat,
+        /// Why it cannot hold the groom.
         reason: String,
     },
 }

@@ -16,15 +16,25 @@ pub enum PrepError {
 
     /// A growth mesh needs at least three distinct root positions (duplicate roots count once).
     #[error("the groom has {distinct} distinct root position(s); a growth mesh needs at least 3")]
-    TooFewRoots { distinct: usize },
+    TooFewRoots {
+        /// Distinct root positions the groom has.
+        distinct: usize,
+    },
 
     /// All roots lie on (or very near) one line, so no surface can be spanned.
     #[error("the roots are collinear (spread across the line is {spread:.3e} of their length); no growth mesh can be built")]
-    CollinearRoots { spread: f32 },
+    CollinearRoots {
+        /// The roots' extent across their line relative to their extent along it (the ratio of
+        /// the second to the first principal standard deviation).
+        spread: f32,
+    },
 
     /// Triangulation ran but every candidate triangle was rejected.
     #[error("no growth-mesh triangle survived ({candidates} candidate(s) rejected as too long, folded or over bald skin)")]
-    NoTriangles { candidates: usize },
+    NoTriangles {
+        /// Candidate triangles the triangulation produced, all rejected.
+        candidates: usize,
+    },
 
     /// `PrepParams::guides` is 0 (or below 3 for automatic growth meshes).
     #[error("requested {0} guide strands; at least 3 are needed")]
@@ -35,7 +45,12 @@ pub enum PrepError {
     #[error(
         "the growth mesh has {vertices} distinct vertices but the groom has only {strands} strands"
     )]
-    MoreVerticesThanStrands { vertices: usize, strands: usize },
+    MoreVerticesThanStrands {
+        /// Distinct vertices of the growth mesh, after welding.
+        vertices: usize,
+        /// Strands in the groom.
+        strands: usize,
+    },
 
     /// A user-made growth mesh has no vertices, or a triangle index is out of range.
     #[error("invalid growth mesh: {0}")]
@@ -45,11 +60,19 @@ pub enum PrepError {
     /// unit (e.g. metres vs centimetres).
     #[error("the growth mesh is not on the scalp: median vertex-to-root distance {median_distance:.4} exceeds the tolerance {tolerance:.4} (scene units)")]
     MeshFarFromRoots {
+        /// Median distance from a mesh vertex to its nearest root, scene units.
         median_distance: f32,
+        /// The largest median accepted: `PrepParams::max_root_distance` times the groom's
+        /// bounding-box diagonal, scene units.
         tolerance: f32,
     },
 
     /// Writing the outputs failed.
     #[error("writing {path}: {message}")]
-    Write { path: String, message: String },
+    Write {
+        /// The file or folder being written.
+        path: String,
+        /// The underlying error, as text.
+        message: String,
+    },
 }

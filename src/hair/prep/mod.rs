@@ -119,6 +119,7 @@ pub struct Guide {
 /// The growth mesh: vertex `i` is guide `i`'s root.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GrowthMesh {
+    /// Vertex positions, one per guide: the guide roots, scene units.
     pub positions: Vec<Vec3>,
     /// Outward unit vertex normals (area-weighted from the triangles).
     pub normals: Vec<Vec3>,
@@ -144,7 +145,9 @@ pub struct Prepared {
     /// Guide `i` belongs to growth-mesh vertex `i`. From [`prep`] they come in sampling order:
     /// any prefix is itself spread evenly (a level of detail).
     pub guides: Vec<Guide>,
+    /// The triangle mesh over the guide roots that follow strands are interpolated across.
     pub growth_mesh: GrowthMesh,
+    /// Quality figures and warnings of the run.
     pub summary: PrepSummary,
 }
 

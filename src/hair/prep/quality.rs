@@ -277,6 +277,7 @@ pub struct PrepSummary {
     pub requested_guides: usize,
     /// Guides made (= growth-mesh vertices).
     pub guides: usize,
+    /// Growth-mesh triangles.
     pub triangles: usize,
     /// Median distance between neighbouring guide roots, scene units.
     pub median_spacing: f32,

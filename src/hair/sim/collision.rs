@@ -21,6 +21,7 @@ const GRID: usize = 14;
 /// Spheres `(centre xyz, radius)` in the head's rest frame, scene units.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CollisionShape {
+    /// At most [`MAX_SPHERES`] spheres, each `(centre xyz, radius)`.
     pub spheres: Vec<Vec4>,
     /// How far above a sphere a pushed-out vertex is put, scene units.
     pub margin: f32,

@@ -38,7 +38,9 @@ pub struct SimParams {
     pub global_stiffness: f32,
     /// Local shape stiffness: pull of each edge toward its rest direction in the local frame.
     pub local_stiffness: f32,
+    /// Passes of the local shape constraints per substep.
     pub local_iterations: u32,
+    /// Passes of the edge length constraints per substep (Gauss-Seidel from the root).
     pub length_iterations: u32,
     /// Vertices from the root that are attached to the head (moved, not simulated).
     pub pinned: u32,
@@ -85,7 +87,9 @@ impl SimParams {
 /// The state of every guide strand, laid out as the GPU buffers (`render::sim_pass`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimState {
+    /// Number of guide strands.
     pub guides: usize,
+    /// Points per guide (the same for all), `n`: guide `g` owns entries `g * n..(g + 1) * n`.
     pub points_per_guide: usize,
     /// Current positions; w: fiber diameter (constant, carried to the control points).
     pub positions: Vec<Vec4>,
@@ -216,11 +220,14 @@ impl SimState {
 /// groom by [`SimParams::for_groom`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimSettings {
+    /// The scripted head motion.
     pub motion: Motion,
     /// Wind strength: 0 calm, 1 the breeze of [`SimParams::breeze`].
     pub wind: f32,
     /// `None`: the defaults of [`SimParams::for_groom`].
     pub substeps: Option<u32>,
+    /// Local shape passes per substep (at most 16); `None`: the defaults of
+    /// [`SimParams::for_groom`].
     pub local_iterations: Option<u32>,
 }
 

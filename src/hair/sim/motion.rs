@@ -11,7 +11,9 @@ use std::fmt;
 /// A rigid transform `p ↦ R·p + t` (rotation as a unit quaternion `xyzw`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadPose {
+    /// The rotation `R`, a unit quaternion.
     pub rotation: Quat,
+    /// The translation `t`, scene units.
     pub translation: Vec3,
 }
 
@@ -22,6 +24,7 @@ impl Default for HeadPose {
 }
 
 impl HeadPose {
+    /// The rest pose: no rotation, no translation.
     pub const IDENTITY: HeadPose = HeadPose {
         rotation: Quat::IDENTITY,
         translation: Vec3::ZERO,
@@ -35,6 +38,7 @@ impl HeadPose {
         }
     }
 
+    /// Moves the rest-pose point `p`: `R·p + t`.
     pub fn apply(&self, p: Vec3) -> Vec3 {
         rotate(self.rotation.into(), p) + self.translation
     }
@@ -107,8 +111,10 @@ pub enum Motion {
 }
 
 impl Motion {
+    /// Every motion, in declaration order.
     pub const ALL: [Motion; 4] = [Motion::None, Motion::Nod, Motion::Turn, Motion::Shake];
 
+    /// The CLI spelling: "none", "nod", "turn" or "shake".
     pub fn name(self) -> &'static str {
         match self {
             Motion::None => "none",

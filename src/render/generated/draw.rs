@@ -8,10 +8,10 @@ use crate::gpu::{
     ShaderStage,
 };
 use crate::render::camera_ribbons;
+use crate::render::formats::OutputKind;
 use crate::render::frame::Frame;
 use crate::render::generated::strands::{strip_indices, Detail, GeneratedStrands, StrandLayout};
 use crate::render::hair_technique::{DrawHair, PassTarget};
-use crate::render::targets::OutputKind;
 use std::sync::Arc;
 
 /// How a generated strand is rasterized.

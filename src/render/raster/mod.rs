@@ -15,14 +15,14 @@ pub mod words;
 use crate::gpu::{Cmd, Context, DeviceInfo};
 use crate::render::error::RenderError;
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
+use crate::render::formats::Transparency;
 use crate::render::frame::Frame;
 use crate::render::generated::draw::{GeneratedPass, StrandPrimitive};
 use crate::render::generated::strands::GeneratedStrands;
 use crate::render::hair_technique::{
     HairInputs, HairTechnique, LightHair, LightTarget, MainHair, PassTarget,
 };
-use crate::render::targets::TargetFormats;
-use crate::render::targets::Transparency;
 use crate::scene::Scene;
 use light_pass::{RasterDepthPass, RasterLightHair};
 use main_pass::RasterPass;

@@ -71,6 +71,7 @@ pub enum ShadingModel {
 }
 
 impl ShadingModel {
+    /// Every model, in the command line's order.
     pub const ALL: [ShadingModel; 3] = [
         ShadingModel::Flat,
         ShadingModel::KajiyaKay,

@@ -24,7 +24,9 @@ const MIN_COS: f64 = 1e-2;
 /// (GLSL `HairAverages`), lobe weights applied.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Averages {
+    /// Forward scattering's averages per lobe (R, TT, TRT).
     pub forward: [DVec3; 3],
+    /// Backward scattering's averages per lobe.
     pub backward: [DVec3; 3],
 }
 
@@ -85,9 +87,13 @@ fn ratio(x: DVec3, y: DVec3) -> DVec3 {
 /// attenuation-weighted width beta_f of forward scattering.
 #[derive(Debug, Clone, Copy)]
 pub struct BackScatter {
+    /// Average forward attenuation a_f (clamped below 1).
     pub a_f: DVec3,
+    /// Average backward attenuation a_b.
     pub a_b: DVec3,
+    /// Back-scattered albedo A_b = A_1 + A_3.
     pub big_a_b: DVec3,
+    /// Attenuation-weighted longitudinal width of forward scattering.
     pub beta_f: DVec3,
 }
 

@@ -28,6 +28,7 @@ impl ShadowMode {
         }
     }
 
+    /// Every mode, in the command line's order.
     pub const ALL: [ShadowMode; 4] = [
         ShadowMode::None,
         ShadowMode::Pcf,
@@ -63,8 +64,10 @@ impl ShadowMode {
 
 display_as_value_name!(ShadowMode);
 
+/// How the light's shadows are drawn and filtered.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowSettings {
+    /// The shadow mode.
     pub mode: ShadowMode,
     /// Shadow-map width and height, texels.
     pub size: u32,
@@ -76,13 +79,16 @@ pub struct ShadowSettings {
     pub vsm_blur: u32,
     /// VSM: variance floor, and the fraction of the Chebyshev bound cut to reduce light bleeding.
     pub min_variance: f32,
+    /// (see `min_variance`)
     pub light_bleed: f32,
     /// DOM: opacity each hair fragment adds, and the extinction per unit opacity.
     pub dom_opacity: f32,
+    /// (see `dom_opacity`)
     pub dom_extinction: f32,
     /// Follow strands and segments in the light's pass (tess technique): `None` = as the
     /// main pass. Fewer segments cost little quality in a shadow map (thesis chapter 9).
     pub strands: Option<u32>,
+    /// Segments per follow strand in the light's pass.
     pub segments: u32,
 }
 
@@ -170,13 +176,21 @@ pub fn light_frame(
 
 /// The maps; 1x1 when shadows are off, so descriptor sets are always complete.
 pub struct ShadowMaps {
+    /// Width and height of every used map, texels (unused maps are 1×1).
     pub size: u32,
+    /// The head's depth from the light.
     pub head_depth: Image,
+    /// The hair's depth from the light.
     pub hair_depth: Image,
+    /// VSM: the blurred depth moments.
     pub moments: Image,
+    /// VSM: the half-blurred copy between the blur's two passes.
     pub blur_temp: Image,
+    /// DOM: the deep opacity layers.
     pub opacity: Image,
+    /// Nearest filtering (depth maps).
     pub nearest: Sampler,
+    /// Linear filtering (moments, opacity).
     pub linear: Sampler,
 }
 
@@ -270,6 +284,7 @@ impl ShadowMaps {
         Ok(maps)
     }
 
+    /// Every map, for transitions and tests.
     pub fn images(&self) -> [&Image; 5] {
         [
             &self.head_depth,

@@ -9,12 +9,12 @@ use crate::gpu::{
     GraphicsPipelineDesc, Image, MemoryLocation, Pipeline, ShaderStage,
 };
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
 use crate::render::frame::{Frame, FrameUniforms};
 use crate::render::hair_technique::{HairInputs, LightHair, LightTarget, MainHair};
 use crate::render::head::HeadPass;
 use crate::render::map_scope;
 use crate::render::strands::StrandSettings;
-use crate::render::targets::TargetFormats;
 use maps::{ShadowMaps, ShadowMode, ShadowSettings};
 
 /// Bindings of descriptor set 0 (`frame.glsl` + `shadows.glsl`): the frame uniforms and the maps.

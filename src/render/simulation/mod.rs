@@ -3,6 +3,7 @@
 //! step `round(t · 60)`, whatever the frame rate: a frame that falls behind runs several steps,
 //! and the viewer caps them (the hair then runs slower than the clock, never unstably).
 
+#[doc(hidden)]
 pub mod pass;
 
 use crate::gpu::{Cmd, Context};
@@ -22,7 +23,9 @@ pub const MARGIN_OF_GROOM: f32 = 0.005;
 /// Scene data the simulation derives its parameters from.
 #[derive(Debug, Clone)]
 pub struct SimSetup {
+    /// The TressFX model's parameters, derived from the scene.
     pub params: SimParams,
+    /// What the guides collide with.
     pub shape: CollisionShape,
     /// The pivot of scripted motions.
     pub pivot: Vec3,
@@ -66,7 +69,9 @@ impl SimSetup {
 
 /// A renderer's simulation: the GPU pass and its clock.
 pub struct Simulation {
+    /// The GPU step and the guides' state.
     pub pass: SimPass,
+    /// What the parameters were derived from.
     pub setup: SimSetup,
     settings: Cell<SimSettings>,
     /// Steps run so far.
@@ -104,6 +109,7 @@ impl Simulation {
         }
     }
 
+    /// The simulation of `guides` in `scene` as `settings` asks, at rest.
     pub fn new(
         ctx: &Context,
         scene: &Scene,
@@ -208,10 +214,12 @@ impl Simulation {
         self.user.set(pose);
     }
 
+    /// The pose the application (the viewer's drag) gives the head, on top of the motion.
     pub fn user_pose(&self) -> HeadPose {
         self.user.get()
     }
 
+    /// The simulation's settings (wind as last set).
     pub fn settings(&self) -> SimSettings {
         self.settings.get()
     }

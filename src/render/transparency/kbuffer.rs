@@ -49,6 +49,7 @@ impl KBufferStats {
     }
 }
 
+/// The k-buffer's per-pixel lists: heads, node pool and counter.
 pub struct KBuffer {
     heads: Image,
     nodes: Buffer,

@@ -18,9 +18,10 @@ use crate::gpu::{
 };
 use crate::hair::Groom;
 use crate::render::error::Result;
+use crate::render::formats::TargetFormats;
+use crate::render::formats::Transparency;
 use crate::render::strands::RibbonParams;
-use crate::render::targets::Transparency;
-use crate::render::targets::{OitTargets, RenderTargets, TargetFormats};
+use crate::render::targets::{OitTargets, RenderTargets};
 use crate::render::transparency::kbuffer::KBuffer;
 
 /// What the hair of one transparency mode draws into.
@@ -32,6 +33,7 @@ pub enum OitInputs<'a> {
     KBuffer(&'a KBuffer, &'a DescriptorSet),
 }
 
+/// The composite or resolve of the transparency modes.
 pub struct OitPass {
     pipeline: Pipeline,
     // Last: the pipeline's layout was made from its set (any OitTargets' set is compatible).
@@ -120,7 +122,8 @@ impl OitPass {
             Some(&Attachment {
                 image: &targets.depth,
                 load: Load::Keep,
-                store: false,
+                // An application's depth is still its own after the frame.
+                store: targets.loads,
                 resolve: None,
             }),
         );

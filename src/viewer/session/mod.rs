@@ -326,6 +326,7 @@ impl Session {
                     time,
                     width: e.width,
                     height: e.height,
+                    matrices: None,
                 };
                 match &mut cheaper {
                     Some(rungs) => rungs.record(ctx, cmd, &state, renderer, targets.output())?,
