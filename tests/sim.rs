@@ -314,7 +314,7 @@ fn a_nodding_frame_on_vulkan_1_1_matches_the_default_path() {
 /// head (its signed distance) no more often than at rest, where the groom itself decides.
 #[test]
 fn follow_strands_do_not_sink_into_the_scalp_under_motion() {
-    use vkhair::render::generated::strands::GeneratedStrands;
+    use vkhair::render::compute_strands::strands::GeneratedStrands;
     use vkhair::render::StrandSettings;
     let ctx = context();
     let (scene, guides) = scene_and_guides();

@@ -78,7 +78,7 @@ fn every_technique_draws_each_oit_mode_without_hazards_across_frames() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 150, 8);
     let oit = [Transparency::Wboit, Transparency::KBuffer];
-    // Raster keeps one strand per pixel and refuses both (tests/generated.rs).
+    // Raster keeps one strand per pixel and refuses both (tests/compute_strands.rs).
     let techniques = Technique::ALL
         .into_iter()
         .filter(|&t| t != Technique::Raster);

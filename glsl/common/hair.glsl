@@ -6,7 +6,7 @@ layout(set = 1, binding = 0, std140) uniform Hair {
     vec4 follow;    // x: disc radius (scene units; < 0: each guide's own), y: tip spread, z: length jitter, w: width scale
     vec4 ribbon;    // x: minimum ribbon width (pixels), y: color jitter, z: opacity, w: taper (0..1)
     uvec4 counts;   // x: points per guide, y: isoline segments of a full patch, z: FOLLOW_* kind of the patch table,
-                    // w: guide segments per patch (render::patch_shape::PatchShape; generated/strands.comp: 1)
+                    // w: guide segments per patch (render::patch_shape::PatchShape; compute_strands/strands.comp: 1)
     vec4 lod;       // x: 1 = distance LOD, y: full-detail distance, z: minimum fraction, w: 1 = frustum culling
     vec4 coverage;  // x: least opacity of a ribbon widened to the minimum width
 } hair;

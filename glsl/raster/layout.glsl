@@ -1,6 +1,6 @@
 // The raster technique's push constants (render::raster_words::RasterLayout), shared by the
 // rasterizer (raster/rasterize.glsl) and the per-pixel shading (raster/shade.comp). Include it before
-// generated/vertex_reads.glsl, which reads strand_layout.vertices_per_strand.
+// compute_strands/vertex_reads.glsl, which reads strand_layout.vertices_per_strand.
 #ifndef RASTER_LAYOUT_GLSL
 #define RASTER_LAYOUT_GLSL
 #define STRAND_LAYOUT_DECLARED

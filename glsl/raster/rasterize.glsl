@@ -26,7 +26,7 @@
 #define RASTER_GLSL
 #include "layout.glsl"
 #include "frame.glsl"
-#include "../generated/vertex_reads.glsl"
+#include "../compute_strands/vertex_reads.glsl"
 
 // raster/rasterize.comp enables GL_EXT_shader_atomic_int64 for the 64-bit atomics.
 #include "words.glsl"

@@ -6,7 +6,7 @@
 // target's own precision), the depth stays; raster/resolve.frag draws it.
 #include "layout.glsl"
 #include "hair_fragment.glsl"
-#include "../generated/vertex_reads.glsl"
+#include "../compute_strands/vertex_reads.glsl"
 #include "points.glsl"
 
 layout(local_size_x = 64) in;

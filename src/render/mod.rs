@@ -10,11 +10,11 @@
 
 mod brute;
 mod camera_ribbons;
+#[doc(hidden)]
+pub mod compute_strands;
 mod error;
 mod formats;
 mod frame;
-#[doc(hidden)]
-pub mod generated;
 mod guides;
 mod hair_data;
 mod hair_technique;

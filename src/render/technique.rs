@@ -5,7 +5,7 @@
 use crate::gpu::{DeviceInfo, GpuError};
 use crate::render::error::Result;
 use crate::render::hair_technique::HairTechnique;
-use crate::render::{brute, generated, guides, raster, tess};
+use crate::render::{brute, compute_strands, guides, raster, tess};
 use clap::ValueEnum;
 
 /// How the groom is drawn.
@@ -56,8 +56,8 @@ impl Technique {
             Technique::Guides => &guides::Guides,
             Technique::Tess => &tess::Tess { ribbons: true },
             Technique::TessLines => &tess::Tess { ribbons: false },
-            Technique::Lines => &generated::Generated::LINES,
-            Technique::Ribbons => &generated::Generated::RIBBONS,
+            Technique::Lines => &compute_strands::ComputeStrands::LINES,
+            Technique::Ribbons => &compute_strands::ComputeStrands::RIBBONS,
             Technique::Raster => &raster::Raster,
         }
     }

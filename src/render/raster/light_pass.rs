@@ -3,9 +3,9 @@
 //! drawn from the same generated strands as `lines` draws them.
 
 use crate::gpu::{vk, Cmd, Context, DescriptorSet, Image, ImageUse, Result};
+use crate::render::compute_strands::draw::GeneratedPass;
+use crate::render::compute_strands::strands::{Detail, GeneratedStrands};
 use crate::render::frame::Frame;
-use crate::render::generated::draw::GeneratedPass;
-use crate::render::generated::strands::{Detail, GeneratedStrands};
 use crate::render::hair_technique::{DrawHair, LightHair};
 use crate::render::raster::words::{StrandRaster, Words};
 use std::sync::Arc;

@@ -7,8 +7,8 @@
 use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, GraphicsPipelineDesc, Pipeline, Result, ShaderStage,
 };
+use crate::render::compute_strands::strands::{Detail, GeneratedStrands};
 use crate::render::frame::Frame;
-use crate::render::generated::strands::{Detail, GeneratedStrands};
 use crate::render::hair_technique::PassTarget;
 use crate::render::raster::words::{
     RasterLayout, StrandRaster, Visibility, Words, COLLECT_GROUPS_OFFSET,

@@ -13,13 +13,13 @@ pub mod main_pass;
 pub mod words;
 
 use crate::gpu::{Cmd, Context, DeviceInfo};
+use crate::render::compute_strands::draw::{GeneratedPass, StrandPrimitive};
+use crate::render::compute_strands::strands::GeneratedStrands;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
 use crate::render::formats::TargetFormats;
 use crate::render::formats::Transparency;
 use crate::render::frame::Frame;
-use crate::render::generated::draw::{GeneratedPass, StrandPrimitive};
-use crate::render::generated::strands::GeneratedStrands;
 use crate::render::hair_technique::{
     HairInputs, HairTechnique, LightHair, LightTarget, MainHair, PassTarget,
 };

@@ -1,6 +1,6 @@
 //! The `raster` technique's words and rasterizer, shared by its main pass (`main_pass`) and its
 //! light's pass (`light_pass`): the follow strands generated this frame
-//! (`generated::strands`) rasterized in compute as one-pixel lines (`glsl/raster/rasterize.glsl`),
+//! (`compute_strands::strands`) rasterized in compute as one-pixel lines (`glsl/raster/rasterize.glsl`),
 //! each covered pixel taking an atomic minimum of its word.
 //! - Main pass: 64-bit words, the window depth in the high half and in the low half the
 //!   nearest strand point ([`param_bits`]), plus the covered-pixel list the shading reads.
@@ -13,7 +13,7 @@ use crate::gpu::{
     shaders, vk, Binding, BindingResource, Buffer, BufferView, Cmd, Context, DescriptorSet,
     GpuError, MemoryLocation, Pipeline, Result,
 };
-use crate::render::generated::strands::{dispatch_grid, Detail, GeneratedStrands};
+use crate::render::compute_strands::strands::{dispatch_grid, Detail, GeneratedStrands};
 use bytemuck::{Pod, Zeroable};
 use std::sync::Arc;
 

@@ -60,7 +60,7 @@ impl PatchShape {
     }
 
     /// One guide segment per patch, `segments` isoline segments each (the compute generation's
-    /// layout: `glsl/generated/strands.comp` reads `Hair::counts.y` as segments per guide segment).
+    /// layout: `glsl/compute_strands/strands.comp` reads `Hair::counts.y` as segments per guide segment).
     pub fn per_guide_segment(points_per_guide: usize, segments: u32) -> PatchShape {
         PatchShape {
             curve: points_per_guide.saturating_sub(1).max(1) as u32,

@@ -1,6 +1,6 @@
 #version 450
 // Generated follow strands as hardware line strips (the `lines` technique): vertex pulling
-// from the buffer generated/strands.comp filled, one pixel wide. Outputs as camera_ribbons/expand.geom's, so the
+// from the buffer compute_strands/strands.comp filled, one pixel wide. Outputs as camera_ribbons/expand.geom's, so the
 // ribbons' fragment shaders serve; colors shaded per vertex when `lit`.
 // With analytic coverage on, alpha is the line's coverage (coverage.glsl).
 #include "frame.glsl"

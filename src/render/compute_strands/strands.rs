@@ -19,14 +19,14 @@ use crate::render::tess::budget;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
-/// Invocations per workgroup of `glsl/generated/strands.comp` (one per strand) and
-/// `glsl/generated/shade.comp` (one per vertex).
+/// Invocations per workgroup of `glsl/compute_strands/strands.comp` (one per strand) and
+/// `glsl/compute_strands/shade.comp` (one per vertex).
 const WORKGROUP: u64 = 64;
 /// The guaranteed minimum of `maxComputeWorkGroupCount[0]`; wider dispatches wrap into y.
 const MAX_GROUPS_X: u64 = 65_535;
 
 /// Workgroups for `invocations` invocations of [`WORKGROUP`] (the 64 of `local_size_x` in
-/// `generated/strands.comp`, `generated/shade.comp` and `raster/rasterize.glsl`), in rows of at
+/// `compute_strands/strands.comp`, `compute_strands/shade.comp` and `raster/rasterize.glsl`), in rows of at
 /// most [`MAX_GROUPS_X`]: the shaders take their index as `x + y * gl_NumWorkGroups.x * 64`.
 pub(crate) fn dispatch_grid(invocations: u64) -> (u32, u32) {
     let groups = invocations.div_ceil(WORKGROUP).max(1);
@@ -37,7 +37,7 @@ pub(crate) fn dispatch_grid(invocations: u64) -> (u32, u32) {
     }
 }
 
-/// Mirrors `StrandLayout` in `glsl/generated/vertices.glsl` (push constants).
+/// Mirrors `StrandLayout` in `glsl/compute_strands/vertices.glsl` (push constants).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct StrandLayout {
@@ -60,7 +60,7 @@ pub struct GeneratedStrands {
     /// Set 1 (`glsl/common/hair.glsl`): hair uniforms, guide control points, follow offsets
     /// and colors; read by the generation and the draws.
     pub(crate) hair: HairBindings,
-    /// Set 2 (`glsl/generated/vertices.glsl`): strand owners, the generated vertices, their
+    /// Set 2 (`glsl/compute_strands/vertices.glsl`): strand owners, the generated vertices, their
     /// lit colors and tangents, and texel views of the last three.
     pub(crate) set: DescriptorSet,
     /// Vertices, tangents, lit colors as texels (bindings 4-6); dropped before the buffers.
@@ -182,7 +182,7 @@ impl GeneratedStrands {
             MemoryLocation::GpuOnly,
         )?;
         let stages = vk::ShaderStageFlags::COMPUTE | vk::ShaderStageFlags::VERTEX;
-        // Binding order of `glsl/generated/vertices.glsl`.
+        // Binding order of `glsl/compute_strands/vertices.glsl`.
         let mut bindings: Vec<Binding> = [&strand_guides, &vertices, &lit, &tangents]
             .into_iter()
             .zip(0..)
@@ -211,7 +211,7 @@ impl GeneratedStrands {
         // never bound, so any layout fills it.
         let pipeline = Pipeline::compute_specialized(
             ctx,
-            shaders::GENERATED_STRANDS_COMP,
+            shaders::COMPUTE_STRANDS_STRANDS_COMP,
             &[&hair.set, &hair.set, &set],
             std::mem::size_of::<StrandLayout>() as u32,
             &[hair.texel_constant()],
@@ -226,7 +226,7 @@ impl GeneratedStrands {
                     .collect();
                 Pipeline::compute_specialized(
                     ctx,
-                    shaders::GENERATED_SHADE_COMP,
+                    shaders::COMPUTE_STRANDS_SHADE_COMP,
                     &[frame, &hair.set, &set],
                     push,
                     &constants,

@@ -8,9 +8,11 @@ use crate::gpu::{
     ShaderStage,
 };
 use crate::render::camera_ribbons;
+use crate::render::compute_strands::strands::{
+    strip_indices, Detail, GeneratedStrands, StrandLayout,
+};
 use crate::render::formats::OutputKind;
 use crate::render::frame::Frame;
-use crate::render::generated::strands::{strip_indices, Detail, GeneratedStrands, StrandLayout};
 use crate::render::hair_technique::{DrawHair, PassTarget};
 use std::sync::Arc;
 
@@ -45,12 +47,12 @@ impl GeneratedPass {
         let formats = target.formats;
         let (vertex, topology, edges) = match primitive {
             StrandPrimitive::Lines => (
-                shaders::GENERATED_LINES_VERT,
+                shaders::COMPUTE_STRANDS_LINES_VERT,
                 vk::PrimitiveTopology::LINE_STRIP,
                 1,
             ),
             StrandPrimitive::Ribbons => (
-                shaders::GENERATED_RIBBONS_VERT,
+                shaders::COMPUTE_STRANDS_RIBBONS_VERT,
                 vk::PrimitiveTopology::TRIANGLE_STRIP,
                 2,
             ),
@@ -64,10 +66,10 @@ impl GeneratedPass {
             );
         let (fragment, oit) = if lit {
             (
-                shaders::GENERATED_LIT_FRAG,
+                shaders::COMPUTE_STRANDS_LIT_FRAG,
                 [
-                    shaders::GENERATED_LIT_WBOIT_FRAG,
-                    shaders::GENERATED_LIT_KBUFFER_FRAG,
+                    shaders::COMPUTE_STRANDS_LIT_WBOIT_FRAG,
+                    shaders::COMPUTE_STRANDS_LIT_KBUFFER_FRAG,
                 ],
             )
         } else {

@@ -18,15 +18,15 @@ use std::sync::Arc;
 use strands::{Detail, GeneratedStrands};
 
 /// The technique: the generated strands drawn as `primitive`.
-pub struct Generated {
+pub struct ComputeStrands {
     pub primitive: StrandPrimitive,
 }
 
-impl Generated {
-    pub const LINES: Generated = Generated {
+impl ComputeStrands {
+    pub const LINES: ComputeStrands = ComputeStrands {
         primitive: StrandPrimitive::Lines,
     };
-    pub const RIBBONS: Generated = Generated {
+    pub const RIBBONS: ComputeStrands = ComputeStrands {
         primitive: StrandPrimitive::Ribbons,
     };
 
@@ -38,7 +38,7 @@ impl Generated {
     }
 }
 
-impl HairTechnique for Generated {
+impl HairTechnique for ComputeStrands {
     fn draws_follow_strands(&self) -> bool {
         true
     }

@@ -1,7 +1,7 @@
-// Reading the follow strands generated this frame (generated/strands.comp): shared by the vertex
+// Reading the follow strands generated this frame (compute_strands/strands.comp): shared by the vertex
 // shaders of the lines and ribbons techniques.
-#ifndef GENERATED_STRAND_GLSL
-#define GENERATED_STRAND_GLSL
+#ifndef COMPUTE_STRANDS_VERTEX_READS_GLSL
+#define COMPUTE_STRANDS_VERTEX_READS_GLSL
 #include "hair.glsl"
 #include "strand.glsl"
 #include "vertices.glsl"
@@ -36,7 +36,7 @@ GeneratedVertex generated_vertex(uint index) {
 }
 
 #ifndef SHADE_STRANDS
-// The color generated/shade.comp lit vertex `index` with.
+// The color compute_strands/shade.comp lit vertex `index` with.
 vec3 lit_color(uint index) {
     uvec2 c = strand_lit_at(index);
     return vec3(unpackHalf2x16(c.x), unpackHalf2x16(c.y).x);

@@ -1,4 +1,4 @@
-// Hair already shaded per vertex (generated/shade.comp): the interpolated color, its opacity times
+// Hair already shaded per vertex (compute_strands/shade.comp): the interpolated color, its opacity times
 // the analytic coverage in the transparency modes. Declares every output of the lines and
 // ribbons vertex shaders (camera_ribbons/expand.geom's interface), unread but kept (the including files carry
 // the keep-interface marker, see build.rs), so none goes unconsumed on devices without

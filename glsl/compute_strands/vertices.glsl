@@ -1,4 +1,4 @@
-// Follow strands generated once per frame (generated/strands.comp) and drawn by the lines and
+// Follow strands generated once per frame (compute_strands/strands.comp) and drawn by the lines and
 // ribbons techniques: descriptor set 2 and the push constants, mirrored by
 // `render::generate_pass`.
 #ifndef STRAND_VERTICES_GLSL
@@ -17,7 +17,7 @@ layout(set = 2, binding = 1, std430) readonly buffer StrandVertices { vec4 stran
 layout(set = 2, binding = 3, std430) readonly buffer StrandTangents { uint strand_tangents[]; };
 #endif
 
-// Per strand vertex, when shaded per vertex (generated/shade.comp): packHalf2x16 of the lit linear
+// Per strand vertex, when shaded per vertex (compute_strands/shade.comp): packHalf2x16 of the lit linear
 // RGB and 1.
 #ifdef SHADE_STRANDS
 layout(set = 2, binding = 2, std430) writeonly buffer StrandLit { uvec2 strand_lit[]; };

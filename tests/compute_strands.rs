@@ -9,7 +9,7 @@ use vkhair::gpu::PipelineStatistics;
 use vkhair::hair::follow::GuideSet;
 use vkhair::hair::follow_groom::groom_strand_point;
 use vkhair::hair::generate::HairStyle;
-use vkhair::render::generated::strands::GeneratedStrands;
+use vkhair::render::compute_strands::strands::GeneratedStrands;
 use vkhair::render::tess::layout::{tess_tables, PatchOutput, TessTables};
 use vkhair::render::{
     render_offscreen, Interpolation, RenderSettings, ShadowMode, StrandSettings, Technique,
