@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets on stable Rust and runs each for a while:
-#   fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]      (default 600 s; targets hair tfx usc_data usda obj)
+#   fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]      (default 600 s; targets hair tfx usc_data usda usdc usdz obj)
 # FUZZ_PROFILE=smoke builds with fuzz/Cargo.toml's `smoke` profile (less optimisation, no debug
 # info: a shorter build for the few-second CI smoke; the default `release` is for long runs).
 # e.g. `fuzz/run.sh 5` is the CI smoke, `nice -n 19 fuzz/run.sh 600` the maintained 10-minute run.
@@ -19,7 +19,7 @@ cd "$(dirname "$0")"
 seconds=${1:-600}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(hair tfx usc_data usda obj)
+[ ${#targets[@]} -gt 0 ] || targets=(hair tfx usc_data usda usdc usdz obj)
 triple=$(rustc -vV | sed -n 's/^host: //p')
 
 profile=${FUZZ_PROFILE:-release}

@@ -54,7 +54,7 @@ fn truncated_hair_file_is_a_one_line_error() {
             "--hair",
             path.to_str().unwrap(),
             "--out",
-            "/dev/null",
+            scratch("truncated.png").to_str().unwrap(),
         ],
     ] {
         assert_one_line_error(&vkhair(&cmd), "truncated.hair");
@@ -141,8 +141,8 @@ fn bad_arguments_are_rejected() {
     );
     assert_one_line_error(&vkhair(&["render", "--msaa", "3"]), "not 1 or 4");
     assert_one_line_error(
-        &vkhair(&["render", "--width", "0", "--out", "/dev/null"]),
-        "out of range",
+        &vkhair(&["render", "--width", "0"]),
+        "invalid value '0' for '--width <WIDTH>': a whole number from 1 to 16384 (pixels)",
     );
     assert!(vkhair(&["--help"]).status.success());
 }

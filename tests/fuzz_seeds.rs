@@ -120,6 +120,12 @@ fn seeds() -> BTreeMap<(&'static str, String), Vec<u8>> {
     for (name, text) in OBJ {
         put("obj", name, text.as_bytes().to_vec());
     }
+    // Binary USD is not written by vkhair: the seeds are the test fixtures, made by
+    // tests/fixtures/usd/make_fixtures.py with Pixar's library.
+    let fixtures = common::manifest_dir().join("tests/fixtures/usd");
+    for (target, name) in [("usdc", "groom.usdc"), ("usdz", "groom.usdz")] {
+        put(target, name, std::fs::read(fixtures.join(name)).unwrap());
+    }
     s
 }
 
@@ -153,6 +159,8 @@ fn committed_fuzz_seeds_are_current_and_load() {
                     "tfx" if name.starts_with("v3") => &[GroomFormat::Tfx3],
                     "tfx" => &[GroomFormat::Tfx4],
                     "usc_data" => &[GroomFormat::UscData],
+                    "usdc" => &[GroomFormat::Usdc],
+                    "usdz" => &[GroomFormat::Usdz],
                     _ => &[GroomFormat::Usda],
                 };
                 formats
@@ -170,13 +178,18 @@ fn committed_fuzz_seeds_are_current_and_load() {
 }
 
 /// Inputs the fuzzers once crashed on (`fuzz/regressions/<target>/`): each must now give an
-/// error of one line, never a panic. Add a file here for every crash fixed.
+/// error of one line, never a panic. Add a file here for every crash fixed. Binary USD
+/// (`usdc`, `usdz`) is replayed through the `vkhair` binary, whose decoder child may abort
+/// (`tests/hostile_input.rs`); in this process it would take the test down.
 #[test]
 fn fuzz_regressions_stay_fixed() {
     let dir = common::manifest_dir().join("fuzz/regressions");
     let mut replayed = 0;
     for target in std::fs::read_dir(&dir).unwrap() {
         let target = target.unwrap().path();
+        if target.ends_with("usdc") || target.ends_with("usdz") {
+            continue;
+        }
         for file in std::fs::read_dir(&target).unwrap() {
             let path = file.unwrap().path();
             let bytes = std::fs::read(&path).unwrap();

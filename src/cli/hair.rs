@@ -1,6 +1,7 @@
 //! The render options: the frame, the technique, and the hair's options in groups, each group
 //! turning into its part of [`RenderSettings`] with its ranges checked.
 
+use super::number;
 use crate::hair::sim::{Motion, SimSettings};
 use crate::render::transparency::kbuffer;
 use crate::render::{
@@ -10,24 +11,29 @@ use crate::scene::GuideSource;
 use clap::Args;
 use std::path::PathBuf;
 
+/// The most follow strands a frame takes.
+pub const MAX_STRANDS: u32 = 64 * 1024 * 1024;
+/// The most segments a follow strand takes.
+pub const MAX_SEGMENTS: u32 = 4096;
+
 /// The frame and its camera.
 #[derive(Debug, Clone, Args)]
 #[command(next_help_heading = "Frame")]
 pub struct FrameArgs {
     /// Frame width, pixels (the window's in the viewer).
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, default_value_t = 1280, allow_negative_numbers = true, value_parser = number::count(1u32..=16384, "pixels"))]
     pub width: u32,
     /// Frame height, pixels.
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, default_value_t = 720, allow_negative_numbers = true, value_parser = number::count(1u32..=16384, "pixels"))]
     pub height: u32,
     /// Scene time of the (first) frame, seconds: drives the orbiting light and the simulation.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = number::finite("seconds"))]
     pub time: f32,
     /// MSAA samples (1 or 4).
     #[arg(long, default_value_t = 4, value_parser = super::parse_msaa)]
     pub msaa: u32,
     /// Move the framed camera this many times as far from the scene.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = number::positive("times the framed distance"))]
     pub camera_distance: f32,
 }
 
@@ -36,7 +42,7 @@ pub struct FrameArgs {
 #[command(next_help_heading = "Guides")]
 pub struct GuideArgs {
     /// Guide strands picked from the groom (default: as many as cover it, from 418 up).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(3usize..=1 << 24, "guide strands"))]
     pub guides: Option<usize>,
     /// A hand-made growth mesh (.obj, any polygons): its vertices pick the guide strands.
     #[arg(long, conflicts_with_all = ["guides", "prep"])]
@@ -51,26 +57,26 @@ pub struct GuideArgs {
 #[command(next_help_heading = "Follow strands")]
 pub struct StrandArgs {
     /// Follow strands in total (default: the groom's strand count).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(1u32..=MAX_STRANDS, "follow strands"))]
     pub strands: Option<u32>,
     /// Segments per follow strand.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, allow_negative_numbers = true, value_parser = number::count(1u32..=MAX_SEGMENTS, "segments per strand"))]
     pub segments: u32,
     /// How follow strands are made from the guides.
     #[arg(long, default_value = "groom")]
     pub interp: Interpolation,
     /// Fraction of multi-strand follow strands with --interp mix.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true, value_parser = number::within(0.0..=1.0, "a fraction of the follow strands"))]
     pub mix: f32,
     /// Radius of the follow-strand disc around every guide root (single-strand), scene units
     /// (default: each guide's, measured from the strands it stands for).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::non_negative("scene units"))]
     pub radius: Option<f32>,
     /// Distance LOD: fewer, wider follow strands and fewer segments far away.
     #[arg(long)]
     pub lod: bool,
     /// Distance of full detail for --lod, scene units (default: the framed camera's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::positive("scene units"))]
     pub lod_distance: Option<f32>,
     /// Keep tessellated patches outside the view frustum (culling is on by default).
     #[arg(long)]
@@ -85,20 +91,20 @@ pub struct ShadingArgs {
     #[arg(long, default_value = "kajiya-kay")]
     pub shading: ShadingModel,
     /// Marschner longitudinal shift alpha_R, degrees (TT and TRT follow).
-    #[arg(long, default_value_t = -7.0)]
+    #[arg(long, default_value_t = -7.0, allow_negative_numbers = true, value_parser = number::within(-45.0..=45.0, "degrees"))]
     pub shift: f32,
     /// Marschner longitudinal roughness beta_R, degrees (TT and TRT follow).
-    #[arg(long, default_value_t = 7.5)]
+    #[arg(long, default_value_t = 7.5, allow_negative_numbers = true, value_parser = number::above(0.0, 90.0, "degrees"))]
     pub roughness: f32,
     /// Marschner lobe weights R,TT,TRT.
-    #[arg(long, value_delimiter = ',', num_args = 3, default_values_t = [1.0, 1.0, 1.0])]
+    #[arg(long, value_delimiter = ',', num_args = 1..=3, default_values_t = [1.0, 1.0, 1.0], allow_negative_numbers = true, value_parser = number::non_negative("a weight"))]
     pub lobes: Vec<f32>,
     /// Hair color r,g,b (linear, 0..1) replacing the groom's; drives Marschner's absorption
     /// (with multiple scattering it is the hair volume's color).
-    #[arg(long, value_delimiter = ',', num_args = 3)]
+    #[arg(long, value_delimiter = ',', num_args = 1..=3, allow_negative_numbers = true, value_parser = number::within(0.0..=1.0, "linear color"))]
     pub hair_color: Option<Vec<f32>>,
     /// Multiplies the light on hair (default: 1, pi^2 for Marschner's physical albedo).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::positive("times the light"))]
     pub hair_gain: Option<f32>,
     /// Marschner: single scattering only (no dual-scattering approximation).
     #[arg(long)]
@@ -117,16 +123,16 @@ pub struct ShadowArgs {
     #[arg(long, default_value = "pcf")]
     pub shadows: ShadowMode,
     /// Shadow-map size, texels.
-    #[arg(long, default_value_t = 1024)]
+    #[arg(long, default_value_t = 1024, allow_negative_numbers = true, value_parser = number::count(16u32..=8192, "texels"))]
     pub shadow_size: u32,
     /// PCF taps on each side of the center texel.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = number::count(0u32..=8, "texels"))]
     pub pcf_radius: u32,
     /// Follow strands in the light's pass (default: as the main pass).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(1u32..=MAX_STRANDS, "follow strands"))]
     pub shadow_strands: Option<u32>,
     /// Segments per follow strand in the light's pass.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true, value_parser = number::count(1u32..=MAX_SEGMENTS, "segments per strand"))]
     pub shadow_segments: u32,
 }
 
@@ -143,13 +149,13 @@ pub struct SimArgs {
     #[arg(long, default_value = "none")]
     pub motion: Motion,
     /// Wind strength with --simulate: 0 calm, 1 a breeze (4 m/s^2 across the strands).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = number::within(0.0..=10.0, "breezes"))]
     pub wind: f32,
     /// Simulation substeps per 60 Hz step (default 2).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(1u32..=16, "substeps per step"))]
     pub sim_substeps: Option<u32>,
     /// Local shape constraint iterations per substep (default 2).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(0u32..=16, "iterations per substep"))]
     pub sim_iterations: Option<u32>,
 }
 
@@ -163,7 +169,7 @@ pub struct TransparencyArgs {
     pub transparency: Transparency,
     /// The k-buffer's node pool in nodes per pixel (1..=64, 16 bytes each; fragments past it
     /// are dropped and counted).
-    #[arg(long, default_value_t = kbuffer::DEFAULT_NODES_PER_PIXEL)]
+    #[arg(long, default_value_t = kbuffer::DEFAULT_NODES_PER_PIXEL, allow_negative_numbers = true, value_parser = number::count(1u32..=kbuffer::MAX_NODES_PER_PIXEL, "nodes per pixel"))]
     pub kbuffer_nodes: u32,
     /// brute, brute-per-strand and lines draw smooth lines (VK_EXT_line_rasterization: each
     /// pixel's coverage of the one-pixel line blended as alpha; with --msaa 1 and opaque
@@ -313,9 +319,13 @@ impl ShadingArgs {
         p.scatter.x = if self.single_scattering { 0.0 } else { 1.0 };
         p.lobes.x = self.shift.to_radians();
         p.lobes.y = self.roughness.to_radians();
-        if self.lobes.len() == 3 {
-            p.weights = glam::Vec4::new(self.lobes[0], self.lobes[1], self.lobes[2], p.weights.w);
-        }
+        let [r, tt, trt] = self.lobes[..] else {
+            return Err(format!(
+                "--lobes takes three weights R,TT,TRT (got {})",
+                self.lobes.len()
+            ));
+        };
+        p.weights = glam::Vec4::new(r, tt, trt, p.weights.w);
         s.hair_light_gain = self.hair_gain.unwrap_or(self.shading.default_light_gain());
         Ok(())
     }

@@ -7,6 +7,7 @@
 
 mod device;
 mod hair;
+pub mod number;
 mod scene;
 
 pub use device::{parse_vulkan, DeviceArgs};
@@ -24,6 +25,29 @@ pub fn parse_msaa(s: &str) -> Result<u32, String> {
         _ => Err(format!(
             "`{s}` is not 1 or 4 (the sample counts every Vulkan device supports)"
         )),
+    }
+}
+
+/// Parses a PNG to be written (`--out frame.png`), checked before any work: a `.png` name, not
+/// a folder, in a folder that exists.
+pub fn parse_png_out(s: &str) -> Result<std::path::PathBuf, String> {
+    let path = std::path::PathBuf::from(s);
+    if path.is_dir() {
+        return Err(format!(
+            "{s} is a folder; name the PNG to write, e.g. {s}/frame.png"
+        ));
+    }
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        return Err(format!("{s}: the frame is written as PNG; name it *.png"));
+    }
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            Err(format!("{}: no such folder", dir.display()))
+        }
+        _ => Ok(path),
     }
 }
 

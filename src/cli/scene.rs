@@ -37,7 +37,7 @@ impl GroomArgs {
 pub struct ImportArgs {
     /// Multiply the groom's points and thickness by this (file units to scene units, e.g. 100
     /// for metres to the default scene's centimetres).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = super::number::positive("scene units per file unit"))]
     pub scale: f32,
     /// Up axis of the groom file: auto (detected from the groom, see `vkhair info`; a USD
     /// stage's own upAxis is applied when reading, and auto then keeps it), y, or z (converted
@@ -46,7 +46,7 @@ pub struct ImportArgs {
     pub up: UpAxis,
     /// Fiber diameter in scene units for every point, replacing the file's (default: the
     /// file's, unless it is a uniform placeholder implausible for the groom's size).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::number::positive("scene units"))]
     pub thickness: Option<f32>,
 }
 

@@ -30,20 +30,20 @@ pub struct Mesh {
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
     /// The file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The OBJ file.
         path: PathBuf,
         /// The operating system's error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// tobj rejected the file's contents.
-    #[error("{path}: OBJ parse error: {source}")]
+    #[error("{path}: OBJ parse error: {error}")]
     Parse {
         /// The OBJ file.
         path: PathBuf,
         /// tobj's description of the problem.
-        source: tobj::LoadError,
+        error: tobj::LoadError,
     },
     /// The file parsed but holds no face, so there is no surface to render or grow hair from.
     #[error("{path}: the file contains no triangles")]
@@ -143,9 +143,9 @@ impl Mesh {
         let path = path.as_ref();
         // Read the file ourselves so an I/O failure keeps its `std::io::Error` (tobj would
         // collapse it into `OpenFileFailed`).
-        let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+        let bytes = crate::geometry::input::read(path).map_err(|error| MeshError::Io {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Self::parse_obj(&bytes, path)
     }
@@ -163,9 +163,9 @@ impl Mesh {
         let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
             Err(tobj::LoadError::OpenFileFailed)
         })
-        .map_err(|source| MeshError::Parse {
+        .map_err(|error| MeshError::Parse {
             path: path.to_owned(),
-            source,
+            error,
         })?;
 
         let mut mesh = Mesh::default();
@@ -266,9 +266,9 @@ impl Mesh {
             let (a, b, c) = (t[0] + 1, t[1] + 1, t[2] + 1);
             let _ = writeln!(text, "f {a}//{a} {b}//{b} {c}//{c}");
         }
-        std::fs::write(path, text).map_err(|source| MeshError::Io {
+        std::fs::write(path, text).map_err(|error| MeshError::Io {
             path: path.to_owned(),
-            source,
+            error,
         })
     }
 

@@ -3,5 +3,6 @@
 //! numbers that sample them. No Vulkan here.
 
 pub mod head;
+pub mod input;
 pub mod mesh;
 pub mod rng;

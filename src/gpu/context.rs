@@ -430,10 +430,10 @@ fn new_allocator(
         buffer_device_address: false,
         allocation_sizes: Default::default(),
     })
-    .map_err(|source| GpuError::Alloc {
+    .map_err(|error| GpuError::Alloc {
         name: "allocator".into(),
         bytes: 0,
-        source,
+        error,
     })?;
     Ok(Arc::new(Mutex::new(allocator)))
 }

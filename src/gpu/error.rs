@@ -103,14 +103,14 @@ pub enum GpuError {
     },
 
     /// The GPU memory allocator could not place a resource (or could not be created).
-    #[error("allocating {} of GPU memory for `{name}` failed: {source}", Bytes(*.bytes))]
+    #[error("allocating {} of GPU memory for `{name}` failed: {error}", Bytes(*.bytes))]
     Alloc {
         /// The debug name of the resource being allocated.
         name: String,
         /// Bytes requested.
         bytes: u64,
         /// The allocator's error.
-        source: gpu_allocator::AllocationError,
+        error: gpu_allocator::AllocationError,
     },
 
     /// A resource or a plan larger than a device or host limit, refused before allocating.
@@ -134,12 +134,12 @@ pub enum GpuError {
 
     /// A large host allocation (e.g. the follow strands of a huge `--strands`) that could not
     /// be reserved.
-    #[error("reserving host memory for {what} failed: {source}; use fewer --strands")]
+    #[error("reserving host memory for {what} failed: {error}; use fewer --strands")]
     HostAlloc {
         /// What the memory was for.
         what: &'static str,
         /// The error from `try_reserve`.
-        source: std::collections::TryReserveError,
+        error: std::collections::TryReserveError,
     },
 
     /// A refused request (a bad argument, setting or environment value, a size mismatch);

@@ -29,10 +29,10 @@ fn allocate(
             linear,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         })
-        .map_err(|source| GpuError::Alloc {
+        .map_err(|error| GpuError::Alloc {
             name: name.to_string(),
             bytes: requirements.size,
-            source,
+            error,
         })
 }
 

@@ -63,14 +63,14 @@ const MEMORY_PATH: &str = "<in-memory groom>";
 #[derive(thiserror::Error, Debug)]
 pub enum HairError {
     /// The file could not be read or written.
-    #[error("{}: cannot {op} file: {source}", .path.display())]
+    #[error("{}: cannot {op} file: {error}", .path.display())]
     Io {
         /// The `.hair` file.
         path: PathBuf,
         /// What was attempted: `"read"` or `"write"`.
         op: &'static str,
         /// The operating system's error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is shorter than the 128-byte header.
     #[error("{}: file is {len} bytes, too short for the {HEADER_SIZE}-byte header", .path.display())]
@@ -814,10 +814,10 @@ pub fn read_hair_file(path: &Path) -> Result<Groom, HairError> {
 
 /// Reads and validates a `.hair` file, keeping its stored representation.
 pub fn read_hair_file_raw(path: &Path) -> Result<HairFile, HairError> {
-    let bytes = std::fs::read(path).map_err(|source| HairError::Io {
+    let bytes = crate::geometry::input::read(path).map_err(|error| HairError::Io {
         path: path.into(),
         op: "read",
-        source,
+        error,
     })?;
     HairFile::parse(&bytes, path)
 }
@@ -825,10 +825,10 @@ pub fn read_hair_file_raw(path: &Path) -> Result<HairFile, HairError> {
 /// Writes `groom` in its most compact `.hair` form (see [`HairFile::from_groom`]).
 pub fn write_hair_file(path: &Path, groom: &Groom, info: &str) -> Result<(), HairError> {
     let bytes = HairFile::from_groom_at(groom, info, path)?.to_bytes();
-    std::fs::write(path, bytes).map_err(|source| HairError::Io {
+    std::fs::write(path, bytes).map_err(|error| HairError::Io {
         path: path.into(),
         op: "write",
-        source,
+        error,
     })
 }
 

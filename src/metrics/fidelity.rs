@@ -221,6 +221,37 @@ pub fn opacity(image: &image::RgbaImage) -> Vec<f32> {
         .collect()
 }
 
+/// Per-pixel coverage of any shaded frame: 1 where a pixel is not the renderer's background
+/// (a channel more than [`SILHOUETTE_LEVELS`] 8-bit levels from it), else 0. For comparing the
+/// silhouettes of two frames that are not flat-white renders ([`compare_opacities`]).
+pub fn silhouette(image: &image::RgbaImage) -> Vec<f32> {
+    let bg = crate::render::BACKGROUND.map(linear_to_srgb);
+    image
+        .pixels()
+        .map(|p| {
+            let far = (0..3).any(|c| p.0[c].abs_diff(bg[c]) > SILHOUETTE_LEVELS);
+            if far {
+                1.0
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// How far (8-bit levels, any channel) a pixel must be from the background to be covered.
+pub const SILHOUETTE_LEVELS: u8 = 8;
+
+fn linear_to_srgb(c: f32) -> u8 {
+    let c = c.clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0).round() as u8
+}
+
 /// Compares the hair of `candidate` against `reference` (same size; see the module docs).
 pub fn compare(
     view: &'static str,
@@ -229,10 +260,17 @@ pub fn compare(
 ) -> ViewMetrics {
     assert_eq!(reference.dimensions(), candidate.dimensions());
     let (w, h) = reference.dimensions();
-    let (a, b) = (opacity(reference), opacity(candidate));
+    compare_opacities(view, &opacity(reference), &opacity(candidate), w, h)
+}
+
+/// [`compare`] over per-pixel opacities (`w` × `h`, row-major) already taken from the frames:
+/// [`opacity`] of flat-white renders, or [`silhouette`] of shaded ones.
+pub fn compare_opacities(view: &'static str, a: &[f32], b: &[f32], w: u32, h: u32) -> ViewMetrics {
+    assert_eq!(a.len(), (w * h) as usize);
+    assert_eq!(b.len(), a.len());
     let hair = |o: f32| o >= HAIR_OPACITY;
     let (mut inter, mut union, mut na, mut nb) = (0u64, 0u64, 0u64, 0u64);
-    for (&x, &y) in a.iter().zip(&b) {
+    for (&x, &y) in a.iter().zip(b) {
         let (p, q) = (hair(x), hair(y));
         inter += (p && q) as u64;
         union += (p || q) as u64;
@@ -290,6 +328,18 @@ pub fn compare(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_silhouette_is_what_is_not_background() {
+        let bg = crate::render::BACKGROUND.map(linear_to_srgb);
+        let frame = image::RgbaImage::from_fn(4, 1, |x, _| match x {
+            0 => image::Rgba([bg[0], bg[1], bg[2], 255]),
+            1 => image::Rgba([bg[0] + SILHOUETTE_LEVELS, bg[1], bg[2], 255]),
+            2 => image::Rgba([bg[0], bg[1] + SILHOUETTE_LEVELS + 1, bg[2], 255]),
+            _ => image::Rgba([200, 150, 90, 255]),
+        });
+        assert_eq!(silhouette(&frame), [0.0, 0.0, 1.0, 1.0]);
+    }
 
     fn image(w: u32, h: u32, hair: impl Fn(u32, u32) -> bool) -> image::RgbaImage {
         let bg = (crate::render::BACKGROUND[1].powf(1.0 / 2.4) * 1.055 - 0.055) * 255.0;

@@ -135,6 +135,7 @@ impl RenderSettings {
     /// Checks the image size (1..=16384 per side), the sample count and that the options go
     /// together.
     pub fn validate(&self) -> Result<()> {
+        self.validate_numbers()?;
         let ok = |v: u32| (1..=16384).contains(&v);
         if !ok(self.width) || !ok(self.height) {
             return Err(RenderError::Invalid(format!(
@@ -175,6 +176,61 @@ impl RenderSettings {
                 self.kbuffer_nodes,
                 kbuffer::MAX_NODES_PER_PIXEL
             )));
+        }
+        Ok(())
+    }
+}
+
+impl RenderSettings {
+    /// Every number finite and in its range (the command line checks the same where it parses;
+    /// settings built in code come here).
+    fn validate_numbers(&self) -> Result<()> {
+        let invalid = |what: String| Err(RenderError::Invalid(what));
+        if !self.time.is_finite() {
+            return invalid(format!("time {} s is not a finite number", self.time));
+        }
+        let max = crate::hair::sim::MAX_SIM_SECONDS;
+        if self.sim.is_some() && self.time > max {
+            return invalid(format!(
+                "--time {} s with the simulation: at most {max} s (a frame runs every 1/60 s \
+                 step from rest)",
+                self.time
+            ));
+        }
+        if !(self.camera_distance.is_finite() && self.camera_distance > 0.0) {
+            return invalid(format!(
+                "camera distance {} must be a finite number > 0",
+                self.camera_distance
+            ));
+        }
+        if !(self.hair_light_gain.is_finite() && self.hair_light_gain > 0.0) {
+            return invalid(format!(
+                "hair light gain {} must be a finite number > 0",
+                self.hair_light_gain
+            ));
+        }
+        let p = &self.shading_params;
+        let weights = [p.weights.x, p.weights.y, p.weights.z];
+        if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+            return invalid(format!(
+                "Marschner lobe weights {weights:?} must be finite and ≥ 0"
+            ));
+        }
+        if !(p.lobes.x.is_finite() && p.lobes.y.is_finite() && p.lobes.y > 0.0) {
+            return invalid(format!(
+                "Marschner shift {} and roughness {} (radians) must be finite, the roughness > 0",
+                p.lobes.x, p.lobes.y
+            ));
+        }
+        if let Some(c) = self.hair_color {
+            if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > 1.0 {
+                return invalid(format!("hair color {c} must be in [0, 1]"));
+            }
+        }
+        if let Some(sim) = &self.sim {
+            if !(sim.wind.is_finite() && sim.wind >= 0.0) {
+                return invalid(format!("wind {} must be finite and ≥ 0", sim.wind));
+            }
         }
         Ok(())
     }

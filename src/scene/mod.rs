@@ -233,6 +233,12 @@ pub enum SceneError {
     /// Building the guide strands and growth mesh failed.
     #[error(transparent)]
     Prep(#[from] crate::hair::prep::PrepError),
+    /// An import option that converts a groom file was given without a groom file.
+    #[error(
+        "--scale and --up convert a groom file's units and axes (--hair): the built-in groom \
+         is in scene units, y-up (--thickness applies to it)"
+    )]
+    BuiltInConversion,
 }
 
 /// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or
@@ -245,7 +251,8 @@ pub fn load_scene(
 }
 
 /// [`load_scene`], reading `hair` in any format `hair::import::read_groom` knows, with `options`
-/// (scale, up axis) applied to it; the default scene ignores `options`.
+/// (scale, up axis) applied to it. The default scene takes only `options.thickness`: a scale
+/// or up axis other than the default is [`SceneError::BuiltInConversion`].
 pub fn load_scene_with(
     hair: Option<&std::path::Path>,
     head: Option<&std::path::Path>,
@@ -258,6 +265,19 @@ pub fn load_scene_with(
             groom: crate::hair::import::read_groom_with(hair, options)?.0,
         });
     }
+    use crate::hair::import::UpAxis;
+    if options.scale != 1.0 || !matches!(options.up, UpAxis::Auto | UpAxis::Y) {
+        return Err(SceneError::BuiltInConversion);
+    }
+    let mut scene = default_scene(head)?;
+    if let Some(t) = options.thickness {
+        scene.groom.thickness.fill(t);
+    }
+    Ok(scene)
+}
+
+/// The committed default scene, or the same generated in memory; `head` replaces its head.
+fn default_scene(head: Option<mesh::Mesh>) -> Result<Scene, SceneError> {
     let dir = default_asset_dir();
     let (hair_path, head_path) = (dir.join(DEFAULT_HAIR), dir.join(DEFAULT_HEAD));
     if hair_path.exists() {

@@ -1,6 +1,6 @@
 //! `vkhair view` options (parsed by the binary's clap parser) and the scripted-run helpers.
 
-use crate::cli::{DeviceArgs, GroomArgs, RenderOptions};
+use crate::cli::{number, DeviceArgs, GroomArgs, RenderOptions};
 use crate::gpu::PresentMode;
 use crate::render::RenderSettings;
 use std::path::PathBuf;
@@ -18,17 +18,17 @@ pub struct ViewArgs {
     #[arg(long, default_value = "fifo")]
     pub present_mode: PresentMode,
     /// Scripted run: render N frames, then exit. Frame i shows time --time + i/60 s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(1u32..=100_000_000, "frames"))]
     pub frames: Option<u32>,
     /// With --frames: save the last frame (as presented) to this PNG.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cli::parse_png_out)]
     pub screenshot: Option<PathBuf>,
     /// With --frames: resize the window to WxH before frame F, e.g. 320x200@10.
     #[arg(long)]
     pub script_resize: Option<ScriptResize>,
     /// With --frames: a resize storm of N cycles first (resize to varying sizes, 1x1 included,
     /// then minimize and restore), ending at --width x --height; --frames count after it.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = number::count(1u32..=100_000, "resizes"))]
     pub script_storm: Option<u32>,
     /// Frame-time budget while the camera moves, milliseconds: moving frames drop MSAA, then
     /// resolution, then follow strands and segments, to the first setting measured to fit;
@@ -37,7 +37,7 @@ pub struct ViewArgs {
     pub budget_ms: f32,
     /// With --frames: the camera flies forward during the first N frames (at the fixed time
     /// step, so the run is reproducible), which counts as moving for --budget-ms.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = number::count(0u32..=100_000_000, "frames"))]
     pub script_fly: u32,
     /// Start without the text overlay (O toggles it).
     #[arg(long)]

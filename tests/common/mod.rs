@@ -77,43 +77,12 @@ pub fn tressfx(name: &str) -> Option<PathBuf> {
     }
 }
 
-/// Per-pixel difference statistics: mean and a high percentile of the largest channel
-/// difference (0..255).
-#[derive(Debug)]
-pub struct ImageDiff {
-    pub mean: f64,
-    pub p99: u8,
-    pub max: u8,
-}
+pub use vkhair::metrics::image_diff::{ImageDiff, Tolerance, GOLDEN_TOLERANCE};
 
+/// [`vkhair::metrics::image_diff::diff_images`] of two frames that must have one size.
 pub fn diff_images(a: &image::RgbaImage, b: &image::RgbaImage) -> (ImageDiff, image::RgbaImage) {
-    assert_eq!(a.dimensions(), b.dimensions(), "image sizes differ");
-    let mut per_pixel: Vec<u8> = Vec::with_capacity((a.width() * a.height()) as usize);
-    let mut diff = image::RgbaImage::new(a.width(), a.height());
-    for (x, y, pa) in a.enumerate_pixels() {
-        let pb = b.get_pixel(x, y);
-        let d = (0..4).map(|c| pa[c].abs_diff(pb[c])).max().unwrap();
-        per_pixel.push(d);
-        // Amplified difference on black, for looking at.
-        let v = d.saturating_mul(4);
-        diff.put_pixel(x, y, image::Rgba([v, v, v, 255]));
-    }
-    let mean = per_pixel.iter().map(|&d| d as f64).sum::<f64>() / per_pixel.len() as f64;
-    let mut sorted = per_pixel.clone();
-    sorted.sort_unstable();
-    let p99 = sorted[(sorted.len() - 1) * 99 / 100];
-    let max = *sorted.last().unwrap();
-    (ImageDiff { mean, p99, max }, diff)
+    vkhair::metrics::image_diff::diff_images(a, b).expect("image sizes differ")
 }
-
-/// Tolerances of a golden comparison: mean per-pixel difference and 99th percentile (0..255).
-pub struct Tolerance {
-    pub mean: f64,
-    pub p99: u8,
-}
-
-/// Lavapipe renders deterministically; these absorb driver and LLVM version differences only.
-pub const GOLDEN_TOLERANCE: Tolerance = Tolerance { mean: 1.0, p99: 24 };
 
 /// Compares `actual` with `tests/golden/<name>.png`. A missing golden fails unless
 /// `VKHAIR_UPDATE_GOLDEN=1`, which (re)writes it. Actual and diff images go to
@@ -143,7 +112,7 @@ pub fn check_golden(name: &str, actual: &image::RgbaImage, tol: &Tolerance) {
     diff.save(&diff_path).unwrap();
     eprintln!("{name}: mean {:.3}, p99 {}, max {}", d.mean, d.p99, d.max);
     assert!(
-        d.mean <= tol.mean && d.p99 <= tol.p99,
+        d.within(tol),
         "{name} differs from its golden: mean {:.3} (max {}), p99 {} (max {}); see {} and {}",
         d.mean,
         tol.mean,

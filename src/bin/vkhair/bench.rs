@@ -4,7 +4,7 @@ use super::context;
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::PathBuf;
-use vkhair::cli::{DeviceArgs, FrameArgs, GroomArgs, HairOptions};
+use vkhair::cli::{number, DeviceArgs, FrameArgs, GroomArgs, HairOptions};
 use vkhair::gpu::PresentMode;
 use vkhair::hair::generate::GroomParams;
 use vkhair::render::Technique;
@@ -22,10 +22,10 @@ pub(crate) struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     techniques: Vec<Technique>,
     /// Measured frames per configuration.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, allow_negative_numbers = true, value_parser = number::count(1usize..=1_000_000, "frames"))]
     frames: usize,
     /// Unmeasured frames first.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = number::count(0usize..=1_000_000, "frames"))]
     warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | detail=12500x30,100000x16 (strands x segments)
     /// | technique=brute,tess | resolution=640x360,1280x720 | shadows=none,pcf,vsm,dom
@@ -136,7 +136,7 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
         scenes.len() - 1
     });
     let options = BenchOptions {
-        frames: args.frames.max(1),
+        frames: args.frames,
         warmup: args.warmup,
         interleave: args.compare,
     };

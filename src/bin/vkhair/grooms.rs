@@ -3,7 +3,7 @@
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
-use vkhair::cli::ImportArgs;
+use vkhair::cli::{number, ImportArgs};
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::import::GroomFormat;
 use vkhair::scene;
@@ -24,10 +24,10 @@ pub(crate) struct GenerateArgs {
     /// Strand shape.
     #[arg(long, default_value = "straight", ignore_case = true)]
     style: HairStyle,
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true, value_parser = number::count(1usize..=1 << 24, "strands"))]
     strands: usize,
     /// Points per strand, root and tip included.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = number::count(2usize..=4097, "points per strand"))]
     points: usize,
     #[arg(long, default_value_t = vkhair::hair::generate::DEFAULT_SEED)]
     seed: u64,
@@ -183,7 +183,7 @@ pub(crate) struct PrepArgs {
     #[command(flatten)]
     import: ImportArgs,
     /// Guide strands to pick (ignored with --growth-mesh, whose vertices are the guides).
-    #[arg(long, default_value_t = 418)]
+    #[arg(long, default_value_t = 418, allow_negative_numbers = true, value_parser = number::count(3usize..=1 << 24, "guide strands"))]
     guides: usize,
     /// A hand-made growth mesh (.obj): each vertex takes the nearest unused strand.
     #[arg(long)]

@@ -5,17 +5,20 @@ use anyhow::{bail, Context as _, Result};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use vkhair::cli::{DeviceArgs, GroomArgs, RenderOptions};
+use vkhair::cli::{number, DeviceArgs, GroomArgs, RenderOptions};
+use vkhair::geometry::input;
 
 mod aa;
 mod bench;
 mod devices;
 mod fidelity;
 mod grooms;
+mod render_test;
 
 use bench::BenchArgs;
 use grooms::{ConvertArgs, GenerateArgs, PrepArgs};
 use vkhair::gpu::Context;
+use vkhair::hair::import::UsdSandbox;
 use vkhair::render::render_offscreen;
 
 #[derive(Parser)]
@@ -27,6 +30,10 @@ use vkhair::render::render_offscreen;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// The largest input file read (grooms, meshes, manifests), MiB.
+    #[arg(long, global = true, value_name = "MIB", default_value_t = input::DEFAULT_MAX_BYTES >> 20,
+          value_parser = number::count(1u64..=1 << 30, "MiB"))]
+    max_input_mib: u64,
 }
 
 #[derive(Subcommand)]
@@ -55,6 +62,10 @@ enum Command {
     /// Anti-aliasing error of the transparency modes against a 4x-supersampled, 4x MSAA
     /// reference of the same frame (mean absolute RGB difference over hair pixels).
     AaError(aa::AaArgs),
+    /// Render tests for your own grooms: render each case of a manifest, compare it with its
+    /// golden image, write an HTML report and JUnit XML (exit 0 pass, 1 a case failed, 2 the
+    /// run could not be made).
+    Test(render_test::TestArgs),
 }
 
 /// Render one frame offscreen to a PNG.
@@ -62,7 +73,7 @@ enum Command {
 #[command(next_help_heading = "Output")]
 struct RenderArgs {
     /// The PNG written.
-    #[arg(long, default_value = "vkhair.png")]
+    #[arg(long, default_value = "vkhair.png", value_parser = vkhair::cli::parse_png_out)]
     out: PathBuf,
     #[command(flatten)]
     scene: GroomArgs,
@@ -73,6 +84,12 @@ struct RenderArgs {
 }
 
 fn main() -> ExitCode {
+    // Binary USD is decoded by a bounded child of this program (`UsdSandbox`): a hostile file
+    // can end the child, never this process.
+    UsdSandbox::serve_if_child();
+    if let Some(sandbox) = UsdSandbox::this_program() {
+        sandbox.install();
+    }
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let parsed = Cli::command()
         .try_get_matches()
@@ -100,6 +117,10 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    input::set_max_bytes(cli.max_input_mib << 20);
+    if let Some(Command::Test(args)) = &cli.command {
+        return render_test::run(args);
+    }
     match run(cli, &matches) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -128,6 +149,7 @@ fn run(cli: Cli, matches: &clap::ArgMatches) -> Result<()> {
         Some(Command::View(args)) => view(&args),
         Some(Command::Devices(args)) => devices::devices(&args),
         Some(Command::AaError(args)) => aa::aa_error(&args),
+        Some(Command::Test(_)) => unreachable!("`test` has its own exit statuses (main)"),
         None => {
             // The README's main command: the viewer where a window can open, else the default
             // scene to a PNG.

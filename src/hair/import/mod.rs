@@ -21,6 +21,8 @@ mod tfx;
 mod usc_data;
 mod usd;
 
+pub use usd::UsdSandbox;
+
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -177,14 +179,14 @@ pub enum ImportError {
     #[error(transparent)]
     Hair(#[from] HairError),
     /// The file could not be read or written.
-    #[error("{}: cannot {op} file: {source}", .path.display())]
+    #[error("{}: cannot {op} file: {error}", .path.display())]
     Io {
         /// The groom file.
         path: PathBuf,
         /// What was attempted: `"read"` or `"write"`.
         op: &'static str,
         /// The operating system's error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// Neither the file's contents nor its extension identify a supported format.
     #[error("{}: unknown groom format: {reason}", .path.display())]
@@ -485,10 +487,10 @@ pub fn read_groom_with(
     path: &Path,
     options: &ImportOptions,
 ) -> Result<(Groom, GroomFormat), ImportError> {
-    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
+    let bytes = crate::geometry::input::read(path).map_err(|error| ImportError::Io {
         path: path.into(),
         op: "read",
-        source,
+        error,
     })?;
     let format = detect_format(path, &bytes)?;
     Ok((decode(&bytes, path, format, options)?, format))
@@ -535,9 +537,9 @@ pub fn write_groom(
     info: &str,
 ) -> Result<(), ImportError> {
     let bytes = encode(groom, format, info, path)?;
-    std::fs::write(path, bytes).map_err(|source| ImportError::Io {
+    std::fs::write(path, bytes).map_err(|error| ImportError::Io {
         path: path.into(),
         op: "write",
-        source,
+        error,
     })
 }

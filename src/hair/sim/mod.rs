@@ -22,6 +22,11 @@ use glam::{Vec3, Vec4};
 /// The simulation's fixed step: 60 Hz.
 pub const STEP_HZ: f32 = 60.0;
 
+/// The latest scene time a simulated frame may show, seconds: a frame at time T runs
+/// round(60 T) steps from rest, and each step is a GPU dispatch, so the time bounds the work
+/// and the memory of one frame.
+pub const MAX_SIM_SECONDS: f32 = 600.0;
+
 /// A human head of hair spans about this much (bounding-box diagonal, metres; README's "~40 cm
 /// groom"): how metres are found in a groom of unknown units.
 pub const HUMAN_GROOM_DIAGONAL_M: f32 = 0.4;

@@ -124,9 +124,9 @@ impl GeneratedStrands {
         let follow = guides
             .follow
             .resized(guides, params.strand_count(input) as usize)
-            .map_err(|source| GpuError::HostAlloc {
+            .map_err(|error| GpuError::HostAlloc {
                 what: "the follow strands",
-                source,
+                error,
             })?;
         let spp = params.segments_per_guide_segment(guides.points_per_guide);
         let vertices_per_strand = spp * (guides.points_per_guide as u32 - 1) + 1;

@@ -48,10 +48,10 @@ pub fn capture_tess_vertices(
         ));
     }
     crate::render::tess::budget::check(ctx, guides, params)?;
-    let tables = tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {
+    let tables = tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|error| {
         crate::gpu::GpuError::HostAlloc {
             what: "the follow strands",
-            source,
+            error,
         }
     })?;
     let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, None)?;

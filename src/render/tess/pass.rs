@@ -57,10 +57,10 @@ impl TessPass {
             PatchOutput::Lines
         };
         let tables =
-            tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|source| {
+            tess_tables(guides, params, output, max_tes_vertices(ctx)).map_err(|error| {
                 GpuError::HostAlloc {
                     what: "the follow strands",
-                    source,
+                    error,
                 }
             })?;
         let buffers = GuideBuffers::new(ctx, guides, &tables.follow, params, points)?;

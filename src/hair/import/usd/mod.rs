@@ -11,7 +11,9 @@
 //! (points end up in centimetres, the default scene's unit) and `upAxis` (z-up becomes y-up).
 //!
 //! Files: `guard` (a pre-pass protecting the crate's text parser), `lex` (its tokenizer),
-//! `layer` (the prims of a decoded layer), `prim` (one prim to polylines), `basis`, `write`.
+//! `sandbox` (binary layers decoded in a bounded child process), `quiet` (the crate's panics
+//! caught without their message), `layer` (the prims of a decoded layer), `prim` (one prim to
+//! polylines), `basis`, `write`.
 //!
 //! Not followed: references, payloads, sublayers and variant sets (only the root layer's own
 //! opinions are read; a `.usdz` is read through its first layer), and time samples (a prim
@@ -27,7 +29,11 @@ mod guard;
 mod layer;
 mod lex;
 mod prim;
+mod quiet;
+mod sandbox;
 mod write;
+
+pub use sandbox::UsdSandbox;
 
 pub(super) use write::{encode_usda, encode_usdz, NO_USDC};
 
@@ -90,8 +96,21 @@ fn error(path: &Path, container: Container, line: Option<usize>, problem: String
     }
 }
 
-/// Decodes `bytes`, a `container` file (`path` only labels errors).
+/// Decodes `bytes`, a `container` file (`path` only labels errors): binary layers through the
+/// installed [`UsdSandbox`] when there is one.
 pub(super) fn parse(
+    bytes: &[u8],
+    path: &Path,
+    container: Container,
+) -> Result<Imported, ImportError> {
+    match UsdSandbox::installed() {
+        Some(sandbox) if container != Container::Usda => sandbox.decode(bytes, path, container),
+        _ => parse_in_process(bytes, path, container),
+    }
+}
+
+/// [`parse`] in this process: the crate's panics are caught and silenced, its aborts are not.
+fn parse_in_process(
     bytes: &[u8],
     path: &Path,
     container: Container,
@@ -104,7 +123,7 @@ pub(super) fn parse(
     // The binary reader decodes values lazily, inside the walk; openusd 0.6 still has panicking
     // paths for malformed crate files (`todo!` for old versions, unchecked indices), which
     // must become this file's error rather than take the command down.
-    let walked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+    let walked = quiet::catch(std::panic::AssertUnwindSafe(|| {
         let walker = layer::Walker::new(data.as_ref())?;
         let mut out = Imported::default();
         walker.walk(&mut out)?;
@@ -131,9 +150,8 @@ fn layer_data(
     let fail = |line, problem| error(path, container, line, problem);
     if container == Container::Usdc {
         // `true`: the crate validates its tables before anything indexes them.
-        let open = std::panic::catch_unwind(|| {
-            openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true)
-        });
+        let open =
+            quiet::catch(|| openusd::usdc::CrateData::open(Cursor::new(bytes.to_vec()), true));
         let data = open
             .map_err(|_| {
                 fail(
