@@ -28,7 +28,7 @@ fn settings() -> RenderSettings {
 }
 
 fn measure(ctx: &vkhair::gpu::Context, groom: Groom, s: &RenderSettings) -> FidelityReport {
-    let scene = Scene { head: None, groom };
+    let scene = Scene::new(None, groom);
     let guides = scene.guides_from(&s.guides).unwrap();
     measure_fidelity(ctx, &scene, Some(&guides), s, &views())
         .unwrap()
@@ -130,7 +130,7 @@ fn the_ponytail_keeps_its_tail() {
     let groom = read_groom_with(&path, &ImportOptions::automatic())
         .unwrap()
         .0;
-    let scene = Scene { head: None, groom };
+    let scene = Scene::new(None, groom);
     let s = settings();
     let guides = scene.guides_from(&s.guides).unwrap();
     let side = [VIEWS[1]];

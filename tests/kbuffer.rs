@@ -194,10 +194,7 @@ fn blending_order_matches_a_cpu_front_to_back_blend() {
     let s = settings(W, H, 8);
     let st = state(W, H);
     let frame = |strands: &[Strand]| {
-        let scene = Scene {
-            head: None,
-            groom: groom(strands),
-        };
+        let scene = Scene::new(None, groom(strands));
         render(&ctx, &scene, &s, &st, 1).0
     };
     // Which pixels each strand covers, from the strand drawn alone (its own rasterization,
@@ -317,10 +314,7 @@ fn an_exhausted_pool_drops_and_counts_fragments() {
 #[test]
 fn lists_grow_to_a_larger_frame() {
     let ctx = context();
-    let scene = Scene {
-        head: None,
-        groom: groom(&strands()),
-    };
+    let scene = Scene::new(None, groom(&strands()));
     let st = state(W, H);
     let (want, stats) = render(&ctx, &scene, &settings(W, H, 2), &st, 1);
     let small = settings(16, 16, 2);

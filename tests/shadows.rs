@@ -51,10 +51,7 @@ fn hair_slab() -> Scene {
             g.end_strand();
         }
     }
-    Scene {
-        head: None,
-        groom: g,
-    }
+    Scene::new(None, g)
 }
 
 fn renderer(ctx: &vkhair::gpu::Context, scene: &Scene, s: &RenderSettings) -> Renderer {
@@ -230,10 +227,7 @@ fn cube_on_ground() -> Scene {
         strand_offsets: vec![0, 4],
         points,
     };
-    Scene {
-        head: Some(m),
-        groom,
-    }
+    Scene::new(Some(m), groom)
 }
 
 #[test]

@@ -89,7 +89,7 @@ impl Report<'_> {
         }
         writeln!(
             out,
-            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7}  light's hair",
+            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>7} {:>9}  light's hair",
             "configuration",
             "gpu med",
             "p95",
@@ -100,6 +100,7 @@ impl Report<'_> {
             "hair",
             "MiB",
             "x brute",
+            "drawn",
         )
         .unwrap();
         for r in self.results {
@@ -110,7 +111,7 @@ impl Report<'_> {
             let mib = (r.buffer_bytes + r.image_bytes) as f64 / (1024.0 * 1024.0);
             writeln!(
                 out,
-                "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7}  {}",
+                "{:<34} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>8.2} {:>9.2} {:>9.1} {:>7} {:>9}  {}",
                 r.config.label,
                 g.median,
                 g.p95,
@@ -121,11 +122,12 @@ impl Report<'_> {
                 pass_medians(r)[Mark::Hair as usize - 1],
                 mib,
                 ratio,
+                r.strands_drawn,
                 r.light_hair.unwrap_or("-")
             )
             .unwrap();
         }
-        out.push_str("(milliseconds; gpu = timestamps from the first to the last pass; hair = hair pass median; light's hair = what draws it)\n");
+        out.push_str("(milliseconds; gpu = timestamps from the first to the last pass; hair = hair pass median; drawn = strands the main pass draws; light's hair = what draws it)\n");
         out
     }
 

@@ -15,7 +15,7 @@ pub use hair::{
     FrameArgs, GuideArgs, HairOptions, RenderOptions, ShadingArgs, ShadowArgs, SimArgs, StrandArgs,
     TransparencyArgs,
 };
-pub use scene::{GroomArgs, ImportArgs};
+pub use scene::{FollowArgs, GroomArgs, ImportArgs};
 
 /// Parses `--msaa`: 1 or 4, the sample counts every Vulkan device has.
 pub fn parse_msaa(s: &str) -> Result<u32, String> {

@@ -1,6 +1,7 @@
 //! The groom, its units and axes, and the head it grows on.
 
 use crate::hair::import::{ImportOptions, UpAxis};
+use crate::hair::tressfx::FollowRequest;
 use crate::scene::{Scene, SceneError};
 use clap::Args;
 use std::path::PathBuf;
@@ -9,7 +10,8 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Args)]
 #[command(next_help_heading = "Groom")]
 pub struct GroomArgs {
-    /// Groom file (.hair, .tfx, .data, .usda, .usdc, .usdz). Default: the built-in groom.
+    /// Groom file (.hair, .tfx, .tfxproj, .data, .usda, .usdc, .usdz). Default: the built-in
+    /// groom.
     #[arg(long)]
     pub hair: Option<PathBuf>,
     /// Head mesh (.obj). Default: the built-in head with the built-in groom, none otherwise.
@@ -18,16 +20,52 @@ pub struct GroomArgs {
     /// How the groom file's units and axes map to the scene's.
     #[command(flatten)]
     pub import: ImportArgs,
+    /// TressFX's follow hairs around a `.tfx`'s guide strands.
+    #[command(flatten)]
+    pub follow: FollowArgs,
 }
 
 impl GroomArgs {
     /// Loads the scene these options name.
     pub fn load(&self) -> Result<Scene, SceneError> {
-        crate::scene::load_scene_with(
+        crate::scene::load_groom_scene(
             self.hair.as_deref(),
             self.head.as_deref(),
             &self.import.options(),
+            &self.follow.request(),
         )
+    }
+}
+
+/// TressFX's follow hairs: the strands of a `.tfx` are guides, and TressFX generates follow
+/// hairs around each at load time (a `.tfxproj` gives each section's parameters; these flags
+/// override them). Defaults: docs/formats.md.
+#[derive(Debug, Clone, Copy, Default, Args)]
+#[command(next_help_heading = "Groom")]
+pub struct FollowArgs {
+    /// TressFX follow hairs per guide strand (0: the guides alone; default: 4, more for a
+    /// sparse groom, at most 15, or the project's).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::number::count(0u32..=64, "follow hairs per guide"))]
+    pub follow_per_guide: Option<u32>,
+    /// Half-width of the square of follow-hair roots around a guide's root, scene units
+    /// (default: half the median spacing of the guide roots, or the project's).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::number::non_negative("scene units"))]
+    pub follow_radius: Option<f32>,
+    /// How much farther apart follow hairs are at the tip than at the root, as TressFX's
+    /// tipSeparationFactor: the offset grows by 1 + this from root to tip (default 1, or the
+    /// project's).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::number::within(0.0..=100.0, "times the root offset"))]
+    pub tip_separation: Option<f32>,
+}
+
+impl FollowArgs {
+    /// What these flags ask of the follow hairs.
+    pub fn request(&self) -> FollowRequest {
+        FollowRequest {
+            per_guide: self.follow_per_guide,
+            radius: self.follow_radius,
+            tip_separation: self.tip_separation,
+        }
     }
 }
 

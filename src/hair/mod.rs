@@ -14,6 +14,7 @@ pub mod import;
 pub mod orient;
 pub mod prep;
 pub mod sim;
+pub mod tressfx;
 
 pub use format::{read_hair_file, write_hair_file, HairError, HairFile};
 pub use groom::{Groom, GroomStats};

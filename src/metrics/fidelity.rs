@@ -153,10 +153,7 @@ pub fn measure_fidelity(
     settings: &RenderSettings,
     views: &[View],
 ) -> Result<(FidelityReport, Vec<(image::RgbaImage, image::RgbaImage)>)> {
-    let hair_only = Scene {
-        head: None,
-        groom: scene.groom.clone(),
-    };
+    let hair_only = Scene::new(None, scene.groom.clone());
     let technique = fidelity_settings(settings);
     let reference = RenderSettings {
         technique: Technique::Brute,

@@ -22,6 +22,8 @@ pub struct OffscreenFrame {
     pub kbuffer: Option<crate::render::transparency::kbuffer::KBufferStats>,
     /// What drew the light's hair (`Renderer::light_hair`).
     pub light_hair: Option<&'static str>,
+    /// Strands the main pass drew (`Renderer::strands_drawn`).
+    pub strands_drawn: u64,
 }
 
 /// The frame state at `settings.time` with the camera framed on the scene and the light
@@ -81,5 +83,6 @@ pub fn render_offscreen(
         statistics,
         kbuffer: renderer.kbuffer_stats()?,
         light_hair: renderer.light_hair(),
+        strands_drawn: renderer.strands_drawn(),
     })
 }

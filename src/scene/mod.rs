@@ -15,6 +15,49 @@ pub struct Scene {
     pub head: Option<Mesh>,
     /// The strands to render.
     pub groom: Groom,
+    /// For a TressFX groom: what its files held (guide strands, sections) and the follow
+    /// hairs and width vkhair gave them.
+    pub tressfx: Option<crate::hair::tressfx::TressFxGroom>,
+}
+
+impl Scene {
+    /// The groom in a few words for summary lines: `11140 strands, 356480 points`, and for a
+    /// TressFX groom what its files held: `(2228 TressFX guide strands, 4 follow hairs each)`.
+    pub fn describe(&self) -> String {
+        let g = &self.groom;
+        let mut s = format!("{} strands, {} points", g.strand_count(), g.point_count());
+        if let Some(t) = &self.tressfx {
+            match t.sections.as_slice() {
+                [one] => {
+                    s += &format!(
+                        " ({} TressFX guide strands, {} follow hairs each)",
+                        one.guides, one.follow.per_guide
+                    )
+                }
+                all => {
+                    s += &format!(
+                        " ({} TressFX guide strands in {} sections: {})",
+                        t.guides(),
+                        all.len(),
+                        all.iter()
+                            .map(|x| format!("{} {}+{}", x.name, x.guides, x.follow.per_guide))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            }
+        }
+        s
+    }
+
+    /// `groom` on `head`.
+    pub fn new(head: Option<Mesh>, groom: Groom) -> Scene {
+        Scene {
+            head,
+            groom,
+            tressfx: None,
+        }
+    }
 }
 
 /// Where the guide strands and growth mesh come from.
@@ -239,6 +282,13 @@ pub enum SceneError {
          is in scene units, y-up (--thickness applies to it)"
     )]
     BuiltInConversion,
+    /// Follow-hair options for a groom whose strands are not guides.
+    #[error(
+        "{}: --follow-per-guide, --follow-radius and --tip-separation generate TressFX's follow \
+         hairs around guide strands (.tfx, .tfxproj); this groom's strands are drawn as they are",
+        .0.display()
+    )]
+    NotGuides(std::path::PathBuf),
 }
 
 /// Loads `hair` (with `head` if given). With neither, loads the committed default scene, or
@@ -258,12 +308,48 @@ pub fn load_scene_with(
     head: Option<&std::path::Path>,
     options: &crate::hair::import::ImportOptions,
 ) -> Result<Scene, SceneError> {
+    load_groom_scene(hair, head, options, &Default::default())
+}
+
+/// [`load_scene_with`], a TressFX groom (`.tfx`, `.tfxproj`) with its follow hairs as
+/// `follow` asks ([`crate::hair::tressfx`]).
+pub fn load_groom_scene(
+    hair: Option<&std::path::Path>,
+    head: Option<&std::path::Path>,
+    options: &crate::hair::import::ImportOptions,
+    follow: &crate::hair::tressfx::FollowRequest,
+) -> Result<Scene, SceneError> {
+    use crate::hair::{import, tressfx};
     let head = head.map(mesh::Mesh::load_obj).transpose()?;
     if let Some(hair) = hair {
+        if tressfx::project::is_project(hair) {
+            let (groom, summary) = tressfx::load_project(hair, options, follow)?;
+            if let Some(line) = &summary.unread {
+                log::warn!("{line}");
+            }
+            return Ok(Scene {
+                head,
+                groom,
+                tressfx: Some(summary),
+            });
+        }
+        let (groom, format) = import::read_groom_with(hair, options)?;
+        if !format.holds_guides() {
+            if follow.is_set() {
+                return Err(SceneError::NotGuides(hair.to_path_buf()));
+            }
+            return Ok(Scene::new(head, groom));
+        }
+        let name = hair.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let (groom, summary) = tressfx::expand(&groom, &name.unwrap_or_default(), follow, options);
         return Ok(Scene {
             head,
-            groom: crate::hair::import::read_groom_with(hair, options)?.0,
+            groom,
+            tressfx: Some(summary),
         });
+    }
+    if follow.is_set() {
+        return Err(SceneError::NotGuides("the built-in groom".into()));
     }
     use crate::hair::import::UpAxis;
     if options.scale != 1.0 || !matches!(options.up, UpAxis::Auto | UpAxis::Y) {
@@ -286,20 +372,16 @@ fn default_scene(head: Option<mesh::Mesh>) -> Result<Scene, SceneError> {
             None if head_path.exists() => Some(mesh::Mesh::load_obj(&head_path)?),
             None => None,
         };
-        return Ok(Scene {
-            head,
-            groom: crate::hair::import::read_groom(&hair_path)?.0,
-        });
+        let groom = crate::hair::import::read_groom(&hair_path)?.0;
+        return Ok(Scene::new(head, groom));
     }
     log::warn!(
         "{} not found: generating the default scene in memory",
         hair_path.display()
     );
     let (shape, groom) = default_scene_data(&crate::hair::generate::GroomParams::default());
-    Ok(Scene {
-        head: Some(head.unwrap_or_else(|| shape.mesh(HEAD_RESOLUTION))),
-        groom,
-    })
+    let head = head.unwrap_or_else(|| shape.mesh(HEAD_RESOLUTION));
+    Ok(Scene::new(Some(head), groom))
 }
 
 /// Mesh resolution of the committed head (see `HeadShape::mesh`).
@@ -312,10 +394,7 @@ pub(crate) fn built_in_groom(strands: usize) -> Scene {
         strands,
         ..Default::default()
     };
-    Scene {
-        head: None,
-        groom: default_scene_data(&params).1,
-    }
+    Scene::new(None, default_scene_data(&params).1)
 }
 
 /// The default head shape and a groom generated on it.

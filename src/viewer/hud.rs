@@ -66,6 +66,8 @@ pub struct Status<'a> {
     pub speed: f32,
     /// `--budget-ms`: what the frame gave up (see `Session::budget_line`).
     pub budget: Option<&'a str>,
+    /// Strands drawn and the groom they come from.
+    pub hair: &'a str,
 }
 
 impl Hud {
@@ -101,6 +103,7 @@ impl Hud {
                 GREY,
             ),
         ];
+        lines.push(TextLine::new(s.hair, GREY));
         if let Some(b) = s.budget {
             lines.push(TextLine::new(b, GREY));
         }
@@ -242,9 +245,14 @@ mod tests {
             light_paused: true,
             speed: 1.0,
             budget: Some("budget 33 ms, moving: 1x MSAA"),
+            hair: "3420 strands drawn; groom 3420 strands",
         };
         let one = hud.panels(&s);
         assert_eq!(one.len(), 1);
+        assert!(one[0]
+            .lines
+            .iter()
+            .any(|l| l.text.contains("3420 strands drawn")));
         assert!(one[0].lines.iter().any(|l| l.text.contains("(paused)")));
         assert!(one[0]
             .lines

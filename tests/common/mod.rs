@@ -56,10 +56,7 @@ pub fn small_scene(style: HairStyle, strands: usize, points: usize) -> Scene {
         ..GroomParams::default()
     };
     let (shape, groom) = scene::default_scene_data(&params);
-    Scene {
-        head: Some(shape.mesh(scene::HEAD_RESOLUTION)),
-        groom,
-    }
+    Scene::new(Some(shape.mesh(scene::HEAD_RESOLUTION)), groom)
 }
 
 pub fn manifest_dir() -> PathBuf {

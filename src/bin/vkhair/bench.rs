@@ -118,6 +118,8 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
         args.techniques.clone()
     };
     let base_scene = args.scene.load()?;
+    // Each configuration's drawn strands are the table's `hair` column.
+    println!("groom: {}", base_scene.describe());
     let builtin = args.scene.hair.is_none();
     let mut scenes = vec![base_scene];
     let configs = bench::plan(&base, &techniques, sweep.as_ref(), &mut |strands| {
@@ -129,10 +131,7 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
             ..GroomParams::default()
         };
         let (_, groom) = scene::default_scene_data(&params);
-        scenes.push(scene::Scene {
-            head: scenes[0].head.clone(),
-            groom,
-        });
+        scenes.push(scene::Scene::new(scenes[0].head.clone(), groom));
         scenes.len() - 1
     });
     let options = BenchOptions {

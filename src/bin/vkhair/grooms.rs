@@ -3,9 +3,10 @@
 use anyhow::{bail, Context as _, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
-use vkhair::cli::{number, ImportArgs};
+use vkhair::cli::{number, FollowArgs, ImportArgs};
 use vkhair::hair::generate::{GroomParams, HairStyle};
 use vkhair::hair::import::GroomFormat;
+use vkhair::hair::tressfx;
 use vkhair::scene;
 
 #[derive(Args)]
@@ -38,14 +39,17 @@ pub(crate) struct GenerateArgs {
 
 #[derive(Args)]
 pub(crate) struct InfoArgs {
-    /// Groom file (.hair, .tfx, .data, .usda).
+    /// Groom file (.hair, .tfx, .tfxproj, .data, .usda, .usdc, .usdz).
     file: PathBuf,
     #[command(flatten)]
     import: ImportArgs,
+    #[command(flatten)]
+    follow: FollowArgs,
 }
 
-/// What `render` and the other commands will do with the file: its up axis and thickness.
-fn import_decisions(file: &Path, import: &ImportArgs) -> Result<()> {
+/// What `render` and the other commands will do with the file: its up axis and thickness
+/// (a guide format's width is TressFX's, printed with what is drawn).
+fn import_decisions(file: &Path, import: &ImportArgs, guides: bool) -> Result<()> {
     use vkhair::hair::import::UpAxis;
     use vkhair::hair::orient;
     let raw = vkhair::hair::import::read_groom(file)?.0;
@@ -57,6 +61,9 @@ fn import_decisions(file: &Path, import: &ImportArgs) -> Result<()> {
         }
         UpAxis::Y => println!("up axis:      y (--up y)"),
         UpAxis::Z => println!("up axis:      z, converted to y-up (--up z)"),
+    }
+    if guides {
+        return Ok(());
     }
     let options = import.options();
     let groom = vkhair::hair::import::read_groom_with(
@@ -84,7 +91,13 @@ fn import_decisions(file: &Path, import: &ImportArgs) -> Result<()> {
 
 pub(crate) fn info(args: &InfoArgs) -> Result<()> {
     let file = args.file.as_path();
+    if tressfx::project::is_project(file) {
+        return project_info(args);
+    }
     let (groom, format) = vkhair::hair::import::read_groom_with(file, &args.import.options())?;
+    if !format.holds_guides() && args.follow.request().is_set() {
+        return Err(vkhair::scene::SceneError::NotGuides(file.into()).into());
+    }
     // The stored arrays and the info text exist only in .hair files.
     let raw = match format {
         GroomFormat::Hair => Some(vkhair::hair::format::read_hair_file_raw(file)?),
@@ -115,7 +128,68 @@ pub(crate) fn info(args: &InfoArgs) -> Result<()> {
     if let Some(info) = raw.as_ref().map(|r| &r.info).filter(|i| !i.is_empty()) {
         println!("info:         {info}");
     }
-    import_decisions(file, &args.import)
+    if format.holds_guides() {
+        let name = file.file_stem().unwrap_or_default().to_string_lossy();
+        let options = args.import.options();
+        let (drawn, t) = tressfx::expand(&groom, &name, &args.follow.request(), &options);
+        println!("guides:       the strands are TressFX guide strands");
+        print_drawn(&drawn, &t);
+        return import_decisions(file, &args.import, true);
+    }
+    import_decisions(file, &args.import, false)
+}
+
+/// `info` of a TressFX project: its sections, what is drawn, its simulation settings.
+fn project_info(args: &InfoArgs) -> Result<()> {
+    let file = args.file.as_path();
+    let (groom, t) = tressfx::load_project(file, &args.import.options(), &args.follow.request())?;
+    println!("file:         {}", file.display());
+    println!(
+        "format:       TressFX project (.tfxproj), {} sections",
+        t.sections.len()
+    );
+    for s in &t.sections {
+        println!(
+            "section:      {:<14} {:>6} guides, {:>2} follow hairs each (radius {:.4}, tip \
+             separation {}): {} strands",
+            s.name,
+            s.guides,
+            s.follow.per_guide,
+            s.follow.radius,
+            s.follow.tip_separation,
+            s.strands()
+        );
+    }
+    print_drawn(&groom, &t);
+    println!(
+        "simulation:   {} collision spheres, local shape iterations {}",
+        t.collision_spheres.len(),
+        t.local_iterations
+            .map_or("(default)".to_string(), |i| i.to_string())
+    );
+    if let Some(line) = &t.unread {
+        println!("not read:     {line}");
+    }
+    let s = groom.stats();
+    println!("bounds:       {:.4} .. {:.4}", s.bounds_min, s.bounds_max);
+    Ok(())
+}
+
+fn print_drawn(drawn: &vkhair::hair::Groom, t: &tressfx::TressFxGroom) {
+    println!(
+        "drawn:        {} strands, {} points: {} guide strands and TressFX's follow hairs{}",
+        drawn.strand_count(),
+        drawn.point_count(),
+        t.guides(),
+        match t.sections.as_slice() {
+            [one] => format!(
+                " ({} per guide, radius {:.4}, tip separation {})",
+                one.follow.per_guide, one.follow.radius, one.follow.tip_separation
+            ),
+            _ => String::new(),
+        }
+    );
+    println!("width:        {:.4e}: {}", t.fiber.0, t.fiber.1);
 }
 
 pub(crate) fn convert(args: &ConvertArgs) -> Result<()> {

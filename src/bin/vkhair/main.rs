@@ -191,13 +191,13 @@ fn render(args: &RenderArgs) -> Result<()> {
         .with_context(|| format!("{}: writing the PNG failed", args.out.display()))?;
     let warnings = ctx.validation().count();
     println!(
-        "{}: {}x{} {} ({} strands, {} points) on {}",
+        "{}: {}x{} {}, {} strands drawn (the groom: {}) on {}",
         args.out.display(),
         settings.width,
         settings.height,
         settings.technique,
-        scene.groom.strand_count(),
-        scene.groom.point_count(),
+        frame.strands_drawn,
+        scene.describe(),
         ctx.info().name
     );
     if let Some(light) = frame.light_hair {

@@ -57,6 +57,12 @@ pub enum GroomFormat {
 }
 
 impl GroomFormat {
+    /// Whether the format's strands are guide strands by convention (TressFX's `.tfx`: TressFX
+    /// generates follow hairs around them).
+    pub fn holds_guides(self) -> bool {
+        matches!(self, GroomFormat::Tfx3 | GroomFormat::Tfx4)
+    }
+
     /// Every format, in declaration order.
     pub const ALL: [GroomFormat; 7] = [
         GroomFormat::Hair,

@@ -13,7 +13,7 @@ pub mod collision;
 pub mod motion;
 mod strand;
 
-pub use collision::CollisionShape;
+pub use collision::{CollisionShape, MAX_SPHERES};
 pub use motion::{HeadPose, Motion};
 
 use super::follow::GuideSet;

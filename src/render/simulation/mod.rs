@@ -8,7 +8,7 @@ pub mod pass;
 
 use crate::gpu::{Cmd, Context};
 use crate::hair::follow::GuideSet;
-use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimSettings, STEP_HZ};
+use crate::hair::sim::{CollisionShape, HeadPose, SimParams, SimSettings, MAX_SPHERES, STEP_HZ};
 use crate::render::error::Result;
 use crate::render::settings::RenderSettings;
 use crate::render::simulation::pass::{SimPass, SimPassOptions, StepPush};
@@ -38,8 +38,9 @@ pub struct SimSetup {
 }
 
 impl SimSetup {
-    /// Parameters from the groom's size, the collision shape fitted to the head mesh (or to
-    /// the guide roots without one).
+    /// Parameters from the groom's size; the collision shape a TressFX project gives, else
+    /// one fitted to the head mesh (or to the guide roots without one). A project's local
+    /// shape iterations apply unless `settings` set them.
     pub fn new(scene: &Scene, guides: &GuideSet, settings: &SimSettings) -> SimSetup {
         let up = Vec3::Y;
         let groom_size = scene
@@ -49,15 +50,52 @@ impl SimSetup {
             .unwrap_or(1.0);
         let margin = MARGIN_OF_GROOM * groom_size;
         let roots: Vec<Vec3> = (0..guides.guide_count()).map(|g| guides.root(g)).collect();
-        let shape = scene
-            .head
-            .as_ref()
-            .and_then(|m| CollisionShape::fit_mesh(m, margin))
+        let project = scene.tressfx.as_ref();
+        let spheres = project.map_or(&[][..], |t| &t.collision_spheres[..]);
+        let given = (!spheres.is_empty()).then(|| CollisionShape {
+            spheres: spheres.iter().take(MAX_SPHERES).copied().collect(),
+            margin,
+        });
+        // Roots sit on the scalp, outside the collision shape: spheres that swallow the roots
+        // were made for another mesh or scale, and would blow the hair off the head.
+        let given = given.filter(|shape| {
+            let inside = roots
+                .iter()
+                .filter(|r| {
+                    shape
+                        .spheres
+                        .iter()
+                        .any(|c| r.distance(c.truncate()) < c.w - margin)
+                })
+                .count();
+            let fits = inside * 20 <= roots.len();
+            if !fits {
+                log::warn!(
+                    "the TressFX project's collision spheres hold {} of {} guide roots inside \
+                     them (made for another mesh or scale): colliding with a shape fitted to the \
+                     head instead",
+                    inside,
+                    roots.len()
+                );
+            }
+            fits
+        });
+        let shape = given
+            .or_else(|| {
+                let head = scene.head.as_ref();
+                head.and_then(|m| CollisionShape::fit_mesh(m, margin))
+            })
             .or_else(|| CollisionShape::fit_roots(&roots, margin))
             .unwrap_or_default();
         let (lo, hi) = scene.bounds();
         SimSetup {
-            params: settings.params(groom_size, up),
+            params: SimSettings {
+                local_iterations: settings
+                    .local_iterations
+                    .or(project.and_then(|t| t.local_iterations)),
+                ..*settings
+            }
+            .params(groom_size, up),
             pivot: shape.centre().unwrap_or((lo + hi) * 0.5),
             shape,
             up,

@@ -277,8 +277,14 @@ impl Session {
         let modes_line = modes::describe(&self.settings);
         let extent = gpu.swapchain.extent();
         let present_mode = gpu.swapchain.present_mode().to_string();
+        let hair_line = format!(
+            "{} strands drawn; groom {}",
+            gpu.renderer.strands_drawn(),
+            self.scene.describe()
+        );
         let panels = if self.overlay_on {
             self.hud.panels(&Status {
+                hair: &hair_line,
                 modes: &modes_line,
                 width: extent.width,
                 height: extent.height,
