@@ -151,3 +151,90 @@ fn bench_counts_timestamps_and_reports() {
     print!("{}", report.table());
     assert_validation_clean(&ctx);
 }
+
+/// `bench --suite` writes one record holding the machine and a row per configuration;
+/// `bench compare` of two records prints them side by side and writes the plot.
+#[test]
+fn the_suite_records_the_machine_and_compare_sets_records_side_by_side() {
+    let dir = common::manifest_dir().join("target/bench-suite-test");
+    let _ = std::fs::remove_dir_all(&dir);
+    let bin = env!("CARGO_BIN_EXE_vkhair");
+    let out = std::process::Command::new(bin)
+        .args([
+            "bench",
+            "--suite",
+            "--suite-grooms",
+            "thesis",
+            "--techniques",
+            "brute,lines",
+        ])
+        .args([
+            "--frames",
+            "1",
+            "--warmup",
+            "0",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let path = dir.join("suite.json");
+    let record: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let m = &record["machine"];
+    for key in [
+        "device",
+        "driver_info",
+        "vulkan",
+        "os",
+        "cpu",
+        "profile",
+        "revision",
+    ] {
+        assert!(
+            m[key].as_str().is_some_and(|s| !s.is_empty()),
+            "machine.{key}: {m}"
+        );
+    }
+    let rows = record["rows"].as_array().unwrap();
+    let labels: Vec<&str> = rows.iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(
+        labels,
+        [
+            "thesis 1280x720 brute",
+            "thesis 1280x720 lines",
+            "thesis 1920x1080 brute",
+            "thesis 1920x1080 lines"
+        ]
+    );
+    assert!(rows
+        .iter()
+        .all(|r| r["gpu_median_ms"].as_f64().unwrap() > 0.0));
+    let plot = dir.join("compare.svg");
+    let out = std::process::Command::new(bin)
+        .args([
+            "bench",
+            "compare",
+            path.to_str().unwrap(),
+            path.to_str().unwrap(),
+        ])
+        .args(["--plot", plot.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8_lossy(&out.stdout);
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("thesis 1920x1080 lines"))
+        .unwrap();
+    assert!(row.trim_end().ends_with("1.00"), "{row}");
+    assert!(std::fs::read_to_string(&plot).unwrap().starts_with("<svg"));
+}

@@ -6,6 +6,7 @@
 
 mod plan;
 mod report;
+pub mod suite;
 
 pub use plan::{plan, Sweep};
 pub use report::{write_reports, Report};

@@ -17,16 +17,30 @@ use vkhair::scene;
     "MSAA samples (1 or 4); 1 here, as the thesis measured (on lavapipe 4x costs ~10x on hair \
      lines)"
 )))]
+#[command(args_conflicts_with_subcommands = true)]
 pub(crate) struct BenchArgs {
+    #[command(subcommand)]
+    action: Option<BenchAction>,
+    /// The fixed suite: the thesis scene, the TressFX ponytail and bear, a 100,000-strand
+    /// groom; every technique (or --techniques); 1280x720 and 1920x1080. Writes suite.json with
+    /// the machine (device, driver, OS, CPU, build, revision) into --out.
+    #[arg(long, conflicts_with_all = ["sweep", "preset", "compare", "window"])]
+    suite: bool,
+    /// With --suite: only these grooms (thesis, ponytail, bear, 100k).
+    #[arg(long, value_delimiter = ',', requires = "suite")]
+    suite_grooms: Vec<String>,
+    /// With --suite: the folder of the TressFX grooms.
+    #[arg(long, default_value = "../shared/data/tressfx", requires = "suite")]
+    shared: PathBuf,
     /// Techniques to measure, comma separated (default: all).
     #[arg(long, value_delimiter = ',')]
-    techniques: Vec<Technique>,
+    pub(crate) techniques: Vec<Technique>,
     /// Measured frames per configuration.
     #[arg(long, default_value_t = 30, allow_negative_numbers = true, value_parser = number::count(1usize..=1_000_000, "frames"))]
-    frames: usize,
+    pub(crate) frames: usize,
     /// Unmeasured frames first.
     #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = number::count(0usize..=1_000_000, "frames"))]
-    warmup: usize,
+    pub(crate) warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | detail=12500x30,100000x16 (strands x segments)
     /// | technique=brute,tess | resolution=640x360,1280x720 | shadows=none,pcf,vsm,dom
     /// | shading=flat,kajiya-kay,marschner | lod=off,on | transparency=opaque,wboit,kbuffer
@@ -49,11 +63,11 @@ pub(crate) struct BenchArgs {
     present_mode: Option<PresentMode>,
     /// Folder for the reports: CSV, JSON and SVG plots.
     #[arg(long, default_value = "bench-out")]
-    out: PathBuf,
+    pub(crate) out: PathBuf,
     #[command(flatten)]
     scene: GroomArgs,
     #[command(flatten)]
-    device: DeviceArgs,
+    pub(crate) device: DeviceArgs,
     #[command(flatten)]
     frame: FrameArgs,
     #[command(flatten)]
@@ -62,8 +76,32 @@ pub(crate) struct BenchArgs {
 
 /// `explicit(id)`: whether the option with clap id `id` was given on the command line (the
 /// preset leaves those alone).
+/// What `vkhair bench` does besides measuring.
+#[derive(clap::Subcommand)]
+enum BenchAction {
+    /// Set `bench --suite` records side by side: each configuration's median GPU time in every
+    /// record and its ratio to the first's, and a plot of the ratios.
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// suite.json files; the first is the yard stick.
+    #[arg(required = true, num_args = 1..)]
+    records: Vec<PathBuf>,
+    /// The plot written (SVG).
+    #[arg(long, default_value = "bench-compare.svg")]
+    plot: PathBuf,
+}
+
 pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result<()> {
     use vkhair::bench::{self, BenchOptions, Sweep};
+    if let Some(BenchAction::Compare(c)) = &args.action {
+        return compare(c);
+    }
+    if args.suite {
+        return super::bench_suite::suite(args, &args.suite_grooms, &args.shared, explicit);
+    }
     // The settings of the first technique; the plan sets each configuration's own.
     let mut base = args
         .hair
@@ -202,5 +240,24 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
     if warnings > 0 {
         bail!("{warnings} validation message(s) (see the log above)");
     }
+    Ok(())
+}
+
+fn compare(args: &CompareArgs) -> Result<()> {
+    let runs = args
+        .records
+        .iter()
+        .map(|p| {
+            let bytes =
+                vkhair::geometry::input::read(p).with_context(|| p.display().to_string())?;
+            let v: serde_json::Value = serde_json::from_slice(&bytes)
+                .with_context(|| format!("{}: not JSON", p.display()))?;
+            Ok((p.display().to_string(), v))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let (table, svg) = vkhair::bench::suite::compare(&runs).map_err(anyhow::Error::msg)?;
+    print!("{table}");
+    std::fs::write(&args.plot, svg).with_context(|| args.plot.display().to_string())?;
+    println!("wrote {}", args.plot.display());
     Ok(())
 }

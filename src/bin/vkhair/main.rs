@@ -10,6 +10,7 @@ use vkhair::geometry::input;
 
 mod aa;
 mod bench;
+mod bench_suite;
 mod devices;
 mod fidelity;
 mod grooms;
