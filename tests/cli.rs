@@ -3,19 +3,12 @@
 mod common;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn vkhair(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkhair"))
-        .args(args)
-        .output()
-        .expect("running vkhair")
-}
+use common::vkhair;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = common::manifest_dir().join("target/cli-tests");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch("cli-tests", name)
 }
 
 /// A failing command prints exactly one line on stderr, exits 1 and never panics.

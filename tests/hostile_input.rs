@@ -8,17 +8,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-fn vkhair(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkhair"))
-        .args(args)
-        .output()
-        .expect("running vkhair")
-}
+use common::vkhair;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = common::manifest_dir().join("target/hostile-tests");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch("hostile-tests", name)
 }
 
 /// Exit status 1, one line on stderr naming `expect`, no panic text.

@@ -63,6 +63,21 @@ pub fn manifest_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// Runs the `vkhair` binary with `args`.
+pub fn vkhair(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vkhair"))
+        .args(args)
+        .output()
+        .expect("running vkhair")
+}
+
+/// `target/<folder>/<name>`, the folder made: a test's scratch file.
+pub fn scratch(folder: &str, name: &str) -> PathBuf {
+    let dir = manifest_dir().join("target").join(folder);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
 /// `../shared/data/tressfx/<name>` when present; prints why a test skips otherwise.
 pub fn tressfx(name: &str) -> Option<PathBuf> {
     let p = manifest_dir().join("../shared/data/tressfx").join(name);

@@ -34,13 +34,13 @@ pub(crate) struct BenchArgs {
     shared: PathBuf,
     /// Techniques to measure, comma separated (default: all).
     #[arg(long, value_delimiter = ',')]
-    pub(crate) techniques: Vec<Technique>,
+    techniques: Vec<Technique>,
     /// Measured frames per configuration.
     #[arg(long, default_value_t = 30, allow_negative_numbers = true, value_parser = number::count(1usize..=1_000_000, "frames"))]
-    pub(crate) frames: usize,
+    frames: usize,
     /// Unmeasured frames first.
     #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = number::count(0usize..=1_000_000, "frames"))]
-    pub(crate) warmup: usize,
+    warmup: usize,
     /// strands=1000,5000 | segments=8,16,32 | detail=12500x30,100000x16 (strands x segments)
     /// | technique=brute,tess | resolution=640x360,1280x720 | shadows=none,pcf,vsm,dom
     /// | shading=flat,kajiya-kay,marschner | lod=off,on | transparency=opaque,wboit,kbuffer
@@ -63,11 +63,11 @@ pub(crate) struct BenchArgs {
     present_mode: Option<PresentMode>,
     /// Folder for the reports: CSV, JSON and SVG plots.
     #[arg(long, default_value = "bench-out")]
-    pub(crate) out: PathBuf,
+    out: PathBuf,
     #[command(flatten)]
     scene: GroomArgs,
     #[command(flatten)]
-    pub(crate) device: DeviceArgs,
+    device: DeviceArgs,
     #[command(flatten)]
     frame: FrameArgs,
     #[command(flatten)]
@@ -100,7 +100,15 @@ pub(crate) fn bench(args: &BenchArgs, explicit: &dyn Fn(&str) -> bool) -> Result
         return compare(c);
     }
     if args.suite {
-        return super::bench_suite::suite(args, &args.suite_grooms, &args.shared, explicit);
+        return super::bench_suite::suite(&super::bench_suite::SuiteArgs {
+            grooms: &args.suite_grooms,
+            shared: &args.shared,
+            techniques: &args.techniques,
+            frames: explicit("frames").then_some(args.frames),
+            warmup: explicit("warmup").then_some(args.warmup),
+            out: &args.out,
+            device: &args.device,
+        });
     }
     // The settings of the first technique; the plan sets each configuration's own.
     let mut base = args

@@ -1,23 +1,35 @@
 //! `vkhair bench --suite`: the fixed suite (`vkhair::bench::suite`) on this machine, recorded
 //! in `suite.json` with the machine it ran on, and the benchmark's usual CSV, JSON and SVG.
 
-use super::bench::BenchArgs;
 use super::context;
 use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkhair::bench::{self, suite, BenchOptions};
+use vkhair::cli::DeviceArgs;
 use vkhair::hair::generate::GroomParams;
 use vkhair::hair::import::ImportOptions;
 use vkhair::render::Technique;
 use vkhair::scene::{self, Scene};
 
-/// Runs the suite over `grooms` (all when empty); the TressFX grooms come from `shared`.
-pub(crate) fn suite(
-    args: &BenchArgs,
-    grooms: &[String],
-    shared: &Path,
-    explicit: &dyn Fn(&str) -> bool,
-) -> Result<()> {
+/// What `vkhair bench --suite` was asked.
+pub(crate) struct SuiteArgs<'a> {
+    /// The suite's grooms to run (all when empty).
+    pub grooms: &'a [String],
+    /// The folder of the TressFX grooms.
+    pub shared: &'a Path,
+    /// The techniques (all when empty).
+    pub techniques: &'a [Technique],
+    /// Measured and warm-up frames per configuration, when given on the command line.
+    pub frames: Option<usize>,
+    pub warmup: Option<usize>,
+    /// Where suite.json and the reports go.
+    pub out: &'a Path,
+    pub device: &'a DeviceArgs,
+}
+
+/// Runs the suite.
+pub(crate) fn suite(args: &SuiteArgs) -> Result<()> {
+    let (grooms, shared) = (args.grooms, args.shared);
     if let Some(g) = grooms.iter().find(|g| !suite::GROOMS.contains(&g.as_str())) {
         bail!(
             "--suite-grooms: no groom `{g}` (the suite's: {})",
@@ -44,16 +56,16 @@ pub(crate) fn suite(
     let techniques = if args.techniques.is_empty() {
         Technique::ALL.to_vec()
     } else {
-        args.techniques.clone()
+        args.techniques.to_vec()
     };
     let configs = suite::configs(&chosen, &techniques);
     // Sixty-odd configurations: fewer frames each than a single benchmark, unless asked.
     let options = BenchOptions {
-        frames: if explicit("frames") { args.frames } else { 5 },
-        warmup: if explicit("warmup") { args.warmup } else { 1 },
+        frames: args.frames.unwrap_or(5),
+        warmup: args.warmup.unwrap_or(1),
         interleave: false,
     };
-    let ctx = context(&args.device)?;
+    let ctx = context(args.device)?;
     let mut progress = |done: usize, total: usize| {
         if done % 20 == 0 || done == total {
             eprintln!("bench --suite: {done}/{total} frames");
@@ -70,12 +82,12 @@ pub(crate) fn suite(
     };
     print!("{}", report.table());
     let record = suite::record(&report, suite::machine(ctx.info()), &skipped);
-    std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
+    std::fs::create_dir_all(args.out).with_context(|| args.out.display().to_string())?;
     let path = args.out.join("suite.json");
     let text = serde_json::to_string_pretty(&record)?;
     std::fs::write(&path, text).with_context(|| path.display().to_string())?;
     println!("wrote {}", path.display());
-    for p in bench::write_reports(&report, &args.out)
+    for p in bench::write_reports(&report, args.out)
         .with_context(|| format!("{}: writing the reports failed", args.out.display()))?
     {
         println!("wrote {}", p.display());
