@@ -13,6 +13,7 @@
 use glam::Vec3;
 
 use crate::geometry::rng::Rng;
+use crate::hair::prep::KdTree;
 use crate::hair::Groom;
 
 /// The three parameters of TressFX's generation, resolved.
@@ -85,27 +86,17 @@ pub fn generate(guides: &Groom, p: &FollowHairs) -> Groom {
     out
 }
 
-/// The median distance from a guide's root to the nearest other guide root, over up to 2,048
-/// guides spread through the groom; `None` with fewer than two guides or all roots equal.
+/// The median distance from a guide's root to the nearest other guide root (roots at the same
+/// place not counted); `None` with fewer than two distinct roots.
 pub fn median_root_spacing(guides: &Groom) -> Option<f32> {
     let roots: Vec<Vec3> = (0..guides.strand_count())
         .map(|g| guides.points[guides.strand_range(g).start])
         .collect();
-    if roots.len() < 2 {
-        return None;
-    }
-    let step = roots.len().div_ceil(2048);
-    let mut nearest: Vec<f32> = (0..roots.len())
-        .step_by(step)
-        .filter_map(|i| {
-            roots
-                .iter()
-                .enumerate()
-                .filter(|&(j, r)| j != i && *r != roots[i])
-                .map(|(_, r)| r.distance_squared(roots[i]))
-                .min_by(f32::total_cmp)
-        })
-        .map(f32::sqrt)
+    let tree = KdTree::new(&roots);
+    let mut nearest: Vec<f32> = roots
+        .iter()
+        .filter_map(|&q| tree.nearest_filtered(q, |j| roots[j as usize] != q))
+        .map(|(_, d2)| d2.sqrt())
         .collect();
     if nearest.is_empty() {
         return None;

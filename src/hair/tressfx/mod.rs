@@ -15,7 +15,7 @@
 //! - **fiber width**: [`FIBER_OF_ROOT_SPACING`] times the median spacing of the guide roots.
 //!   TressFX draws its fibers about as wide as its guides are apart, far wider than a real
 //!   fiber, because it draws thousands of strands, not a hundred thousand: TressFX 4.1 draws
-//!   its Ratboy mohawk (roots 0.0036 apart) 0.0042 wide (radius 0.0021), TressFX 3 its
+//!   its Ratboy mohawk (roots 0.0035 apart) 0.0042 wide (radius 0.0021), TressFX 3 its
 //!   ponytail (roots about 0.5 apart) 0.3 wide (its default thickness 0.15, a radius).
 
 pub mod follow;
@@ -40,7 +40,7 @@ pub const MIN_DRAWN_STRANDS: usize = 5000;
 /// The tip separation factor unless set.
 pub const DEFAULT_TIP_SEPARATION: f32 = 1.0;
 /// Fiber diameter over the median spacing of the guide roots: between TressFX 3's ponytail
-/// (0.3 / 0.5) and TressFX 4.1's mohawk (0.0042 / 0.0036), their geometric mean.
+/// (0.3 / 0.5) and TressFX 4.1's mohawk (0.0042 / 0.0035), their geometric mean.
 pub const FIBER_OF_ROOT_SPACING: f32 = 0.85;
 /// Fiber diameter over the guides' bounding-box diagonal where the roots have no spacing (a
 /// single guide): TressFX 4.1's mohawk's (0.0042 / 1.10).
