@@ -208,7 +208,7 @@ fn each_new_path_matches_its_golden_and_stays_close_to_tess() {
         // Shaded per fragment as tess is: this compares geometry (per-vertex shading has its
         // own test below); the golden is of the default, per-vertex picture.
         let mut s = settings(technique);
-        s.shade_per_vertex = false;
+        s.shading_rate = vkhair::render::ShadingRate::Fragment;
         let per_fragment = render_offscreen(&ctx, &scene, &s).unwrap();
         let (mean, overlap) = hair_difference(&per_fragment.image, &tess.image);
         eprintln!("{technique} against tess: mean {mean:.2}, overlap {overlap:.3}");
@@ -262,7 +262,7 @@ fn per_vertex_shading_gives_the_per_fragment_picture() {
             s.shading = model;
             s.hair_light_gain = model.default_light_gain();
             let per_vertex = render_offscreen(&ctx, &scene, &s).unwrap();
-            s.shade_per_vertex = false;
+            s.shading_rate = vkhair::render::ShadingRate::Fragment;
             let per_fragment = render_offscreen(&ctx, &scene, &s).unwrap();
             let (mean, overlap) = hair_difference(&per_vertex.image, &per_fragment.image);
             eprintln!("{technique} {model}: per vertex against per fragment: mean {mean:.2}, overlap {overlap:.3}");
@@ -387,7 +387,7 @@ fn raster_covers_the_cpu_reference_pixels_and_draws_the_lines_picture() {
     // shaded per fragment than to lines shaded per vertex (a point taken at a segment's end
     // instead would be as near to the per-vertex picture).
     let per_fragment = RenderSettings {
-        shade_per_vertex: false,
+        shading_rate: vkhair::render::ShadingRate::Fragment,
         ..settings(Technique::Lines)
     };
     let lines_fragment = render_offscreen(&ctx, &full_scene, &per_fragment).unwrap();

@@ -179,11 +179,13 @@ fn thickness_applies_to_the_built_in_groom() {
         image::open(Path::new(&out)).unwrap().to_rgba8()
     };
     let default = render(&[], "default-thickness.png");
-    let thick = render(&["--thickness", "0.1"], "thick.png");
+    // Fibers about 1.5 pixels wide at this size: wider than the one-pixel minimum the
+    // ribbons are drawn at, so the main pass's ribbons themselves widen.
+    let thick = render(&["--thickness", "0.5"], "thick.png");
     let (diff, _) = common::diff_images(&default, &thick);
     // Ignored, the two frames were byte-identical; thicker ribbons cover more of the frame.
     assert!(
         diff.mean > 0.1 && diff.max > 32,
-        "--thickness 0.1 changed nothing: {diff:?}"
+        "--thickness 0.5 changed nothing: {diff:?}"
     );
 }

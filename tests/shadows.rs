@@ -10,8 +10,8 @@ use glam::Vec3;
 use vkhair::hair::generate::HairStyle;
 use vkhair::hair::Groom;
 use vkhair::render::{
-    default_frame_state, render_offscreen, RenderSettings, Renderer, ShadowMode, ShadowSettings,
-    TargetFormats, Technique,
+    default_frame_state, render_offscreen, Interpolation, RenderSettings, Renderer, ShadowMode,
+    ShadowSettings, TargetFormats, Technique,
 };
 use vkhair::scene::Scene;
 
@@ -268,38 +268,47 @@ fn shadows_touch_their_occluder_and_lit_ground_has_no_acne() {
     assert_validation_clean(&ctx);
 }
 
-/// Each technique says what draws its light's hair: itself, but `tess` draws lines where its
-/// ribbons would be about a texel wide (deep opacity maps keep the ribbons, whose width is their
-/// opacity), and nothing without shadows.
+/// Each technique says what draws its light's hair: itself, but the tessellated techniques
+/// draw the groom interpolation's strands as `raster`'s light does (generated and rasterized
+/// in compute), and otherwise lines where `tess`'s ribbons would be about a texel wide (deep
+/// opacity maps keep the ribbons, whose width is their opacity); nothing without shadows.
 #[test]
 fn the_lights_hair_is_the_techniques_own_choice() {
     let ctx = context();
     let scene = small_scene(HairStyle::Straight, 600, 8);
     let guides = scene.guides(40).unwrap();
-    let light = |technique: Technique, mode: ShadowMode, size: u32| {
+    let light_with = |technique: Technique, mode: ShadowMode, size: u32, interp: Interpolation| {
         let mut s = settings(mode, technique);
         s.shadows.size = size;
+        s.strands.interpolation = interp;
         let formats = TargetFormats::new(1);
         let renderer = Renderer::new(&ctx, formats, &scene, Some(&guides), &s).unwrap();
         renderer.light_hair()
     };
+    let light = |technique, mode, size| light_with(technique, mode, size, Interpolation::Groom);
     assert_eq!(light(Technique::Brute, ShadowMode::Pcf, 512), Some("brute"));
     assert_eq!(
         light(Technique::Raster, ShadowMode::Pcf, 512),
         Some("raster")
     );
     assert_eq!(light(Technique::Lines, ShadowMode::Vsm, 512), Some("lines"));
+    for mode in [ShadowMode::Pcf, ShadowMode::Dom] {
+        assert_eq!(light(Technique::TessLines, mode, 512), Some("raster"));
+        assert_eq!(light(Technique::Tess, mode, 512), Some("raster"));
+    }
+    // Other interpolations are tessellated: the test groom's ribbons are about a texel of a
+    // 512² map wide, several of a 4096² one.
+    let single = |technique, mode, size| light_with(technique, mode, size, Interpolation::Single);
     assert_eq!(
-        light(Technique::TessLines, ShadowMode::Dom, 512),
+        single(Technique::TessLines, ShadowMode::Dom, 512),
         Some("tess-lines")
     );
-    // The test groom's ribbons are about a texel of a 512² map wide, several of a 4096² one.
     assert_eq!(
-        light(Technique::Tess, ShadowMode::Pcf, 512),
+        single(Technique::Tess, ShadowMode::Pcf, 512),
         Some("tess-lines")
     );
-    assert_eq!(light(Technique::Tess, ShadowMode::Pcf, 4096), Some("tess"));
-    assert_eq!(light(Technique::Tess, ShadowMode::Dom, 512), Some("tess"));
+    assert_eq!(single(Technique::Tess, ShadowMode::Pcf, 4096), Some("tess"));
+    assert_eq!(single(Technique::Tess, ShadowMode::Dom, 512), Some("tess"));
     assert_eq!(light(Technique::Tess, ShadowMode::None, 512), None);
     assert_validation_clean(&ctx);
 }

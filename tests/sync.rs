@@ -10,8 +10,8 @@ use common::*;
 use vkhair::gpu::{vk, Buffer, ImageUse, MemoryLocation};
 use vkhair::hair::generate::HairStyle;
 use vkhair::render::{
-    default_frame_state, RenderSettings, RenderTargets, Renderer, ShadowMode, ShadowSettings,
-    TargetFormats, Technique,
+    default_frame_state, RenderSettings, RenderTargets, Renderer, ShadingRate, ShadowMode,
+    ShadowSettings, TargetFormats, Technique,
 };
 
 #[test]
@@ -91,7 +91,12 @@ fn every_technique_and_shadow_mode_is_free_of_hazards_across_frames() {
     let ctx = context();
     let scene = small_scene(HairStyle::Wavy, 150, 8);
     let formats = TargetFormats::new(1);
-    for technique in Technique::ALL {
+    // Shaded once per pixel (the fibers, their compute passes and resolve) and per fragment.
+    let rates = [ShadingRate::Pixel, ShadingRate::Fragment];
+    for (technique, rate) in Technique::ALL
+        .into_iter()
+        .flat_map(|t| rates.map(|r| (t, r)))
+    {
         let guides = technique.uses_guides().then(|| scene.guides(30).unwrap());
         for mode in ShadowMode::ALL {
             let mut settings = RenderSettings {
@@ -99,6 +104,8 @@ fn every_technique_and_shadow_mode_is_free_of_hazards_across_frames() {
                 height: 40,
                 time: 1.0,
                 technique,
+                samples: 1,
+                shading_rate: rate,
                 guides: vkhair::scene::GuideSource::Auto(Some(30)),
                 ..RenderSettings::default()
             };
@@ -112,7 +119,7 @@ fn every_technique_and_shadow_mode_is_free_of_hazards_across_frames() {
                 two_frames_and_readback(&ctx, &scene, guides.as_ref(), &settings, formats);
             assert!(
                 messages.is_empty(),
-                "{technique} with {mode} shadows: {} message(s):\n{}",
+                "{technique} shaded per {rate} with {mode} shadows: {} message(s):\n{}",
                 messages.len(),
                 messages.join("\n")
             );

@@ -4,8 +4,10 @@
 // down to the opacity `hair.coverage.x` (1: pixel-wide opaque lines, as brute force draws).
 // With analytic coverage on (the transparency modes), ribbons are their true width plus a
 // pixel's footprint wide and the fragment shader turns the distance across into coverage
-// (common/coverage.glsl). Body of camera_ribbons/expand.geom and camera_ribbons/expand_depth.geom (RIBBON_DEPTH_ONLY: the
-// same ribbons with no fragment data, for the light's depth pass; every output slot costs).
+// (common/coverage.glsl). Body of camera_ribbons/expand.geom, camera_ribbons/expand_depth.geom
+// (RIBBON_DEPTH_ONLY: the same ribbons with no fragment data, for the light's depth pass; every
+// output slot costs) and camera_ribbons/expand_fiber.geom (RIBBON_FIBER: per-pixel shading's
+// fiber data only, common/fiber.glsl).
 #include "frame.glsl"
 #include "hair.glsl"
 #include "coverage.glsl"
@@ -16,7 +18,12 @@ layout(triangle_strip, max_vertices = 4) out;
 #define RIBBON_POINTS_IN
 #include "points.glsl"
 
-#ifndef RIBBON_DEPTH_ONLY
+#if defined(RIBBON_FIBER)
+#include "fiber.glsl"
+// x: the segment's tangent (octahedral, common/fiber.glsl), y: the strand's seed.
+layout(location = 0) flat out uvec2 out_fiber;
+layout(location = 1) out vec4 out_color;
+#elif !defined(RIBBON_DEPTH_ONLY)
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_tangent;
 layout(location = 3) out vec4 out_color;
@@ -51,7 +58,10 @@ void emit_pair(vec3 p, float diameter, float s, vec3 tangent, vec3 rgb) {
     for (int k = 0; k < 2; ++k) {
         float across = k == 0 ? -0.5 : 0.5;
         vec3 q = p + side * across * width;
-#ifndef RIBBON_DEPTH_ONLY
+#if defined(RIBBON_FIBER)
+        out_fiber = uvec2(packSnorm2x16(oct_encode(tangent)), ribbon_strand[0].x);
+        out_color = vec4(rgb, alpha);
+#elif !defined(RIBBON_DEPTH_ONLY)
         out_world_pos = q;
         out_tangent = tangent;
         out_color = vec4(rgb, alpha);

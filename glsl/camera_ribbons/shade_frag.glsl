@@ -1,9 +1,8 @@
 // Hair ribbons and generated strands shaded per fragment: the shaded strand color with the
 // ribbon's opacity, times its analytic coverage in the transparency modes (common/coverage.glsl).
 // Included by camera_ribbons/shade.frag and camera_ribbons/shade_wboit.frag (HAIR_WBOIT: the OIT outputs).
-#include "hair_fragment.glsl"
 #include "coverage.glsl"
-#include "hair_output.glsl"
+#include "hair_write.glsl"
 
 layout(location = 0) in vec3 world_pos;
 layout(location = 1) in vec3 tangent;
@@ -14,5 +13,5 @@ layout(location = 5) noperspective in vec3 coverage_px;
 
 void main() {
     float alpha = ribbon_alpha(color.a, coverage_px);
-    write_hair(shade_hair_fragment(world_pos, tangent, color.rgb, seed), alpha);
+    write_shaded_hair(world_pos, tangent, color.rgb, seed, alpha);
 }

@@ -9,12 +9,9 @@
 // covered bounds (raster/resolve.vert).
 #define RASTER_WORDS_READONLY
 #include "words.glsl"
+#include "srgb.glsl"
 
 layout(location = 0) out vec4 out_color;
-
-vec3 srgb_decode(vec3 c) {
-    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
-}
 
 void main() {
     uvec2 px = uvec2(gl_FragCoord.xy);

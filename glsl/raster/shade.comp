@@ -8,13 +8,9 @@
 #include "hair_fragment.glsl"
 #include "../compute_strands/vertex_reads.glsl"
 #include "points.glsl"
+#include "srgb.glsl"
 
 layout(local_size_x = 64) in;
-
-vec3 srgb_encode(vec3 c) {
-    c = clamp(c, 0.0, 1.0);
-    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
-}
 
 void main() {
     uint stride = gl_NumWorkGroups.x * RASTER_POINTS_GROUP;

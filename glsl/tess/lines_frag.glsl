@@ -1,7 +1,6 @@
 // Tessellated follow strands rasterized as lines (`tess-lines`), shaded like every technique;
 // the evaluation shader puts the line's coverage into color.a in the transparency modes.
-#include "hair_fragment.glsl"
-#include "hair_output.glsl"
+#include "hair_write.glsl"
 
 layout(location = 0) in vec3 world_pos;
 layout(location = 1) in vec3 tangent;
@@ -13,5 +12,5 @@ void main() {
     if (past_end > 0.0 || color.a <= 0.0) {
         discard;
     }
-    write_hair(shade_hair_fragment(world_pos, tangent, color.rgb, seed), color.a);
+    write_shaded_hair(world_pos, tangent, color.rgb, seed, color.a);
 }

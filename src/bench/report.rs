@@ -236,7 +236,7 @@ impl Report<'_> {
                         "lod": s.strands.lod.enabled, "lod_full_detail_distance": s.strands.lod.full_detail_distance,
                         "lod_min_fraction": s.strands.lod.min_fraction, "frustum_culling": s.strands.lod.cull,
                         "camera_distance": s.camera_distance,
-                        "shading": s.shading.to_string(), "hair_light_gain": s.hair_light_gain,
+                        "shading": s.shading.to_string(), "shading_rate": s.shading_rate.to_string(), "hair_light_gain": s.hair_light_gain,
                         "hair_color": s.hair_color.map(|c| c.to_array()),
                         "shadows": s.shadows.mode.to_string(), "shadow_map_size": s.shadows.size,
                         "pcf_radius": s.shadows.pcf_radius, "shadow_bias": s.shadows.bias,

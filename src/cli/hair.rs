@@ -5,7 +5,7 @@ use super::number;
 use crate::hair::sim::{Motion, SimSettings};
 use crate::render::transparency::kbuffer;
 use crate::render::{
-    Interpolation, RenderSettings, ShadingModel, ShadowMode, Technique, Transparency,
+    Interpolation, RenderSettings, ShadingModel, ShadingRate, ShadowMode, Technique, Transparency,
 };
 use crate::scene::GuideSource;
 use clap::Args;
@@ -109,10 +109,11 @@ pub struct ShadingArgs {
     /// Marschner: single scattering only (no dual-scattering approximation).
     #[arg(long)]
     pub single_scattering: bool,
-    /// Lines and ribbons: shade every fragment instead of every strand vertex (raster always
-    /// shades once per covered pixel).
-    #[arg(long)]
-    pub shade_per_fragment: bool,
+    /// Where the shading model runs: once per covered pixel (opaque, --msaa 1, aliased lines;
+    /// elsewhere as `vertex`), per strand vertex (lines, ribbons; the rest per fragment) or per
+    /// fragment. Raster always shades once per covered pixel.
+    #[arg(long, value_enum, default_value_t = ShadingRate::Pixel)]
+    pub shading_rate: ShadingRate,
 }
 
 /// The light's shadows.
@@ -308,7 +309,7 @@ impl StrandArgs {
 impl ShadingArgs {
     fn apply(&self, s: &mut RenderSettings) -> Result<(), String> {
         s.shading = self.shading;
-        s.shade_per_vertex = !self.shade_per_fragment;
+        s.shading_rate = self.shading_rate;
         if let Some(c) = &self.hair_color {
             if c.len() != 3 || c.iter().any(|x| !(0.0..=1.0).contains(x)) {
                 return Err("--hair-color takes three values in [0, 1]".into());

@@ -70,14 +70,19 @@ pub struct Attachment<'a> {
 }
 
 impl Cmd<'_> {
-    /// Begins rendering over the full extent of the first attachment (all attachments must
-    /// share it): dynamic rendering where the device has it, else a render pass with the same
+    /// Begins rendering over the extent the attachments share (the smallest width and height
+    /// among them: an attachment may be larger, e.g. per-pixel storage grown for a larger
+    /// frame): dynamic rendering where the device has it, else a render pass with the same
     /// attachments, load and store ops and resolves. Viewport and scissor are set to that extent.
     pub fn begin_rendering(&self, colors: &[Attachment], depth: Option<&Attachment>) {
         let extent = colors
-            .first()
-            .or(depth)
+            .iter()
+            .chain(depth)
             .map(|a| a.image.extent())
+            .reduce(|a, b| vk::Extent2D {
+                width: a.width.min(b.width),
+                height: a.height.min(b.height),
+            })
             .unwrap_or_default();
         let begin = match &self.dev.rendering {
             Rendering::Core => {

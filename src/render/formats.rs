@@ -74,11 +74,36 @@ pub enum OutputKind {
     /// Hair only, shaded into the k-buffer's per-pixel lists (`crate::render::transparency::kbuffer`): no color
     /// attachment, depth tested against the head without writing depth.
     KBuffer,
+    /// Hair only, unshaded: each pixel's nearest fiber and its depth into the
+    /// [`FIBER_FORMATS`] targets, depth tested against the head and written, for per-pixel
+    /// shading to shade once (`crate::render::pixel_shading`).
+    Fiber,
 }
 
 /// The WBOIT targets: accumulation (rgb: sum of color x alpha x weight, a: revealage) and the
 /// sum of alpha x weight. Half floats: every Vulkan device renders to and blends them.
 pub const OIT_FORMATS: [vk::Format; 2] = [vk::Format::R16G16B16A16_SFLOAT, vk::Format::R16_SFLOAT];
+
+/// Per-pixel shading's targets (`glsl/common/fiber.glsl`): the fiber (tangent, color,
+/// opacity, seed) and its point (window depth, offset from the pixel's center). Both are
+/// formats every Vulkan device renders to and samples.
+pub const FIBER_FORMATS: [vk::Format; 2] = [vk::Format::R32G32B32A32_UINT, vk::Format::R32G32_UINT];
+
+/// A hair pass's fragment shaders, one for each output it can draw into
+/// ([`TargetFormats::fragment`] picks one).
+#[derive(Clone, Copy)]
+pub(crate) struct HairFragments {
+    /// Shaded color, straight alpha.
+    pub shaded: &'static [u32],
+    /// The WBOIT targets.
+    pub wboit: &'static [u32],
+    /// The k-buffer's lists.
+    pub kbuffer: &'static [u32],
+    /// Per-pixel shading's fibers (`HAIR_FIBER`).
+    pub fiber: &'static [u32],
+    /// The deep opacity layers, reading the pass's vertex-stage outputs.
+    pub opacity: &'static [u32],
+}
 
 /// Formats and sample count shared by a pass's pipelines and their attachments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -101,6 +126,9 @@ pub struct TargetFormats {
     /// The hair's lines drawn smooth (`--smooth-lines`; main pass, shaded output only: see
     /// `TargetFormats::line_mode`).
     pub smooth_lines: bool,
+    /// The main pass's hair writes fibers for per-pixel shading rather than shaded fragments
+    /// (opaque, one sample; [`TargetFormats::hair`]).
+    pub pixel_shading: bool,
 }
 
 impl TargetFormats {
@@ -119,11 +147,12 @@ impl TargetFormats {
             transparency: Transparency::Opaque,
             shading: None,
             smooth_lines: false,
+            pixel_shading: false,
         }
     }
 
     /// The hair pass's formats in the main pass: the OIT targets' when the transparency mode
-    /// has them.
+    /// has them, the fibers' when the hair is shaded per pixel.
     pub fn hair(&self) -> TargetFormats {
         match self.transparency {
             Transparency::Wboit => TargetFormats {
@@ -132,6 +161,10 @@ impl TargetFormats {
             },
             Transparency::KBuffer => TargetFormats {
                 kind: OutputKind::KBuffer,
+                ..*self
+            },
+            Transparency::Opaque if self.pixel_shading => TargetFormats {
+                kind: OutputKind::Fiber,
                 ..*self
             },
             Transparency::Opaque => *self,
@@ -149,6 +182,7 @@ impl TargetFormats {
             transparency: Transparency::Opaque,
             shading: None,
             smooth_lines: false,
+            pixel_shading: false,
         }
     }
 
@@ -163,6 +197,7 @@ impl TargetFormats {
             transparency: Transparency::Opaque,
             shading: None,
             smooth_lines: false,
+            pixel_shading: false,
         }
     }
 
@@ -183,6 +218,7 @@ impl TargetFormats {
         match self.kind {
             OutputKind::DepthOnly | OutputKind::KBuffer => &[],
             OutputKind::Wboit => &OIT_FORMATS,
+            OutputKind::Fiber => &FIBER_FORMATS,
             _ => std::slice::from_ref(&self.color),
         }
     }
@@ -194,22 +230,15 @@ impl TargetFormats {
         self.kind == OutputKind::DepthOnly
     }
 
-    /// The fragment shader a pass uses for this output: its own when shaded, its `_WBOIT` or
-    /// `_KBUFFER` variant (`oit`, in that order) into the OIT targets or lists, none for depth,
-    /// the opacity accumulator for deep opacity maps (`opacity`: the variant that reads the
-    /// pass's vertex-stage outputs, `BRUTE_LINES_OPACITY_FRAG` or `_RIBBONS_FRAG`).
-    pub(crate) fn fragment<'a>(
-        &self,
-        shaded: &'a [u32],
-        [wboit, kbuffer]: [&'a [u32]; 2],
-        opacity: &'a [u32],
-    ) -> Option<&'a [u32]> {
+    /// The fragment shader of `fragments` a pass uses for this output: none for depth.
+    pub(crate) fn fragment(&self, fragments: &HairFragments) -> Option<&'static [u32]> {
         match self.kind {
-            OutputKind::Shaded => Some(shaded),
-            OutputKind::Wboit => Some(wboit),
-            OutputKind::KBuffer => Some(kbuffer),
+            OutputKind::Shaded => Some(fragments.shaded),
+            OutputKind::Wboit => Some(fragments.wboit),
+            OutputKind::KBuffer => Some(fragments.kbuffer),
+            OutputKind::Fiber => Some(fragments.fiber),
             OutputKind::DepthOnly => None,
-            OutputKind::Opacity => Some(opacity),
+            OutputKind::Opacity => Some(fragments.opacity),
         }
     }
 
@@ -243,6 +272,8 @@ impl TargetFormats {
             }
             // No attachment to blend: the fragments go into the lists.
             OutputKind::KBuffer => desc.depth_write = false,
+            // The nearest fiber replaces the farther ones: integers do not blend.
+            OutputKind::Fiber => desc.blend = BlendMode::Opaque,
         }
     }
 

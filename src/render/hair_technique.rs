@@ -10,8 +10,8 @@ use crate::gpu::{
 use crate::hair::follow::GuideSet;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
-use crate::render::formats::TargetFormats;
 use crate::render::formats::Transparency;
+use crate::render::formats::{HairFragments, TargetFormats};
 use crate::render::frame::Frame;
 use crate::render::hair_data::GuidePoints;
 use crate::render::map_scope;
@@ -29,6 +29,12 @@ pub(crate) trait HairTechnique: Sync {
     /// [`StrandSettings`] (count, segments, interpolation) and draws the simulated guides.
     fn draws_follow_strands(&self) -> bool {
         false
+    }
+
+    /// Whether its main pass can draw into per-pixel shading's fibers (`OutputKind::Fiber`):
+    /// the hardware-rasterized techniques.
+    fn writes_fibers(&self) -> bool {
+        true
     }
 
     /// Whether `--smooth-lines` smooths its lines (it draws line strips).
@@ -58,6 +64,11 @@ pub(crate) trait MainHair {
     /// Work between the light's passes and the main pass, outside rendering (shading once
     /// per strand vertex or per covered pixel).
     fn shade(&self, _cmd: &Cmd, _frame: &Frame) {}
+
+    /// Whether [`MainHair::shade`] shades each strand vertex (the draw then interpolates).
+    fn shades_per_vertex(&self) -> bool {
+        false
+    }
 
     /// Draws the hair inside the main pass's rendering scope.
     fn draw(&self, cmd: &Cmd, frame: &Frame);
@@ -188,7 +199,7 @@ pub(crate) struct HairInputs<'a> {
     /// pose (each technique then uploads its own).
     pub points: Option<&'a GuidePoints>,
     pub transparency: Transparency,
-    /// Lines and ribbons: shade once per strand vertex rather than per fragment.
+    /// Lines and ribbons: shade once per strand vertex rather than per fragment or pixel.
     pub shade_per_vertex: bool,
     /// The frames drawn, pixels (techniques with per-pixel storage size it to them).
     pub width: u32,
@@ -204,29 +215,25 @@ impl<'a> HairInputs<'a> {
     }
 }
 
-/// A hair pass's pipeline for the output of `formats`: `stages` end with the shaded fragment
-/// shader, which the output swaps for its WBOIT, k-buffer or deep-opacity variant (`variants`,
-/// in that order; the opacity one reads the last vertex stage's outputs) or drops when
-/// depth-only. `constants`: specialization constants besides the shading's (e.g. the texel-read
-/// switches of `hair_data::HairBindings::texel_constant`).
+/// A hair pass's pipeline for the output of `formats`: the vertex stages `stages`, then the
+/// fragment shader of `fragments` for the output (none when depth-only). `constants`:
+/// specialization constants besides the shading's (e.g. the texel-read switches of
+/// `hair_data::HairBindings::texel_constant`).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn hair_pipeline(
     ctx: &Context,
     formats: &TargetFormats,
     name: &str,
     stages: &[(ShaderStage, &[u32])],
-    [wboit, kbuffer, opacity]: [&[u32]; 3],
+    fragments: &HairFragments,
     sets: &[&DescriptorSet],
     constants: &[(u32, u32)],
     configure: impl FnOnce(&mut GraphicsPipelineDesc),
 ) -> Result<Pipeline> {
-    // The stages end with the shaded fragment shader; the output kind may swap (for `wboit`
-    // or `kbuffer`, its OIT variants, or `opacity`) or drop it.
-    let (fragment, geometry) = stages.split_last().expect("ribbon stages");
-    let mut all: Vec<(ShaderStage, &[u32])> = geometry.to_vec();
+    let mut all: Vec<(ShaderStage, &[u32])> = stages.to_vec();
     all.extend(
         formats
-            .fragment(fragment.1, [wboit, kbuffer], opacity)
+            .fragment(fragments)
             .map(|f| (ShaderStage::Fragment, f)),
     );
     let specialization = formats.shading_constants_with(constants);

@@ -6,7 +6,7 @@ use crate::gpu::{
     shaders, vk, BlendMode, Buffer, Cmd, Context, DescriptorSet, GraphicsPipelineDesc, Pipeline,
     Result, ShaderStage, VertexLayout,
 };
-use crate::render::formats::{OutputKind, TargetFormats};
+use crate::render::formats::{HairFragments, OutputKind, TargetFormats};
 use crate::render::frame::Frame;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -71,11 +71,13 @@ impl HeadPass {
         stages.extend(
             // The head is not in the deep-opacity pass (hair only).
             formats
-                .fragment(
-                    shaders::HEAD_HEAD_FRAG,
-                    [shaders::HEAD_HEAD_FRAG; 2],
-                    shaders::HEAD_HEAD_FRAG,
-                )
+                .fragment(&HairFragments {
+                    shaded: shaders::HEAD_HEAD_FRAG,
+                    wboit: shaders::HEAD_HEAD_FRAG,
+                    kbuffer: shaders::HEAD_HEAD_FRAG,
+                    fiber: shaders::HEAD_HEAD_FRAG,
+                    opacity: shaders::HEAD_HEAD_FRAG,
+                })
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let mut desc = GraphicsPipelineDesc::new("head", &stages);

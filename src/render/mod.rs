@@ -4,8 +4,8 @@
 //! Each technique has a folder of its own (`brute`, `guides`, `tess`, `generated` for `lines`
 //! and `ribbons`, `raster`) that implements `hair_technique::HairTechnique`, mirrored by a
 //! folder of shaders under `glsl/`; `technique.rs` lists them. Around them: the head, the
-//! light's passes (`shadows`), order-independent transparency (`transparency`), the guide
-//! simulation (`simulation`) and the overlay. `shading` holds the shading models' CPU
+//! light's passes (`shadows`), shading once per pixel (`pixel_shading`), order-independent
+//! transparency (`transparency`), the guide simulation (`simulation`) and the overlay. `shading` holds the shading models' CPU
 //! references and `probes` the read-backs the tests check against them.
 
 mod brute;
@@ -22,6 +22,7 @@ mod head;
 mod map_scope;
 mod offscreen;
 pub(crate) mod overlay;
+mod pixel_shading;
 #[doc(hidden)]
 pub mod probes;
 mod raster;
@@ -43,7 +44,7 @@ pub use frame::{FrameState, FrameUniforms, Mark, ViewMatrices};
 pub use hair_data::{GuidePoints, HairUniforms};
 pub use offscreen::{default_frame_state, render_offscreen, OffscreenFrame};
 pub use renderer::Renderer;
-pub use settings::{RenderSettings, ShadingSpec};
+pub use settings::{RenderSettings, ShadingRate, ShadingSpec};
 pub use shading::{HairShadingParams, ShadingModel};
 pub use shadows::maps::{ShadowMaps, ShadowMode, ShadowSettings};
 pub use strands::{Interpolation, LodParams, RibbonParams, StrandSettings};

@@ -22,6 +22,8 @@ pub struct OffscreenFrame {
     pub kbuffer: Option<crate::render::transparency::kbuffer::KBufferStats>,
     /// What drew the light's hair (`Renderer::light_hair`).
     pub light_hair: Option<&'static str>,
+    /// Where the main pass shaded the hair (`Renderer::shading_rate`).
+    pub shading_rate: crate::render::ShadingRate,
     /// Strands the main pass drew (`Renderer::strands_drawn`).
     pub strands_drawn: u64,
 }
@@ -83,6 +85,7 @@ pub fn render_offscreen(
         statistics,
         kbuffer: renderer.kbuffer_stats()?,
         light_hair: renderer.light_hair(),
+        shading_rate: renderer.shading_rate(),
         strands_drawn: renderer.strands_drawn(),
     })
 }

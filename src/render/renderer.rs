@@ -9,7 +9,8 @@ use crate::render::formats::Transparency;
 use crate::render::frame::{Frame, FrameState, FrameUniforms, Mark};
 use crate::render::hair_technique::{HairInputs, MainHair, PassTarget};
 use crate::render::head::HeadPass;
-use crate::render::settings::RenderSettings;
+use crate::render::pixel_shading::PixelShading;
+use crate::render::settings::{RenderSettings, ShadingRate};
 use crate::render::shading::volume_color;
 use crate::render::shadows::maps::{light_frame, shadow_uniforms, ShadowMaps, ShadowMode};
 use crate::render::shadows::{frame_bindings, ShadowPass};
@@ -38,6 +39,10 @@ pub struct Renderer {
     sim: Option<Simulation>,
     /// The composite or resolve of the transparency modes (none when opaque).
     oit: Option<OitPass>,
+    /// The fibers and their resolve when the hair is shaded once per pixel.
+    pixel: Option<PixelShading>,
+    /// Where the main pass's hair is shaded, as it applied.
+    shading_rate: ShadingRate,
     frame_set: DescriptorSet,
     frame_uniforms: Buffer,
     shadow_maps: ShadowMaps,
@@ -70,6 +75,8 @@ impl Renderer {
             wireframe: settings.wireframe && info.fill_mode_non_solid,
             shading: Some(settings.shading_spec().constants()),
             smooth_lines: settings.smooth_lines_drawn(info),
+            // An application's multisampled targets keep the per-fragment shading.
+            pixel_shading: settings.shades_per_pixel(info) && !formats.multisampled(),
             ..formats
         };
         if formats.transparency != settings.transparency
@@ -111,7 +118,7 @@ impl Renderer {
             strands: &settings.strands,
             points: sim.as_ref().map(|s| s.pass.points()),
             transparency: settings.transparency,
-            shade_per_vertex: settings.shade_per_vertex,
+            shade_per_vertex: settings.shades_per_vertex(info) && !formats.pixel_shading,
             width: settings.width,
             height: settings.height,
         };
@@ -121,10 +128,21 @@ impl Renderer {
             frame_set: &frame_set,
         };
         let hair = settings.technique.room().main_hair(ctx, target, &inputs)?;
+        let shading_rate = if formats.pixel_shading || !settings.technique.writes_fibers() {
+            ShadingRate::Pixel
+        } else if hair.shades_per_vertex() {
+            ShadingRate::Vertex
+        } else {
+            ShadingRate::Fragment
+        };
         let oit = match settings.transparency {
             Transparency::Opaque => None,
             _ => Some(OitPass::new(ctx, &formats, &frame_set)?),
         };
+        let pixel = formats
+            .pixel_shading
+            .then(|| PixelShading::new(ctx, &formats, &frame_set, settings.width, settings.height))
+            .transpose()?;
         let shadow = match settings.shadows.mode {
             ShadowMode::None => None,
             _ => Some(ShadowPass::new(
@@ -159,6 +177,8 @@ impl Renderer {
             shadow,
             sim,
             oit,
+            pixel,
+            shading_rate,
             frame_set,
             frame_uniforms,
             shadow_maps,
@@ -172,6 +192,9 @@ impl Renderer {
     /// replaced).
     pub fn fit(&mut self, ctx: &Context, width: u32, height: u32) -> Result<()> {
         self.hair.fit(ctx, width, height)?;
+        if let Some(pixel) = &mut self.pixel {
+            pixel.fit(ctx, width, height)?;
+        }
         let Some(k) = &self.kbuffer else {
             return Ok(());
         };
@@ -195,6 +218,12 @@ impl Renderer {
     /// Strands the main pass draws per frame (follow strands, guides or the groom's).
     pub fn strands_drawn(&self) -> u64 {
         self.hair.strands_drawn()
+    }
+
+    /// Where the main pass shades the hair, as it applies to these settings and targets: once
+    /// per pixel, per strand vertex (`lines`, `ribbons`) or per fragment.
+    pub fn shading_rate(&self) -> ShadingRate {
+        self.shading_rate
     }
 
     /// What draws the hair in the light's passes: the technique's name, which may be a
@@ -303,9 +332,10 @@ impl Renderer {
         mark(Mark::Shadow);
         self.hair.shade(cmd, &frame);
         mark(Mark::Shade);
-        // The OIT hair pass tests against the head's depth in a scope of its own.
-        targets.begin_main_pass(cmd, self.oit.is_some());
-        if self.hair.before_head() {
+        // The OIT and per-pixel hair passes test against the head's depth in a scope of
+        // their own.
+        targets.begin_main_pass(cmd, self.oit.is_some() || self.pixel.is_some());
+        if self.hair.before_head() && self.pixel.is_none() {
             self.record_hair(cmd, targets, &frame);
             mark(Mark::Hair);
             self.record_head(cmd, &frame);
@@ -322,6 +352,15 @@ impl Renderer {
 
     /// Per-pixel storage must cover the targets ([`Renderer::fit`]).
     fn check_fits(&self, targets: &RenderTargets) {
+        if let Some(pixel) = &self.pixel {
+            let t = targets.output().extent();
+            debug_assert!(
+                pixel.covers(t),
+                "{}x{} targets for smaller fibers (Renderer::fit)",
+                t.width,
+                t.height
+            );
+        }
         if let Some(k) = &self.kbuffer {
             let (e, t) = (k.extent(), targets.output().extent());
             debug_assert!(
@@ -341,8 +380,15 @@ impl Renderer {
         }
     }
 
-    /// The hair in the main pass, through the transparency mode's targets.
+    /// The hair in the main pass, through the transparency mode's targets or per-pixel
+    /// shading's fibers.
     fn record_hair(&self, cmd: &Cmd, targets: &RenderTargets, frame: &Frame) {
+        if let Some(pixel) = &self.pixel {
+            pixel.begin_hair(cmd, targets);
+            self.hair.draw(cmd, frame);
+            pixel.resolve(cmd, targets, frame);
+            return;
+        }
         match &self.oit {
             None => self.hair.draw(cmd, frame),
             Some(oit) => {

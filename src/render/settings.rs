@@ -13,6 +13,7 @@ use crate::render::strands::StrandSettings;
 use crate::render::technique::Technique;
 use crate::render::transparency::kbuffer;
 use crate::scene::Scene;
+use clap::ValueEnum;
 
 /// Settings of one rendered image.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,10 +51,9 @@ pub struct RenderSettings {
     pub wireframe: bool,
     /// The framed camera moved this many times as far from the scene (LOD studies).
     pub camera_distance: f32,
-    /// Lines and ribbons: shade once per strand vertex after the light's pass (the default)
-    /// rather than once per fragment. Raster shades once per covered pixel, the other
-    /// techniques per fragment.
-    pub shade_per_vertex: bool,
+    /// Where the shading model is evaluated ([`ShadingRate`]; `raster` always shades once per
+    /// covered pixel).
+    pub shading_rate: ShadingRate,
     /// Simulate the guide strands (`--simulate`, `--motion`): frame time `t` shows 60 Hz step
     /// `round(t · 60)` of a run from rest.
     pub sim: Option<crate::hair::sim::SimSettings>,
@@ -124,6 +124,27 @@ impl RenderSettings {
             && self.technique.smooths_lines()
             && self.transparency == Transparency::Opaque
             && self.samples == 1
+    }
+
+    /// Whether the main pass shades the hair once per pixel ([`ShadingRate::Pixel`]): where
+    /// it draws one opaque sample per pixel without smooth lines, with a technique that
+    /// rasterizes through the fixed-function pipeline.
+    pub fn shades_per_pixel(&self, info: &DeviceInfo) -> bool {
+        self.shading_rate == ShadingRate::Pixel
+            && self.transparency == Transparency::Opaque
+            && self.effective_samples(info) == 1
+            && !self.smooth_lines_drawn(info)
+            && self.technique.writes_fibers()
+    }
+
+    /// Whether `lines` and `ribbons` shade once per strand vertex: asked for, or per-pixel
+    /// shading asked for where it does not apply.
+    pub fn shades_per_vertex(&self, info: &DeviceInfo) -> bool {
+        match self.shading_rate {
+            ShadingRate::Vertex => true,
+            ShadingRate::Pixel => !self.shades_per_pixel(info),
+            ShadingRate::Fragment => false,
+        }
     }
 
     /// Whether the hair's lines are drawn smooth on this device: they apply and the device has
@@ -255,12 +276,29 @@ impl Default for RenderSettings {
             shadows: ShadowSettings::default(),
             wireframe: false,
             camera_distance: 1.0,
-            shade_per_vertex: true,
+            shading_rate: ShadingRate::Pixel,
             sim: None,
             smooth_lines: false,
         }
     }
 }
+
+/// Where the hardware-rasterized techniques evaluate the shading model (and the light's maps).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, ValueEnum)]
+pub enum ShadingRate {
+    /// Once per covered pixel: the hair's draw writes each pixel's nearest fiber and a
+    /// fullscreen pass shades it (`render::pixel_shading`). Opaque mode with one sample and
+    /// aliased lines; elsewhere as `vertex`.
+    #[default]
+    Pixel,
+    /// `lines` and `ribbons` once per strand vertex after the light's pass, the fragments
+    /// interpolating the color; the other techniques once per fragment.
+    Vertex,
+    /// Once per fragment: every fragment of every overlapping strand.
+    Fragment,
+}
+
+display_as_value_name!(ShadingRate);
 
 /// The shading choices a main-pass pipeline is compiled with (`SPEC_*` in
 /// `glsl/common/frame.glsl`), which must be the frame uniforms' (`Renderer::update` writes

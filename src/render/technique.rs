@@ -67,6 +67,12 @@ impl Technique {
         self.room().needs_guides()
     }
 
+    /// Whether its main pass can write fibers for per-pixel shading (`ShadingRate::Pixel`): it
+    /// rasterizes through the fixed-function pipeline and shades per fragment otherwise.
+    pub fn writes_fibers(self) -> bool {
+        self.room().writes_fibers()
+    }
+
     /// Whether `--smooth-lines` smooths the technique's lines: those drawing line strips.
     pub fn smooths_lines(self) -> bool {
         self.room().smooths_lines()

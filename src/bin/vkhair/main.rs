@@ -192,11 +192,12 @@ fn render(args: &RenderArgs) -> Result<()> {
         .with_context(|| format!("{}: writing the PNG failed", args.out.display()))?;
     let warnings = ctx.validation().count();
     println!(
-        "{}: {}x{} {}, {} strands drawn (the groom: {}) on {}",
+        "{}: {}x{} {} shaded per {}, {} strands drawn (the groom: {}) on {}",
         args.out.display(),
         settings.width,
         settings.height,
         settings.technique,
+        frame.shading_rate,
         frame.strands_drawn,
         scene.describe(),
         ctx.info().name

@@ -10,12 +10,23 @@ use crate::gpu::{
     shaders, vk, BlendMode, Cmd, Context, GraphicsPipelineDesc, Pipeline, ShaderStage, VertexLayout,
 };
 use crate::render::error::Result;
+use crate::render::formats::HairFragments;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
 use std::sync::Arc;
+
+/// The line strips' fragment shaders: shaded, into the OIT targets, per-pixel shading's fibers
+/// and the deep opacity layers.
+const FRAGMENTS: HairFragments = HairFragments {
+    shaded: shaders::BRUTE_LINES_FRAG,
+    wboit: shaders::BRUTE_LINES_WBOIT_FRAG,
+    kbuffer: shaders::BRUTE_LINES_KBUFFER_FRAG,
+    fiber: shaders::BRUTE_LINES_FIBER_FRAG,
+    opacity: shaders::BRUTE_LINES_OPACITY_FRAG,
+};
 
 /// The technique: the groom's own strands, no guides.
 pub struct Brute {
@@ -56,14 +67,7 @@ impl BrutePass {
         let mut stages = vec![(ShaderStage::Vertex, shaders::BRUTE_LINES_VERT)];
         stages.extend(
             formats
-                .fragment(
-                    shaders::BRUTE_LINES_FRAG,
-                    [
-                        shaders::BRUTE_LINES_WBOIT_FRAG,
-                        shaders::BRUTE_LINES_KBUFFER_FRAG,
-                    ],
-                    shaders::BRUTE_LINES_OPACITY_FRAG,
-                )
+                .fragment(&FRAGMENTS)
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let mut desc = GraphicsPipelineDesc::new("brute hair", &stages);

@@ -11,10 +11,19 @@ use crate::render::camera_ribbons;
 use crate::render::compute_strands::strands::{
     strip_indices, Detail, GeneratedStrands, StrandLayout,
 };
-use crate::render::formats::OutputKind;
+use crate::render::formats::{HairFragments, OutputKind};
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{DrawHair, PassTarget};
 use std::sync::Arc;
+
+/// The fragment shaders of strands shaded per vertex (`glsl/compute_strands/shade.comp`): the
+/// interpolated color, into the shaded or OIT outputs; the other outputs are the ribbons'.
+const LIT_FRAGMENTS: HairFragments = HairFragments {
+    shaded: shaders::COMPUTE_STRANDS_LIT_FRAG,
+    wboit: shaders::COMPUTE_STRANDS_LIT_WBOIT_FRAG,
+    kbuffer: shaders::COMPUTE_STRANDS_LIT_KBUFFER_FRAG,
+    ..camera_ribbons::FULL_INTERFACE_FRAGMENTS
+};
 
 /// How a generated strand is rasterized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,22 +73,15 @@ impl GeneratedPass {
                 formats.kind,
                 OutputKind::Shaded | OutputKind::Wboit | OutputKind::KBuffer
             );
-        let (fragment, oit) = if lit {
-            (
-                shaders::COMPUTE_STRANDS_LIT_FRAG,
-                [
-                    shaders::COMPUTE_STRANDS_LIT_WBOIT_FRAG,
-                    shaders::COMPUTE_STRANDS_LIT_KBUFFER_FRAG,
-                ],
-            )
+        let fragments = if lit {
+            &LIT_FRAGMENTS
         } else {
-            let [wboit, kbuffer, _] = camera_ribbons::VARIANTS;
-            (camera_ribbons::SHADE, [wboit, kbuffer])
+            &camera_ribbons::FULL_INTERFACE_FRAGMENTS
         };
         let mut stages = vec![(ShaderStage::Vertex, vertex)];
         stages.extend(
             formats
-                .fragment(fragment, oit, camera_ribbons::VARIANTS[2])
+                .fragment(fragments)
                 .map(|f| (ShaderStage::Fragment, f)),
         );
         let sets = [target.frame_set, &strands.hair.set, &strands.set];

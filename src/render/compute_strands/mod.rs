@@ -91,6 +91,10 @@ impl MainHair for GeneratedHair {
         self.draw.strands().shade(cmd, frame.set);
     }
 
+    fn shades_per_vertex(&self) -> bool {
+        self.draw.strands().lit()
+    }
+
     fn draw(&self, cmd: &Cmd, frame: &Frame) {
         self.draw.draw(cmd, frame);
     }

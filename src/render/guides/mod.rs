@@ -116,14 +116,13 @@ impl GuidesPass {
                 ShaderStage::Geometry,
                 camera_ribbons::expand(target.formats),
             ),
-            (ShaderStage::Fragment, camera_ribbons::SHADE),
         ];
         let pipeline = hair_pipeline(
             ctx,
             target.formats,
             "guide ribbons",
             &stages,
-            camera_ribbons::VARIANTS,
+            &camera_ribbons::FRAGMENTS,
             &[target.frame_set, &bindings.set],
             // The guides' vertices come as attributes: no per-vertex reads of the hair set.
             &[],

@@ -1,12 +1,15 @@
 //! The `raster` technique's light's passes: the strands at the light's detail rasterized into
 //! 32-bit depth words (`words`) and copied into the hair depth map; deep opacity layers are
-//! drawn from the same generated strands as `lines` draws them.
+//! drawn from the same generated strands as `lines` draws them. The tessellated techniques'
+//! light's hair is drawn this way too where they draw the groom interpolation: compute spreads
+//! over every core where their evaluation shaders run on one.
 
 use crate::gpu::{vk, Cmd, Context, DescriptorSet, Image, ImageUse, Result};
-use crate::render::compute_strands::draw::GeneratedPass;
+use crate::render::compute_strands::draw::{GeneratedPass, StrandPrimitive};
 use crate::render::compute_strands::strands::{Detail, GeneratedStrands};
+use crate::render::formats::TargetFormats;
 use crate::render::frame::Frame;
-use crate::render::hair_technique::{DrawHair, LightHair};
+use crate::render::hair_technique::{DrawHair, LightHair, LightTarget, PassTarget};
 use crate::render::raster::words::{StrandRaster, Words};
 use std::sync::Arc;
 
@@ -46,6 +49,45 @@ pub struct RasterLightHair {
     pub depth: RasterDepthPass,
     /// Deep opacity maps: the generated strands drawn as lines.
     pub opacity: Option<GeneratedPass>,
+    /// Strands of its own, generated before its depth each frame (`None`: the main pass's
+    /// generation made them).
+    generates: Option<Arc<GeneratedStrands>>,
+}
+
+impl RasterLightHair {
+    /// `strands` at `detail` for `light`: rasterized into its depth map, and drawn as lines
+    /// into its deep opacity layers. `own`: the strands are the light's alone, which it
+    /// generates itself each frame.
+    pub fn new(
+        ctx: &Context,
+        light: &LightTarget,
+        strands: Arc<GeneratedStrands>,
+        detail: Detail,
+        own: bool,
+    ) -> crate::render::error::Result<RasterLightHair> {
+        let depth = RasterDepthPass::new(
+            ctx,
+            light.frame_set,
+            strands.clone(),
+            detail,
+            light.map_size,
+        )?;
+        let opacity = light
+            .deep_opacity
+            .then(|| {
+                let target = PassTarget {
+                    formats: &TargetFormats::opacity(),
+                    frame_set: light.frame_set,
+                };
+                GeneratedPass::new(ctx, target, strands.clone(), StrandPrimitive::Lines, detail)
+            })
+            .transpose()?;
+        Ok(RasterLightHair {
+            depth,
+            opacity,
+            generates: own.then_some(strands),
+        })
+    }
 }
 
 impl LightHair for RasterLightHair {
@@ -54,6 +96,9 @@ impl LightHair for RasterLightHair {
     }
 
     fn record_depth(&self, cmd: &Cmd, frame: &Frame, map: &Image) {
+        if let Some(strands) = &self.generates {
+            strands.record(cmd);
+        }
         self.depth.record(cmd, frame, map);
     }
 

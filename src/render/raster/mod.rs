@@ -13,18 +13,16 @@ pub mod main_pass;
 pub mod words;
 
 use crate::gpu::{Cmd, Context, DeviceInfo};
-use crate::render::compute_strands::draw::{GeneratedPass, StrandPrimitive};
 use crate::render::compute_strands::strands::GeneratedStrands;
 use crate::render::error::RenderError;
 use crate::render::error::Result;
-use crate::render::formats::TargetFormats;
 use crate::render::formats::Transparency;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     HairInputs, HairTechnique, LightHair, LightTarget, MainHair, PassTarget,
 };
 use crate::scene::Scene;
-use light_pass::{RasterDepthPass, RasterLightHair};
+use light_pass::RasterLightHair;
 use main_pass::RasterPass;
 use std::sync::Arc;
 
@@ -32,6 +30,11 @@ use std::sync::Arc;
 pub struct Raster;
 
 impl HairTechnique for Raster {
+    /// It rasterizes in compute and shades once per covered pixel already.
+    fn writes_fibers(&self) -> bool {
+        false
+    }
+
     fn draws_follow_strands(&self) -> bool {
         true
     }
@@ -113,24 +116,8 @@ impl MainHair for RasterHair {
     ) -> Result<Box<dyn LightHair>> {
         let strands = self.pass.strands();
         let detail = strands.detail(&light.strands);
-        let depth = RasterDepthPass::new(
-            ctx,
-            light.frame_set,
-            strands.clone(),
-            detail,
-            light.map_size,
-        )?;
-        let opacity = light
-            .deep_opacity
-            .then(|| {
-                let target = PassTarget {
-                    formats: &TargetFormats::opacity(),
-                    frame_set: light.frame_set,
-                };
-                GeneratedPass::new(ctx, target, strands.clone(), StrandPrimitive::Lines, detail)
-            })
-            .transpose()?;
-        Ok(Box::new(RasterLightHair { depth, opacity }))
+        let hair = RasterLightHair::new(ctx, light, strands.clone(), detail, false)?;
+        Ok(Box::new(hair))
     }
 }
 

@@ -13,15 +13,18 @@ pub mod pass;
 pub mod patch_shape;
 
 use crate::gpu::{Cmd, Context, DeviceInfo};
+use crate::render::compute_strands::strands::{Detail, GeneratedStrands};
 use crate::render::error::Result;
 use crate::render::frame::Frame;
 use crate::render::hair_technique::{
     DrawHair, DrawnLightHair, HairInputs, HairTechnique, LightHair, LightTarget, MainHair,
     PassTarget,
 };
-use crate::render::strands::RibbonParams;
+use crate::render::raster::light_pass::RasterLightHair;
+use crate::render::strands::{Interpolation, RibbonParams};
 use crate::scene::Scene;
 use pass::TessPass;
+use std::sync::Arc;
 
 /// The technique: `ribbons` from the geometry shader, else the isolines as lines.
 pub struct Tess {
@@ -81,18 +84,31 @@ impl MainHair for TessPass {
     }
 
     /// The light's hair at the light's strand count and segments, reading the same control
-    /// points; as lines where ribbons would be about a texel wide ([`light_draws_lines`]).
+    /// points. The groom interpolation without LOD: the same follow strands generated in
+    /// compute and rasterized in compute, as `raster`'s light draws them (spread over every
+    /// core, where tessellation runs on one on a CPU driver). Else tessellated, as lines where
+    /// ribbons would be about a texel wide ([`light_draws_lines`]).
     fn light_hair(
         &self,
         ctx: &Context,
         light: &LightTarget,
         inputs: &HairInputs,
     ) -> Result<Box<dyn LightHair>> {
+        let guides = inputs.guides(Tess::name(self.ribbons()))?;
+        let points = Some(TessPass::points(self));
+        if light.strands.interpolation == Interpolation::Groom
+            && !light.strands.lod.enabled
+            && guides.follow.strand_count() > 0
+            && guides.points_per_guide >= 2
+        {
+            let strands =
+                GeneratedStrands::with_points(ctx, guides, &light.strands, false, None, points)?;
+            let hair = RasterLightHair::new(ctx, light, Arc::new(strands), Detail::FULL, true)?;
+            return Ok(Box::new(hair));
+        }
         let ribbons = self.ribbons()
             && (light.deep_opacity
                 || !light_draws_lines(inputs.scene, &light.strands.ribbon, light.map_size));
-        let guides = inputs.guides(Tess::name(self.ribbons()))?;
-        let points = Some(TessPass::points(self));
         let hair = DrawnLightHair::new(Tess::name(ribbons), light, |target| {
             TessPass::new(ctx, target, guides, &light.strands, ribbons, points)
         })?;

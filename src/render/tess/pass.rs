@@ -8,6 +8,7 @@ use crate::gpu::{shaders, vk, Cmd, Context, GpuError, Pipeline, ShaderStage};
 use crate::hair::follow::GuideSet;
 use crate::render::camera_ribbons;
 use crate::render::error::Result;
+use crate::render::formats::HairFragments;
 use crate::render::frame::Frame;
 use crate::render::hair_data::{GuideBuffers, GuidePoints, HairBindings, HairUniforms};
 use crate::render::hair_technique::hair_pipeline;
@@ -15,6 +16,16 @@ use crate::render::hair_technique::{DrawHair, PassTarget};
 use crate::render::strands::{Interpolation, StrandSettings};
 use crate::render::tess::budget::{self, max_tes_vertices};
 use crate::render::tess::layout::{tess_tables, PatchOutput, PatchTable};
+
+/// The isolines' fragment shaders when drawn as lines (`tess-lines`): shaded, into the OIT
+/// targets, per-pixel shading's fibers and the deep opacity layers.
+const LINES_FRAGMENTS: HairFragments = HairFragments {
+    shaded: shaders::TESS_LINES_FRAG,
+    wboit: shaders::TESS_LINES_WBOIT_FRAG,
+    kbuffer: shaders::TESS_LINES_KBUFFER_FRAG,
+    fiber: shaders::TESS_LINES_FIBER_FRAG,
+    opacity: shaders::TESS_LINES_OPACITY_FRAG,
+};
 
 struct TessDraws {
     pipeline: Pipeline,
@@ -72,16 +83,11 @@ impl TessPass {
             let uniforms =
                 HairUniforms::new(guides, params, tables.shape.span(), &params.lod, kind);
             let bindings = HairBindings::new(ctx, &buffers, &uniforms, &table.patches)?;
-            // Ribbons from the geometry shader (the thesis), or the isolines as lines; the OIT
-            // and deep-opacity variants of their fragment shaders.
-            let variants = if ribbons {
-                camera_ribbons::VARIANTS
+            // Ribbons from the geometry shader (the thesis), or the isolines as lines.
+            let fragments = if ribbons {
+                &camera_ribbons::FRAGMENTS
             } else {
-                [
-                    shaders::TESS_LINES_WBOIT_FRAG,
-                    shaders::TESS_LINES_KBUFFER_FRAG,
-                    shaders::TESS_LINES_OPACITY_FRAG,
-                ]
+                &LINES_FRAGMENTS
             };
             let lines_evaluation = match formats.is_depth_only() {
                 true => shaders::TESS_LINES_DEPTH_TESE,
@@ -93,14 +99,12 @@ impl TessPass {
                     (ShaderStage::TessControl, shaders::TESS_PATCH_TESC),
                     (ShaderStage::TessEvaluation, shaders::TESS_RIBBONS_TESE),
                     (ShaderStage::Geometry, camera_ribbons::expand(formats)),
-                    (ShaderStage::Fragment, camera_ribbons::SHADE),
                 ]
             } else {
                 &[
                     (ShaderStage::Vertex, shaders::TESS_PATCH_VERT),
                     (ShaderStage::TessControl, shaders::TESS_PATCH_TESC),
                     (ShaderStage::TessEvaluation, lines_evaluation),
-                    (ShaderStage::Fragment, shaders::TESS_LINES_FRAG),
                 ]
             };
             let pipeline = hair_pipeline(
@@ -108,7 +112,7 @@ impl TessPass {
                 formats,
                 "tessellated hair",
                 stages,
-                variants,
+                fragments,
                 &[target.frame_set, &bindings.set],
                 &[bindings.texel_constant()],
                 |d| {
