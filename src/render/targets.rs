@@ -272,6 +272,25 @@ impl RenderTargets {
         );
     }
 
+    /// Begins a rendering scope over the color target alone, after the main pass's earlier
+    /// scopes drew into it, keeping its contents (for a fullscreen pass over them; one sample).
+    pub(crate) fn begin_color_pass(&self, cmd: &Cmd) {
+        cmd.transition(
+            &self.color,
+            ImageUse::ColorAttachment,
+            ImageUse::ColorAttachment,
+        );
+        cmd.begin_rendering(
+            &[Attachment {
+                image: &self.color,
+                load: Load::Keep,
+                store: true,
+                resolve: None,
+            }],
+            None,
+        );
+    }
+
     /// The single-sample image holding the finished frame.
     pub fn output(&self) -> &Image {
         self.resolve.as_ref().unwrap_or(&self.color)

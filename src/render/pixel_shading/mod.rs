@@ -286,20 +286,7 @@ impl PixelShading {
                 A::SHADER_STORAGE_READ,
             ),
         );
-        cmd.transition(
-            &targets.color,
-            ImageUse::ColorAttachment,
-            ImageUse::ColorAttachment,
-        );
-        cmd.begin_rendering(
-            &[Attachment {
-                image: &targets.color,
-                load: Load::Keep,
-                store: true,
-                resolve: None,
-            }],
-            None,
-        );
+        targets.begin_color_pass(cmd);
         self.bind(cmd, &self.resolve, frame);
         // Two triangles over the covered rectangle (`glsl/pixel_shading/resolve.vert`).
         cmd.draw(6, 1, 0, 0);

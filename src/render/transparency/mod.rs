@@ -144,20 +144,7 @@ impl OitPass {
                 frame_set
             }
         };
-        cmd.transition(
-            &targets.color,
-            ImageUse::ColorAttachment,
-            ImageUse::ColorAttachment,
-        );
-        cmd.begin_rendering(
-            &[Attachment {
-                image: &targets.color,
-                load: Load::Keep,
-                store: true,
-                resolve: None,
-            }],
-            None,
-        );
+        targets.begin_color_pass(cmd);
         cmd.bind_pipeline(&self.pipeline);
         cmd.bind_descriptor_set(&self.pipeline, 0, set);
         cmd.draw(3, 1, 0, 0);
