@@ -19,16 +19,17 @@ use vkhair::scene::{GuideSource, Scene};
 /// shadows left out, is far outside it (checked below).
 const PER_FRAGMENT: Tolerance = Tolerance { mean: 0.1, p99: 1 };
 
-/// Every technique that draws through the fixed-function rasterizer.
-const HARDWARE: [Technique; 7] = [
-    Technique::Brute,
-    Technique::BrutePerStrand,
-    Technique::Guides,
-    Technique::Tess,
-    Technique::TessLines,
-    Technique::Lines,
-    Technique::Ribbons,
-];
+/// Every technique that draws through the fixed-function rasterizer: all but `raster`, which
+/// shades once per covered pixel its own way.
+fn hardware() -> Vec<Technique> {
+    let techniques: Vec<Technique> = Technique::ALL
+        .into_iter()
+        .filter(|t| t.writes_fibers())
+        .collect();
+    assert_eq!(techniques.len(), Technique::ALL.len() - 1);
+    assert!(!techniques.contains(&Technique::Raster));
+    techniques
+}
 
 fn scene() -> Scene {
     small_scene(HairStyle::Wavy, 1500, 12)
@@ -58,7 +59,7 @@ fn settings(technique: Technique, rate: ShadingRate) -> RenderSettings {
 fn every_hardware_technique_shaded_per_pixel_matches_per_fragment_and_its_golden() {
     let ctx = context();
     let scene = scene();
-    for technique in HARDWARE {
+    for technique in hardware() {
         let mut s = settings(technique, ShadingRate::Pixel);
         s.strands.count = Some(2500);
         assert!(s.shades_per_pixel(ctx.info()), "{technique}");
